@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package avfed's build, tests and benchmarks need. Idempotent.
+set -euo pipefail
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config python3
+  cyclonedds-dev cyclonedds-tools
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libxxhash-dev libzstd-dev
+  nlohmann-json3-dev libgeographiclib-dev
+  iproute2 iptables libnetfilter-queue-dev procps
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+echo "avfed: all build and test packages are installed"

@@ -1,3 +1,10 @@
+# Test-only federates (known answers) that prove the federation core.
+add_library(avfed_testfeds STATIC federates/src/testfeds.cpp)
+target_include_directories(avfed_testfeds PUBLIC federates/include)
+target_link_libraries(avfed_testfeds PUBLIC avfed_fedkit avfed_types_test avfed_types_test_cyclone)
+add_executable(avfed-test-federate federates/src/main.cpp)
+target_link_libraries(avfed-test-federate PRIVATE avfed_testfeds)
+
 avfed_add_test(NAME clock_test SOURCES unit/clock/rational_test.cpp unit/clock/schedule_test.cpp
   LIBS avfed_clock LABELS core)
 avfed_add_test(NAME random_test SOURCES unit/models/random_test.cpp LIBS avfed_models_common LABELS core)

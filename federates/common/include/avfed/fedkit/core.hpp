@@ -1,0 +1,192 @@
+// The federate-author API. A core declares its ports in its constructor and computes one instant
+// in Step(); it never sees DDS, the clock protocol or the wall clock. The same core runs under the
+// in-process executive and as a DDS federate process.
+//
+//   class Oscillator : public avfed::fedkit::Core {
+//    public:
+//     explicit Oscillator(avfed::fedkit::Context& ctx)
+//         : force_(ctx.In<msg::Force>("force", Timing::kPreviousInstant)), state_(ctx.Out<msg::State>("state")) {}
+//     void Step(const StepInfo& s) override { msg::State out{}; ...; state_.Write(out); }
+//   };
+#pragma once
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "avfed/clock/schedule.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/fedkit/type_ops.hpp"
+#include "avfed/models/random.hpp"
+
+namespace avfed::fedkit {
+
+using clock::Instant;
+using clock::Timing;
+
+struct StepInfo {
+  Instant instant = 0;   // ticks
+  double time_s = 0;     // seconds of this instant (computed from the integer instant, never summed)
+  double dt_s = 0;       // this federate's period in seconds
+  std::uint64_t step = 0;  // how many steps this federate has taken before this one
+};
+
+struct InputSlot {
+  std::string topic;
+  const TypeOps* type;
+  Timing timing;
+  const void* current = nullptr;  // set by the executive before Step: the scheduled sample or null
+};
+
+struct OutputSlot {
+  std::string topic;
+  const TypeOps* type;
+  std::vector<std::uint8_t> staged;  // the plain struct written during this Step
+  bool written = false;
+  std::uint32_t seq = 0;
+};
+
+class PortSet {
+ public:
+  InputSlot& AddInput(std::string topic, const TypeOps& type, Timing timing);
+  OutputSlot& AddOutput(std::string topic, const TypeOps& type);
+  std::vector<std::unique_ptr<InputSlot>>& inputs() { return inputs_; }
+  std::vector<std::unique_ptr<OutputSlot>>& outputs() { return outputs_; }
+
+ private:
+  std::vector<std::unique_ptr<InputSlot>> inputs_;
+  std::vector<std::unique_ptr<OutputSlot>> outputs_;
+};
+
+template <class T>
+class Input {
+ public:
+  explicit Input(InputSlot& slot) : slot_(&slot) {}
+  // The sample the schedule names for this instant, or nullptr when there is none (no producer,
+  // producer off, or a previous-instant input at the first instant).
+  const T* Get() const { return static_cast<const T*>(slot_->current); }
+  bool Has() const { return slot_->current != nullptr; }
+  const T& Value() const {
+    if (!slot_->current) throw std::runtime_error("input '" + slot_->topic + "' has no sample at this instant");
+    return *Get();
+  }
+  const std::string& topic() const { return slot_->topic; }
+
+ private:
+  InputSlot* slot_;
+};
+
+template <class T>
+class Output {
+ public:
+  explicit Output(OutputSlot& slot) : slot_(&slot) {}
+  // Publishes this instant's sample; the executive stamps its header. Exactly once per Step.
+  void Write(const T& value) {
+    if (slot_->written) throw std::logic_error("output '" + slot_->topic + "' written twice in one step");
+    slot_->staged.resize(sizeof(T));
+    std::memcpy(slot_->staged.data(), &value, sizeof(T));
+    slot_->written = true;
+  }
+  const std::string& topic() const { return slot_->topic; }
+
+ private:
+  OutputSlot* slot_;
+};
+
+class Context {
+ public:
+  Context(const Scenario& scenario, const FederateSpec& spec, PortSet& ports)
+      : scenario_(scenario), spec_(spec), ports_(ports) {}
+  const std::string& name() const { return spec_.name; }
+  const Scenario& scenario() const { return scenario_; }
+  const Config& config() const { return *spec_.config; }
+  std::uint64_t seed() const { return scenario_.seed; }
+  const clock::Rational& rate() const { return spec_.rate; }
+  double period_s() const { return 1.0 / spec_.rate.ToDouble(); }
+  // An independent random stream for one error source of this federate.
+  models::RandomStream Random(std::string_view stream) const { return {scenario_.seed, spec_.name, stream}; }
+
+  template <class T>
+  Input<T> In(std::string topic, Timing timing = Timing::kSameInstant) {
+    return Input<T>(ports_.AddInput(std::move(topic), OpsOf<T>(), timing));
+  }
+  template <class T>
+  Output<T> Out(std::string topic) {
+    return Output<T>(ports_.AddOutput(std::move(topic), OpsOf<T>()));
+  }
+
+ private:
+  const Scenario& scenario_;
+  const FederateSpec& spec_;
+  PortSet& ports_;
+};
+
+class Core {
+ public:
+  virtual ~Core() = default;
+  virtual void Step(const StepInfo& step) = 0;
+  // Called once after the last instant (print summaries, check invariants).
+  virtual void Finish() {}
+};
+
+using CoreFactory = std::function<std::unique_ptr<Core>(Context&)>;
+
+// Kinds of core this binary can host (the in-process executive hosts every registered kind).
+class Registry {
+ public:
+  void Add(const std::string& kind, CoreFactory factory) { factories_[kind] = std::move(factory); }
+  template <class C>
+  void Add(const std::string& kind) {
+    Add(kind, [](Context& ctx) { return std::make_unique<C>(ctx); });
+  }
+  const CoreFactory* Find(const std::string& kind) const {
+    auto it = factories_.find(kind);
+    return it == factories_.end() ? nullptr : &it->second;
+  }
+  std::vector<std::string> Kinds() const;
+
+ private:
+  std::map<std::string, CoreFactory> factories_;
+};
+
+// Chained digest of everything a federate publishes (XXH3-64 over each sample's XCDR1 bytes).
+std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>& cdr);
+// One hash over all federates' digests in schedule order.
+std::uint64_t RunDigest(const std::vector<std::pair<std::string, std::uint64_t>>& federate_digests);
+std::string Hex(std::uint64_t v);
+
+// A core with its ports, its digest and its step counter: what both executives drive.
+class FederateInstance {
+ public:
+  FederateInstance(const Scenario& scenario, const FederateSpec& spec, const Registry& registry);
+  const std::string& name() const { return spec_.name; }
+  const FederateSpec& spec() const { return spec_; }
+  PortSet& ports() { return ports_; }
+  clock::FederateDecl Declaration() const;
+
+  using Publish = std::function<void(OutputSlot&, const std::vector<std::uint8_t>& cdr)>;
+  // Runs one instant: inputs must already be set. Stamps, encodes and digests every output, in
+  // declaration order, and hands each to `publish`. Throws if an output was not written or a
+  // published value is not finite... (NaN checks are the models' business; see docs).
+  void Step(Instant t, const clock::TickBase& ticks, std::int64_t period, int schedule_index, const Publish& publish);
+  void Finish() { core_->Finish(); }
+  std::uint64_t digest() const { return digest_; }
+  std::uint64_t samples() const { return samples_; }
+  std::uint64_t steps() const { return steps_; }
+
+ private:
+  const Scenario& scenario_;
+  const FederateSpec& spec_;
+  PortSet ports_;
+  std::unique_ptr<Core> core_;
+  std::uint64_t digest_ = 0;
+  std::uint64_t samples_ = 0;
+  std::uint64_t steps_ = 0;
+  std::vector<std::uint8_t> cdr_;
+};
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,45 @@
+// The two executives: the logical-time master of a federated run, and the in-process sequential
+// executive (the reference). Both print the same summary.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "avfed/fedkit/core.hpp"
+
+namespace avfed::fedkit {
+
+struct RunSummary {
+  bool ok = false;
+  std::string error;  // names the federate and the logical instant when !ok
+  std::vector<std::pair<std::string, std::uint64_t>> digests;  // schedule order
+  std::vector<std::uint64_t> samples;
+  std::uint64_t run_digest = 0;
+  std::uint64_t frames = 0;  // instants at which at least one federate ran
+  double wall_s = 0;
+  std::string schedule;
+  std::vector<std::string> vendors;  // per federate, schedule order (federated runs)
+};
+
+void PrintSummary(const RunSummary& s, const std::string& executive);
+
+struct MasterOptions {
+  std::string run_id;
+  std::string vendor = "cyclone";
+  std::optional<int> domain;
+  std::optional<std::uint64_t> seed;
+  double realtime_factor = 0;  // 0: batch (as fast as federates answer); 1: wall-clock pace
+  bool verbose = false;
+};
+
+// Runs the master of one federated run of `scenario` and returns its summary.
+RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options);
+
+// Runs every active federate of the scenario in this process, sequentially, in schedule order.
+RunSummary RunInProcess(const Scenario& scenario, const Registry& registry);
+
+// Number of instants in 0..end at which at least one of the periods is due.
+std::uint64_t CountFrames(const std::vector<std::int64_t>& periods, clock::Instant end);
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,28 @@
+// The `avfed` command line (run, schedule, federate).
+#pragma once
+#include <optional>
+#include <string>
+
+#include "avfed/fedkit/core.hpp"
+
+namespace avfed::fedkit {
+
+struct RunOptions {
+  std::string scenario;
+  std::string executive = "federated";
+  std::string dds = "cyclone";
+  std::string only;
+  bool no_master = false;
+  std::string run_id;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> domain;
+  double realtime = 0;
+  bool shuffle = false;
+  std::uint64_t shuffle_seed = 1;
+  double max_start_delay_s = 0;
+  bool verbose = false;
+};
+
+int AvfedMain(const Registry& registry, int argc, char** argv);
+
+}  // namespace avfed::fedkit

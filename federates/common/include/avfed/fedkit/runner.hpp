@@ -1,0 +1,33 @@
+// The federate side of the clock protocol, and the `main` every federate executable shares.
+#pragma once
+#include <optional>
+#include <string>
+
+#include "avfed/fedkit/core.hpp"
+
+namespace avfed::fedkit {
+
+struct FederateOptions {
+  std::string scenario_file;
+  std::string name;
+  std::string vendor = "cyclone";
+  std::string run_id;
+  std::optional<int> domain;
+  std::optional<std::uint64_t> seed;
+};
+
+// Joins the run, steps the core under the master's grants, and returns the process exit code.
+int RunFederate(const Registry& registry, const FederateOptions& options);
+
+// Parses the standard federate command line and runs it:
+//   PROGRAM --scenario FILE --name NAME --run-id ID [--dds cyclone|fastdds] [--domain N] [--seed N]
+int FederateMain(const Registry& registry, int argc, char** argv);
+
+template <class C>
+int FederateMain(const std::string& kind, int argc, char** argv) {
+  Registry r;
+  r.Add<C>(kind);
+  return FederateMain(r, argc, argv);
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,89 @@
+// Scenario files (TOML). Every error names the file, the line and the key.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "avfed/clock/rational.hpp"
+
+#include <toml++/toml.h>
+
+namespace avfed::fedkit {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A typed, key-checked view of one TOML table. Keys a core never reads are reported as unknown
+// (a misspelt sigma must not silently become the default).
+class Config {
+ public:
+  Config(std::string file, std::string path, std::shared_ptr<const toml::table> root, const toml::table* table);
+
+  double Number(const std::string& key, std::optional<double> fallback = std::nullopt) const;
+  std::int64_t Integer(const std::string& key, std::optional<std::int64_t> fallback = std::nullopt) const;
+  bool Bool(const std::string& key, std::optional<bool> fallback = std::nullopt) const;
+  std::string String(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
+  std::vector<double> Numbers(const std::string& key, std::optional<std::vector<double>> fallback = std::nullopt) const;
+  clock::Rational Exact(const std::string& key, std::optional<clock::Rational> fallback = std::nullopt) const;
+  bool Has(const std::string& key) const;
+  void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else
+  Config Table(const std::string& key) const;  // an empty view when absent
+  std::vector<Config> Tables(const std::string& key) const;  // array of tables
+
+  // Throws ScenarioError for every key that exists but was never read.
+  void RejectUnknownKeys() const;
+  // "file:line:col: key 'a.b.c'" prefix for errors about this table or one of its keys.
+  std::string Where(const std::string& key = "") const;
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  const toml::node* Find(const std::string& key) const;
+  std::string file_;
+  std::string path_;
+  std::shared_ptr<const toml::table> root_;
+  const toml::table* table_;
+  std::shared_ptr<std::set<std::string>> used_;
+  std::shared_ptr<std::vector<Config>> children_;
+};
+
+struct FederateSpec {
+  std::string name;
+  std::string kind;     // which core (registry key)
+  std::string program;  // executable, default "avfed-<kind>" beside bin/avfed
+  clock::Rational rate;
+  std::string host;     // informational: where `avfed run --only` expects it
+  std::shared_ptr<Config> config;
+};
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  clock::Rational duration;
+  std::uint64_t seed = 1;
+  int domain = 42;
+  clock::Rational lookahead{1, 4};   // seconds of logical time granted at once in batch mode
+  double join_timeout_s = 30;
+  double step_timeout_s = 30;        // no federate advanced for this long: abort
+  double liveness_timeout_s = 1.0;   // no heartbeat for this long: the peer is gone
+  double print_interval_s = 0;       // 0: no periodic listing
+  std::vector<std::string> peers;    // empty: loopback only
+  std::string interface_address;     // empty: loopback
+  std::vector<FederateSpec> federates;
+  std::uint64_t hash = 0;            // of the file's bytes: every process must load the same file
+  std::shared_ptr<const toml::table> root;
+
+  const FederateSpec* Find(const std::string& name) const;
+};
+
+Scenario LoadScenario(const std::string& file);
+Scenario ParseScenario(const std::string& text, const std::string& file_name);
+
+}  // namespace avfed::fedkit

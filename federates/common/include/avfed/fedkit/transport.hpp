@@ -1,0 +1,69 @@
+// The one seam between avfed and a DDS implementation. Behind it: Cyclone DDS (C API, RAII) and
+// Fast DDS. Cores, executives and the clock protocol include no vendor header.
+#pragma once
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "avfed/fedkit/type_ops.hpp"
+
+namespace avfed::fedkit {
+
+class TransportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticipantConfig {
+  std::string vendor = "cyclone";  // cyclone | fastdds
+  int domain = 42;
+  std::string partition;           // one per run: two runs on one network never mix
+  std::string name;                // participant name, for diagnostics
+  // Network: with no peers everything stays on loopback (DDS-NOTES §4). With peers, unicast
+  // discovery to exactly those addresses on the given interface address; never multicast.
+  std::vector<std::string> peers;
+  std::string interface_address;
+  int max_participants_per_host = 40;
+  int lease_ms = 1000;
+};
+
+struct EndpointQos {
+  bool transient_local = false;  // late joiners get history (clock protocol topics)
+  bool keep_all = true;          // reliable KEEP_ALL: nothing is ever overwritten
+  int depth = 1;                 // KEEP_LAST depth when keep_all is false
+};
+
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  virtual void Write(const void* sample) = 0;  // a plain struct of the writer's type
+  virtual int MatchedReaders() const = 0;
+};
+
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  virtual bool Take(void* sample) = 0;  // one valid sample into a plain struct; false when empty
+  virtual int MatchedWriters() const = 0;
+};
+
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  virtual std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& qos) = 0;
+  // on_data is called from a middleware thread whenever samples may be available.
+  virtual std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
+                                               std::function<void()> on_data) = 0;
+  virtual std::string vendor() const = 0;
+};
+
+std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config);
+std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config);
+std::unique_ptr<Transport> MakeTransport(const ParticipantConfig& config);
+
+// The Cyclone XML configuration the participant uses (exposed for tests and `avfed doctor`).
+std::string CycloneConfigXml(const ParticipantConfig& config);
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,42 @@
+// Type-erased operations on a generated message type, so the transport and the executives can
+// move samples of any IDL type without templates and without vendor headers.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "avfed/codec.hpp"
+#include "avfed/stamp.hpp"
+
+namespace avfed::fedkit {
+
+struct TypeOps {
+  const char* name;  // IDL scoped name, e.g. "avfed::Join": the DDS type name for both vendors
+  std::uint64_t hash;
+  const char* idl;
+  std::size_t size;          // sizeof the plain struct
+  std::size_t max_cdr_size;  // including the 4-byte encapsulation header
+  const void* (*cyclone_descriptor)();
+  void (*encode)(const void* sample, std::vector<std::uint8_t>& out);
+  void (*decode)(const std::uint8_t* data, std::size_t size, void* sample);
+  msg::Stamp* (*header)(void* sample);
+};
+
+template <class T>
+const TypeOps& OpsOf() {
+  static_assert(std::is_trivially_copyable_v<T>, "generated messages are trivially copyable");
+  static const TypeOps ops{
+      TypeTraits<T>::kName,
+      TypeTraits<T>::kHash,
+      TypeTraits<T>::kIdl,
+      sizeof(T),
+      TypeTraits<T>::kMaxCdrSize,
+      &TypeTraits<T>::CycloneDescriptor,
+      [](const void* s, std::vector<std::uint8_t>& out) { Encode(*static_cast<const T*>(s), out); },
+      [](const std::uint8_t* d, std::size_t n, void* s) { *static_cast<T*>(s) = Decode<T>(d, n); },
+      [](void* s) { return &static_cast<T*>(s)->header; },
+  };
+  return ops;
+}
+
+}  // namespace avfed::fedkit

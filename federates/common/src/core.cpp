@@ -1,0 +1,93 @@
+#include "avfed/fedkit/core.hpp"
+
+#include <xxhash.h>
+
+#include <cstdio>
+
+namespace avfed::fedkit {
+
+InputSlot& PortSet::AddInput(std::string topic, const TypeOps& type, Timing timing) {
+  for (const auto& i : inputs_)
+    if (i->topic == topic) throw std::logic_error("input '" + topic + "' declared twice");
+  inputs_.push_back(std::make_unique<InputSlot>(InputSlot{std::move(topic), &type, timing, nullptr}));
+  return *inputs_.back();
+}
+
+OutputSlot& PortSet::AddOutput(std::string topic, const TypeOps& type) {
+  for (const auto& o : outputs_)
+    if (o->topic == topic) throw std::logic_error("output '" + topic + "' declared twice");
+  outputs_.push_back(std::make_unique<OutputSlot>(OutputSlot{std::move(topic), &type, {}, false, 0}));
+  return *outputs_.back();
+}
+
+std::vector<std::string> Registry::Kinds() const {
+  std::vector<std::string> k;
+  for (const auto& [n, f] : factories_) k.push_back(n);
+  return k;
+}
+
+std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>& cdr) {
+  return XXH3_64bits_withSeed(cdr.data(), cdr.size(), digest);
+}
+
+std::uint64_t RunDigest(const std::vector<std::pair<std::string, std::uint64_t>>& federate_digests) {
+  std::uint64_t d = 0;
+  for (const auto& [name, digest] : federate_digests) {
+    d = XXH3_64bits_withSeed(name.data(), name.size(), d);
+    unsigned char le[8];
+    for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(digest >> (8 * i));
+    d = XXH3_64bits_withSeed(le, 8, d);
+  }
+  return d;
+}
+
+std::string Hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec& spec, const Registry& registry)
+    : scenario_(scenario), spec_(spec) {
+  const CoreFactory* factory = registry.Find(spec.kind);
+  if (!factory) {
+    std::string kinds;
+    for (const auto& k : registry.Kinds()) kinds += (kinds.empty() ? "" : ", ") + k;
+    throw ScenarioError(scenario.file + ": federate '" + spec.name + "': unknown kind '" + spec.kind +
+                        "' (this program knows: " + kinds + ")");
+  }
+  Context ctx(scenario_, spec_, ports_);
+  core_ = (*factory)(ctx);
+  spec_.config->RejectUnknownKeys();
+}
+
+clock::FederateDecl FederateInstance::Declaration() const {
+  clock::FederateDecl d{spec_.name, spec_.rate, {}, {}};
+  auto& self = const_cast<FederateInstance&>(*this);
+  for (const auto& i : self.ports_.inputs()) d.inputs.push_back({i->topic, i->timing});
+  for (const auto& o : self.ports_.outputs()) d.outputs.push_back(o->topic);
+  return d;
+}
+
+void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_t period, int schedule_index,
+                            const Publish& publish) {
+  StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_};
+  core_->Step(info);
+  ++steps_;
+  for (auto& o : ports_.outputs()) {
+    if (!o->written)
+      throw std::runtime_error("federate '" + spec_.name + "' did not publish '" + o->topic + "' at instant " +
+                               std::to_string(t) + " (every output is written once per step)");
+    o->written = false;
+    msg::Stamp* h = o->type->header(o->staged.data());
+    h->instant = t;
+    h->producer = static_cast<std::uint32_t>(schedule_index);
+    h->seq = o->seq++;
+    o->type->encode(o->staged.data(), cdr_);
+    digest_ = ChainDigest(digest_, cdr_);
+    ++samples_;
+    publish(*o, cdr_);
+  }
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,195 @@
+// Cyclone DDS 0.10 backend (C API). The generated plain structs are layout-identical to idlc's C
+// structs (checked at compile time by the generated _cyclone.cpp), so samples are written and
+// taken in place.
+#include <dds/dds.h>
+
+#include <map>
+#include <mutex>
+
+#include "avfed/fedkit/transport.hpp"
+
+namespace avfed::fedkit {
+
+namespace {
+
+void Check(dds_return_t rc, const std::string& what) {
+  if (rc < 0) throw TransportError("Cyclone DDS: " + what + ": " + dds_strretcode(rc));
+}
+
+class Entity {
+ public:
+  explicit Entity(dds_entity_t e = 0) : e_(e) {}
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  ~Entity() {
+    if (e_ > 0) dds_delete(e_);
+  }
+  dds_entity_t get() const { return e_; }
+  void reset(dds_entity_t e) { e_ = e; }
+
+ private:
+  dds_entity_t e_;
+};
+
+struct QosPtr {
+  dds_qos_t* q = dds_create_qos();
+  ~QosPtr() { dds_delete_qos(q); }
+};
+
+void ApplyEndpointQos(dds_qos_t* q, const EndpointQos& e) {
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+  if (e.keep_all)
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  else
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, e.depth);
+  if (e.transient_local) {
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    // The default durability-service depth is 1: late joiners would get one sample (DDS-NOTES §3).
+    dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_ALL, 0, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED);
+  } else {
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  }
+}
+
+class CycloneWriter : public Writer {
+ public:
+  CycloneWriter(dds_entity_t w, std::string topic) : w_(w), topic_(std::move(topic)) {}
+  void Write(const void* sample) override { Check(dds_write(w_.get(), sample), "write on '" + topic_ + "'"); }
+  int MatchedReaders() const override {
+    dds_publication_matched_status_t st;
+    Check(dds_get_publication_matched_status(w_.get(), &st), "matched status");
+    return static_cast<int>(st.current_count);
+  }
+
+ private:
+  Entity w_;
+  std::string topic_;
+};
+
+class CycloneReader : public Reader {
+ public:
+  CycloneReader(std::string topic, std::function<void()> on_data) : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
+  void Attach(dds_entity_t r) { r_.reset(r); }
+  bool Take(void* sample) override {
+    void* buf[1] = {sample};
+    dds_sample_info_t info;
+    for (;;) {
+      const dds_return_t n = dds_take(r_.get(), buf, &info, 1, 1);
+      Check(n, "take on '" + topic_ + "'");
+      if (n == 0) return false;
+      if (info.valid_data) return true;
+    }
+  }
+  int MatchedWriters() const override {
+    dds_subscription_matched_status_t st;
+    Check(dds_get_subscription_matched_status(r_.get(), &st), "matched status");
+    return static_cast<int>(st.current_count);
+  }
+  static void OnData(dds_entity_t, void* self) {
+    auto* me = static_cast<CycloneReader*>(self);
+    if (me->on_data_) me->on_data_();
+  }
+
+ private:
+  std::string topic_;
+  std::function<void()> on_data_;
+  Entity r_;  // deleted first (declared last), so no callback outlives on_data_
+};
+
+class CycloneTransport : public Transport {
+ public:
+  explicit CycloneTransport(const ParticipantConfig& c) : config_(c) {
+    const std::string xml = CycloneConfigXml(c);
+    const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(c.domain), xml.c_str());
+    if (dom < 0 && dom != DDS_RETCODE_PRECONDITION_NOT_MET) Check(dom, "create domain " + std::to_string(c.domain));
+    domain_.reset(dom > 0 ? dom : 0);
+    QosPtr pq;
+    dds_qset_entity_name(pq.q, c.name.c_str());
+    participant_.reset(dds_create_participant(static_cast<dds_domainid_t>(c.domain), pq.q, nullptr));
+    Check(participant_.get(), "create participant in domain " + std::to_string(c.domain));
+    QosPtr q;
+    const char* partition = c.partition.c_str();
+    dds_qset_partition(q.q, 1, &partition);
+    publisher_.reset(dds_create_publisher(participant_.get(), q.q, nullptr));
+    Check(publisher_.get(), "create publisher");
+    subscriber_.reset(dds_create_subscriber(participant_.get(), q.q, nullptr));
+    Check(subscriber_.get(), "create subscriber");
+  }
+  ~CycloneTransport() override {
+    // Children first: deleting the participant deletes every endpoint it still has.
+    topics_.clear();
+  }
+
+  std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& e) override {
+    QosPtr q;
+    ApplyEndpointQos(q.q, e);
+    const dds_entity_t w = dds_create_writer(publisher_.get(), Topic(topic, type), q.q, nullptr);
+    Check(w, "create writer for '" + topic + "'");
+    return std::make_unique<CycloneWriter>(w, topic);
+  }
+
+  std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& e,
+                                       std::function<void()> on_data) override {
+    auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data));
+    QosPtr q;
+    ApplyEndpointQos(q.q, e);
+    dds_listener_t* l = dds_create_listener(reader.get());
+    dds_lset_data_available(l, &CycloneReader::OnData);
+    const dds_entity_t r = dds_create_reader(subscriber_.get(), Topic(topic, type), q.q, l);
+    dds_delete_listener(l);
+    Check(r, "create reader for '" + topic + "'");
+    reader->Attach(r);
+    return reader;
+  }
+
+  std::string vendor() const override { return "cyclone"; }
+
+ private:
+  dds_entity_t Topic(const std::string& name, const TypeOps& type) {
+    std::lock_guard lock(mu_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    const auto* desc = static_cast<const dds_topic_descriptor_t*>(type.cyclone_descriptor());
+    QosPtr q;
+    dds_qset_reliability(q.q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+    const dds_entity_t t = dds_create_topic(participant_.get(), desc, name.c_str(), q.q, nullptr);
+    Check(t, "create topic '" + name + "' of type " + type.name);
+    topics_.emplace(name, t);
+    return t;
+  }
+
+  ParticipantConfig config_;
+  Entity domain_;
+  Entity participant_;
+  Entity publisher_;
+  Entity subscriber_;
+  std::mutex mu_;
+  std::map<std::string, dds_entity_t> topics_;  // owned by the participant
+};
+
+}  // namespace
+
+std::string CycloneConfigXml(const ParticipantConfig& c) {
+  std::string peers;
+  if (c.peers.empty()) {
+    peers = "<Peer address=\"127.0.0.1\"/>";
+  } else {
+    for (const auto& p : c.peers) peers += "<Peer address=\"" + p + "\"/>";
+  }
+  const std::string iface = c.interface_address.empty() || c.interface_address == "127.0.0.1"
+                                ? "<NetworkInterface name=\"lo\"/>"
+                                : "<NetworkInterface address=\"" + c.interface_address + "\"/>";
+  return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces>" + iface +
+         "</Interfaces><AllowMulticast>false</AllowMulticast></General>"
+         "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
+         std::to_string(c.max_participants_per_host) + "</MaxAutoParticipantIndex><Peers>" + peers +
+         "</Peers><LeaseDuration>" + std::to_string(c.lease_ms) +
+         "ms</LeaseDuration></Discovery><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
+}
+
+std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config) {
+  return std::make_unique<CycloneTransport>(config);
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,229 @@
+// Fast DDS 2.9 backend. One TopicDataType serves every generated type: it (de)serializes the
+// plain struct with avfed's XCDR1 codec, which the wire-conformance test proves byte-identical to
+// fastddsgen's code. Shared memory is not used, so a killed federate leaves no segments behind.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+
+#include "avfed/fedkit/transport.hpp"
+
+namespace avfed::fedkit {
+
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+
+class PlainType : public dds::TopicDataType {
+ public:
+  explicit PlainType(const TypeOps& ops) : ops_(ops) {
+    setName(ops.name);
+    m_typeSize = static_cast<uint32_t>(ops.max_cdr_size);
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, SerializedPayload_t* payload) override {
+    thread_local std::vector<std::uint8_t> buf;
+    ops_.encode(data, buf);
+    if (buf.size() > payload->max_size) return false;
+    std::memcpy(payload->data, buf.data(), buf.size());
+    payload->length = static_cast<uint32_t>(buf.size());
+    payload->encapsulation = CDR_LE;
+    return true;
+  }
+  bool deserialize(SerializedPayload_t* payload, void* data) override {
+    try {
+      ops_.decode(payload->data, payload->length, data);
+      return true;
+    } catch (const std::exception&) {
+      return false;  // a malformed sample is dropped, never half-applied
+    }
+  }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [this, data] {
+      std::vector<std::uint8_t> buf;
+      ops_.encode(data, buf);
+      return static_cast<uint32_t>(buf.size());
+    };
+  }
+  void* createData() override { return std::calloc(1, ops_.size); }
+  void deleteData(void* data) override { std::free(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+
+ private:
+  const TypeOps& ops_;
+};
+
+void Apply(dds::ReliabilityQosPolicy& rel, dds::HistoryQosPolicy& hist, dds::DurabilityQosPolicy& dur,
+           const EndpointQos& e) {
+  rel.kind = dds::RELIABLE_RELIABILITY_QOS;
+  rel.max_blocking_time = eprosima::fastrtps::Duration_t(10, 0);
+  hist.kind = e.keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  hist.depth = e.keep_all ? 1 : e.depth;
+  dur.kind = e.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+}
+
+class FastWriter : public Writer {
+ public:
+  FastWriter(dds::Publisher* pub, dds::DataWriter* w, std::string topic) : pub_(pub), w_(w), topic_(std::move(topic)) {}
+  ~FastWriter() override { pub_->delete_datawriter(w_); }
+  void Write(const void* sample) override {
+    if (!w_->write(const_cast<void*>(sample))) throw TransportError("Fast DDS: write on '" + topic_ + "' failed");
+  }
+  int MatchedReaders() const override {
+    dds::PublicationMatchedStatus st;
+    w_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+
+ private:
+  dds::Publisher* pub_;
+  dds::DataWriter* w_;
+  std::string topic_;
+};
+
+class FastReader : public Reader, public dds::DataReaderListener {
+ public:
+  FastReader(std::string topic, std::function<void()> on_data) : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
+  ~FastReader() override {
+    if (r_) {
+      r_->set_listener(nullptr);
+      sub_->delete_datareader(r_);
+    }
+  }
+  void Attach(dds::Subscriber* sub, dds::DataReader* r) {
+    sub_ = sub;
+    r_ = r;
+  }
+  bool Take(void* sample) override {
+    dds::SampleInfo info;
+    while (r_->take_next_sample(sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) return true;
+    return false;
+  }
+  int MatchedWriters() const override {
+    dds::SubscriptionMatchedStatus st;
+    r_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+  void on_data_available(dds::DataReader*) override {
+    if (on_data_) on_data_();
+  }
+
+ private:
+  std::string topic_;
+  std::function<void()> on_data_;
+  dds::Subscriber* sub_ = nullptr;
+  dds::DataReader* r_ = nullptr;
+};
+
+class FastTransport : public Transport {
+ public:
+  explicit FastTransport(const ParticipantConfig& c) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
+    pq.name(c.name);
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    const std::string iface = c.interface_address.empty() ? "127.0.0.1" : c.interface_address;
+    udp->interfaceWhiteList.push_back(iface);
+    udp->maxInitialPeersRange = static_cast<uint32_t>(c.max_participants_per_host);
+    pq.transport().user_transports.push_back(udp);
+    pq.transport().use_builtin_transports = false;  // no shared memory, no default interfaces
+    auto& builtin = pq.wire_protocol().builtin;
+    // Unicast discovery to the peer list only (port 0: every participant index up to the range).
+    const std::vector<std::string> peers = c.peers.empty() ? std::vector<std::string>{"127.0.0.1"} : c.peers;
+    for (const auto& p : peers) {
+      eprosima::fastrtps::rtps::Locator_t loc;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, p);
+      loc.port = 0;
+      builtin.initialPeersList.push_back(loc);
+    }
+    builtin.metatrafficMulticastLocatorList.clear();
+    builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(c.lease_ms / 1000, (c.lease_ms % 1000) * 1000000u);
+    const int announce_ms = std::max(50, c.lease_ms / 4);
+    builtin.discovery_config.leaseDuration_announcementperiod =
+        eprosima::fastrtps::Duration_t(announce_ms / 1000, (announce_ms % 1000) * 1000000u);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), pq);
+    if (!participant_) throw TransportError("Fast DDS: cannot create a participant in domain " + std::to_string(c.domain));
+    dds::PublisherQos pubq = dds::PUBLISHER_QOS_DEFAULT;
+    pubq.partition().push_back(c.partition.c_str());
+    publisher_ = participant_->create_publisher(pubq);
+    dds::SubscriberQos subq = dds::SUBSCRIBER_QOS_DEFAULT;
+    subq.partition().push_back(c.partition.c_str());
+    subscriber_ = participant_->create_subscriber(subq);
+    if (!publisher_ || !subscriber_) throw TransportError("Fast DDS: cannot create publisher/subscriber");
+  }
+  ~FastTransport() override {
+    if (participant_) {
+      participant_->delete_contained_entities();
+      dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    }
+  }
+
+  std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& e) override {
+    dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+    Apply(q.reliability(), q.history(), q.durability(), e);
+    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    dds::DataWriter* w = publisher_->create_datawriter(Topic(topic, type), q);
+    if (!w) throw TransportError("Fast DDS: cannot create a writer for '" + topic + "'");
+    return std::make_unique<FastWriter>(publisher_, w, topic);
+  }
+
+  std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& e,
+                                       std::function<void()> on_data) override {
+    auto reader = std::make_unique<FastReader>(topic, std::move(on_data));
+    dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+    Apply(q.reliability(), q.history(), q.durability(), e);
+    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    dds::DataReader* r = subscriber_->create_datareader(Topic(topic, type), q, reader.get());
+    if (!r) throw TransportError("Fast DDS: cannot create a reader for '" + topic + "'");
+    reader->Attach(subscriber_, r);
+    return reader;
+  }
+
+  std::string vendor() const override { return "fastdds"; }
+
+ private:
+  dds::Topic* Topic(const std::string& name, const TypeOps& type) {
+    std::lock_guard lock(mu_);
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    if (!registered_.count(type.name)) {
+      dds::TypeSupport ts(new PlainType(type));
+      if (ts.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+        throw TransportError(std::string("Fast DDS: cannot register type ") + type.name);
+      registered_.emplace(type.name, true);
+    }
+    dds::Topic* t = participant_->create_topic(name, type.name, dds::TOPIC_QOS_DEFAULT);
+    if (!t) throw TransportError("Fast DDS: cannot create topic '" + name + "'");
+    topics_.emplace(name, t);
+    return t;
+  }
+
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mu_;
+  std::map<std::string, dds::Topic*> topics_;
+  std::map<std::string, bool> registered_;
+};
+
+}  // namespace
+
+std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config) {
+  return std::make_unique<FastTransport>(config);
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,110 @@
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "avfed/fedkit/executive.hpp"
+
+namespace avfed::fedkit {
+
+std::uint64_t CountFrames(const std::vector<std::int64_t>& periods, clock::Instant end) {
+  std::uint64_t frames = 0;
+  clock::Instant t = 0;
+  while (t <= end) {
+    ++frames;
+    clock::Instant next = end + 1;
+    for (auto p : periods)
+      if (p > 0) next = std::min(next, (t / p + 1) * p);
+    t = next;
+  }
+  return frames;
+}
+
+void PrintSummary(const RunSummary& s, const std::string& executive) {
+  std::printf("executive: %s\n", executive.c_str());
+  for (std::size_t i = 0; i < s.digests.size(); ++i)
+    std::printf("  federate %-20s digest %s  samples %llu%s%s\n", s.digests[i].first.c_str(), Hex(s.digests[i].second).c_str(),
+                static_cast<unsigned long long>(i < s.samples.size() ? s.samples[i] : 0),
+                i < s.vendors.size() ? "  dds " : "", i < s.vendors.size() ? s.vendors[i].c_str() : "");
+  if (!s.ok) {
+    std::printf("run failed: %s\n", s.error.c_str());
+    std::fflush(stdout);
+    return;
+  }
+  std::printf("run digest: %s\n", Hex(s.run_digest).c_str());
+  std::printf("frames: %llu\n", static_cast<unsigned long long>(s.frames));
+  std::printf("wall time: %.3f s\n", s.wall_s);
+  std::printf("frames per second: %.1f\n", s.wall_s > 0 ? static_cast<double>(s.frames) / s.wall_s : 0.0);
+  std::fflush(stdout);
+}
+
+RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
+  RunSummary summary;
+  std::vector<std::unique_ptr<FederateInstance>> instances;
+  std::vector<clock::FederateDecl> decls;
+  for (const auto& spec : scenario.federates) {
+    if (spec.rate.IsZero()) continue;
+    instances.push_back(std::make_unique<FederateInstance>(scenario, spec, registry));
+    decls.push_back(instances.back()->Declaration());
+  }
+  const auto schedule = clock::Schedule::Derive(decls, scenario.duration);
+  summary.schedule = schedule.Describe();
+  std::vector<FederateInstance*> by_index(schedule.federates().size());
+  for (auto& inst : instances) by_index[schedule.Find(inst->name())->index] = inst.get();
+
+  // The latest two samples of every topic are all any consumer can be scheduled to read: the
+  // producer's sample of this instant, or the one before it (previous-instant inputs).
+  struct Kept {
+    clock::Instant instant;
+    std::vector<std::uint8_t> plain;
+  };
+  std::map<std::string, std::vector<Kept>> store;
+  std::vector<std::int64_t> periods;
+  for (const auto& f : schedule.federates()) periods.push_back(f.period);
+
+  const auto start = std::chrono::steady_clock::now();
+  clock::Instant t = 0;
+  const clock::Instant end = schedule.end_instant();
+  while (t <= end) {
+    ++summary.frames;
+    for (const auto& layer : schedule.Due(t)) {
+      for (int idx : layer) {
+        const auto& sf = schedule.federates()[idx];
+        FederateInstance& inst = *by_index[idx];
+        auto& ins = inst.ports().inputs();
+        for (std::size_t k = 0; k < ins.size(); ++k) {
+          const auto& plan = sf.inputs[k];
+          ins[k]->current = nullptr;
+          const auto src = clock::Schedule::SourceInstant(t, plan.producer_period, plan.timing);
+          if (!src) continue;
+          auto it = store.find(plan.topic);
+          if (it != store.end())
+            for (const auto& kept : it->second)
+              if (kept.instant == *src) ins[k]->current = kept.plain.data();
+          if (!ins[k]->current)
+            throw std::logic_error("in-process executive: no sample of '" + plan.topic + "' at instant " +
+                                   std::to_string(*src) + " for '" + sf.name + "'");
+        }
+        inst.Step(t, schedule.ticks(), sf.period, sf.index, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
+          auto& kept = store[slot.topic];
+          kept.push_back({t, slot.staged});
+          if (kept.size() > 2) kept.erase(kept.begin());
+        });
+      }
+    }
+    clock::Instant next = end + 1;
+    for (auto p : periods)
+      if (p > 0) next = std::min(next, (t / p + 1) * p);
+    t = next;
+  }
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (auto* inst : by_index) {
+    inst->Finish();
+    summary.digests.emplace_back(inst->name(), inst->digest());
+    summary.samples.push_back(inst->samples());
+  }
+  summary.run_digest = RunDigest(summary.digests);
+  summary.ok = true;
+  return summary;
+}
+
+}  // namespace avfed::fedkit

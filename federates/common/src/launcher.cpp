@@ -1,0 +1,235 @@
+// `avfed`: the command line. `avfed run` starts the master and every federate of a scenario on
+// this host as separate processes (or a subset with --only), or runs them in-process.
+#include "avfed/fedkit/launcher.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/runner.hpp"
+
+namespace avfed::fedkit {
+
+namespace {
+
+std::string NewRunId() {
+  // Only an identifier: it keeps concurrent runs apart and never enters any computation.
+  std::random_device rd;
+  std::uint64_t v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
+  return "r" + Hex(v).substr(0, 12);
+}
+
+std::filesystem::path SelfDir() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::current_path() : p.parent_path();
+}
+
+std::vector<std::string> SplitNames(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+pid_t Spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "avfed: cannot start %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  return pid;
+}
+
+struct Child {
+  std::string name;
+  pid_t pid;
+  int status = -1;
+  bool exited = false;
+};
+
+void Reap(std::vector<Child>& children, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    bool all = true;
+    for (auto& c : children) {
+      if (c.exited) continue;
+      int st = 0;
+      const pid_t r = waitpid(c.pid, &st, WNOHANG);
+      if (r == c.pid) {
+        c.exited = true;
+        c.status = st;
+      } else {
+        all = false;
+      }
+    }
+    if (all) return;
+    if (std::chrono::steady_clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto& c : children)
+    if (!c.exited) {
+      std::fprintf(stderr, "avfed: federate '%s' (pid %d) did not exit; killing it\n", c.name.c_str(), c.pid);
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, &c.status, 0);
+      c.exited = true;
+    }
+}
+
+int RunCommand(const Registry& registry, const RunOptions& o) {
+  Scenario sc = LoadScenario(o.scenario);
+  if (o.seed) sc.seed = *o.seed;
+  if (o.domain) sc.domain = *o.domain;
+  if (o.executive == "inprocess") {
+    if (!o.only.empty()) throw std::runtime_error("--only needs the federated executive");
+    const RunSummary s = RunInProcess(sc, registry);
+    PrintSummary(s, "inprocess");
+    return s.ok ? 0 : 1;
+  }
+  if (o.executive != "federated") throw std::runtime_error("--executive must be federated or inprocess");
+  const auto only = SplitNames(o.only);
+  for (const auto& n : only)
+    if (!sc.Find(n)) throw ScenarioError(sc.file + ": --only names '" + n + "', which is not in [federates]");
+  if (!only.empty() && o.run_id.empty())
+    throw std::runtime_error("--only starts part of a run: give every host the same --run-id");
+  const std::string run_id = o.run_id.empty() ? NewRunId() : o.run_id;
+  const auto bin = SelfDir();
+
+  std::vector<const FederateSpec*> to_start;
+  for (const auto& f : sc.federates)
+    if (!f.rate.IsZero() && (only.empty() || std::find(only.begin(), only.end(), f.name) != only.end()))
+      to_start.push_back(&f);
+  // Vendor per federate: mixed alternates in scenario order so both vendors talk on the wire.
+  auto vendor_of = [&](std::size_t k) {
+    if (o.dds == "mixed") return std::string(k % 2 ? "fastdds" : "cyclone");
+    return o.dds;
+  };
+  std::vector<std::size_t> order(to_start.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::mt19937_64 shuffle_rng(o.shuffle_seed);  // test-only start-order perturbation
+  if (o.shuffle) std::shuffle(order.begin(), order.end(), shuffle_rng);
+
+  std::vector<Child> children;
+  for (std::size_t k : order) {
+    const FederateSpec& f = *to_start[k];
+    std::filesystem::path prog = f.program;
+    if (prog.is_relative()) prog = bin / prog;
+    if (!std::filesystem::exists(prog))
+      throw ScenarioError(sc.file + ": federate '" + f.name + "': program " + prog.string() + " not found");
+    std::vector<std::string> args = {prog.string(), "--scenario", sc.file, "--name", f.name, "--run-id", run_id,
+                                     "--dds", vendor_of(k), "--domain", std::to_string(sc.domain),
+                                     "--seed", std::to_string(sc.seed)};
+    if (o.max_start_delay_s > 0) {
+      std::uniform_real_distribution<double> d(0, o.max_start_delay_s);
+      std::this_thread::sleep_for(std::chrono::duration<double>(d(shuffle_rng)));
+    }
+    children.push_back({f.name, Spawn(args)});
+  }
+  int rc = 0;
+  if (o.no_master) {
+    Reap(children, 1e9);
+  } else {
+    MasterOptions mo;
+    mo.run_id = run_id;
+    mo.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
+    mo.realtime_factor = o.realtime;
+    mo.verbose = o.verbose;
+    const RunSummary s = RunMaster(sc, mo);
+    std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
+    PrintSummary(s, "federated");
+    rc = s.ok ? 0 : 1;
+    Reap(children, s.ok ? 10.0 : 3.0);
+  }
+  for (const auto& c : children) {
+    const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+    if (!clean) {
+      if (rc == 0) std::fprintf(stderr, "avfed: federate '%s' exited with status %d\n", c.name.c_str(), c.status);
+      rc = rc ? rc : 1;
+    }
+  }
+  return rc;
+}
+
+}  // namespace
+
+int AvfedMain(const Registry& registry, int argc, char** argv) {
+  CLI::App app{"avfed: co-simulation federation of the NASA TM X-3491 avionics loop over DDS"};
+  app.require_subcommand(1);
+  RunOptions ro;
+  std::int64_t seed = -1;
+  int domain = -1;
+  auto* run = app.add_subcommand("run", "run a scenario (master + federates on this host, or in-process)");
+  run->add_option("scenario", ro.scenario, "scenario TOML file")->required();
+  run->add_option("--executive", ro.executive, "federated (processes over DDS) or inprocess (reference)")
+      ->check(CLI::IsMember({"federated", "inprocess"}));
+  run->add_option("--dds", ro.dds, "DDS implementation of the federates")->check(CLI::IsMember({"cyclone", "fastdds", "mixed"}));
+  run->add_option("--only", ro.only, "comma-separated federates to start here (the rest run elsewhere)");
+  run->add_flag("--no-master", ro.no_master, "start federates only; the master runs on another host");
+  run->add_option("--run-id", ro.run_id, "run id shared by all hosts of one run (default: a fresh one)");
+  run->add_option("--seed", seed, "run seed (overrides [run] seed)");
+  run->add_option("--domain", domain, "DDS domain id (overrides [run] domain)");
+  run->add_option("--realtime", ro.realtime, "pace logical time to the wall clock by this factor (0 = batch)");
+  run->add_flag("--shuffle", ro.shuffle, "start federates in a shuffled order (testing)");
+  run->add_option("--shuffle-seed", ro.shuffle_seed, "seed of the start-order shuffle and delays");
+  run->add_option("--max-start-delay", ro.max_start_delay_s, "random delay before each federate start, seconds (testing)");
+  run->add_flag("-v,--verbose", ro.verbose, "print joins and the schedule");
+
+  std::string schedule_file;
+  auto* sched = app.add_subcommand("schedule", "print the derived schedule of a scenario (in-process declarations)");
+  sched->add_option("scenario", schedule_file)->required();
+
+  std::string fed_kind;
+  auto* fed = app.add_subcommand("federate", "run one federate core of this binary (any registered kind)");
+  fed->allow_extras();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (seed >= 0) ro.seed = static_cast<std::uint64_t>(seed);
+    if (domain >= 0) ro.domain = domain;
+    if (*run) return RunCommand(registry, ro);
+    if (*sched) {
+      Scenario sc = LoadScenario(schedule_file);
+      std::vector<std::unique_ptr<FederateInstance>> keep;
+      std::vector<clock::FederateDecl> decls;
+      for (const auto& f : sc.federates) {
+        keep.push_back(std::make_unique<FederateInstance>(sc, f, registry));
+        decls.push_back(keep.back()->Declaration());
+      }
+      std::printf("%s", clock::Schedule::Derive(decls, sc.duration).Describe().c_str());
+      return 0;
+    }
+    if (*fed) {
+      std::vector<std::string> rest = fed->remaining();
+      std::vector<char*> args = {argv[0]};
+      for (auto& r : rest) args.push_back(r.data());
+      return FederateMain(registry, static_cast<int>(args.size()), args.data());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "avfed: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,414 @@
+// The logical-time master: admits the federates of a run, derives the schedule from what they
+// declare, grants logical time in windows and collects their digests (docs/time-protocol.md).
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/protocol.hpp"
+
+namespace avfed::fedkit {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class MasterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Member {
+  const FederateSpec* spec = nullptr;
+  msg::Join join{};
+  bool joined = false;
+  bool ready = false;
+  bool stopped = false;
+  const clock::ScheduledFederate* sched = nullptr;
+  clock::Instant completed = -1;
+  clock::Instant waiting_for = -1;
+  std::uint64_t digest = 0;
+  std::uint64_t samples = 0;
+  Clock::time_point last_seen = Clock::now();
+};
+
+class Master {
+ public:
+  Master(const Scenario& scenario, const MasterOptions& options) : sc_(scenario), opt_(options) {
+    if (opt_.seed) sc_.seed = *opt_.seed;
+    if (opt_.domain) sc_.domain = *opt_.domain;
+    for (const auto& f : sc_.federates)
+      if (!f.rate.IsZero()) members_[f.name].spec = &f;
+  }
+
+  ~Master() {
+    beat_stop_ = true;
+    if (beat_.joinable()) beat_.join();
+    join_r_.reset();
+    progress_r_.reset();
+    control_w_.reset();
+    beat_w_.reset();
+    transport_.reset();
+  }
+
+  RunSummary Run() {
+    RunSummary summary;
+    try {
+      Setup();
+      Admit();
+      Accept(summary);
+      AwaitReady();
+      Grant(summary);
+      Stop();
+      summary.ok = true;
+    } catch (const std::exception& e) {
+      summary.ok = false;
+      summary.error = e.what();
+      Abort(e.what());
+    }
+    for (const auto& f : schedule_.federates()) {
+      const Member& m = members_.at(f.name);
+      summary.digests.emplace_back(f.name, m.digest);
+      summary.samples.push_back(m.samples);
+      summary.vendors.push_back(m.join.vendor.str());
+    }
+    summary.run_digest = RunDigest(summary.digests);
+    return summary;
+  }
+
+ private:
+  void Setup() {
+    ParticipantConfig pc;
+    pc.vendor = opt_.vendor;
+    pc.domain = sc_.domain;
+    pc.partition = protocol::Partition(opt_.run_id);
+    pc.name = "avfed:master";
+    pc.peers = sc_.peers;
+    pc.interface_address = sc_.interface_address;
+    transport_ = MakeTransport(pc);
+    join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
+    progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), nullptr);
+    control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
+    beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
+    beat_ = std::thread([this] {
+      while (!beat_stop_) {
+        msg::Control c{};
+        c.run_id.assign(opt_.run_id);
+        c.kind = msg::ControlKind::CONTROL_HEARTBEAT;
+        try {
+          beat_w_->Write(&c);
+        } catch (...) {
+        }
+        std::this_thread::sleep_for(std::chrono::duration<double>(sc_.liveness_timeout_s / 5));
+      }
+    });
+  }
+
+  std::string Missing(bool Member::*flag) const {
+    std::string s;
+    for (const auto& [n, m] : members_)
+      if (!(m.*flag)) s += (s.empty() ? "'" : ", '") + n + "'";
+    return s;
+  }
+
+  void Admit() {
+    const auto start = Clock::now();
+    std::size_t joined = 0;
+    msg::Join j{};
+    while (joined < members_.size()) {
+      while (join_r_->Take(&j)) {
+        if (j.run_id.view() != opt_.run_id) continue;
+        const std::string name = j.federate.str();
+        auto it = members_.find(name);
+        if (it == members_.end()) {
+          const FederateSpec* spec = sc_.Find(name);
+          Reject(name, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
+                            : "unknown federate '" + name + "' (pid " + std::to_string(j.pid) + " on " + j.host.str() +
+                                  ") is not in " + sc_.file);
+        }
+        Member& m = it->second;
+        if (m.joined) {
+          if (m.join.pid == j.pid && m.join.host == j.host) continue;  // the same join, delivered again
+          Reject(name, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " + m.join.host.str() +
+                           " and pid " + std::to_string(j.pid) + " on " + j.host.str());
+        }
+        if (j.protocol_version != protocol::kVersion)
+          Reject(name, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
+                           std::to_string(protocol::kVersion));
+        const std::uint64_t expected_hash = sc_.hash ^ (sc_.seed * 0x9E3779B97F4A7C15ull);
+        if (j.scenario_hash != expected_hash)
+          Reject(name, "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
+        if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
+          Reject(name, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
+                           std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
+        m.join = j;
+        m.joined = true;
+        m.last_seen = Clock::now();
+        ++joined;
+        if (opt_.verbose)
+          std::fprintf(stderr, "avfed master: '%s' joined (%s, pid %d on %s)\n", name.c_str(), j.vendor.data, j.pid, j.host.data);
+      }
+      if (protocol::Since(start) > sc_.join_timeout_s)
+        throw MasterError("federate(s) " + Missing(&Member::joined) + " did not join within " +
+                          std::to_string(sc_.join_timeout_s) + " s (run '" + opt_.run_id + "', DDS domain " +
+                          std::to_string(sc_.domain) + ")");
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+
+  [[noreturn]] void Reject(const std::string& name, const std::string& why) {
+    msg::Control c{};
+    c.run_id.assign(opt_.run_id);
+    c.kind = msg::ControlKind::CONTROL_REJECT;
+    c.target.assign(name.substr(0, 63));
+    c.message.assign(why.substr(0, 255));
+    control_w_->Write(&c);
+    throw MasterError(why);
+  }
+
+  void Accept(RunSummary& summary) {
+    // Type agreement per topic: every port on a topic must carry the same IDL type and hash.
+    struct TopicUse {
+      std::string type;
+      std::uint64_t hash;
+      std::string who;
+    };
+    std::map<std::string, TopicUse> topics;
+    std::vector<clock::FederateDecl> decls;
+    for (auto& [name, m] : members_) {
+      clock::FederateDecl d{name, m.spec->rate, {}, {}};
+      for (int k = 0; k < m.join.port_count; ++k) {
+        const auto& p = m.join.ports[k];
+        const std::string topic = p.topic.str();
+        auto [it, fresh] = topics.emplace(topic, TopicUse{p.type_name.str(), p.type_hash, name});
+        if (!fresh && (it->second.type != p.type_name.view() || it->second.hash != p.type_hash))
+          throw MasterError("type mismatch on topic '" + topic + "': federate '" + it->second.who + "' uses " + it->second.type +
+                            " (hash " + Hex(it->second.hash) + ") but '" + name + "' uses " + p.type_name.str() + " (hash " +
+                            Hex(p.type_hash) + "): rebuild both from the same IDL");
+        if (p.direction == msg::PortDirection::PORT_OUTPUT)
+          d.outputs.push_back(topic);
+        else
+          d.inputs.push_back({topic, p.timing == msg::InputTiming::INPUT_SAME_INSTANT ? clock::Timing::kSameInstant
+                                                                                      : clock::Timing::kPreviousInstant});
+      }
+      decls.push_back(std::move(d));
+    }
+    try {
+      schedule_ = clock::Schedule::Derive(decls, sc_.duration);
+    } catch (const std::exception& e) {
+      throw MasterError(sc_.file + ": " + e.what());
+    }
+    summary.schedule = schedule_.Describe();
+    if (opt_.verbose) std::fprintf(stderr, "avfed master: schedule\n%s", summary.schedule.c_str());
+    // Grant windows of `lookahead` seconds (at least one tick): federates step freely inside a
+    // window, reading inputs by stamp, and report at each window boundary.
+    const clock::Rational w = sc_.lookahead / schedule_.ticks().tick();
+    window_ = std::max<std::int64_t>(1, w.num / w.den);
+    std::map<std::string, int> consumers;
+    for (const auto& f : schedule_.federates())
+      for (const auto& in : f.inputs) consumers[in.topic]++;
+    for (const auto& f : schedule_.federates()) {
+      Member& m = members_.at(f.name);
+      m.sched = &f;
+      msg::Control c{};
+      c.run_id.assign(opt_.run_id);
+      c.kind = msg::ControlKind::CONTROL_ACCEPT;
+      c.target.assign(f.name);
+      c.end_instant = schedule_.end_instant();
+      c.tick_numerator = schedule_.ticks().tick().num;
+      c.tick_denominator = schedule_.ticks().tick().den;
+      c.federate_index = f.index;
+      c.period = f.period;
+      c.report_every = window_;
+      int n = 0;
+      for (const auto& in : f.inputs) {
+        auto& p = c.ports[n++];
+        p.topic.assign(in.topic);
+        p.direction = msg::PortDirection::PORT_INPUT;
+        p.producer_period = in.producer_period;
+        p.producer_index = in.producer;
+        p.peer_count = in.producer >= 0 ? 1 : 0;
+      }
+      for (const auto& out : f.outputs) {
+        auto& p = c.ports[n++];
+        p.topic.assign(out);
+        p.direction = msg::PortDirection::PORT_OUTPUT;
+        p.producer_index = f.index;
+        p.peer_count = consumers[out];
+      }
+      c.port_count = n;
+      control_w_->Write(&c);
+    }
+  }
+
+  void Pump() {
+    msg::Progress p{};
+    while (progress_r_->Take(&p)) {
+      if (p.run_id.view() != opt_.run_id) continue;
+      auto it = members_.find(p.federate.str());
+      if (it == members_.end()) continue;
+      Member& m = it->second;
+      m.last_seen = Clock::now();
+      m.waiting_for = p.waiting_for;
+      switch (p.kind) {
+        case msg::ProgressKind::PROGRESS_FAILED:
+          throw MasterError("federate '" + m.spec->name + "' failed after instant " + std::to_string(p.completed) + ": " +
+                            p.message.str());
+        case msg::ProgressKind::PROGRESS_DONE:
+          if (p.completed < 0) {
+            m.ready = true;
+          } else if (p.completed > m.completed) {
+            m.completed = p.completed;
+            m.digest = p.digest;
+            m.samples = p.samples;
+          }
+          break;
+        case msg::ProgressKind::PROGRESS_STOPPED: m.stopped = true; break;
+        case msg::ProgressKind::PROGRESS_HEARTBEAT: break;
+      }
+    }
+  }
+
+  void CheckLiveness(clock::Instant frontier) {
+    for (auto& [name, m] : members_) {
+      const double age = protocol::Since(m.last_seen);
+      if (age > sc_.liveness_timeout_s)
+        throw MasterError("federate '" + name + "' stopped responding (no heartbeat for " + std::to_string(age).substr(0, 5) +
+                          " s; last completed instant " + std::to_string(m.completed) + ", run frontier " +
+                          std::to_string(frontier) + ")");
+    }
+  }
+
+  void AwaitReady() {
+    const auto start = Clock::now();
+    for (;;) {
+      Pump();
+      bool all = true;
+      for (auto& [n, m] : members_) all = all && m.ready;
+      if (all) return;
+      if (protocol::Since(start) > sc_.join_timeout_s)
+        throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
+                          std::to_string(sc_.join_timeout_s) + " s");
+      CheckLiveness(-1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+
+  // The last instant of federate f that lies at or before instant t (its periods start at 0).
+  static clock::Instant LastOwnAtOrBefore(const clock::ScheduledFederate& f, clock::Instant t) { return t - t % f.period; }
+
+  void SendGrant(clock::Instant horizon) {
+    msg::Control c{};
+    c.run_id.assign(opt_.run_id);
+    c.kind = msg::ControlKind::CONTROL_GRANT;
+    c.horizon = horizon;
+    c.end_instant = schedule_.end_instant();
+    control_w_->Write(&c);
+  }
+
+  void Grant(RunSummary& summary) {
+    const clock::Instant end = schedule_.end_instant();
+    std::vector<std::int64_t> periods;
+    for (const auto& f : schedule_.federates()) periods.push_back(f.period);
+    summary.frames = CountFrames(periods, end);
+    // Two windows in flight: federates never wait for the master's round trip in batch mode.
+    constexpr int kWindowsInFlight = 2;
+    std::int64_t windows_granted = 0;
+    const std::int64_t windows_total = end / window_ + 1;
+    const auto start = Clock::now();
+    auto window_horizon = [&](std::int64_t w) { return std::min(end, (w + 1) * window_ - 1); };
+    auto grant_next = [&] {
+      if (opt_.realtime_factor > 0) {
+        // Real time: window w may start once the wall clock reaches its logical start.
+        const double due = schedule_.ticks().Seconds(windows_granted * window_) / opt_.realtime_factor;
+        if (protocol::Since(start) < due) return false;
+      }
+      SendGrant(window_horizon(windows_granted++));
+      return true;
+    };
+    for (int k = 0; k < kWindowsInFlight && windows_granted < windows_total; ++k) grant_next();
+    std::int64_t windows_done = 0;
+    auto last_progress = Clock::now();
+    clock::Instant frontier = -1;
+    while (windows_done < windows_total) {
+      Pump();
+      // A window is done when every federate has completed its last instant inside it.
+      for (;;) {
+        if (windows_done >= windows_total) break;
+        const clock::Instant h = window_horizon(windows_done);
+        bool done = true;
+        for (auto& [n, m] : members_) done = done && m.completed >= LastOwnAtOrBefore(*m.sched, h);
+        if (!done) break;
+        ++windows_done;
+        frontier = h;
+        last_progress = Clock::now();
+      }
+      while (windows_granted < windows_total && windows_granted < windows_done + kWindowsInFlight)
+        if (!grant_next()) break;
+      CheckLiveness(frontier);
+      if (protocol::Since(last_progress) > sc_.step_timeout_s) {
+        std::string who;
+        for (auto& [n, m] : members_)
+          if (m.completed < LastOwnAtOrBefore(*m.sched, window_horizon(windows_done)))
+            who += (who.empty() ? "'" : ", '") + n + "' (at instant " + std::to_string(m.completed) +
+                   (m.waiting_for >= 0 ? ", blocked on instant " + std::to_string(m.waiting_for) : "") + ")";
+        throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s past instant " +
+                          std::to_string(frontier) + "; behind: " + who);
+      }
+      if (windows_done < windows_total) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    summary.wall_s = protocol::Since(start);
+  }
+
+  void Stop() {
+    msg::Control c{};
+    c.run_id.assign(opt_.run_id);
+    c.kind = msg::ControlKind::CONTROL_STOP;
+    control_w_->Write(&c);
+    const bool all = protocol::WaitUntil(
+        [&] {
+          Pump();
+          for (auto& [n, m] : members_)
+            if (!m.stopped) return false;
+          return true;
+        },
+        5.0);
+    if (!all) std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n", Missing(&Member::stopped).c_str());
+  }
+
+  void Abort(const std::string& why) {
+    if (!control_w_) return;
+    try {
+      msg::Control c{};
+      c.run_id.assign(opt_.run_id);
+      c.kind = msg::ControlKind::CONTROL_ABORT;
+      c.message.assign(why.substr(0, 255));
+      control_w_->Write(&c);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    } catch (...) {
+    }
+  }
+
+  Scenario sc_;
+  MasterOptions opt_;
+  std::map<std::string, Member> members_;
+  clock::Schedule schedule_;
+  std::int64_t window_ = 1;
+  std::unique_ptr<Transport> transport_;
+  std::unique_ptr<Reader> join_r_, progress_r_;
+  std::unique_ptr<Writer> control_w_, beat_w_;
+  std::thread beat_;
+  std::atomic<bool> beat_stop_{false};
+};
+
+}  // namespace
+
+RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options) {
+  Master m(scenario, options);
+  return m.Run();
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,428 @@
+#include "avfed/fedkit/runner.hpp"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "avfed/fedkit/protocol.hpp"
+
+namespace avfed::fedkit {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class FederateError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CachedSample {
+  Instant instant;
+  std::vector<std::uint8_t> plain;
+};
+
+struct InputState {
+  InputSlot* slot;
+  std::unique_ptr<Reader> reader;
+  std::int64_t producer_period = 0;
+  int peer_count = 0;
+  std::deque<CachedSample> cache;  // ordered by instant (one reliable writer)
+  std::vector<std::uint8_t> scratch;
+};
+
+struct OutputState {
+  OutputSlot* slot;
+  std::unique_ptr<Writer> writer;
+  int peer_count = 0;
+};
+
+class FederateRunner {
+ public:
+  FederateRunner(const Registry& registry, const FederateOptions& opt) : opt_(opt), scenario_(LoadScenario(opt.scenario_file)) {
+    if (opt_.seed) scenario_.seed = *opt_.seed;
+    if (opt_.domain) scenario_.domain = *opt_.domain;
+    spec_ = scenario_.Find(opt_.name);
+    if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
+    if (spec_->rate.IsZero()) throw FederateError("federate '" + opt_.name + "' has rate 0 (off) in " + scenario_.file);
+    instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);
+  }
+
+  int Run() {
+    ParticipantConfig pc;
+    pc.vendor = opt_.vendor;
+    pc.domain = scenario_.domain;
+    pc.partition = protocol::Partition(opt_.run_id);
+    pc.name = "avfed:" + opt_.name;
+    pc.peers = scenario_.peers;
+    pc.interface_address = scenario_.interface_address;
+    transport_ = MakeTransport(pc);
+    auto notify = [this] {
+      {
+        std::lock_guard l(mu_);
+        dirty_ = true;
+      }
+      cv_.notify_one();
+    };
+    join_w_ = transport_->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
+    control_r_ = transport_->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), notify);
+    progress_w_ = transport_->CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
+    beat_r_ = transport_->CreateReader(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest(), notify);
+    for (auto& o : instance_->ports().outputs())
+      outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::Stream()), 0});
+    for (auto& i : instance_->ports().inputs()) {
+      InputState s;
+      s.slot = i.get();
+      s.reader = transport_->CreateReader(i->topic, *i->type, protocol::Stream(), notify);
+      s.scratch.resize(i->type->size);
+      inputs_.push_back(std::move(s));
+    }
+
+    if (!protocol::WaitUntil([&] { return join_w_->MatchedReaders() > 0 && control_r_->MatchedWriters() > 0; },
+                             scenario_.join_timeout_s))
+      throw FederateError("no master found for run '" + opt_.run_id + "' in DDS domain " + std::to_string(scenario_.domain) +
+                          " within " + std::to_string(scenario_.join_timeout_s) + " s");
+    SendJoin();
+    AwaitAccept();
+    AwaitDataMatches();
+    SendProgress(msg::ProgressKind::PROGRESS_DONE, -1, "ready");
+    last_master_beat_ = Clock::now();
+    heartbeat_ = std::thread([this] { HeartbeatLoop(); });
+    Loop();
+    return 0;
+  }
+
+  ~FederateRunner() {
+    stop_heartbeat_ = true;
+    if (heartbeat_.joinable()) heartbeat_.join();
+    // Endpoints before the transport that owns their participant.
+    inputs_.clear();
+    outputs_.clear();
+    join_w_.reset();
+    control_r_.reset();
+    progress_w_.reset();
+    beat_r_.reset();
+    transport_.reset();
+  }
+
+  void ReportFailure(const std::string& what) {
+    try {
+      if (progress_w_) SendProgress(msg::ProgressKind::PROGRESS_FAILED, completed_, what);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let the report leave
+    } catch (...) {
+    }
+  }
+
+ private:
+  void SendJoin() {
+    msg::Join j{};
+    j.header.instant = -1;
+    j.run_id.assign(opt_.run_id);
+    j.federate.assign(opt_.name);
+    j.role.assign(spec_->kind.substr(0, 31));
+    j.vendor.assign(transport_->vendor());
+    char host[64] = {};
+    gethostname(host, sizeof host - 1);
+    j.host.assign(std::string(host).substr(0, 63));
+    j.pid = static_cast<std::int32_t>(getpid());
+    j.protocol_version = protocol::kVersion;
+    j.rate_numerator = spec_->rate.num;
+    j.rate_denominator = spec_->rate.den;
+    j.scenario_hash = scenario_.hash ^ (scenario_.seed * 0x9E3779B97F4A7C15ull);
+    int n = 0;
+    auto add = [&](const std::string& topic, const TypeOps& type, msg::PortDirection dir, Timing timing) {
+      if (n >= 32) throw FederateError("federate '" + opt_.name + "' has more than 32 ports");
+      auto& p = j.ports[n++];
+      p.topic.assign(topic);
+      p.type_name.assign(type.name);
+      p.type_hash = type.hash;
+      // Fault injection for the type-mismatch test: pretend this port was built from another IDL.
+      if (const char* f = std::getenv("AVFED_FAULT_TYPE_HASH"); f && topic == f) p.type_hash ^= 1;
+      p.direction = dir;
+      p.timing = timing == Timing::kSameInstant ? msg::InputTiming::INPUT_SAME_INSTANT : msg::InputTiming::INPUT_PREVIOUS_INSTANT;
+    };
+    for (auto& o : outputs_) add(o.slot->topic, *o.slot->type, msg::PortDirection::PORT_OUTPUT, Timing::kSameInstant);
+    for (auto& i : inputs_) add(i.slot->topic, *i.slot->type, msg::PortDirection::PORT_INPUT, i.slot->timing);
+    j.port_count = n;
+    join_w_->Write(&j);
+  }
+
+  bool ForMe(const msg::Control& c) const {
+    return c.run_id.view() == opt_.run_id && (c.target.view().empty() || c.target.view() == opt_.name);
+  }
+
+  void AwaitAccept() {
+    const auto start = Clock::now();
+    msg::Control c{};
+    for (;;) {
+      while (control_r_->Take(&c)) {
+        if (!ForMe(c)) continue;
+        if (c.kind == msg::ControlKind::CONTROL_REJECT || c.kind == msg::ControlKind::CONTROL_ABORT)
+          throw FederateError("the master refused '" + opt_.name + "': " + c.message.str());
+        if (c.kind == msg::ControlKind::CONTROL_ACCEPT) {
+          ApplyAccept(c);
+          return;
+        }
+      }
+      if (protocol::Since(start) > scenario_.join_timeout_s + 5)
+        throw FederateError("joined, but the master did not accept '" + opt_.name + "' within " +
+                            std::to_string(scenario_.join_timeout_s + 5) + " s");
+      WaitForData(50);
+    }
+  }
+
+  void ApplyAccept(const msg::Control& c) {
+    ticks_ = clock::TickBase::FromTick(clock::Rational::Make(c.tick_numerator, c.tick_denominator));
+    index_ = c.federate_index;
+    period_ = c.period;
+    end_ = c.end_instant;
+    report_every_ = std::max<std::int64_t>(1, c.report_every);
+    for (int k = 0; k < c.port_count; ++k) {
+      const auto& p = c.ports[k];
+      bool found = false;
+      if (p.direction == msg::PortDirection::PORT_INPUT) {
+        for (auto& i : inputs_)
+          if (i.slot->topic == p.topic.view()) {
+            i.producer_period = p.producer_period;
+            i.peer_count = p.peer_count;
+            found = true;
+          }
+      } else {
+        for (auto& o : outputs_)
+          if (o.slot->topic == p.topic.view()) {
+            o.peer_count = p.peer_count;
+            found = true;
+          }
+      }
+      if (!found) throw FederateError("the master's plan names a port '" + p.topic.str() + "' that '" + opt_.name + "' lacks");
+    }
+  }
+
+  void AwaitDataMatches() {
+    std::string missing;
+    auto ok = [&] {
+      for (auto& o : outputs_)
+        if (o.writer->MatchedReaders() < o.peer_count) {
+          missing = "output '" + o.slot->topic + "' has " + std::to_string(o.writer->MatchedReaders()) + " of " +
+                    std::to_string(o.peer_count) + " readers";
+          return false;
+        }
+      for (auto& i : inputs_)
+        if (i.reader->MatchedWriters() < i.peer_count) {
+          missing = "input '" + i.slot->topic + "' has no producer yet";
+          return false;
+        }
+      return true;
+    };
+    if (!protocol::WaitUntil(ok, scenario_.join_timeout_s))
+      throw FederateError("federate '" + opt_.name + "': data endpoints did not match in time: " + missing);
+  }
+
+  void SendProgress(msg::ProgressKind kind, Instant completed, const std::string& message) {
+    msg::Progress p{};
+    p.header.instant = completed;
+    p.run_id.assign(opt_.run_id);
+    p.federate.assign(opt_.name);
+    p.kind = kind;
+    p.completed = completed;
+    p.waiting_for = waiting_for_.load();
+    p.digest = instance_->digest();
+    p.samples = instance_->samples();
+    p.message.assign(message.substr(0, 255));
+    std::lock_guard l(send_mu_);
+    progress_w_->Write(&p);
+  }
+
+  void HeartbeatLoop() {
+    const auto period = std::chrono::duration<double>(scenario_.liveness_timeout_s / 5);
+    while (!stop_heartbeat_) {
+      std::this_thread::sleep_for(period);
+      if (stop_heartbeat_) break;
+      try {
+        msg::Progress p{};
+        SendProgress(msg::ProgressKind::PROGRESS_HEARTBEAT, completed_.load(), "");
+      } catch (...) {
+      }
+      double age;
+      {
+        std::lock_guard l(mu_);
+        age = protocol::Since(last_master_beat_);
+      }
+      if (age > scenario_.liveness_timeout_s) {
+        master_lost_ = true;
+        cv_.notify_one();
+      }
+    }
+  }
+
+  void WaitForData(int ms) {
+    std::unique_lock l(mu_);
+    cv_.wait_for(l, std::chrono::milliseconds(ms), [&] { return dirty_ || master_lost_.load(); });
+    dirty_ = false;
+  }
+
+  // Takes everything available: control messages, master beats, input samples.
+  void Drain() {
+    msg::Control c{};
+    while (control_r_->Take(&c)) {
+      if (!ForMe(c)) continue;
+      switch (c.kind) {
+        case msg::ControlKind::CONTROL_GRANT: granted_ = std::max(granted_, c.horizon); break;
+        case msg::ControlKind::CONTROL_STOP: stop_received_ = true; break;
+        case msg::ControlKind::CONTROL_ABORT:
+        case msg::ControlKind::CONTROL_REJECT:
+          throw FederateError("the master aborted the run: " + c.message.str());
+        default: break;
+      }
+    }
+    while (beat_r_->Take(&c)) {
+      if (c.run_id.view() != opt_.run_id) continue;
+      std::lock_guard l(mu_);
+      last_master_beat_ = Clock::now();
+    }
+    for (auto& i : inputs_) {
+      while (i.reader->Take(i.scratch.data())) {
+        const Instant t = i.slot->type->header(i.scratch.data())->instant;
+        if (!i.cache.empty() && t <= i.cache.back().instant)
+          throw FederateError("input '" + i.slot->topic + "': sample stamped " + std::to_string(t) + " arrived after " +
+                              std::to_string(i.cache.back().instant));
+        i.cache.push_back({t, i.scratch});
+      }
+    }
+  }
+
+  // Points every input at the sample the schedule names for instant t; false if one is missing.
+  bool ResolveInputs(Instant t, std::string* missing) {
+    for (auto& i : inputs_) {
+      const auto src = clock::Schedule::SourceInstant(t, i.producer_period, i.slot->timing);
+      i.slot->current = nullptr;
+      if (!src) continue;
+      while (!i.cache.empty() && i.cache.front().instant < *src) i.cache.pop_front();
+      if (i.cache.empty() || i.cache.front().instant != *src) {
+        if (!i.cache.empty() && i.cache.front().instant > *src)
+          throw FederateError("input '" + i.slot->topic + "': sample for instant " + std::to_string(*src) +
+                              " was skipped by its producer");
+        if (missing) *missing = "input '" + i.slot->topic + "' instant " + std::to_string(*src);
+        return false;
+      }
+      i.slot->current = i.cache.front().plain.data();
+    }
+    return true;
+  }
+
+  void Loop() {
+    Instant t = 0;
+    auto blocked_since = Clock::now();
+    std::string waiting_on;
+    for (;;) {
+      Drain();
+      if (master_lost_)
+        throw FederateError("lost the master (no heartbeat for " + std::to_string(scenario_.liveness_timeout_s) +
+                            " s) while at instant " + std::to_string(t));
+      if (t > end_) {
+        if (stop_received_) break;
+        waiting_on = "the master's stop";
+      } else if (t > granted_) {
+        waiting_on = "a grant beyond instant " + std::to_string(granted_);
+        waiting_for_ = t;
+      } else if (ResolveInputs(t, &waiting_on)) {
+        waiting_for_ = -1;
+        instance_->Step(t, ticks_, period_, index_, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
+          for (auto& o : outputs_)
+            if (o.slot == &slot) o.writer->Write(slot.staged.data());
+        });
+        completed_ = t;
+        const Instant next = t + period_;
+        if (next > end_ || next / report_every_ != t / report_every_ || next > granted_)
+          SendProgress(msg::ProgressKind::PROGRESS_DONE, t, "");
+        t = next;
+        blocked_since = Clock::now();
+        continue;
+      } else {
+        waiting_for_ = t;
+      }
+      if (protocol::Since(blocked_since) > scenario_.step_timeout_s)
+        throw FederateError("federate '" + opt_.name + "' waited " + std::to_string(scenario_.step_timeout_s) +
+                            " s for " + waiting_on + " (next instant " + std::to_string(t) + ")");
+      WaitForData(20);
+    }
+    instance_->Finish();
+    SendProgress(msg::ProgressKind::PROGRESS_STOPPED, completed_, "");
+    // Reliable delivery of the last report before the participant goes away.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+
+  FederateOptions opt_;
+  Scenario scenario_;
+  const FederateSpec* spec_ = nullptr;
+  std::unique_ptr<FederateInstance> instance_;
+  std::unique_ptr<Transport> transport_;
+  std::unique_ptr<Writer> join_w_, progress_w_;
+  std::unique_ptr<Reader> control_r_, beat_r_;
+  std::vector<OutputState> outputs_;
+  std::vector<InputState> inputs_;
+
+  clock::TickBase ticks_ = clock::TickBase::FromTick({1, 1});
+  int index_ = 0;
+  std::int64_t period_ = 1;
+  Instant end_ = 0;
+  std::int64_t report_every_ = 1;
+  Instant granted_ = -1;
+  bool stop_received_ = false;
+  std::atomic<Instant> completed_{-1};
+  std::atomic<Instant> waiting_for_{-1};
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool dirty_ = false;
+  Clock::time_point last_master_beat_ = Clock::now();
+  std::atomic<bool> master_lost_{false};
+  std::atomic<bool> stop_heartbeat_{false};
+  std::thread heartbeat_;
+  std::mutex send_mu_;
+};
+
+}  // namespace
+
+int RunFederate(const Registry& registry, const FederateOptions& options) {
+  std::unique_ptr<FederateRunner> runner;
+  try {
+    runner = std::make_unique<FederateRunner>(registry, options);
+    return runner->Run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "avfed federate '%s': error: %s\n", options.name.c_str(), e.what());
+    if (runner) runner->ReportFailure(e.what());
+    return 1;
+  }
+}
+
+int FederateMain(const Registry& registry, int argc, char** argv) {
+  CLI::App app{"avfed federate: joins a run of the logical-time master and steps one core"};
+  FederateOptions o;
+  int domain = -1;
+  std::int64_t seed = -1;
+  app.add_option("--scenario", o.scenario_file, "scenario TOML file")->required();
+  app.add_option("--name", o.name, "federate name in the scenario's [federates]")->required();
+  app.add_option("--run-id", o.run_id, "run id given by the master / avfed run")->required();
+  app.add_option("--dds", o.vendor, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds"}));
+  app.add_option("--domain", domain, "DDS domain id (overrides the scenario)");
+  app.add_option("--seed", seed, "run seed (overrides the scenario)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (domain >= 0) o.domain = domain;
+  if (seed >= 0) o.seed = static_cast<std::uint64_t>(seed);
+  return RunFederate(registry, o);
+}
+
+}  // namespace avfed::fedkit

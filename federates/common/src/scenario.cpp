@@ -1,0 +1,241 @@
+#include "avfed/fedkit/scenario.hpp"
+
+#include <xxhash.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace avfed::fedkit {
+
+namespace {
+
+std::string Loc(const std::string& file, const toml::source_region& r) {
+  if (!r.begin) return file;
+  return file + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+}
+
+}  // namespace
+
+Config::Config(std::string file, std::string path, std::shared_ptr<const toml::table> root, const toml::table* table)
+    : file_(std::move(file)),
+      path_(std::move(path)),
+      root_(std::move(root)),
+      table_(table),
+      used_(std::make_shared<std::set<std::string>>()),
+      children_(std::make_shared<std::vector<Config>>()) {}
+
+std::string Config::Where(const std::string& key) const {
+  const toml::node* n = key.empty() ? table_ : Find(key);
+  const std::string full = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
+  const std::string loc = n ? Loc(file_, n->source()) : (table_ ? Loc(file_, table_->source()) : file_);
+  return loc + ": key '" + full + "'";
+}
+
+void Config::Fail(const std::string& key, const std::string& what) const { throw ScenarioError(Where(key) + ": " + what); }
+
+const toml::node* Config::Find(const std::string& key) const {
+  if (!table_) return nullptr;
+  return table_->get(key);
+}
+
+bool Config::Has(const std::string& key) const { return Find(key) != nullptr; }
+
+double Config::Number(const std::string& key, std::optional<double> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (a number)");
+  }
+  if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
+  Fail(key, "must be a number");
+}
+
+std::int64_t Config::Integer(const std::string& key, std::optional<std::int64_t> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (an integer)");
+  }
+  if (n->is_integer()) return *n->value<std::int64_t>();
+  Fail(key, "must be an integer");
+}
+
+bool Config::Bool(const std::string& key, std::optional<bool> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (true or false)");
+  }
+  if (n->is_boolean()) return *n->value<bool>();
+  Fail(key, "must be true or false");
+}
+
+std::string Config::String(const std::string& key, std::optional<std::string> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (a string)");
+  }
+  if (n->is_string()) return *n->value<std::string>();
+  Fail(key, "must be a string");
+}
+
+std::vector<double> Config::Numbers(const std::string& key, std::optional<std::vector<double>> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (an array of numbers)");
+  }
+  const toml::array* a = n->as_array();
+  if (!a) Fail(key, "must be an array of numbers");
+  std::vector<double> out;
+  for (const auto& e : *a) {
+    auto v = e.value<double>();
+    if (!v) Fail(key, "must contain only numbers");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+clock::Rational Config::Exact(const std::string& key, std::optional<clock::Rational> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (a number such as 32, 0.1 or \"1/3\")");
+  }
+  try {
+    if (n->is_integer()) return clock::Rational::Make(*n->value<std::int64_t>(), 1);
+    if (n->is_floating_point()) return clock::Rational::FromDouble(*n->value<double>());
+    if (n->is_string()) return clock::Rational::Parse(*n->value<std::string>());
+  } catch (const std::exception& e) {
+    Fail(key, std::string("is not an exact number: ") + e.what());
+  }
+  Fail(key, "must be a number such as 32, 0.1 or \"1/3\"");
+}
+
+Config Config::Table(const std::string& key) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  const std::string child_path = path_.empty() ? key : path_ + "." + key;
+  if (n && !n->is_table()) Fail(key, "must be a table");
+  Config c(file_, child_path, root_, n ? n->as_table() : nullptr);
+  children_->push_back(c);
+  return c;
+}
+
+std::vector<Config> Config::Tables(const std::string& key) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  std::vector<Config> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) Fail(key, "must be an array of tables ([[" + key + "]])");
+  int i = 0;
+  for (const auto& e : *a) {
+    if (!e.is_table()) Fail(key, "must contain only tables");
+    Config c(file_, (path_.empty() ? key : path_ + "." + key) + "[" + std::to_string(i++) + "]", root_, e.as_table());
+    children_->push_back(c);
+    out.push_back(c);
+  }
+  return out;
+}
+
+void Config::RejectUnknownKeys() const {
+  if (table_) {
+    for (const auto& [k, v] : *table_) {
+      const std::string key(k.str());
+      if (!used_->count(key)) Fail(key, "is not a known setting here (misspelt?)");
+    }
+  }
+  for (const auto& c : *children_) c.RejectUnknownKeys();
+}
+
+const FederateSpec* Scenario::Find(const std::string& n) const {
+  for (const auto& f : federates)
+    if (f.name == n) return &f;
+  return nullptr;
+}
+
+Scenario ParseScenario(const std::string& text, const std::string& file) {
+  Scenario s;
+  s.file = file;
+  s.hash = XXH3_64bits(text.data(), text.size());
+  toml::table parsed;
+  try {
+    parsed = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
+  }
+  auto root = std::make_shared<const toml::table>(std::move(parsed));
+  s.root = root;
+  Config top(file, "", root, root.get());
+  const Config run = top.Table("run");
+  if (!top.Has("run")) top.Fail("run", "a scenario needs a [run] table");
+  s.name = run.String("name", "unnamed");
+  s.duration = run.Exact("duration");
+  if (s.duration.num < 0) run.Fail("duration", "must not be negative");
+  s.seed = static_cast<std::uint64_t>(run.Integer("seed", 1));
+  s.domain = static_cast<int>(run.Integer("domain", 42));
+  if (s.domain < 0 || s.domain > 230) run.Fail("domain", "must be a DDS domain id from 0 to 230");
+  s.lookahead = run.Exact("lookahead", clock::Rational{1, 4});
+  if (s.lookahead.num <= 0) run.Fail("lookahead", "must be positive");
+  s.join_timeout_s = run.Number("join_timeout", 30.0);
+  s.step_timeout_s = run.Number("step_timeout", 30.0);
+  s.liveness_timeout_s = run.Number("liveness_timeout", 1.0);
+  s.print_interval_s = run.Number("print_interval", 0.0);
+  for (const char* k : {"join_timeout", "step_timeout", "liveness_timeout"})
+    if (run.Number(k, 1.0) <= 0) run.Fail(k, "must be positive");
+
+  const Config net = top.Table("network");
+  net.Claim("peers");
+  if (net.Has("peers")) {
+    const toml::array* a = root->at_path("network.peers").as_array();
+    if (!a) net.Fail("peers", "must be an array of addresses");
+    for (const auto& e : *a) {
+      if (!e.is_string()) net.Fail("peers", "must contain only address strings");
+      s.peers.push_back(*e.value<std::string>());
+    }
+  }
+  s.interface_address = net.String("interface", "");
+
+  const Config feds = top.Table("federates");
+  const toml::table* ft = root->get_as<toml::table>("federates");
+  if (!ft || ft->empty()) top.Fail("federates", "a scenario needs at least one [federates.NAME] table");
+  for (const auto& [k, v] : *ft) {
+    const std::string name(k.str());
+    if (!v.is_table()) feds.Fail(name, "must be a table [federates." + name + "]");
+    const Config f = feds.Table(name);
+    FederateSpec spec;
+    spec.name = name;
+    if (name.size() > 63) f.Fail("", "federate names are at most 63 characters");
+    spec.kind = f.String("kind");
+    spec.program = f.String("program", "avfed-" + spec.kind);
+    spec.rate = f.Exact("rate");
+    if (spec.rate.num < 0) f.Fail("rate", "must not be negative (0 turns the federate off)");
+    spec.host = f.String("host", "");
+    // The config table belongs to the core, which checks its keys when it is constructed.
+    f.Claim("config");
+    const toml::node* cfg = v.as_table()->get("config");
+    if (cfg && !cfg->is_table()) f.Fail("config", "must be a table");
+    spec.config = std::make_shared<Config>(file, "federates." + name + ".config", root, cfg ? cfg->as_table() : nullptr);
+    s.federates.push_back(std::move(spec));
+  }
+  top.RejectUnknownKeys();
+  return s;
+}
+
+Scenario LoadScenario(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file + ": cannot open the scenario file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseScenario(ss.str(), file);
+}
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,185 @@
+#include <cmath>
+
+#include "avfed/testfeds/register.hpp"
+
+namespace avfed::testfeds {
+
+using fedkit::Context;
+using fedkit::Core;
+using fedkit::StepInfo;
+using fedkit::Timing;
+namespace t = avfed::msg::test;
+
+void OscillatorStep::Advance(double& x, double& v, double force, double h) const {
+  const double c = std::cos(omega * h), s = std::sin(omega * h);
+  const double a = force / mass;  // the equilibrium moves to a / omega^2 while f is held
+  const double xe = a / (omega * omega);
+  const double dx = x - xe;
+  x = xe + dx * c + v * s / omega;
+  v = -dx * omega * s + v * c;
+}
+
+namespace {
+
+// Harmonic oscillator with a force input taken from the previous instant (the feedback edge).
+class Oscillator : public Core {
+ public:
+  explicit Oscillator(Context& ctx)
+      : force_(ctx.In<t::Force>(ctx.config().String("force_topic", "force"), Timing::kPreviousInstant)),
+        state_(ctx.Out<t::OscillatorState>("oscillator")),
+        step_{ctx.config().Number("omega", 2.0), ctx.config().Number("mass", 1.0)},
+        x_(ctx.config().Number("x0", 1.0)),
+        v_(ctx.config().Number("v0", 0.0)) {
+    if (step_.omega <= 0 || step_.mass <= 0) ctx.config().Fail("omega", "omega and mass must be positive");
+  }
+  void Step(const StepInfo& s) override {
+    // The state at this instant, then advance to the next one with the force known now.
+    state_.Write({{}, x_, v_});
+    const double f = force_.Has() ? force_.Get()->newtons : 0.0;
+    step_.Advance(x_, v_, f, s.dt_s);
+  }
+
+ private:
+  fedkit::Input<t::Force> force_;
+  fedkit::Output<t::OscillatorState> state_;
+  OscillatorStep step_;
+  double x_, v_;
+};
+
+// Viscous damper: force = -c v from the oscillator's same-instant state.
+class Damper : public Core {
+ public:
+  explicit Damper(Context& ctx)
+      : state_(ctx.In<t::OscillatorState>("oscillator")), force_(ctx.Out<t::Force>("force")),
+        c_(ctx.config().Number("damping", 0.1)) {}
+  void Step(const StepInfo&) override { force_.Write({{}, -c_ * state_.Value().velocity}); }
+
+ private:
+  fedkit::Input<t::OscillatorState> state_;
+  fedkit::Output<t::Force> force_;
+  double c_;
+};
+
+// Samples the oscillator position at its own (slower) rate.
+class Sampler : public Core {
+ public:
+  explicit Sampler(Context& ctx) : state_(ctx.In<t::OscillatorState>("oscillator")), out_(ctx.Out<t::Scalar>("sample")) {}
+  void Step(const StepInfo& s) override { out_.Write({{}, state_.Value().position, static_cast<long long>(s.step)}); }
+
+ private:
+  fedkit::Input<t::OscillatorState> state_;
+  fedkit::Output<t::Scalar> out_;
+};
+
+// Seeded Gaussian noise, one draw per step from a counter-based stream.
+class Noise : public Core {
+ public:
+  explicit Noise(Context& ctx)
+      : out_(ctx.Out<t::Scalar>(ctx.config().String("topic", "noise"))),
+        stream_(ctx.Random("noise")),
+        sigma_(ctx.config().Number("sigma", 0.01)) {
+    if (sigma_ < 0) ctx.config().Fail("sigma", "must not be negative");
+  }
+  void Step(const StepInfo& s) override { out_.Write({{}, sigma_ * stream_.Gaussian(s.step), static_cast<long long>(s.step)}); }
+
+ private:
+  fedkit::Output<t::Scalar> out_;
+  models::RandomStream stream_;
+  double sigma_;
+};
+
+// Sum of two same-instant scalars (sampler + noise).
+class Mixer : public Core {
+ public:
+  explicit Mixer(Context& ctx)
+      : a_(ctx.In<t::Scalar>("sample")), b_(ctx.In<t::Scalar>("noise")), out_(ctx.Out<t::Scalar>("measurement")) {}
+  void Step(const StepInfo& s) override {
+    out_.Write({{}, a_.Value().value + (b_.Has() ? b_.Get()->value : 0.0), static_cast<long long>(s.step)});
+  }
+
+ private:
+  fedkit::Input<t::Scalar> a_, b_;
+  fedkit::Output<t::Scalar> out_;
+};
+
+// Running mean of a scalar topic at a low rate.
+class Stats : public Core {
+ public:
+  explicit Stats(Context& ctx)
+      : in_(ctx.In<t::Scalar>(ctx.config().String("input", "measurement"))), out_(ctx.Out<t::Scalar>("statistics")) {}
+  void Step(const StepInfo&) override {
+    if (in_.Has()) {
+      sum_ += in_.Get()->value;
+      ++n_;
+    }
+    out_.Write({{}, n_ ? sum_ / static_cast<double>(n_) : 0.0, n_});
+  }
+
+ private:
+  fedkit::Input<t::Scalar> in_;
+  fedkit::Output<t::Scalar> out_;
+  double sum_ = 0;
+  long long n_ = 0;
+};
+
+// Mechanical energy of the oscillator; with damping it must never increase.
+class Energy : public Core {
+ public:
+  explicit Energy(Context& ctx)
+      : state_(ctx.In<t::OscillatorState>("oscillator")), out_(ctx.Out<t::Scalar>("energy")),
+        omega_(ctx.config().Number("omega", 2.0)) {}
+  void Step(const StepInfo& s) override {
+    const auto& st = state_.Value();
+    const double e = 0.5 * st.velocity * st.velocity + 0.5 * omega_ * omega_ * st.position * st.position;
+    out_.Write({{}, e, static_cast<long long>(s.step)});
+  }
+
+ private:
+  fedkit::Input<t::OscillatorState> state_;
+  fedkit::Output<t::Scalar> out_;
+  double omega_;
+};
+
+// Lockstep benchmark member: reads every other member's previous-instant vector.
+class AllToAll : public Core {
+ public:
+  explicit AllToAll(Context& ctx)
+      : index_(static_cast<int>(ctx.config().Integer("index"))), members_(static_cast<int>(ctx.config().Integer("members"))),
+        out_(ctx.Out<t::Vector12>("a2a_" + std::to_string(index_))) {
+    for (int k = 0; k < members_; ++k)
+      if (k != index_) in_.push_back(ctx.In<t::Vector12>("a2a_" + std::to_string(k), Timing::kPreviousInstant));
+    for (int i = 0; i < 12; ++i) v_[i] = index_ + 0.01 * i;
+  }
+  void Step(const StepInfo&) override {
+    double next[12];
+    for (int i = 0; i < 12; ++i) {
+      next[i] = 0.5 * v_[i] + 0.001 * index_;
+      for (const auto& in : in_)
+        if (in.Has()) next[i] += 0.1 * in.Get()->values[i];
+    }
+    t::Vector12 out{};
+    for (int i = 0; i < 12; ++i) out.values[i] = v_[i] = next[i];
+    out_.Write(out);
+  }
+
+ private:
+  int index_, members_;
+  fedkit::Output<t::Vector12> out_;
+  std::vector<fedkit::Input<t::Vector12>> in_;
+  double v_[12];
+};
+
+}  // namespace
+
+void RegisterAll(fedkit::Registry& r) {
+  r.Add<Oscillator>("oscillator");
+  r.Add<Damper>("damper");
+  r.Add<Sampler>("sampler");
+  r.Add<Noise>("noise");
+  r.Add<Mixer>("mixer");
+  r.Add<Stats>("stats");
+  r.Add<Energy>("energy");
+  r.Add<AllToAll>("alltoall");
+}
+
+}  // namespace avfed::testfeds

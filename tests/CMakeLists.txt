@@ -11,3 +11,11 @@ avfed_add_test(NAME random_test SOURCES unit/models/random_test.cpp LIBS avfed_m
 avfed_add_test(NAME idl_codec_test SOURCES unit/idl/codec_test.cpp
   LIBS avfed_types_core avfed_types_core_cyclone avfed_types_core_fastdds LABELS core)
 target_include_directories(idl_codec_test PRIVATE support)
+
+# Federation tests: real processes over real DDS, each run in its own domain and partition.
+add_library(avfed_test_support STATIC support/process.cpp)
+target_include_directories(avfed_test_support PUBLIC support)
+target_compile_definitions(avfed_test_support PRIVATE AVFED_SOURCE_DIR_DEFAULT="${AVFED_SOURCE_DIR}")
+avfed_add_test(NAME federation_digest_test SOURCES federation/digest_test.cpp LIBS avfed_test_support
+  LABELS federation TIMEOUT 600)
+add_dependencies(federation_digest_test avfed avfed-test-federate)

@@ -3,6 +3,7 @@
 #include "avfed/fedkit/launcher.hpp"
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cstring>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -45,6 +47,14 @@ std::vector<std::string> SplitNames(const std::string& s) {
   return out;
 }
 
+// Children of this launcher, so that an interrupt takes them down too.
+std::vector<pid_t> g_children;
+
+void OnSignal(int sig) {
+  for (pid_t p : g_children) kill(p, SIGTERM);
+  _exit(128 + sig);
+}
+
 pid_t Spawn(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -52,6 +62,7 @@ pid_t Spawn(const std::vector<std::string>& args) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the launcher
     execv(argv[0], argv.data());
     std::fprintf(stderr, "avfed: cannot start %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
@@ -110,6 +121,16 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
     if (!sc.Find(n)) throw ScenarioError(sc.file + ": --only names '" + n + "', which is not in [federates]");
   if (!only.empty() && o.run_id.empty())
     throw std::runtime_error("--only starts part of a run: give every host the same --run-id");
+  {
+    // Rates alone decide the base tick: reject an unrepresentable rate before starting anything.
+    std::vector<clock::DeclaredRate> rates;
+    for (const auto& f : sc.federates) rates.push_back({f.name, f.rate});
+    try {
+      (void)clock::TickBase::Choose(rates, sc.duration);
+    } catch (const std::exception& e) {
+      throw ScenarioError(sc.file + ": " + e.what());
+    }
+  }
   const std::string run_id = o.run_id.empty() ? NewRunId() : o.run_id;
   const auto bin = SelfDir();
 
@@ -128,6 +149,8 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
   if (o.shuffle) std::shuffle(order.begin(), order.end(), shuffle_rng);
 
   std::vector<Child> children;
+  signal(SIGINT, OnSignal);
+  signal(SIGTERM, OnSignal);
   for (std::size_t k : order) {
     const FederateSpec& f = *to_start[k];
     std::filesystem::path prog = f.program;
@@ -137,11 +160,13 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
     std::vector<std::string> args = {prog.string(), "--scenario", sc.file, "--name", f.name, "--run-id", run_id,
                                      "--dds", vendor_of(k), "--domain", std::to_string(sc.domain),
                                      "--seed", std::to_string(sc.seed)};
+    if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
     if (o.max_start_delay_s > 0) {
       std::uniform_real_distribution<double> d(0, o.max_start_delay_s);
       std::this_thread::sleep_for(std::chrono::duration<double>(d(shuffle_rng)));
     }
     children.push_back({f.name, Spawn(args)});
+    g_children.push_back(children.back().pid);
   }
   int rc = 0;
   if (o.no_master) {
@@ -152,6 +177,7 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
     mo.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
     mo.realtime_factor = o.realtime;
     mo.verbose = o.verbose;
+    mo.interface_address = o.interface_address;
     const RunSummary s = RunMaster(sc, mo);
     std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
     PrintSummary(s, "federated");
@@ -191,6 +217,7 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   run->add_option("--shuffle-seed", ro.shuffle_seed, "seed of the start-order shuffle and delays");
   run->add_option("--max-start-delay", ro.max_start_delay_s, "random delay before each federate start, seconds (testing)");
   run->add_flag("-v,--verbose", ro.verbose, "print joins and the schedule");
+  run->add_option("--interface", ro.interface_address, "this host's address for DDS traffic (default: loopback)");
 
   std::string schedule_file;
   auto* sched = app.add_subcommand("schedule", "print the derived schedule of a scenario (in-process declarations)");

@@ -87,7 +87,7 @@ class Master {
     pc.partition = protocol::Partition(opt_.run_id);
     pc.name = "avfed:master";
     pc.peers = sc_.peers;
-    pc.interface_address = sc_.interface_address;
+    pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
     transport_ = MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), nullptr);

@@ -63,7 +63,7 @@ class FederateRunner {
     pc.partition = protocol::Partition(opt_.run_id);
     pc.name = "avfed:" + opt_.name;
     pc.peers = scenario_.peers;
-    pc.interface_address = scenario_.interface_address;
+    pc.interface_address = opt_.interface_address.empty() ? scenario_.interface_address : opt_.interface_address;
     transport_ = MakeTransport(pc);
     auto notify = [this] {
       {
@@ -144,8 +144,9 @@ class FederateRunner {
       p.topic.assign(topic);
       p.type_name.assign(type.name);
       p.type_hash = type.hash;
-      // Fault injection for the type-mismatch test: pretend this port was built from another IDL.
-      if (const char* f = std::getenv("AVFED_FAULT_TYPE_HASH"); f && topic == f) p.type_hash ^= 1;
+      // Fault injection for the type-mismatch test (AVFED_FAULT_TYPE_HASH=federate:topic): this
+      // federate pretends that port was built from another version of the IDL.
+      if (const char* f = std::getenv("AVFED_FAULT_TYPE_HASH"); f && opt_.name + ":" + topic == f) p.type_hash ^= 1;
       p.direction = dir;
       p.timing = timing == Timing::kSameInstant ? msg::InputTiming::INPUT_SAME_INSTANT : msg::InputTiming::INPUT_PREVIOUS_INSTANT;
     };
@@ -247,7 +248,6 @@ class FederateRunner {
       std::this_thread::sleep_for(period);
       if (stop_heartbeat_) break;
       try {
-        msg::Progress p{};
         SendProgress(msg::ProgressKind::PROGRESS_HEARTBEAT, completed_.load(), "");
       } catch (...) {
       }
@@ -415,6 +415,7 @@ int FederateMain(const Registry& registry, int argc, char** argv) {
   app.add_option("--dds", o.vendor, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds"}));
   app.add_option("--domain", domain, "DDS domain id (overrides the scenario)");
   app.add_option("--seed", seed, "run seed (overrides the scenario)");
+  app.add_option("--interface", o.interface_address, "this host's address for DDS traffic (default: loopback)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -47,9 +47,8 @@ class CdrError : public std::runtime_error {
 class CdrWriter {
  public:
   explicit CdrWriter(std::vector<std::uint8_t>& out) : out_(out) {
-    out_.clear();
-    const std::uint8_t header[4] = {0x00, 0x01, 0x00, 0x00};  // CDR_LE, options 0
-    out_.insert(out_.end(), header, header + 4);
+    out_.assign(4, 0);
+    out_[1] = 0x01;  // encapsulation CDR_LE (00 01), options 00 00
   }
   template <class T>
   void Put(T v) {

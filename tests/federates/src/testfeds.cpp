@@ -106,7 +106,8 @@ class Mixer : public Core {
 class Stats : public Core {
  public:
   explicit Stats(Context& ctx)
-      : in_(ctx.In<t::Scalar>(ctx.config().String("input", "measurement"))), out_(ctx.Out<t::Scalar>("statistics")) {}
+      : in_(ctx.In<t::Scalar>(ctx.config().String("input", "measurement"))),
+        out_(ctx.Out<t::Scalar>(ctx.config().String("output", "statistics"))) {}
   void Step(const StepInfo&) override {
     if (in_.Has()) {
       sum_ += in_.Get()->value;

@@ -31,6 +31,7 @@ struct MasterOptions {
   std::optional<std::uint64_t> seed;
   double realtime_factor = 0;  // 0: batch (as fast as federates answer); 1: wall-clock pace
   bool verbose = false;
+  std::string interface_address;
 };
 
 // Runs the master of one federated run of `scenario` and returns its summary.

@@ -21,6 +21,7 @@ struct RunOptions {
   std::uint64_t shuffle_seed = 1;
   double max_start_delay_s = 0;
   bool verbose = false;
+  std::string interface_address;
 };
 
 int AvfedMain(const Registry& registry, int argc, char** argv);

@@ -14,6 +14,7 @@ struct FederateOptions {
   std::string run_id;
   std::optional<int> domain;
   std::optional<std::uint64_t> seed;
+  std::string interface_address;  // overrides [network] interface (differs per host)
 };
 
 // Joins the run, steps the core under the master's grants, and returns the process exit code.

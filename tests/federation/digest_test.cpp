@@ -1,0 +1,65 @@
+// The core property: the run digest of the multi-rate test federation is identical in-process,
+// over Cyclone DDS, over Fast DDS, with both vendors mixed on the wire, and whatever the start
+// order and timing of the processes.
+#include "federation_support.hpp"
+
+using namespace avfed::testing;
+
+namespace {
+
+std::string Golden() {
+  std::string g = ReadFile(Source("tests/data/golden/multirate.digest"));
+  return g.substr(0, 16);
+}
+
+std::string FederatedDigest(const std::vector<std::string>& extra) {
+  const std::string run_id = NextRunId();
+  std::vector<std::string> args = {"run", Source("tests/data/multirate.toml"), "--run-id", run_id, "--domain",
+                                   std::to_string(NextDomain())};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = Avfed(args, 120);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("frames per second: "), std::string::npos) << r.output;
+  ExpectNothingLeft(run_id);
+  return RunDigestOf(r.output);
+}
+
+}  // namespace
+
+TEST(Determinism, InProcessDigestMatchesTheGoldenFile) {
+  const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << "the reference changed: update tests/data/golden/ deliberately\n" << r.output;
+}
+
+TEST(Determinism, CycloneEqualsInProcess) { EXPECT_EQ(FederatedDigest({"--dds", "cyclone"}), Golden()); }
+TEST(Determinism, FastddsEqualsInProcess) { EXPECT_EQ(FederatedDigest({"--dds", "fastdds"}), Golden()); }
+TEST(Determinism, MixedVendorsEqualInProcess) { EXPECT_EQ(FederatedDigest({"--dds", "mixed"}), Golden()); }
+
+TEST(Determinism, ShuffledStartOrderAndRandomStartDelays) {
+  for (int seed : {3, 11}) {
+    SCOPED_TRACE("shuffle seed " + std::to_string(seed));
+    EXPECT_EQ(FederatedDigest({"--dds", seed == 3 ? "cyclone" : "mixed", "--shuffle", "--shuffle-seed",
+                               std::to_string(seed), "--max-start-delay", "0.4"}),
+              Golden());
+  }
+}
+
+TEST(Determinism, OnePerInstantGrantsGiveTheSameDigest) {
+  // Lookahead of one tick: the master holds time back at every instant (the pacing seam).
+  const std::string s = MultirateWith("lockstep.toml", {{"lookahead = 0\\.25", "lookahead = 0.025"}});
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden());
+  ExpectNothingLeft(run_id);
+}
+
+TEST(Determinism, TheSeedChangesTheNoiseReproducibly) {
+  const auto a = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess", "--seed", "7"});
+  const auto b = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess", "--seed", "7"});
+  ASSERT_EQ(a.exit_code, 0);
+  EXPECT_EQ(RunDigestOf(a.output), RunDigestOf(b.output));
+  EXPECT_NE(RunDigestOf(a.output), Golden());
+  EXPECT_EQ(FederatedDigest({"--seed", "7"}), RunDigestOf(a.output));
+}

@@ -1,0 +1,51 @@
+// Shared helpers of the federation tests: unique DDS domains and run ids, scenario files written
+// on the fly, and a check that nothing a run started is left behind.
+#pragma once
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "process.hpp"
+
+namespace avfed::testing {
+
+// Domains 100..229 for federation tests; each call gets a new one (CTest runs these serially).
+inline int NextDomain() {
+  static int n = 0;
+  return 100 + static_cast<int>((getpid() * 7 + n++) % 130);
+}
+
+inline std::string NextRunId() {
+  static int n = 0;
+  return "t" + std::to_string(getpid()) + "x" + std::to_string(n++);
+}
+
+inline std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/avfed-" + std::to_string(getpid()) + "-" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// multirate.toml with some lines replaced (regex -> replacement).
+inline std::string MultirateWith(const std::string& name, const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = ReadFile(Source("tests/data/multirate.toml"));
+  for (const auto& [re, rep] : edits) text = std::regex_replace(text, std::regex(re), rep);
+  return WriteTemp(name, text);
+}
+
+inline ProcessResult Avfed(std::vector<std::string> args, double timeout_s = 120,
+                           const std::map<std::string, std::string>& env = {}) {
+  args.insert(args.begin(), Bin("avfed"));
+  return RunProcess(args, timeout_s, env);
+}
+
+inline void ExpectNothingLeft(const std::string& run_id) {
+  for (int i = 0; i < 100 && !ProcessesMatching(run_id).empty(); ++i) usleep(20000);
+  EXPECT_TRUE(ProcessesMatching(run_id).empty()) << "processes of run " << run_id << " are still running";
+  CleanFastddsShm();
+}
+
+}  // namespace avfed::testing

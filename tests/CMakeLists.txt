@@ -19,3 +19,6 @@ target_compile_definitions(avfed_test_support PRIVATE AVFED_SOURCE_DIR_DEFAULT="
 avfed_add_test(NAME federation_digest_test SOURCES federation/digest_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
 add_dependencies(federation_digest_test avfed avfed-test-federate)
+avfed_add_test(NAME federation_bad_input_test SOURCES federation/bad_input_test.cpp LIBS avfed_test_support
+  LABELS federation TIMEOUT 600)
+add_dependencies(federation_bad_input_test avfed avfed-test-federate)

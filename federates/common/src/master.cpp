@@ -114,43 +114,49 @@ class Master {
     return s;
   }
 
+  // Validates one Join; returns true when it admitted a new member.
+  bool HandleJoin(const msg::Join& j) {
+    if (j.run_id.view() != opt_.run_id) return false;
+    const std::string name = j.federate.str();
+    auto it = members_.find(name);
+    if (it == members_.end()) {
+      const FederateSpec* spec = sc_.Find(name);
+      Reject(name, j, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
+                           : "unknown federate '" + name + "' (pid " + std::to_string(j.pid) + " on " + j.host.str() +
+                                 ") is not in " + sc_.file);
+    }
+    Member& m = it->second;
+    if (m.joined) {
+      if (m.join.pid == j.pid && m.join.host == j.host) return false;  // the same join, delivered again
+      Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " + m.join.host.str() +
+                          " and pid " + std::to_string(j.pid) + " on " + j.host.str());
+    }
+    if (j.protocol_version != protocol::kVersion)
+      Reject(name, j, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
+                          std::to_string(protocol::kVersion));
+    const std::uint64_t expected_hash = sc_.hash ^ (sc_.seed * 0x9E3779B97F4A7C15ull);
+    if (j.scenario_hash != expected_hash)
+      Reject(name, j, "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
+    if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
+      Reject(name, j, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
+                          std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
+    if (accepted_)
+      Reject(name, j, "federate '" + name + "' joined after the run was scheduled");
+    m.join = j;
+    m.joined = true;
+    m.last_seen = Clock::now();
+    if (opt_.verbose)
+      std::fprintf(stderr, "avfed master: '%s' joined (%s, pid %d on %s)\n", name.c_str(), j.vendor.data, j.pid, j.host.data);
+    return true;
+  }
+
   void Admit() {
     const auto start = Clock::now();
     std::size_t joined = 0;
     msg::Join j{};
     while (joined < members_.size()) {
-      while (join_r_->Take(&j)) {
-        if (j.run_id.view() != opt_.run_id) continue;
-        const std::string name = j.federate.str();
-        auto it = members_.find(name);
-        if (it == members_.end()) {
-          const FederateSpec* spec = sc_.Find(name);
-          Reject(name, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
-                            : "unknown federate '" + name + "' (pid " + std::to_string(j.pid) + " on " + j.host.str() +
-                                  ") is not in " + sc_.file);
-        }
-        Member& m = it->second;
-        if (m.joined) {
-          if (m.join.pid == j.pid && m.join.host == j.host) continue;  // the same join, delivered again
-          Reject(name, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " + m.join.host.str() +
-                           " and pid " + std::to_string(j.pid) + " on " + j.host.str());
-        }
-        if (j.protocol_version != protocol::kVersion)
-          Reject(name, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
-                           std::to_string(protocol::kVersion));
-        const std::uint64_t expected_hash = sc_.hash ^ (sc_.seed * 0x9E3779B97F4A7C15ull);
-        if (j.scenario_hash != expected_hash)
-          Reject(name, "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
-        if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
-          Reject(name, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
-                           std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
-        m.join = j;
-        m.joined = true;
-        m.last_seen = Clock::now();
-        ++joined;
-        if (opt_.verbose)
-          std::fprintf(stderr, "avfed master: '%s' joined (%s, pid %d on %s)\n", name.c_str(), j.vendor.data, j.pid, j.host.data);
-      }
+      while (join_r_->Take(&j))
+        if (HandleJoin(j)) ++joined;
       if (protocol::Since(start) > sc_.join_timeout_s)
         throw MasterError("federate(s) " + Missing(&Member::joined) + " did not join within " +
                           std::to_string(sc_.join_timeout_s) + " s (run '" + opt_.run_id + "', DDS domain " +
@@ -159,11 +165,13 @@ class Master {
     }
   }
 
-  [[noreturn]] void Reject(const std::string& name, const std::string& why) {
+  [[noreturn]] void Reject(const std::string& name, const msg::Join& j, const std::string& why) {
     msg::Control c{};
     c.run_id.assign(opt_.run_id);
     c.kind = msg::ControlKind::CONTROL_REJECT;
     c.target.assign(name.substr(0, 63));
+    c.target_pid = j.pid;
+    c.target_host = j.host;
     c.message.assign(why.substr(0, 255));
     control_w_->Write(&c);
     throw MasterError(why);
@@ -217,6 +225,8 @@ class Master {
       c.run_id.assign(opt_.run_id);
       c.kind = msg::ControlKind::CONTROL_ACCEPT;
       c.target.assign(f.name);
+      c.target_pid = m.join.pid;
+      c.target_host = m.join.host;
       c.end_instant = schedule_.end_instant();
       c.tick_numerator = schedule_.ticks().tick().num;
       c.tick_denominator = schedule_.ticks().tick().den;
@@ -242,9 +252,12 @@ class Master {
       c.port_count = n;
       control_w_->Write(&c);
     }
+    accepted_ = true;
   }
 
   void Pump() {
+    msg::Join j{};
+    while (join_r_->Take(&j)) HandleJoin(j);  // a duplicate or intruder ends the run at any time
     msg::Progress p{};
     while (progress_r_->Take(&p)) {
       if (p.run_id.view() != opt_.run_id) continue;
@@ -272,10 +285,13 @@ class Master {
     }
   }
 
-  void CheckLiveness(clock::Instant frontier) {
+  // While endpoints are still being discovered a peer may be silent for a while (mixed-vendor
+  // discovery takes up to about 1.4 s, DDS-NOTES §3); once running, silence means it is gone.
+  void CheckLiveness(clock::Instant frontier, bool running = true) {
+    const double limit = running ? sc_.liveness_timeout_s : std::max(sc_.liveness_timeout_s, sc_.join_timeout_s);
     for (auto& [name, m] : members_) {
       const double age = protocol::Since(m.last_seen);
-      if (age > sc_.liveness_timeout_s)
+      if (age > limit)
         throw MasterError("federate '" + name + "' stopped responding (no heartbeat for " + std::to_string(age).substr(0, 5) +
                           " s; last completed instant " + std::to_string(m.completed) + ", run frontier " +
                           std::to_string(frontier) + ")");
@@ -292,7 +308,7 @@ class Master {
       if (protocol::Since(start) > sc_.join_timeout_s)
         throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
                           std::to_string(sc_.join_timeout_s) + " s");
-      CheckLiveness(-1);
+      CheckLiveness(-1, false);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }
@@ -397,6 +413,7 @@ class Master {
   std::map<std::string, Member> members_;
   clock::Schedule schedule_;
   std::int64_t window_ = 1;
+  bool accepted_ = false;
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
   std::unique_ptr<Writer> control_w_, beat_w_;

@@ -86,16 +86,20 @@ class FederateRunner {
       inputs_.push_back(std::move(s));
     }
 
-    if (!protocol::WaitUntil([&] { return join_w_->MatchedReaders() > 0 && control_r_->MatchedWriters() > 0; },
+    if (!protocol::WaitUntil([&] { return join_w_->MatchedReaders() > 0 && control_r_->MatchedWriters() > 0 &&
+                                          progress_w_->MatchedReaders() > 0 && beat_r_->MatchedWriters() > 0; },
                              scenario_.join_timeout_s))
       throw FederateError("no master found for run '" + opt_.run_id + "' in DDS domain " + std::to_string(scenario_.domain) +
                           " within " + std::to_string(scenario_.join_timeout_s) + " s");
     SendJoin();
+    {
+      std::lock_guard l(mu_);
+      last_master_beat_ = Clock::now();
+    }
+    heartbeat_ = std::thread([this] { HeartbeatLoop(); });
     AwaitAccept();
     AwaitDataMatches();
     SendProgress(msg::ProgressKind::PROGRESS_DONE, -1, "ready");
-    last_master_beat_ = Clock::now();
-    heartbeat_ = std::thread([this] { HeartbeatLoop(); });
     Loop();
     return 0;
   }
@@ -129,9 +133,7 @@ class FederateRunner {
     j.federate.assign(opt_.name);
     j.role.assign(spec_->kind.substr(0, 31));
     j.vendor.assign(transport_->vendor());
-    char host[64] = {};
-    gethostname(host, sizeof host - 1);
-    j.host.assign(std::string(host).substr(0, 63));
+    j.host.assign(host_);
     j.pid = static_cast<std::int32_t>(getpid());
     j.protocol_version = protocol::kVersion;
     j.rate_numerator = spec_->rate.num;
@@ -157,7 +159,10 @@ class FederateRunner {
   }
 
   bool ForMe(const msg::Control& c) const {
-    return c.run_id.view() == opt_.run_id && (c.target.view().empty() || c.target.view() == opt_.name);
+    if (c.run_id.view() != opt_.run_id) return false;
+    if (!c.target.view().empty() && c.target.view() != opt_.name) return false;
+    // An answer to another process of the same name (a duplicate) is not ours.
+    return c.target_pid == 0 || (c.target_pid == getpid() && c.target_host.view() == host_);
   }
 
   void AwaitAccept() {
@@ -173,6 +178,8 @@ class FederateRunner {
           return;
         }
       }
+      DrainBeats();
+      if (master_lost_) throw FederateError("lost the master while waiting to be accepted");
       if (protocol::Since(start) > scenario_.join_timeout_s + 5)
         throw FederateError("joined, but the master did not accept '" + opt_.name + "' within " +
                             std::to_string(scenario_.join_timeout_s + 5) + " s");
@@ -223,7 +230,7 @@ class FederateRunner {
         }
       return true;
     };
-    if (!protocol::WaitUntil(ok, scenario_.join_timeout_s))
+    if (!protocol::WaitUntil([&] { DrainBeats(); return master_lost_ || ok(); }, scenario_.join_timeout_s) || master_lost_)
       throw FederateError("federate '" + opt_.name + "': data endpoints did not match in time: " + missing);
   }
 
@@ -269,6 +276,15 @@ class FederateRunner {
     dirty_ = false;
   }
 
+  void DrainBeats() {
+    msg::Control c{};
+    while (beat_r_->Take(&c)) {
+      if (c.run_id.view() != opt_.run_id) continue;
+      std::lock_guard l(mu_);
+      last_master_beat_ = Clock::now();
+    }
+  }
+
   // Takes everything available: control messages, master beats, input samples.
   void Drain() {
     msg::Control c{};
@@ -283,11 +299,7 @@ class FederateRunner {
         default: break;
       }
     }
-    while (beat_r_->Take(&c)) {
-      if (c.run_id.view() != opt_.run_id) continue;
-      std::lock_guard l(mu_);
-      last_master_beat_ = Clock::now();
-    }
+    DrainBeats();
     for (auto& i : inputs_) {
       while (i.reader->Take(i.scratch.data())) {
         const Instant t = i.slot->type->header(i.scratch.data())->instant;
@@ -360,7 +372,14 @@ class FederateRunner {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 
+  static std::string HostName() {
+    char host[64] = {};
+    gethostname(host, sizeof host - 1);
+    return std::string(host).substr(0, 63);
+  }
+
   FederateOptions opt_;
+  std::string host_ = HostName();
   Scenario scenario_;
   const FederateSpec* spec_ = nullptr;
   std::unique_ptr<FederateInstance> instance_;

@@ -22,3 +22,12 @@ add_dependencies(federation_digest_test avfed avfed-test-federate)
 avfed_add_test(NAME federation_bad_input_test SOURCES federation/bad_input_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
 add_dependencies(federation_bad_input_test avfed avfed-test-federate)
+avfed_add_test(NAME federation_fault_test SOURCES federation/fault_test.cpp LIBS avfed_test_support
+  LABELS federation TIMEOUT 600)
+add_dependencies(federation_fault_test avfed avfed-test-federate)
+pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)
+add_executable(nfq_delay tools/nfq_delay.cpp)
+target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ)
+avfed_add_test(NAME federation_netns_test SOURCES federation/netns_test.cpp LIBS avfed_test_support
+  LABELS federation TIMEOUT 900)
+add_dependencies(federation_netns_test avfed avfed-test-federate nfq_delay)

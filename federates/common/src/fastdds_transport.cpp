@@ -177,6 +177,10 @@ class FastTransport : public Transport {
     dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
     Apply(q.reliability(), q.history(), q.durability(), e);
     q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    // Fast's default heartbeat period is 3 s: a lost datagram would stall the lockstep that long.
+    // 100 ms matches Cyclone's default, so repair after loss takes about the same on both.
+    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+    q.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 1000000);
     dds::DataWriter* w = publisher_->create_datawriter(Topic(topic, type), q);
     if (!w) throw TransportError("Fast DDS: cannot create a writer for '" + topic + "'");
     return std::make_unique<FastWriter>(publisher_, w, topic);

@@ -119,7 +119,8 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
   const auto only = SplitNames(o.only);
   for (const auto& n : only)
     if (!sc.Find(n)) throw ScenarioError(sc.file + ": --only names '" + n + "', which is not in [federates]");
-  if (!only.empty() && o.run_id.empty())
+  if (o.master_only && o.no_master) throw std::runtime_error("--master-only and --no-master exclude each other");
+  if ((!only.empty() || o.no_master || o.master_only) && o.run_id.empty())
     throw std::runtime_error("--only starts part of a run: give every host the same --run-id");
   {
     // Rates alone decide the base tick: reject an unrepresentable rate before starting anything.
@@ -136,7 +137,7 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
 
   std::vector<const FederateSpec*> to_start;
   for (const auto& f : sc.federates)
-    if (!f.rate.IsZero() && (only.empty() || std::find(only.begin(), only.end(), f.name) != only.end()))
+    if (!o.master_only && !f.rate.IsZero() && (only.empty() || std::find(only.begin(), only.end(), f.name) != only.end()))
       to_start.push_back(&f);
   // Vendor per federate: mixed alternates in scenario order so both vendors talk on the wire.
   auto vendor_of = [&](std::size_t k) {
@@ -209,6 +210,7 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   run->add_option("--dds", ro.dds, "DDS implementation of the federates")->check(CLI::IsMember({"cyclone", "fastdds", "mixed"}));
   run->add_option("--only", ro.only, "comma-separated federates to start here (the rest run elsewhere)");
   run->add_flag("--no-master", ro.no_master, "start federates only; the master runs on another host");
+  run->add_flag("--master-only", ro.master_only, "start only the master; every federate runs elsewhere");
   run->add_option("--run-id", ro.run_id, "run id shared by all hosts of one run (default: a fresh one)");
   run->add_option("--seed", seed, "run seed (overrides [run] seed)");
   run->add_option("--domain", domain, "DDS domain id (overrides [run] domain)");

@@ -13,6 +13,7 @@ struct RunOptions {
   std::string dds = "cyclone";
   std::string only;
   bool no_master = false;
+  bool master_only = false;
   std::string run_id;
   std::optional<std::uint64_t> seed;
   std::optional<int> domain;

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Three hosts in network namespaces made here (bridge + veth, own addresses 10.231.0.1-3), lossy
+# and delayed links, unicast DDS peers only. Runs the multi-rate federation split over the hosts
+# and prints the master's summary. Everything it creates is deleted on exit.
+# usage: netns_run.sh BIN_DIR SCENARIO VENDOR LOSS_PROBABILITY DELAY_US
+set -euo pipefail
+BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5
+TAG=$(( $$ % 100000 ))
+NS=(avf${TAG}a avf${TAG}b avf${TAG}c)
+BR=avf${TAG}br
+ADDR=(10.231.0.1 10.231.0.2 10.231.0.3)
+RUN_ID=netns$TAG
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]:-}"; do [[ -n "$p" ]] && kill -9 "$p" 2>/dev/null || true; done
+  for n in "${NS[@]}" "$BR"; do ip netns pids "$n" 2>/dev/null | xargs -r kill -9 2>/dev/null || true; ip netns del "$n" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+ip netns add "$BR"
+ip -n "$BR" link add br0 type bridge
+ip -n "$BR" link set br0 up
+for i in 0 1 2; do
+  n=${NS[$i]}
+  ip netns add "$n"
+  ip -n "$n" link set lo up
+  ip link add "v${TAG}h$i" netns "$n" type veth peer name "v${TAG}b$i" netns "$BR"
+  ip -n "$n" link set "v${TAG}h$i" name eth0
+  ip -n "$n" addr add "${ADDR[$i]}/24" dev eth0
+  ip -n "$n" link set eth0 up
+  ip -n "$BR" link set "v${TAG}b$i" master br0
+  ip -n "$BR" link set "v${TAG}b$i" up
+  ip netns exec "$n" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 || true
+  # No multicast leaves a host; random loss on arrival; every departing packet delayed.
+  ip netns exec "$n" iptables -A OUTPUT -o eth0 -d 224.0.0.0/4 -j DROP
+  ip netns exec "$n" iptables -A INPUT -i eth0 -m statistic --mode random --probability "$LOSS" -j DROP
+  if [[ "$DELAY" -gt 0 ]]; then
+    ip netns exec "$n" iptables -A OUTPUT -o eth0 -j NFQUEUE --queue-num 0 --queue-bypass
+    ip netns exec "$n" "$BIN/nfq_delay" 0 "$DELAY" 300 & PIDS+=($!)
+  fi
+done
+# Vendors per host: mixed puts Fast DDS on host b.
+V=("$VENDOR" "$VENDOR" "$VENDOR")
+[[ "$VENDOR" == mixed ]] && V=(cyclone fastdds cyclone)
+ip netns exec "${NS[1]}" "$BIN/avfed" run "$SCENARIO" --no-master --only sampler,noise,mixer --dds "${V[1]}" \
+  --run-id "$RUN_ID" --interface "${ADDR[1]}" > "/tmp/$RUN_ID.b.log" 2>&1 & PIDS+=($!)
+ip netns exec "${NS[2]}" "$BIN/avfed" run "$SCENARIO" --no-master --only stats,energy --dds "${V[2]}" \
+  --run-id "$RUN_ID" --interface "${ADDR[2]}" > "/tmp/$RUN_ID.c.log" 2>&1 & PIDS+=($!)
+set +e
+ip netns exec "${NS[0]}" "$BIN/avfed" run "$SCENARIO" --only oscillator,damper --dds "${V[0]}" \
+  --run-id "$RUN_ID" --interface "${ADDR[0]}"
+rc=$?
+wait "${PIDS[-2]}" "${PIDS[-1]}" 2>/dev/null
+echo "--- host b"; cat "/tmp/$RUN_ID.b.log"; echo "--- host c"; cat "/tmp/$RUN_ID.c.log"
+rm -f "/tmp/$RUN_ID".?.log
+exit $rc

@@ -1,0 +1,24 @@
+// Federates on three "hosts" (network namespaces this test creates: own addresses, a bridge,
+// unicast peers only) with packet loss and added delay: the digest is still the in-process one.
+#include <unistd.h>
+
+#include "federation_support.hpp"
+
+using namespace avfed::testing;
+
+class ThreeHosts : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
+  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  // A lossy network repairs by retransmission: allow more silence than on loopback.
+  const std::string s = MultirateWith(
+      "netns.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3"},
+                     {"\\[federates\\.oscillator\\]",
+                      "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"}});
+  const auto r = RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0.05", "2000"}, 240);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, ThreeHosts, ::testing::Values("cyclone", "fastdds", "mixed"));

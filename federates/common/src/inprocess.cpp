@@ -19,6 +19,17 @@ std::uint64_t CountFrames(const std::vector<std::int64_t>& periods, clock::Insta
   return frames;
 }
 
+long PeakRssKib() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0;
+  char line[256];
+  long kib = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib;
+}
+
 void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::printf("executive: %s\n", executive.c_str());
   for (std::size_t i = 0; i < s.digests.size(); ++i)
@@ -34,6 +45,17 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::printf("frames: %llu\n", static_cast<unsigned long long>(s.frames));
   std::printf("wall time: %.3f s\n", s.wall_s);
   std::printf("frames per second: %.1f\n", s.wall_s > 0 ? static_cast<double>(s.frames) / s.wall_s : 0.0);
+  if (s.master_peak_rss_kib > 0) {
+    long worst = 0;
+    std::string who;
+    for (std::size_t i = 0; i < s.peak_rss_kib.size() && i < s.digests.size(); ++i)
+      if (s.peak_rss_kib[i] > worst) {
+        worst = s.peak_rss_kib[i];
+        who = s.digests[i].first;
+      }
+    std::printf("peak memory: master %.1f MiB, largest federate %.1f MiB (%s)\n", s.master_peak_rss_kib / 1024.0,
+                worst / 1024.0, who.c_str());
+  }
   std::fflush(stdout);
 }
 
@@ -104,6 +126,7 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
   }
   summary.run_digest = RunDigest(summary.digests);
   summary.ok = true;
+  summary.master_peak_rss_kib = PeakRssKib();
   return summary;
 }
 

@@ -1,6 +1,8 @@
 // The logical-time master: admits the federates of a run, derives the schedule from what they
 // declare, grants logical time in windows and collects their digests (docs/time-protocol.md).
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -32,6 +34,7 @@ struct Member {
   clock::Instant waiting_for = -1;
   std::uint64_t digest = 0;
   std::uint64_t samples = 0;
+  long peak_rss_kib = 0;
   Clock::time_point last_seen = Clock::now();
 };
 
@@ -74,7 +77,9 @@ class Master {
       summary.digests.emplace_back(f.name, m.digest);
       summary.samples.push_back(m.samples);
       summary.vendors.push_back(m.join.vendor.str());
+      summary.peak_rss_kib.push_back(m.peak_rss_kib);
     }
+    summary.master_peak_rss_kib = PeakRssKib();
     summary.run_digest = RunDigest(summary.digests);
     return summary;
   }
@@ -90,7 +95,13 @@ class Master {
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
     transport_ = MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
-    progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), nullptr);
+    progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
+      {
+        std::lock_guard l(wake_mu_);
+        wake_ = true;
+      }
+      wake_cv_.notify_one();
+    });
     control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
     beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
     beat_ = std::thread([this] {
@@ -279,7 +290,10 @@ class Master {
             m.samples = p.samples;
           }
           break;
-        case msg::ProgressKind::PROGRESS_STOPPED: m.stopped = true; break;
+        case msg::ProgressKind::PROGRESS_STOPPED:
+          m.stopped = true;
+          std::sscanf(p.message.data, "vmhwm_kib=%ld", &m.peak_rss_kib);
+          break;
         case msg::ProgressKind::PROGRESS_HEARTBEAT: break;
       }
     }
@@ -374,7 +388,7 @@ class Master {
         throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s past instant " +
                           std::to_string(frontier) + "; behind: " + who);
       }
-      if (windows_done < windows_total) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (windows_done < windows_total) WaitForProgress(opt_.realtime_factor > 0 ? 1 : 20);
     }
     summary.wall_s = protocol::Since(start);
   }
@@ -408,6 +422,16 @@ class Master {
     }
   }
 
+  // Sleeps until a progress report arrives or ms pass.
+  void WaitForProgress(int ms) {
+    std::unique_lock l(wake_mu_);
+    wake_cv_.wait_for(l, std::chrono::milliseconds(ms), [&] { return wake_; });
+    wake_ = false;
+  }
+
+  std::mutex wake_mu_;
+  std::condition_variable wake_cv_;
+  bool wake_ = false;
   Scenario sc_;
   MasterOptions opt_;
   std::map<std::string, Member> members_;

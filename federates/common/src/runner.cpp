@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/protocol.hpp"
 
 namespace avfed::fedkit {
@@ -36,7 +37,9 @@ struct InputState {
   std::int64_t producer_period = 0;
   int peer_count = 0;
   std::deque<CachedSample> cache;  // ordered by instant (one reliable writer)
+  std::vector<std::vector<std::uint8_t>> spare;  // buffers of consumed samples, reused
   std::vector<std::uint8_t> scratch;
+  std::shared_ptr<std::atomic<bool>> dirty = std::make_shared<std::atomic<bool>>(true);
 };
 
 struct OutputState {
@@ -65,7 +68,12 @@ class FederateRunner {
     pc.peers = scenario_.peers;
     pc.interface_address = opt_.interface_address.empty() ? scenario_.interface_address : opt_.interface_address;
     transport_ = MakeTransport(pc);
+    // Before the run, data callbacks only wake the main thread; during it they step the core.
     auto notify = [this] {
+      if (running_) {
+        Pump();
+        return;
+      }
       {
         std::lock_guard l(mu_);
         dirty_ = true;
@@ -73,7 +81,10 @@ class FederateRunner {
       cv_.notify_one();
     };
     join_w_ = transport_->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
-    control_r_ = transport_->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), notify);
+    control_r_ = transport_->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), [this, notify] {
+      control_dirty_ = true;
+      notify();
+    });
     progress_w_ = transport_->CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
     beat_r_ = transport_->CreateReader(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest(), notify);
     for (auto& o : instance_->ports().outputs())
@@ -81,7 +92,10 @@ class FederateRunner {
     for (auto& i : instance_->ports().inputs()) {
       InputState s;
       s.slot = i.get();
-      s.reader = transport_->CreateReader(i->topic, *i->type, protocol::Stream(), notify);
+      s.reader = transport_->CreateReader(i->topic, *i->type, protocol::Stream(), [notify, flag = s.dirty] {
+        flag->store(true);
+        notify();
+      });
       s.scratch.resize(i->type->size);
       inputs_.push_back(std::move(s));
     }
@@ -105,6 +119,8 @@ class FederateRunner {
   }
 
   ~FederateRunner() {
+    closing_ = true;
+    WaitNotBusy();
     stop_heartbeat_ = true;
     if (heartbeat_.joinable()) heartbeat_.join();
     // Endpoints before the transport that owns their participant.
@@ -265,6 +281,7 @@ class FederateRunner {
       }
       if (age > scenario_.liveness_timeout_s) {
         master_lost_ = true;
+        std::lock_guard l(mu_);
         cv_.notify_one();
       }
     }
@@ -286,9 +303,12 @@ class FederateRunner {
   }
 
   // Takes everything available: control messages, master beats, input samples.
-  void Drain() {
+  // Takes what the callbacks flagged (everything when `all`): control messages, master beats,
+  // input samples. Empty takes on idle readers are most of the cost of a small frame.
+  void Drain(bool all = false) {
     msg::Control c{};
-    while (control_r_->Take(&c)) {
+    while ((control_dirty_.exchange(false) || all) && control_r_->Take(&c)) {
+      control_dirty_ = true;
       if (!ForMe(c)) continue;
       switch (c.kind) {
         case msg::ControlKind::CONTROL_GRANT: granted_ = std::max(granted_, c.horizon); break;
@@ -299,14 +319,21 @@ class FederateRunner {
         default: break;
       }
     }
-    DrainBeats();
+    if (all) DrainBeats();
     for (auto& i : inputs_) {
+      if (!i.dirty->exchange(false) && !all) continue;
       while (i.reader->Take(i.scratch.data())) {
         const Instant t = i.slot->type->header(i.scratch.data())->instant;
         if (!i.cache.empty() && t <= i.cache.back().instant)
           throw FederateError("input '" + i.slot->topic + "': sample stamped " + std::to_string(t) + " arrived after " +
                               std::to_string(i.cache.back().instant));
-        i.cache.push_back({t, i.scratch});
+        std::vector<std::uint8_t> buf;
+        if (!i.spare.empty()) {
+          buf = std::move(i.spare.back());
+          i.spare.pop_back();
+        }
+        buf.assign(i.scratch.begin(), i.scratch.end());
+        i.cache.push_back({t, std::move(buf)});
       }
     }
   }
@@ -317,12 +344,17 @@ class FederateRunner {
       const auto src = clock::Schedule::SourceInstant(t, i.producer_period, i.slot->timing);
       i.slot->current = nullptr;
       if (!src) continue;
-      while (!i.cache.empty() && i.cache.front().instant < *src) i.cache.pop_front();
+      while (!i.cache.empty() && i.cache.front().instant < *src) {
+        i.spare.push_back(std::move(i.cache.front().plain));
+        i.cache.pop_front();
+      }
       if (i.cache.empty() || i.cache.front().instant != *src) {
         if (!i.cache.empty() && i.cache.front().instant > *src)
           throw FederateError("input '" + i.slot->topic + "': sample for instant " + std::to_string(*src) +
                               " was skipped by its producer");
-        if (missing) *missing = "input '" + i.slot->topic + "' instant " + std::to_string(*src);
+        missing_input_ = &i - inputs_.data();
+        missing_instant_ = *src;
+        (void)missing;
         return false;
       }
       i.slot->current = i.cache.front().plain.data();
@@ -330,46 +362,102 @@ class FederateRunner {
     return true;
   }
 
-  void Loop() {
-    Instant t = 0;
-    auto blocked_since = Clock::now();
-    std::string waiting_on;
+  // Computes every instant that is granted and whose inputs are present; returns true once the
+  // master's stop has arrived after the last instant. Runs on whichever thread calls Pump().
+  bool Advance() {
+    Drain(sweep_.exchange(false));
     for (;;) {
       Drain();
       if (master_lost_)
         throw FederateError("lost the master (no heartbeat for " + std::to_string(scenario_.liveness_timeout_s) +
-                            " s) while at instant " + std::to_string(t));
-      if (t > end_) {
-        if (stop_received_) break;
-        waiting_on = "the master's stop";
-      } else if (t > granted_) {
-        waiting_on = "a grant beyond instant " + std::to_string(granted_);
-        waiting_for_ = t;
-      } else if (ResolveInputs(t, &waiting_on)) {
+                            " s) while at instant " + std::to_string(next_));
+      if (next_ > end_) {
+        if (stop_received_) return true;
+        waiting_on_ = "the master's stop";
+      } else if (next_ > granted_) {
+        waiting_on_ = "a grant beyond instant " + std::to_string(granted_);
+        waiting_for_ = next_;
+      } else if (ResolveInputs(next_, nullptr)) {
+        const Instant t = next_;
         waiting_for_ = -1;
         instance_->Step(t, ticks_, period_, index_, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
           for (auto& o : outputs_)
             if (o.slot == &slot) o.writer->Write(slot.staged.data());
         });
         completed_ = t;
-        const Instant next = t + period_;
-        if (next > end_ || next / report_every_ != t / report_every_ || next > granted_)
+        next_ = t + period_;
+        if (next_ > end_ || next_ / report_every_ != t / report_every_ || next_ > granted_)
           SendProgress(msg::ProgressKind::PROGRESS_DONE, t, "");
-        t = next;
-        blocked_since = Clock::now();
+        blocked_since_ = Clock::now();
         continue;
       } else {
-        waiting_for_ = t;
+        waiting_for_ = next_;
+        waiting_on_.clear();  // an input: named only if the wait times out
       }
-      if (protocol::Since(blocked_since) > scenario_.step_timeout_s)
+      if (protocol::Since(blocked_since_) > scenario_.step_timeout_s) {
+        if (waiting_on_.empty() && missing_input_ < inputs_.size())
+          waiting_on_ = "input '" + inputs_[missing_input_].slot->topic + "' instant " + std::to_string(missing_instant_);
         throw FederateError("federate '" + opt_.name + "' waited " + std::to_string(scenario_.step_timeout_s) +
-                            " s for " + waiting_on + " (next instant " + std::to_string(t) + ")");
-      WaitForData(20);
+                            " s for " + waiting_on_ + " (next instant " + std::to_string(next_) + ")");
+      }
+      return false;
     }
+  }
+
+  // Steps from the middleware's data callback itself when it can (no thread hand-off per sample,
+  // LOCKSTEP-NOTES §7.2); exactly one thread advances at a time, and a call that finds another
+  // one busy leaves a note so the busy one goes round again.
+  void Pump() {
+    if (!running_ || closing_) return;
+    pending_ = true;
+    while (pending_.load()) {
+      bool expected = false;
+      if (!busy_.compare_exchange_strong(expected, true)) return;
+      while (pending_.exchange(false) && !closing_) {
+        try {
+          if (!finished_ && !failed_ && Advance()) finished_ = true;
+        } catch (...) {
+          std::lock_guard l(mu_);
+          if (!error_) error_ = std::current_exception();
+          failed_ = true;
+        }
+      }
+      busy_ = false;
+      if (finished_ || failed_) {
+        std::lock_guard l(mu_);
+        cv_.notify_one();
+        break;
+      }
+    }
+  }
+
+  void Loop() {
+    blocked_since_ = Clock::now();
+    running_ = true;
+    for (;;) {
+      sweep_ = true;  // a periodic full sweep: no notification can be lost for long
+      Pump();
+      {
+        std::unique_lock l(mu_);
+        cv_.wait_for(l, std::chrono::milliseconds(20), [&] { return finished_.load() || error_ || master_lost_.load(); });
+        if (error_) {
+          closing_ = true;
+          WaitNotBusy();
+          std::rethrow_exception(error_);
+        }
+      }
+      if (finished_) break;
+    }
+    closing_ = true;
+    WaitNotBusy();
     instance_->Finish();
-    SendProgress(msg::ProgressKind::PROGRESS_STOPPED, completed_, "");
+    SendProgress(msg::ProgressKind::PROGRESS_STOPPED, completed_, "vmhwm_kib=" + std::to_string(PeakRssKib()));
     // Reliable delivery of the last report before the participant goes away.
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+
+  void WaitNotBusy() {
+    for (int i = 0; i < 10000 && busy_.load(); ++i) std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 
   static std::string HostName() {
@@ -397,6 +485,14 @@ class FederateRunner {
   Instant granted_ = -1;
   bool stop_received_ = false;
   std::atomic<Instant> completed_{-1};
+  Instant next_ = 0;
+  Clock::time_point blocked_since_ = Clock::now();
+  std::string waiting_on_;
+  std::atomic<bool> running_{false}, closing_{false}, busy_{false}, pending_{false}, finished_{false}, failed_{false};
+  std::exception_ptr error_;
+  std::atomic<bool> control_dirty_{true}, sweep_{true};
+  std::size_t missing_input_ = 0;
+  Instant missing_instant_ = 0;
   std::atomic<Instant> waiting_for_{-1};
 
   std::mutex mu_;

@@ -170,6 +170,31 @@ class AllToAll : public Core {
   double v_[12];
 };
 
+// Chain member for the per-layer benchmark: reads its predecessor in the same instant, so a
+// chain of N relays is N layers deep.
+class Relay : public Core {
+ public:
+  explicit Relay(Context& ctx)
+      : out_(ctx.Out<t::Vector12>(ctx.config().String("output"))), gain_(ctx.config().Number("gain", 0.9)) {
+    if (ctx.config().Has("input")) in_.emplace_back(ctx.In<t::Vector12>(ctx.config().String("input")));
+    if (ctx.config().Has("feedback"))
+      feedback_.emplace_back(ctx.In<t::Vector12>(ctx.config().String("feedback"), Timing::kPreviousInstant));
+  }
+  void Step(const StepInfo& s) override {
+    t::Vector12 out{};
+    for (int i = 0; i < 12; ++i)
+      out.values[i] = in_.empty() ? std::sin(0.01 * static_cast<double>(s.step) + i) : gain_ * in_[0].Value().values[i];
+    if (!feedback_.empty() && feedback_[0].Has())
+      for (int i = 0; i < 12; ++i) out.values[i] += 0.05 * feedback_[0].Get()->values[i];
+    out_.Write(out);
+  }
+
+ private:
+  fedkit::Output<t::Vector12> out_;
+  std::vector<fedkit::Input<t::Vector12>> in_, feedback_;
+  double gain_;
+};
+
 }  // namespace
 
 void RegisterAll(fedkit::Registry& r) {
@@ -181,6 +206,7 @@ void RegisterAll(fedkit::Registry& r) {
   r.Add<Stats>("stats");
   r.Add<Energy>("energy");
   r.Add<AllToAll>("alltoall");
+  r.Add<Relay>("relay");
 }
 
 }  // namespace avfed::testfeds

@@ -20,7 +20,12 @@ struct RunSummary {
   double wall_s = 0;
   std::string schedule;
   std::vector<std::string> vendors;  // per federate, schedule order (federated runs)
+  std::vector<long> peak_rss_kib;    // per federate (federated runs, reported at stop)
+  long master_peak_rss_kib = 0;
 };
+
+// Peak resident set size of this process (VmHWM), KiB.
+long PeakRssKib();
 
 void PrintSummary(const RunSummary& s, const std::string& executive);
 

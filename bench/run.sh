@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# bench/run.sh: the lockstep benchmark of issue 2, in one sitting. Prints frames per second per
+# scenario and vendor next to the DDS round-trip time measured in the same run (ddsperf and
+# avfed's own ping-pong), as ratios, and peak memory. Baseline: OpenRTI 0.10, 7 federates,
+# ~1,250 steps/s on this machine class = 0.019 frames per Cyclone round trip (LOCKSTEP-NOTES);
+# target 0.056 (3x).  Usage: bench/run.sh [BUILD_DIR] [REPEATS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build}
+REPS=${2:-3}
+BIN=$BUILD/bin
+[[ -x $BIN/avfed && -x $BIN/avfed-pingpong ]] || { echo "build first: cmake --build $BUILD" >&2; exit 1; }
+DOMAIN=77
+export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'
+
+ddsperf_rtt() {  # count-weighted mean RTT in microseconds over 5 s of ddsperf ping-pong (size 200)
+  ddsperf -i $DOMAIN -D 7 pong > /dev/null 2>&1 &
+  local pong=$!
+  ddsperf -i $DOMAIN -D 5 ping size 200 2>/dev/null | awk '/ size 200 mean /{ for(i=1;i<=NF;i++){ if($i=="mean"){m=$(i+1)} if($i=="cnt"){c=$(i+1)} } sub("us","",m); s+=m*c; n+=c } END { if(n>0) printf "%.2f", s/n; else print "nan" }'
+  kill $pong 2>/dev/null || true; wait $pong 2>/dev/null || true
+}
+
+own_rtt() {  # vendor -> mean RTT (us) through avfed's transport
+  $BIN/avfed-pingpong pong --dds "$1" --domain $DOMAIN > /dev/null 2>&1 &
+  local pong=$!
+  $BIN/avfed-pingpong ping --dds "$1" --domain $DOMAIN --count 5000 --warmup 500 | sed -E 's/.* mean ([0-9.]+) us.*/\1/'
+  wait $pong 2>/dev/null || true
+}
+
+fps_of() {  # scenario vendor -> "fps master_MiB fed_MiB"
+  local out
+  out=$($BIN/avfed run "$1" --dds "$2" --domain $DOMAIN 2>&1) || { echo "run of $1 ($2) failed:" >&2; echo "$out" >&2; echo "nan nan nan"; return; }
+  local fps mem
+  fps=$(sed -n 's/^frames per second: //p' <<<"$out")
+  mem=$(sed -n 's/^peak memory: master \([0-9.]*\) MiB, largest federate \([0-9.]*\) MiB.*/\1 \2/p' <<<"$out")
+  echo "$fps $mem"
+}
+
+median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2) }'; }
+
+echo "avfed lockstep benchmark — $(date -u +%FT%TZ), $(nproc) cores, $REPS repeats (median), load average before: $(cut -d" " -f1-3 /proc/loadavg)"
+echo "(a shared machine: other load inflates every figure; compare ratios measured in one sitting)"
+rtt_before=$(ddsperf_rtt)
+declare -A FPS MEMM MEMF
+SCEN=(bench/alltoall2.toml bench/alltoall4.toml bench/alltoall7.toml bench/chain7.toml tests/data/multirate.toml)
+for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every variant alike
+  for s in "${SCEN[@]}"; do
+    for v in cyclone fastdds; do
+      read -r f mm mf <<<"$(fps_of "$s" $v)"
+      FPS[$s,$v]+="$f "; MEMM[$s,$v]="$mm"; MEMF[$s,$v]="$mf"
+    done
+  done
+done
+rtt_after=$(ddsperf_rtt)
+echo "load average after: $(cut -d" " -f1-3 /proc/loadavg)"
+own_cyc=$(own_rtt cyclone)
+own_fast=$(own_rtt fastdds)
+rtt=$(awk -v a="$rtt_before" -v b="$rtt_after" 'BEGIN{printf "%.2f", (a+b)/2}')
+echo
+echo "round trip (us): ddsperf ping-pong size 200: $rtt_before before, $rtt_after after (used: $rtt)"
+echo "                 avfed-pingpong (transport seam, listener echo, condvar wait): cyclone $own_cyc, fastdds $own_fast"
+echo
+printf "%-28s %-8s %10s %12s %14s %12s %12s\n" scenario dds "frames/s" "fps*RTTdds" "fps*RTTown" "master MiB" "fed MiB"
+for s in "${SCEN[@]}"; do
+  for v in cyclone fastdds; do
+    f=$(tr ' ' '\n' <<<"${FPS[$s,$v]}" | grep -v '^$' | median)
+    own=$([[ $v == cyclone ]] && echo "$own_cyc" || echo "$own_fast")
+    printf "%-28s %-8s %10.0f %12.4f %14.4f %12s %12s\n" "$(basename "$s")" $v "$f" \
+      "$(awk -v f="$f" -v r="$rtt" 'BEGIN{print f*r*1e-6}')" "$(awk -v f="$f" -v r="$own" 'BEGIN{print f*r*1e-6}')" \
+      "${MEMM[$s,$v]}" "${MEMF[$s,$v]}"
+  done
+done
+echo
+a7=$(tr ' ' '\n' <<<"${FPS[bench/alltoall7.toml,cyclone]}" | grep -v '^$' | median)
+c7=$(tr ' ' '\n' <<<"${FPS[bench/chain7.toml,cyclone]}" | grep -v '^$' | median)
+awk -v a="$a7" -v c="$c7" -v r="$rtt" -v o="$own_cyc" 'BEGIN {
+  x = a*r*1e-6;
+  printf "alltoall7 on Cyclone: fps x RTT = %.4f; OpenRTI baseline 0.019 -> ratio %.2f; target 0.056 -> %s\n", x, x/0.019, (x >= 0.056 ? "met" : "NOT met");
+  layer = 1e6/c/7;
+  printf "chain7 on Cyclone: %.1f us per layer = %.2f ddsperf RTT = %.2f avfed-pingpong RTT (target <= 2 RTT)\n", layer, layer/r, layer/o;
+}'

@@ -92,6 +92,10 @@ class Master {
     pc.partition = protocol::Partition(opt_.run_id);
     pc.name = "avfed:master";
     pc.peers = sc_.peers;
+    // DDS's own participant lease stays well above avfed's liveness timeout: on a lossy link a
+    // lease that lapses unmatches endpoints and loses reliable data, which avfed's heartbeats
+    // already report in time.
+    pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
     transport_ = MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);

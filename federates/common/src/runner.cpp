@@ -66,6 +66,10 @@ class FederateRunner {
     pc.partition = protocol::Partition(opt_.run_id);
     pc.name = "avfed:" + opt_.name;
     pc.peers = scenario_.peers;
+    // DDS's own participant lease stays well above avfed's liveness timeout: on a lossy link a
+    // lease that lapses unmatches endpoints and loses reliable data, which avfed's heartbeats
+    // already report in time.
+    pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * scenario_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? scenario_.interface_address : opt_.interface_address;
     transport_ = MakeTransport(pc);
     // Before the run, data callbacks only wake the main thread; during it they step the core.

@@ -2,3 +2,8 @@ add_library(avfed_codec INTERFACE)
 target_include_directories(avfed_codec INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 avfed_idl(NAME avfed_types_core FILES avfed/stamp.idl avfed/clock.idl)
+
+# Sensors, navaids and navigation computer (issue 4).
+avfed_idl(NAME avfed_types_sensors
+  FILES avfed/imu.idl avfed/sensors.idl avfed/navaid.idl avfed/navigator.idl
+  DEPENDS avfed_types_core)

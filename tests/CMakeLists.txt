@@ -4,3 +4,8 @@ avfed_add_test(NAME random_test SOURCES unit/models/random_test.cpp LIBS avfed_m
 avfed_add_test(NAME idl_codec_test SOURCES unit/idl/codec_test.cpp
   LIBS avfed_types_core avfed_types_core_cyclone avfed_types_core_fastdds LABELS core)
 target_include_directories(idl_codec_test PRIVATE support)
+
+# Sensors, navaids and navigation computer (issue 4).
+avfed_add_test(NAME sensors_wire_test SOURCES unit/sensors/wire_sensors_test.cpp
+  LIBS avfed_types_sensors avfed_types_sensors_cyclone avfed_types_sensors_fastdds LABELS sensors)
+target_include_directories(sensors_wire_test PRIVATE support)

@@ -2,3 +2,16 @@
 add_library(avfed_models_common STATIC common/src/random.cpp)
 target_include_directories(avfed_models_common PUBLIC common/include)
 target_link_libraries(avfed_models_common PUBLIC Eigen3::Eigen)
+
+# Sensors, navaids and navigation computer (issue 4). Pure models: Eigen, toml++, no DDS.
+add_library(avfed_models_sensor_errors STATIC sensor_errors/src/toml_config.cpp)
+target_include_directories(avfed_models_sensor_errors PUBLIC sensor_errors/include)
+target_link_libraries(avfed_models_sensor_errors PUBLIC avfed_models_common tomlplusplus::tomlplusplus)
+
+add_library(avfed_models_imu STATIC imu/src/imu.cpp imu/src/imu_toml.cpp)
+target_include_directories(avfed_models_imu PUBLIC imu/include)
+target_link_libraries(avfed_models_imu PUBLIC avfed_models_sensor_errors)
+
+add_library(avfed_models_sensors STATIC sensors/src/onboard_sensors.cpp sensors/src/onboard_sensors_toml.cpp)
+target_include_directories(avfed_models_sensors PUBLIC sensors/include)
+target_link_libraries(avfed_models_sensors PUBLIC avfed_models_sensor_errors)

@@ -9,3 +9,6 @@ target_include_directories(idl_codec_test PRIVATE support)
 avfed_add_test(NAME sensors_wire_test SOURCES unit/sensors/wire_sensors_test.cpp
   LIBS avfed_types_sensors avfed_types_sensors_cyclone avfed_types_sensors_fastdds LABELS sensors)
 target_include_directories(sensors_wire_test PRIVATE support)
+avfed_add_test(NAME sensors_imu_test SOURCES unit/sensors/imu_test.cpp LIBS avfed_models_imu LABELS sensors)
+avfed_add_test(NAME sensors_onboard_test SOURCES unit/sensors/onboard_sensors_test.cpp
+  LIBS avfed_models_sensors LABELS sensors)

@@ -15,3 +15,7 @@ target_link_libraries(avfed_models_imu PUBLIC avfed_models_sensor_errors)
 add_library(avfed_models_sensors STATIC sensors/src/onboard_sensors.cpp sensors/src/onboard_sensors_toml.cpp)
 target_include_directories(avfed_models_sensors PUBLIC sensors/include)
 target_link_libraries(avfed_models_sensors PUBLIC avfed_models_sensor_errors)
+
+add_library(avfed_models_navaid STATIC navaid/src/navaid_geometry.cpp navaid/src/navaid.cpp navaid/src/navaid_toml.cpp)
+target_include_directories(avfed_models_navaid PUBLIC navaid/include)
+target_link_libraries(avfed_models_navaid PUBLIC avfed_models_sensor_errors)

@@ -12,3 +12,10 @@ target_include_directories(sensors_wire_test PRIVATE support)
 avfed_add_test(NAME sensors_imu_test SOURCES unit/sensors/imu_test.cpp LIBS avfed_models_imu LABELS sensors)
 avfed_add_test(NAME sensors_onboard_test SOURCES unit/sensors/onboard_sensors_test.cpp
   LIBS avfed_models_sensors LABELS sensors)
+# GeographicLib (Debian ships a find module, not a config file): the independent reference for
+# the navaid geometry tests only.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+avfed_add_test(NAME sensors_navaid_test SOURCES unit/sensors/navaid_test.cpp
+  LIBS avfed_models_navaid ${GeographicLib_LIBRARIES} LABELS sensors)
+target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS})

@@ -19,3 +19,7 @@ target_link_libraries(avfed_models_sensors PUBLIC avfed_models_sensor_errors)
 add_library(avfed_models_navaid STATIC navaid/src/navaid_geometry.cpp navaid/src/navaid.cpp navaid/src/navaid_toml.cpp)
 target_include_directories(avfed_models_navaid PUBLIC navaid/include)
 target_link_libraries(avfed_models_navaid PUBLIC avfed_models_sensor_errors)
+
+add_library(avfed_models_navigator STATIC navigator/src/navigator.cpp navigator/src/navigator_toml.cpp)
+target_include_directories(avfed_models_navigator PUBLIC navigator/include)
+target_link_libraries(avfed_models_navigator PUBLIC avfed_models_sensor_errors Eigen3::Eigen)

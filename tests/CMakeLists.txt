@@ -19,3 +19,5 @@ find_package(GeographicLib REQUIRED)
 avfed_add_test(NAME sensors_navaid_test SOURCES unit/sensors/navaid_test.cpp
   LIBS avfed_models_navaid ${GeographicLib_LIBRARIES} LABELS sensors)
 target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
+avfed_add_test(NAME sensors_navigator_test SOURCES unit/sensors/navigator_test.cpp
+  LIBS avfed_models_navigator LABELS sensors)

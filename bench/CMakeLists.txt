@@ -1,0 +1,7 @@
+# Cost per call of the sensor, navaid and navigator models (issue 4).
+if(NOT benchmark_FOUND)
+  find_package(benchmark REQUIRED)
+endif()
+add_executable(sensors_bench sensors_bench.cpp)
+target_link_libraries(sensors_bench PRIVATE avfed_models_imu avfed_models_sensors avfed_models_navaid
+  avfed_models_navigator benchmark::benchmark)

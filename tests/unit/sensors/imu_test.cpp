@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -66,6 +67,7 @@ TEST(Imu, RandomErrorMeanAndSigmaFrom1e5Samples) {
   for (int k = 0; k < 3; ++k) {
     const auto mo = MomentsOf(e[k]);
     const double sg = c.errors.noise_sigma[k];
+    std::printf("accelerometer noise channel %d: mean %.3g, sigma %.5g (set %.5g), n = %zu\n", k, mo.mean, mo.sigma, sg, n);
     EXPECT_NEAR(mo.mean, 0.0, MeanTol(sg, n)) << k;
     EXPECT_NEAR(mo.sigma, sg, SigmaTol(sg, n)) << k;
   }
@@ -95,6 +97,8 @@ TEST(Imu, BiasAndScaleFactorStatisticsOver1e5Seeds) {
     const auto mb = MomentsOf(b[k]);
     const auto ms = MomentsOf(sc[k]);
     const double sb = c.errors.bias_sigma[k], ss = 0.01 * c.errors.scale_sigma_pct[k];
+    std::printf("gyro channel %d over %zu seeds: bias mean %.3g sigma %.5g (set %.5g); scale mean %.6f sigma %.5g (set %.5g)\n",
+                k, n, mb.mean, mb.sigma, sb, ms.mean, ms.sigma, ss);
     EXPECT_NEAR(mb.mean, 0.0, MeanTol(sb, n));
     EXPECT_NEAR(mb.sigma, sb, SigmaTol(sb, n));
     EXPECT_NEAR(ms.mean, 1.0, MeanTol(ss, n) + 1e-12);

@@ -138,4 +138,30 @@ RangeDifferenceConfig LoadRangeDifferenceConfig(const toml::table& t, std::strin
   return c;
 }
 
+std::vector<NavaidModuleConfig> LoadNavaidModules(const toml::table& navaid, std::string_view path) {
+  std::vector<NavaidModuleConfig> out;
+  for (auto&& [key, node] : navaid) {
+    const std::string name(key.str());
+    const std::string p = cfg::Join(path, name);
+    const toml::table* t = node.as_table();
+    if (t == nullptr) cfg::Fail(path, name, "each navaid module must be a table");
+    const std::string kind = cfg::GetString(*t, p, "kind", "");
+    toml::table rest = *t;
+    rest.erase("kind");
+    if (kind == "dme") {
+      out.push_back({name, LoadDmeConfig(rest, p)});
+    } else if (kind == "mls") {
+      out.push_back({name, LoadMlsConfig(rest, p)});
+    } else if (kind == "range_difference") {
+      out.push_back({name, LoadRangeDifferenceConfig(rest, p)});
+    } else {
+      cfg::Fail(p, "kind", "unknown navaid kind '" + kind + "' (expected \"dme\", \"mls\" or \"range_difference\")");
+    }
+  }
+  if (out.size() > kMaxNavaidModules) {
+    cfg::Fail(path, "", std::to_string(out.size()) + " navaid modules: at most 9");
+  }
+  return out;
+}
+
 }  // namespace avfed::models::navaid

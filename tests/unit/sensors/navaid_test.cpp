@@ -470,3 +470,37 @@ TEST(RangeDifference, BadInputNamesTheKey) {
   EXPECT_EQ(ok.slave_lag_s[1], 6.0);
   EXPECT_DOUBLE_EQ(ok.slaves[1].position.lon_rad, -82.2 * kDeg);
 }
+
+TEST(Navaids, ModuleSectionLoadsAnyCombinationUpToNine) {
+  const auto mods = LoadNavaidModules(toml::parse(R"(
+      [dme_a]
+      kind = "dme"
+      stations = [{lat_deg = 40.6, lon_deg = -74.0}]
+      [mls_jfk]
+      kind = "mls"
+      model = "with_nominal"
+      station = {lat_deg = 40.63, lon_deg = -73.77, centerline_deg = 310}
+      [loran]
+      kind = "range_difference"
+      master = {lat_deg = 41, lon_deg = -66}
+      slaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = -82.2}])"),
+                                      "navaid");
+  ASSERT_EQ(mods.size(), 3u);
+  EXPECT_TRUE(std::holds_alternative<DmeConfig>(mods[0].config) || std::holds_alternative<DmeConfig>(mods[1].config) ||
+              std::holds_alternative<DmeConfig>(mods[2].config));
+  try {
+    LoadNavaidModules(toml::parse("[x]\nkind = \"vor\""), "navaid");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("navaid.x.kind"), std::string::npos) << e.what();
+  }
+  std::string ten;
+  for (int i = 0; i < 10; ++i) ten += "[d" + std::to_string(i) + "]\nkind = \"dme\"\nstations = [{lat_deg = 1, lon_deg = 2}]\n";
+  EXPECT_THROW(LoadNavaidModules(toml::parse(ten), "navaid"), ConfigError);
+  try {
+    LoadNavaidModules(toml::parse("[d]\nkind = \"dme\""), "navaid");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("navaid.d.stations"), std::string::npos) << e.what();
+  }
+}

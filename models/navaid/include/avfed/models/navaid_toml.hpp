@@ -18,7 +18,10 @@
 #pragma once
 #include <toml++/toml.h>
 
+#include <string>
 #include <string_view>
+#include <variant>
+#include <vector>
 
 #include "avfed/models/navaid.hpp"
 
@@ -27,5 +30,14 @@ namespace avfed::models::navaid {
 DmeConfig LoadDmeConfig(const toml::table& t, std::string_view path);
 MlsConfig LoadMlsConfig(const toml::table& t, std::string_view path);
 RangeDifferenceConfig LoadRangeDifferenceConfig(const toml::table& t, std::string_view path);
+
+// The whole navaid section: every sub-table is one navaid module (its key is the module name)
+// with kind = "dme" | "mls" | "range_difference" and that kind's keys. At most 9 modules (memo).
+inline constexpr std::size_t kMaxNavaidModules = 9;
+struct NavaidModuleConfig {
+  std::string name;
+  std::variant<DmeConfig, MlsConfig, RangeDifferenceConfig> config;
+};
+std::vector<NavaidModuleConfig> LoadNavaidModules(const toml::table& navaid, std::string_view path);
 
 }  // namespace avfed::models::navaid

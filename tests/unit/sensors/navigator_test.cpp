@@ -214,3 +214,72 @@ TEST(Navigator, TomlConfigAndBadInput) {
   expect_error("model = \"seven_state\"\ninitial_position_error = [0, 0, 3]", "navigator.initial_position_error");
   expect_error("initial_tilt = 1", "navigator.initial_tilt");
 }
+
+// Independent check of the derivation: F must equal the Jacobian of the nonlinear navigation
+// equations (computed - true), by central differences, moving and on a rotating Earth.
+TEST(Navigator, FEqualsTheJacobianOfTheNonlinearNavigationEquations) {
+  NavigatorConfig c = Cfg(NavModel::kNineState);
+  c.earth_rate_rad_s = 7.292115e-5;
+  NavigatorInputs in = AtRest(40.64, 0.0);
+  in.z_m = -400;
+  in.v_north_mps = 30;
+  in.v_east_mps = 20;
+  in.v_down_mps = -2;
+  in.specific_force_b = Eigen::Vector3d(0.3, -0.2, -9.79);
+  const double om = c.earth_rate_rad_s, re = c.earth_radius_m;
+  using V9 = Eigen::Matrix<double, 9, 1>;
+  auto rates = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+    const double r = re - p.z();
+    return Eigen::Vector3d(v.x() / r, v.y() / (r * std::cos(p.x())), v.z());
+  };
+  auto vdot = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& f) {
+    const double r = re - p.z(), l = p.x();
+    const Eigen::Vector3d w_ie(om * std::cos(l), 0, -om * std::sin(l));
+    const Eigen::Vector3d w_en(v.y() / r, -v.x() / r, -v.y() * std::tan(l) / r);
+    const double g = kG * (re / r) * (re / r);
+    return Eigen::Vector3d(f - (2 * w_ie + w_en).cross(v) + Eigen::Vector3d(0, 0, g));
+  };
+  auto w_in = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+    const double r = re - p.z(), l = p.x();
+    return Eigen::Vector3d(om * std::cos(l) + v.y() / r, -v.x() / r, -om * std::sin(l) - v.y() * std::tan(l) / r);
+  };
+  const Eigen::Vector3d p0(in.lat_rad, in.lon_rad, in.z_m), v0(in.v_north_mps, in.v_east_mps, in.v_down_mps);
+  const Eigen::Vector3d f0 = in.specific_force_b;
+  // y = [eps, dp, dv] -> d/dt y (nonlinear), and x(y) = [eps, dp, rate errors].
+  auto ydot = [&](const V9& y) {
+    const Eigen::Vector3d eps = y.segment<3>(0), p = p0 + y.segment<3>(3), v = v0 + y.segment<3>(6);
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(-eps.norm(), eps.norm() > 0 ? eps.normalized() : Eigen::Vector3d::UnitX())
+                                    .toRotationMatrix();
+    V9 d;
+    d.segment<3>(0) = w_in(p, v) - w_in(p0, v0) - w_in(p0, v0).cross(eps);
+    d.segment<3>(3) = rates(p, v) - rates(p0, v0);
+    d.segment<3>(6) = vdot(p, v, rot * f0) - vdot(p0, v0, f0);
+    return d;
+  };
+  auto xofy = [&](const V9& y) {
+    V9 x = y;
+    x.segment<3>(6) = rates(p0 + y.segment<3>(3), v0 + y.segment<3>(6)) - rates(p0, v0);
+    return x;
+  };
+  const V9 h = (V9() << 1e-5, 1e-5, 1e-5, 1e-6, 1e-6, 1.0, 1e-2, 1e-2, 1e-2).finished();
+  Matrix9 jy, t;
+  for (int j = 0; j < 9; ++j) {
+    V9 e = V9::Zero();
+    e(j) = h(j);
+    jy.col(j) = (ydot(e) - ydot(-e)) / (2 * h(j));
+    t.col(j) = (xofy(e) - xofy(-e)) / (2 * h(j));
+  }
+  const Matrix9 expected = t * jy * t.inverse();
+  const Matrix9 f = NineStateMatrices(c, in).F;
+  // Compare each entry in units of its row's largest term for the perturbation sizes h.
+  double worst = 0;
+  for (int i = 0; i < 9; ++i) {
+    const double row = expected.row(i).cwiseAbs().cwiseProduct(h.transpose()).maxCoeff();
+    for (int j = 0; j < 9; ++j) {
+      const double scaled = std::abs(f(i, j) - expected(i, j)) * h(j) / row;
+      worst = std::max(worst, scaled);
+      EXPECT_LT(scaled, 1e-6) << "F(" << i << "," << j << ") = " << f(i, j) << " vs " << expected(i, j);
+    }
+  }
+  std::printf("F vs numerical Jacobian of the nonlinear navigation equations: max scaled difference %.2g\n", worst);
+}

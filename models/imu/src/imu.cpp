@@ -12,6 +12,13 @@ std::string_view TableName(Kind k) {
   return "?";
 }
 
+ImuConfig DefaultImuConfig(Kind k) {
+  ImuConfig c;
+  c.kind = k;
+  c.enabled = k != Kind::kAngularAccel;
+  return c;
+}
+
 namespace {
 std::array<std::string_view, 3> ChannelNames(Kind k) {
   switch (k) {

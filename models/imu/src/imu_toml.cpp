@@ -22,4 +22,14 @@ ImuConfig LoadImuConfig(const toml::table& t, Kind kind, std::string_view path) 
   return c;
 }
 
+std::array<ImuConfig, 4> LoadImuSection(const toml::table& imu, std::string_view path) {
+  cfg::RejectUnknownKeys(imu, path, {"attitude", "rate_gyro", "linear_accelerometer", "angular_accelerometer"});
+  std::array<ImuConfig, 4> out;
+  for (Kind k : {Kind::kAttitude, Kind::kRateGyro, Kind::kLinearAccel, Kind::kAngularAccel}) {
+    const std::string_view name = TableName(k);
+    out[static_cast<std::size_t>(k)] = LoadImuConfig(cfg::SubTable(imu, path, name), k, cfg::Join(path, name));
+  }
+  return out;
+}
+
 }  // namespace avfed::models::imu

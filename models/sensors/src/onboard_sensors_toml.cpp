@@ -23,4 +23,15 @@ AbsoluteAltitudeConfig LoadAbsoluteAltitudeConfig(const toml::table& t, std::str
   return Load<1>(t, path);
 }
 
+OnboardSensorsConfig LoadOnboardSensorsSection(const toml::table& t, std::string_view path) {
+  cfg::RejectUnknownKeys(t, path, {"air_data", "groundspeed", "heading_reference", "absolute_altitude"});
+  OnboardSensorsConfig c;
+  c.air_data = LoadAirDataConfig(cfg::SubTable(t, path, "air_data"), cfg::Join(path, "air_data"));
+  c.groundspeed = LoadGroundspeedConfig(cfg::SubTable(t, path, "groundspeed"), cfg::Join(path, "groundspeed"));
+  c.heading_reference = LoadHeadingConfig(cfg::SubTable(t, path, "heading_reference"), cfg::Join(path, "heading_reference"));
+  c.absolute_altitude =
+      LoadAbsoluteAltitudeConfig(cfg::SubTable(t, path, "absolute_altitude"), cfg::Join(path, "absolute_altitude"));
+  return c;
+}
+
 }  // namespace avfed::models::sensors

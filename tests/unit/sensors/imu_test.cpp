@@ -202,3 +202,28 @@ TEST(Imu, TomlConfigAndBadInput) {
   expect_error("accel_scale", Kind::kLinearAccel, "imu.accel_scale.scale_sigma_pct");
   expect_error("typo", Kind::kRateGyro, "imu.typo.bias_sigm");
 }
+
+TEST(Imu, SectionLoaderAndDefaults) {
+  const auto all = LoadImuSection(toml::parse(R"(
+      [rate_gyro]
+      model = "error"
+      scale_sigma_pct = 2
+      [linear_accelerometer]
+      model = "error"
+      bias_sigma = 0.003048)"),
+                                  "imu");
+  EXPECT_EQ(all[0].kind, Kind::kAttitude);
+  EXPECT_EQ(all[0].errors.model, ErrorModel::kPerfect);
+  EXPECT_EQ(all[1].errors.scale_sigma_pct[2], 2.0);
+  EXPECT_EQ(all[2].errors.bias_sigma[0], 0.003048);
+  EXPECT_FALSE(all[3].enabled);
+  EXPECT_FALSE(DefaultImuConfig(Kind::kAngularAccel).enabled);
+  EXPECT_TRUE(DefaultImuConfig(Kind::kLinearAccel).enabled);
+  try {
+    LoadImuSection(toml::parse("[rate_gyro]\nnoise_sigma = -1"), "imu");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("imu.rate_gyro.noise_sigma"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadImuSection(toml::parse("[magnetometer]\nmodel = \"error\""), "imu"), ConfigError);
+}

@@ -115,3 +115,24 @@ TEST(OnboardSensors, TomlConfigAndBadInput) {
   }
   EXPECT_THROW(LoadGroundspeedConfig(*t["short"].as_table(), "sensors.groundspeed"), ConfigError);
 }
+
+TEST(OnboardSensors, SectionLoader) {
+  const auto c = LoadOnboardSensorsSection(toml::parse(R"(
+      [groundspeed]
+      enabled = true
+      rate_hz = 8
+      [absolute_altitude]
+      model = "error"
+      noise_sigma = 0.5)"),
+                                           "sensors");
+  EXPECT_FALSE(c.air_data.enabled);
+  EXPECT_TRUE(c.groundspeed.enabled);
+  EXPECT_EQ(c.groundspeed.rate_hz, 8.0);
+  EXPECT_EQ(c.absolute_altitude.errors.noise_sigma[0], 0.5);
+  try {
+    LoadOnboardSensorsSection(toml::parse("[air_data]\nmodel = \"pitot\""), "sensors");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensors.air_data.model"), std::string::npos) << e.what();
+  }
+}

@@ -30,6 +30,9 @@ struct ImuConfig {
   ChannelErrorConfig<3> errors;  // scale_sigma_pct only for kAttitude and kRateGyro
 };
 
+// Defaults of a module: perfect, enabled except the angular accelerometers (memo: frequency 0).
+ImuConfig DefaultImuConfig(Kind k);
+
 struct ImuInputs {
   std::array<double, 3> truth{};  // see the table above
 };

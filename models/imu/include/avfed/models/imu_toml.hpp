@@ -9,6 +9,7 @@
 #pragma once
 #include <toml++/toml.h>
 
+#include <array>
 #include <string_view>
 
 #include "avfed/models/imu.hpp"
@@ -17,5 +18,9 @@ namespace avfed::models::imu {
 
 // `table` is the module's table; `path` its full key for messages (e.g. "imu.rate_gyro").
 ImuConfig LoadImuConfig(const toml::table& table, Kind kind, std::string_view path);
+
+// The whole [imu] section: sub-tables attitude, rate_gyro, linear_accelerometer,
+// angular_accelerometer (each optional), in Kind order. Other keys throw.
+std::array<ImuConfig, 4> LoadImuSection(const toml::table& imu, std::string_view path);
 
 }  // namespace avfed::models::imu

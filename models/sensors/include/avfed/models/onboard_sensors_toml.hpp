@@ -18,4 +18,14 @@ GroundspeedConfig LoadGroundspeedConfig(const toml::table& t, std::string_view p
 HeadingConfig LoadHeadingConfig(const toml::table& t, std::string_view path);
 AbsoluteAltitudeConfig LoadAbsoluteAltitudeConfig(const toml::table& t, std::string_view path);
 
+// The whole [sensors] section: optional sub-tables air_data, groundspeed, heading_reference,
+// absolute_altitude; other keys throw.
+struct OnboardSensorsConfig {
+  AirDataConfig air_data;
+  GroundspeedConfig groundspeed;
+  HeadingConfig heading_reference;
+  AbsoluteAltitudeConfig absolute_altitude;
+};
+OnboardSensorsConfig LoadOnboardSensorsSection(const toml::table& t, std::string_view path);
+
 }  // namespace avfed::models::sensors

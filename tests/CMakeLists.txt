@@ -21,3 +21,5 @@ avfed_add_test(NAME sensors_navaid_test SOURCES unit/sensors/navaid_test.cpp
 target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
 avfed_add_test(NAME sensors_navigator_test SOURCES unit/sensors/navigator_test.cpp
   LIBS avfed_models_navigator LABELS sensors)
+avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_test.cpp
+  LIBS avfed_models_imu avfed_models_navigator LABELS sensors)

@@ -23,3 +23,9 @@ target_link_libraries(avfed_models_navaid PUBLIC avfed_models_sensor_errors)
 add_library(avfed_models_navigator STATIC navigator/src/navigator.cpp navigator/src/navigator_toml.cpp)
 target_include_directories(avfed_models_navigator PUBLIC navigator/include)
 target_link_libraries(avfed_models_navigator PUBLIC avfed_models_sensor_errors Eigen3::Eigen)
+
+# Model outputs -> IDL samples for the federate wrappers (plain generated structs, no DDS).
+add_library(avfed_models_sensor_msgs STATIC sensor_msgs/src/sensor_msgs.cpp)
+target_include_directories(avfed_models_sensor_msgs PUBLIC sensor_msgs/include)
+target_link_libraries(avfed_models_sensor_msgs PUBLIC avfed_models_imu avfed_models_sensors avfed_models_navaid
+  avfed_models_navigator avfed_types_sensors)

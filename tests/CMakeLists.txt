@@ -23,3 +23,5 @@ avfed_add_test(NAME sensors_navigator_test SOURCES unit/sensors/navigator_test.c
   LIBS avfed_models_navigator LABELS sensors)
 avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_test.cpp
   LIBS avfed_models_imu avfed_models_navigator LABELS sensors)
+avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp
+  LIBS avfed_models_sensor_msgs LABELS sensors)

@@ -283,3 +283,25 @@ TEST(Navigator, FEqualsTheJacobianOfTheNonlinearNavigationEquations) {
   }
   std::printf("F vs numerical Jacobian of the nonlinear navigation equations: max scaled difference %.2g\n", worst);
 }
+
+TEST(Navigator, SchulerPeriodOnARotatingEarth) {
+  // Seven states: on a rotating Earth the Coriolis term couples the unaided (divergent) vertical
+  // channel of the nine-state model into the east velocity error within a few minutes.
+  NavigatorConfig c = Cfg(NavModel::kSevenState);
+  c.earth_rate_rad_s = 7.292115e-5;
+  c.initial_tilt_rad = {0, 1e-6, 0};
+  Navigator nav(c);
+  auto s = nav.InitialState();
+  std::vector<double> up;
+  double prev = 0;
+  for (int k = 0; k <= 8000; ++k) {
+    const double t = 2.0 * k;
+    const double e = nav.Step(AtRest(45.0), t, 2.0, s).tilt_east_rad;
+    if (k > 0 && prev < 0 && e >= 0) up.push_back(t - 2.0 * e / (e - prev));
+    prev = e;
+  }
+  ASSERT_GE(up.size(), 3u);
+  const double period = (up.back() - up.front()) / static_cast<double>(up.size() - 1);
+  std::printf("rotating Earth, 45 deg N: Schuler period %.3f min\n", period / 60.0);
+  EXPECT_NEAR(period / 60.0, 84.4, 0.844);
+}

@@ -21,7 +21,7 @@ void NonNegative(double v, std::string_view path, std::string_view key) {
   }
 }
 void CheckPoint(const GeoPoint& p, std::string_view path, std::string_view key) {
-  if (!(std::abs(p.lat_rad) <= 0.5 * 3.14159265358979323846)) Fail(path, key, "latitude outside [-90, 90] deg");
+  if (!(std::abs(p.lat_rad) <= 0.5 * std::numbers::pi)) Fail(path, key, "latitude outside [-90, 90] deg");
   if (!std::isfinite(p.lon_rad) || !std::isfinite(p.height_m)) Fail(path, key, "coordinates must be finite");
 }
 void CheckWindow(double start, double end, std::string_view path, std::string_view key) {

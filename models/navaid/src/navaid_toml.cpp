@@ -29,11 +29,10 @@ void GetPoints(const toml::table& t, std::string_view path, GeoPoint& actual, Ge
   actual.lat_rad = cfg::GetDouble(t, path, "lat_deg", 0) * kDeg;
   actual.lon_rad = cfg::GetDouble(t, path, "lon_deg", 0) * kDeg;
   actual.height_m = cfg::GetDouble(t, path, "alt_m", 0);
-  est.lat_rad = cfg::GetDouble(t, path, "est_lat_deg", actual.lat_rad / kDeg) * kDeg;
-  est.lon_rad = cfg::GetDouble(t, path, "est_lon_deg", actual.lon_rad / kDeg) * kDeg;
-  est.height_m = cfg::GetDouble(t, path, "est_alt_m", actual.height_m);
-  if (t.contains("est_lat_deg") == false) est.lat_rad = actual.lat_rad;
-  if (t.contains("est_lon_deg") == false) est.lon_rad = actual.lon_rad;
+  est = actual;  // estimated coordinates default to the actual ones
+  if (t.contains("est_lat_deg")) est.lat_rad = cfg::GetDouble(t, path, "est_lat_deg", 0) * kDeg;
+  if (t.contains("est_lon_deg")) est.lon_rad = cfg::GetDouble(t, path, "est_lon_deg", 0) * kDeg;
+  if (t.contains("est_alt_m")) est.height_m = cfg::GetDouble(t, path, "est_alt_m", 0);
 }
 
 void Common(const toml::table& t, std::string_view path, bool& enabled, double& rate_hz, NavaidModel& model) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -105,9 +106,9 @@ struct MlsConfig {
   ErrorModel errors = ErrorModel::kError;
   MlsStation station;
   double start_s = 0.0, end_s = kForever;
-  double azimuth_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;  // |az| <= limit
-  double elevation_min_rad = 1.0 * 3.14159265358979323846 / 180.0;
-  double elevation_max_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double azimuth_limit_rad = 60.0 * std::numbers::pi / 180.0;  // |az| <= limit
+  double elevation_min_rad = 1.0 * std::numbers::pi / 180.0;
+  double elevation_max_rad = 20.0 * std::numbers::pi / 180.0;
   double max_range_m = 55600.0;  // 30 n.mi. (memo)
   double earth_radius_m = kEarthRadiusM;
   double azimuth_bias_sigma_rad = 0, azimuth_noise_sigma_rad = 0;

@@ -51,3 +51,6 @@ avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_
   LIBS avfed_models_imu avfed_models_navigator LABELS sensors)
 avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp
   LIBS avfed_models_sensor_msgs LABELS sensors)
+avfed_add_test(NAME fedkit_test SOURCES unit/fedkit/scenario_test.cpp unit/fedkit/executive_test.cpp
+  LIBS avfed_testfeds LABELS core)
+target_compile_definitions(fedkit_test PRIVATE AVFED_SOURCE="${AVFED_SOURCE_DIR}")

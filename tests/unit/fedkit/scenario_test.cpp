@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+
+#include "avfed/fedkit/scenario.hpp"
+
+using avfed::fedkit::ParseScenario;
+using avfed::fedkit::ScenarioError;
+
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScenario(text, "s.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kMinimal = R"([run]
+duration = 20
+seed = 5
+domain = 17
+
+[federates.heli]
+kind = "helicopter"
+rate = 32
+config = { gain = 2.5 }
+
+[federates.printer]
+kind = "printer"
+rate = 0.1
+)";
+
+}  // namespace
+
+TEST(Scenario, ParsesRunNetworkAndFederates) {
+  const auto s = ParseScenario(kMinimal, "s.toml");
+  EXPECT_EQ(s.duration, (avfed::clock::Rational{20, 1}));
+  EXPECT_EQ(s.seed, 5u);
+  EXPECT_EQ(s.domain, 17);
+  ASSERT_EQ(s.federates.size(), 2u);
+  EXPECT_EQ(s.federates[0].name, "heli");
+  EXPECT_EQ(s.federates[0].program, "avfed-helicopter");
+  EXPECT_EQ(s.federates[1].rate, (avfed::clock::Rational{1, 10}));  // 0.1 exactly
+  EXPECT_DOUBLE_EQ(s.federates[0].config->Number("gain"), 2.5);
+  EXPECT_TRUE(s.peers.empty());  // loopback by default
+}
+
+TEST(Scenario, SyntaxErrorsNameFileLineAndColumn) {
+  const auto e = ErrorOf("[run]\nduration = 20\n[federates.a\n");
+  EXPECT_EQ(e.rfind("s.toml:3:", 0), 0u) << e;
+}
+
+TEST(Scenario, MissingAndMistypedKeysAreNamed) {
+  EXPECT_NE(ErrorOf("[run]\nseed = 1\n[federates.a]\nkind='k'\nrate=1\n").find("key 'run.duration'"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 'long'\n[federates.a]\nkind='k'\nrate=1\n").find("not an exact number"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 1\n").find("key 'federates'"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 1\n[federates.a]\nrate=1\n").find("key 'federates.a.kind'"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 1\n[federates.a]\nkind='k'\nrate=-2\n").find("must not be negative"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 1\ndomain = 999\n[federates.a]\nkind='k'\nrate=1\n").find("key 'run.domain'"),
+            std::string::npos);
+}
+
+TEST(Scenario, UnknownKeysAreRejectedWithTheirLine) {
+  const auto e = ErrorOf("[run]\nduration = 1\nlookahaed = 2\n[federates.a]\nkind='k'\nrate=1\n");
+  EXPECT_NE(e.find("s.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'run.lookahaed'"), std::string::npos) << e;
+}
+
+TEST(Scenario, RegressionInputsFromFuzzingGiveErrorsNotAborts) {
+  // RELIABILITY-NOTES: toml++ 3.3.0 misbehaves on these in some builds.
+  for (const char* text : {"[[\n", "a = \xc3\xa9\n", "\xc3\xa9 = 1\n"}) {
+    const auto e = ErrorOf(text);
+    EXPECT_EQ(e.rfind("s.toml:", 0), 0u) << e;
+  }
+}
+
+TEST(Config, TypedGettersAndUnknownKeys) {
+  const auto s = ParseScenario(kMinimal, "s.toml");
+  const auto& cfg = *s.federates[0].config;
+  EXPECT_EQ(cfg.Number("missing", 7.0), 7.0);
+  EXPECT_THROW(cfg.Integer("gain"), ScenarioError);  // 2.5 is not an integer
+  EXPECT_NO_THROW(cfg.RejectUnknownKeys());
+  const auto s2 = ParseScenario(std::string(kMinimal) + "\n[federates.x]\nkind='k'\nrate=1\nconfig={ sigma = 1, sigmma = 2 }\n",
+                                "s.toml");
+  const auto& c2 = *s2.Find("x")->config;
+  (void)c2.Number("sigma");
+  try {
+    c2.RejectUnknownKeys();
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'federates.x.config.sigmma'"), std::string::npos) << e.what();
+  }
+}

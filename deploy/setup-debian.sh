@@ -9,7 +9,11 @@ PACKAGES=(
   libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libxxhash-dev libzstd-dev
   nlohmann-json3-dev libgeographiclib-dev
   iproute2 iptables libnetfilter-queue-dev procps
+  nodejs
 )
+# npm runs `npm ci` in tests/node (the @mcap/core check of recordings, CTest label record): Debian's
+# npm package, unless the installed nodejs already bundles npm (NodeSource builds do).
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

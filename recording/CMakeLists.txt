@@ -18,6 +18,7 @@ target_link_libraries(avfed-mcap PRIVATE avfed_mcap CLI11::CLI11)
 # libFuzzer harness (clang only): cmake -DCMAKE_CXX_COMPILER=clang++ -DAVFED_MCAP_FUZZ=ON
 option(AVFED_MCAP_FUZZ "Build the libFuzzer harness for the MCAP reader" OFF)
 if(AVFED_MCAP_FUZZ)
+  target_compile_options(avfed_mcap PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   add_executable(mcap_reader_fuzz fuzz/mcap_reader_fuzz.cpp)
   target_compile_options(mcap_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(mcap_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

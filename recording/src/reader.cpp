@@ -227,17 +227,37 @@ ChunkBody OpenChunk(FieldReader& r, std::vector<std::uint8_t>& buffer, std::uint
     if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != uncompressed_size)
       r.Fail("zstd frame holds " + std::to_string(declared) + " bytes but uncompressed_size says " +
              std::to_string(uncompressed_size));
-    buffer.resize(static_cast<std::size_t>(uncompressed_size));
     struct DctxFree {
       void operator()(ZSTD_DCtx* d) const { ZSTD_freeDCtx(d); }
     };
     thread_local std::unique_ptr<ZSTD_DCtx, DctxFree> dctx(ZSTD_createDCtx());
     if (!dctx) r.Fail("ZSTD_createDCtx failed");
-    const std::size_t n =
-        ZSTD_decompressDCtx(dctx.get(), buffer.data(), buffer.size(), compressed, static_cast<std::size_t>(compressed_size));
-    if (ZSTD_isError(n)) r.Fail(std::string("zstd decompression failed: ") + ZSTD_getErrorName(n));
-    if (n != uncompressed_size)
-      r.Fail("zstd produced " + std::to_string(n) + " bytes but uncompressed_size says " +
+    ZSTD_DCtx_reset(dctx.get(), ZSTD_reset_session_only);
+    // Streaming, with an output buffer that grows only as output appears: a lying
+    // uncompressed_size costs no memory beyond what the frame really produces.
+    const auto target = static_cast<std::size_t>(uncompressed_size);
+    std::size_t capacity = std::min<std::size_t>(target, std::max<std::size_t>(1u << 16, compressed_size * 4));
+    buffer.resize(capacity);
+    ZSTD_inBuffer in{compressed, static_cast<std::size_t>(compressed_size), 0};
+    ZSTD_outBuffer out{buffer.data(), capacity, 0};
+    while (true) {
+      const std::size_t in_before = in.pos, out_before = out.pos;
+      const std::size_t ret = ZSTD_decompressStream(dctx.get(), &out, &in);
+      if (ZSTD_isError(ret)) r.Fail(std::string("zstd decompression failed: ") + ZSTD_getErrorName(ret));
+      if (ret == 0 && in.pos == in.size) break;  // last frame complete, input consumed
+      if (out.pos == out.size) {
+        if (capacity == target)
+          r.Fail("zstd data expands beyond uncompressed_size " + std::to_string(uncompressed_size));
+        capacity = std::min(target, capacity * 2);
+        buffer.resize(capacity);
+        out.dst = buffer.data();
+        out.size = capacity;
+      } else if (in.pos == in.size || (in.pos == in_before && out.pos == out_before)) {
+        r.Fail("zstd frame is incomplete");
+      }
+    }
+    if (out.pos != target)
+      r.Fail("zstd produced " + std::to_string(out.pos) + " bytes but uncompressed_size says " +
              std::to_string(uncompressed_size));
     body.records = {buffer.data(), buffer.size()};
   } else {

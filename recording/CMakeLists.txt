@@ -5,6 +5,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 add_library(avfed_mcap STATIC
   src/format.cpp
   src/crc32.cpp
+  src/dds_channel.cpp
   src/writer.cpp
   src/reader.cpp
   src/cdr_idl.cpp

@@ -669,6 +669,63 @@ ScanReport ValidateFile(std::span<const std::uint8_t> file) {
     fail(std::to_string(summary.chunk_indexes.size()) + " ChunkIndex records for " + std::to_string(scan.chunk_count) +
              " chunks",
          "ChunkIndex");
+  // Every chunk against its index: times, sizes, and each MessageIndex entry pointing at a
+  // Message of that channel and log time.
+  std::vector<std::uint8_t> buffer;
+  for (const ChunkIndex& c : summary.chunk_indexes) {
+    const std::uint8_t* p = file.data() + c.chunk_start_offset;
+    if (p[0] != static_cast<std::uint8_t>(Opcode::kChunk) || LoadLe(p + 1, 8) != c.chunk_length - kRecordPrefixSize)
+      throw McapError("ChunkIndex does not point at a Chunk record of " + std::to_string(c.chunk_length) + " bytes",
+                      c.chunk_start_offset, "ChunkIndex");
+    FieldReader r(p + kRecordPrefixSize, c.chunk_length - kRecordPrefixSize, "Chunk", c.chunk_start_offset,
+                  RecordAt(p[0], c.chunk_start_offset) + ": ");
+    const ChunkBody body = OpenChunk(r, buffer, ScanOptions{}.max_chunk_uncompressed_bytes, true);
+    if (body.records.size() != c.uncompressed_size || body.compressed_size != c.compressed_size ||
+        body.message_start_time != c.message_start_time || body.message_end_time != c.message_end_time)
+      throw McapError("ChunkIndex sizes or times differ from the Chunk record", c.chunk_start_offset, "ChunkIndex");
+    std::map<std::uint64_t, std::pair<std::uint16_t, std::uint64_t>> messages;  // offset -> channel, log time
+    std::map<std::uint16_t, std::uint64_t> per_channel;
+    std::uint64_t offset = 0;
+    ForEachChunkRecord(body.records, c.chunk_start_offset, [&](std::uint8_t op, FieldReader& ir) {
+      const std::uint64_t record_size = kRecordPrefixSize + ir.remaining();
+      if (op == static_cast<std::uint8_t>(Opcode::kMessage)) {
+        const MessageView m = ParseMessage(ir);
+        messages[offset] = {m.channel_id, m.log_time};
+        per_channel[m.channel_id] += 1;
+      }
+      offset += record_size;
+    });
+    const std::uint64_t index_floor = c.chunk_start_offset + c.chunk_length;
+    const std::uint64_t index_end = index_floor + c.message_index_length;
+    if (!c.message_index_offsets.empty() && c.message_index_offsets.size() != per_channel.size())
+      throw McapError(std::to_string(c.message_index_offsets.size()) + " MessageIndex records for " +
+                          std::to_string(per_channel.size()) + " channels in the chunk",
+                      c.chunk_start_offset, "ChunkIndex");
+    for (const auto& [channel, at] : c.message_index_offsets) {
+      if (at < index_floor || at + kRecordPrefixSize > index_end || index_end > summary.summary_start ||
+          file[at] != static_cast<std::uint8_t>(Opcode::kMessageIndex))
+        throw McapError("ChunkIndex points at no MessageIndex record for channel " + std::to_string(channel), at,
+                        "MessageIndex");
+      const std::uint64_t len = LoadLe(file.data() + at + 1, 8);
+      if (len > index_end - at - kRecordPrefixSize)
+        throw McapError("MessageIndex overruns the chunk's index area", at, "MessageIndex");
+      FieldReader ir(file.data() + at + kRecordPrefixSize, len, "MessageIndex", at, RecordAt(7, at) + ": ");
+      if (ir.U16("channel_id") != channel) ir.Fail("channel_id differs from the ChunkIndex entry");
+      FieldReader entries = ir.SubArray("records");
+      std::uint64_t count = 0;
+      while (!entries.AtEnd()) {
+        const std::uint64_t time = entries.U64("records");
+        const std::uint64_t message_offset = entries.U64("records");
+        auto it = messages.find(message_offset);
+        if (it == messages.end() || it->second.first != channel || it->second.second != time)
+          entries.Fail("entry (" + std::to_string(time) + ", " + std::to_string(message_offset) +
+                       ") is not a Message of this channel and log time");
+        ++count;
+      }
+      if (count != per_channel[channel])
+        ir.Fail(std::to_string(count) + " entries for " + std::to_string(per_channel[channel]) + " messages");
+    }
+  }
   if (summary.statistics) {
     const Statistics& st = *summary.statistics;
     if (st.message_count != scan.message_count)

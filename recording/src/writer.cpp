@@ -16,23 +16,6 @@ namespace avfed::mcap {
 
 using detail::ByteWriter;
 
-std::string FormatTypeHash(std::uint64_t hash) {
-  static const char* digits = "0123456789abcdef";
-  std::string s = "0x";
-  for (int i = 15; i >= 0; --i) s.push_back(digits[(hash >> (4 * i)) & 0xF]);
-  return s;
-}
-
-StringMap DdsChannelMetadata(const DdsChannelInfo& info) {
-  StringMap m = info.extra;
-  m["topic"] = info.topic;
-  m["type"] = info.type_name;
-  m["type_hash"] = FormatTypeHash(info.type_hash);
-  m["qos"] = info.qos;
-  m["producer"] = info.producer;
-  return m;
-}
-
 struct Writer::State {
   WriterOptions options;
   std::filesystem::path path;

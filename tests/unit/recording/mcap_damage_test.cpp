@@ -243,6 +243,25 @@ TEST(Damage, AbsurdLengthsNameTheRecordAndOffset) {
   EXPECT_THROW(ReadSummary(g), McapError);  // summary CRC or bounds: either is an error
 }
 
+TEST(Damage, ValidateFileChecksEveryMessageIndexEntry) {
+  std::vector<std::uint8_t> f = MakeFile(Compression::kZstd, 4096, 200, "msgindex.mcap");
+  EXPECT_NO_THROW(ValidateFile(f));
+  const auto records = TopRecords(f);
+  const TopRecord& index = First(records, Opcode::kMessageIndex);
+  const TopRecord& data_end = First(records, Opcode::kDataEnd);
+  PutLe(&f[data_end.offset + 9], 0, 4);  // data CRC "not available", so the index check is what fires
+  EXPECT_NO_THROW(ValidateFile(f));
+  f[index.offset + 9 + 2 + 4 + 8] ^= 0x01;  // first entry's message offset
+  EXPECT_NO_THROW(ScanFile(f));            // a linear scan does not use the index
+  try {
+    ValidateFile(f);
+    FAIL() << "bad MessageIndex entry accepted";
+  } catch (const McapError& e) {
+    EXPECT_EQ(e.record(), "MessageIndex");
+    EXPECT_EQ(e.offset(), index.offset);
+  }
+}
+
 TEST(Damage, CorruptionReportModeKeepsWhatCameBefore) {
   std::vector<std::uint8_t> f = MakeFile(Compression::kNone, 2048, 300, "recover.mcap");
   const Summary s = ReadSummary(f);

@@ -161,6 +161,30 @@ TEST(Tools, PayloadNotMatchingItsSchemaIsAnErrorNamingTopicAndOffset) {
   }
 }
 
+TEST(DdsChannel, TypeHashRoundTripsAndTheReplayerGuardNamesBothHashes) {
+  EXPECT_EQ(FormatTypeHash(0xfb327a5342a8c4e3ull), "0xfb327a5342a8c4e3");
+  EXPECT_EQ(ParseTypeHash("0xfb327a5342a8c4e3"), 0xfb327a5342a8c4e3ull);
+  EXPECT_EQ(ParseTypeHash("0x"), std::nullopt);
+  EXPECT_EQ(ParseTypeHash("fb32"), std::nullopt);
+  EXPECT_EQ(ParseTypeHash("0x1g"), std::nullopt);
+  EXPECT_EQ(ParseTypeHash("0x11112222333344445"), std::nullopt);
+  Channel c;
+  c.topic = "avfed/stamp";
+  c.metadata = DdsChannelMetadata({"avfed/stamp", "avfed::Stamp", 0x1111ull, "reliable", "clock", {{"qos", "x"}}});
+  EXPECT_EQ(c.metadata.at("qos"), "reliable");  // the standard keys win over extras
+  EXPECT_NO_THROW(RequireChannelType(c, "avfed::Stamp", 0x1111ull));
+  try {
+    RequireChannelType(c, "avfed::Stamp", 0x2222ull);
+    FAIL();
+  } catch (const McapError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("avfed::Stamp"), std::string::npos) << what;
+    EXPECT_NE(what.find("0x0000000000001111"), std::string::npos) << what;
+    EXPECT_NE(what.find("0x0000000000002222"), std::string::npos) << what;
+  }
+  EXPECT_THROW(RequireChannelType(c, "avfed::Other", 0x1111ull), McapError);
+}
+
 TEST(Tools, CommandLineExitCodes) {
   const char* bin = std::getenv("AVFED_BIN_DIR");
   if (!bin) GTEST_SKIP() << "AVFED_BIN_DIR not set (run through ctest)";

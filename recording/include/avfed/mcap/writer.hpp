@@ -26,6 +26,7 @@
 #include <string_view>
 #include <vector>
 
+#include "avfed/mcap/dds_channel.hpp"
 #include "avfed/mcap/format.hpp"
 
 namespace avfed {
@@ -46,19 +47,6 @@ struct WriterOptions {
   std::uint64_t chunk_duration_ns = 1'000'000'000;   // logical time per chunk (0 = no limit)
   bool fsync_each_chunk = false;                     // also survive a power cut, at a cost
 };
-
-// Channel metadata keys avfed uses for DDS topics (no registry convention exists; these follow
-// ANCHORS §1.4): topic, type (scoped IDL name), type_hash (0x + 16 hex digits), qos, producer.
-struct DdsChannelInfo {
-  std::string topic;
-  std::string type_name;
-  std::uint64_t type_hash = 0;
-  std::string qos;       // free text, e.g. "reliable,keep_last(1),volatile"
-  std::string producer;  // federate name(s)
-  StringMap extra;       // further keys, merged in
-};
-StringMap DdsChannelMetadata(const DdsChannelInfo& info);
-std::string FormatTypeHash(std::uint64_t hash);  // "0x00ab…" (16 hex digits)
 
 // What Close() wrote, for logs and tests.
 struct WriterTotals {

@@ -16,6 +16,21 @@ namespace avfed::mcap {
 
 using detail::ByteWriter;
 
+std::uint64_t TicksToNanoseconds(std::int64_t instant, std::int64_t tick_numerator, std::int64_t tick_denominator) {
+  if (instant < 0 || tick_numerator <= 0 || tick_denominator <= 0)
+    throw McapError("cannot convert instant " + std::to_string(instant) + " with tick " +
+                        std::to_string(tick_numerator) + "/" + std::to_string(tick_denominator) + " s to ns",
+                    0, "time");
+  __extension__ typedef unsigned __int128 U128;
+  const U128 scaled = static_cast<U128>(instant) * static_cast<U128>(tick_numerator);
+  const U128 ns = scaled > ~U128{0} / 1'000'000'000u
+                      ? ~U128{0}
+                      : scaled * 1'000'000'000u / static_cast<U128>(tick_denominator);
+  if (ns > std::numeric_limits<std::uint64_t>::max())
+    throw McapError("instant " + std::to_string(instant) + " is beyond the uint64 nanosecond range", 0, "time");
+  return static_cast<std::uint64_t>(ns);
+}
+
 struct Writer::State {
   WriterOptions options;
   std::filesystem::path path;

@@ -182,6 +182,17 @@ TEST(Writer, EmptyFileIsValidAndSchemasAreDeduplicated) {
   EXPECT_EQ(r.channels.at(0).message_encoding, "cdr");
 }
 
+TEST(Writer, TicksToNanosecondsIsExactAndRefusesTheImpossible) {
+  EXPECT_EQ(TicksToNanoseconds(0, 1, 50), 0u);
+  EXPECT_EQ(TicksToNanoseconds(3, 1, 50), 60'000'000u);
+  EXPECT_EQ(TicksToNanoseconds(1, 1, 3), 333'333'333u);  // floor
+  EXPECT_EQ(TicksToNanoseconds(3, 1, 3), 1'000'000'000u);
+  EXPECT_EQ(TicksToNanoseconds(std::int64_t{1} << 40, 1, 1000), (std::uint64_t{1} << 40) * 1'000'000u);
+  EXPECT_THROW(TicksToNanoseconds(-1, 1, 50), McapError);
+  EXPECT_THROW(TicksToNanoseconds(1, 0, 50), McapError);
+  EXPECT_THROW(TicksToNanoseconds(std::int64_t{1} << 62, std::int64_t{1} << 62, 1), McapError);
+}
+
 TEST(Writer, OutOfOrderLogTimesKeepTheIndexedReadSorted) {
   const auto path = test::TempPath("unordered.mcap");
   WriterOptions options;

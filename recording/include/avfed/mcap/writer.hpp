@@ -26,13 +26,9 @@
 #include <string_view>
 #include <vector>
 
+#include "avfed/codec.hpp"
 #include "avfed/mcap/dds_channel.hpp"
 #include "avfed/mcap/format.hpp"
-
-namespace avfed {
-template <class T>
-struct TypeTraits;  // avfed/codec.hpp: kName, kHash, kIdl, …
-}
 
 namespace avfed::mcap {
 
@@ -81,6 +77,10 @@ class Writer {
   // 4-byte encapsulation header included). Throws McapError for an unknown channel.
   void WriteMessage(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
                     std::uint64_t publish_time_ns, std::span<const std::uint8_t> data);
+  // Encodes a generated type to XCDR1 (avfed/codec.hpp) and writes it.
+  template <class T>
+  void WriteSample(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
+                   std::uint64_t publish_time_ns, const T& value);
 
   // A Metadata record (scenario, seeds, versions, vendor mix, run digest …). Closes the open chunk
   // first so the record lands after every message written so far.
@@ -103,5 +103,18 @@ template <class T>
 std::uint16_t Writer::AddSchemaFor() {
   return AddSchema(TypeTraits<T>::kName, "omgidl", TypeTraits<T>::kIdl);
 }
+
+template <class T>
+void Writer::WriteSample(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
+                         std::uint64_t publish_time_ns, const T& value) {
+  thread_local std::vector<std::uint8_t> bytes;
+  ::avfed::Encode(value, bytes);
+  WriteMessage(channel_id, sequence, log_time_ns, publish_time_ns, bytes);
+}
+
+// MCAP log time of logical instant `instant` for a base tick of tick_numerator/tick_denominator
+// seconds: floor(instant * tick * 1e9), exact in 128-bit arithmetic and monotonic in instant.
+// Throws McapError for a negative instant, a non-positive tick or a result beyond uint64.
+std::uint64_t TicksToNanoseconds(std::int64_t instant, std::int64_t tick_numerator, std::int64_t tick_denominator);
 
 }  // namespace avfed::mcap

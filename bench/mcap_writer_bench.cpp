@@ -45,10 +45,19 @@ void BM_WriteMessages(benchmark::State& state) {
     const auto schema = w.AddSchema("bench::Sample", "omgidl", "module bench { struct Sample { octet b; }; };");
     for (int c = 0; c < kChannels; ++c) ids.push_back(w.AddChannel(schema, "bench/" + std::to_string(c), "cdr", {}));
     std::uint64_t i = 0;
+    std::uint64_t noise = 0x9E3779B97F4A7C15ull;
     for (auto _ : state) {
       const int c = static_cast<int>(i % kChannels);
       auto& p = payloads[c];
       std::memcpy(&p[4], &i, 8);  // instant: every sample differs
+      // Sensor-like doubles: a slow trend plus noise in the low mantissa bits, fresh every sample
+      // (so the compression ratio is not the flattering one of constant payloads).
+      for (std::size_t k = 24; k + 8 <= payload_size; k += 8) {
+        noise = noise * 6364136223846793005ull + 1442695040888963407ull;
+        const double v = 1000.0 * c + 0.01 * static_cast<double>(i) + static_cast<double>(k) +
+                         static_cast<double>(noise >> 44) * 1e-9;
+        std::memcpy(&p[k], &v, 8);
+      }
       w.WriteMessage(ids[c], static_cast<std::uint32_t>(i / kChannels), i * 1'000'000ull, i, p);
       ++i;
     }

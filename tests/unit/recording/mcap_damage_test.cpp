@@ -1,6 +1,7 @@
 // Crash-cut and damaged files: truncation at many cut points, corrupt records, random mutations.
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
 #include "avfed/mcap/reader.hpp"
@@ -103,6 +104,8 @@ TEST_P(Truncation, EveryCutPointYieldsExactlyTheCompleteChunks) {
     ++checked;
   }
   EXPECT_GT(checked, 500u);
+  std::cout << "[ info     ] " << checked << " cut points in a " << full.size() << "-byte file of "
+            << summary.chunk_indexes.size() << " chunks: every one returned exactly its complete chunks\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Recording, Truncation, ::testing::Values(Compression::kZstd, Compression::kNone));

@@ -38,7 +38,7 @@ struct WriterOptions {
   std::string profile;
   std::string library = "avfed-mcap 0.1";
   Compression compression = Compression::kZstd;
-  int zstd_level = 3;
+  int zstd_level = 1;  // level 3 measured 2x slower for ~4 % smaller chunks (bench/mcap_writer_bench)
   std::uint64_t chunk_size_bytes = 1u << 20;         // uncompressed records per chunk
   std::uint64_t chunk_duration_ns = 1'000'000'000;   // logical time per chunk (0 = no limit)
   bool fsync_each_chunk = false;                     // also survive a power cut, at a cost

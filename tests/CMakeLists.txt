@@ -6,7 +6,7 @@ avfed_add_test(NAME idl_codec_test SOURCES unit/idl/codec_test.cpp
 target_include_directories(idl_codec_test PRIVATE support)
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
-          unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp
+          unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp
   LIBS avfed_mcap avfed_types_core LABELS record)
 # GCC 12 reports a false -Warray-bounds/-Wstringop-overflow inside avfed/codec.hpp's CdrWriter
 # constructor (vector::insert of the 4-byte header, inlined); idl_codec_test shows the same.

@@ -193,6 +193,8 @@ Writer::~Writer() {
 
 bool Writer::is_open() const { return s_->fd >= 0; }
 std::uint64_t Writer::bytes_written() const { return s_->file_offset; }
+std::uint64_t Writer::messages_on_disk() const { return s_->stats.message_count - s_->chunk_messages; }
+std::uint64_t Writer::messages_pending() const { return s_->chunk_messages; }
 
 std::uint16_t Writer::AddSchema(std::string_view name, std::string_view encoding, std::string_view data) {
   for (const Schema& s : s_->schemas)

@@ -92,7 +92,9 @@ class Writer {
   WriterTotals Close();
 
   bool is_open() const;
-  std::uint64_t bytes_written() const;
+  std::uint64_t bytes_written() const;       // bytes handed to the OS so far
+  std::uint64_t messages_on_disk() const;    // messages in chunks already written (survive a crash)
+  std::uint64_t messages_pending() const;    // messages in the open chunk (lost if the process dies now)
 
  private:
   struct State;

@@ -38,6 +38,7 @@ void BM_WriteMessages(benchmark::State& state) {
   avfed::mcap::WriterOptions options;
   options.compression = compression;
   options.zstd_level = static_cast<int>(state.range(2));
+  options.background_io = state.range(3) != 0;
   std::uint64_t uncompressed = 0, stored = 0;
   {
     avfed::mcap::Writer w(path, options);
@@ -70,16 +71,19 @@ void BM_WriteMessages(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(payload_size));
   state.counters["compression_ratio"] = stored ? static_cast<double>(uncompressed) / static_cast<double>(stored) : 0.0;
 }
-// Args: zstd?, payload bytes, zstd level.
+// Args: zstd?, payload bytes, zstd level, background I/O thread?
 BENCHMARK(BM_WriteMessages)
-    ->Args({0, 28, 0})
-    ->Args({1, 28, 1})
-    ->Args({1, 28, 3})
-    ->Args({0, 200, 0})
-    ->Args({1, 200, 1})
-    ->Args({1, 200, 3})
-    ->Args({0, 1000, 0})
-    ->Args({1, 1000, 3})
+    ->ArgNames({"zstd", "bytes", "level", "bg"})
+    ->Args({0, 28, 0, 0})
+    ->Args({1, 28, 1, 0})
+    ->Args({1, 28, 3, 0})
+    ->Args({0, 200, 0, 0})
+    ->Args({1, 200, 1, 0})
+    ->Args({1, 200, 3, 0})
+    ->Args({1, 200, 1, 1})
+    ->Args({0, 1000, 0, 0})
+    ->Args({1, 1000, 1, 0})
+    ->Args({1, 1000, 1, 1})
     ->MinTime(0.5)
     ->UseRealTime();
 

@@ -23,9 +23,11 @@ struct Shared {
   std::atomic<std::uint64_t> on_disk{0};   // Writer::messages_on_disk() after the last write
 };
 
-[[noreturn]] void RecordForever(const std::filesystem::path& path, Shared* shared, Compression compression) {
+[[noreturn]] void RecordForever(const std::filesystem::path& path, Shared* shared, Compression compression,
+                                bool background_io) {
   WriterOptions options;
   options.compression = compression;
+  options.background_io = background_io;
   options.chunk_size_bytes = 16 * 1024;
   options.chunk_duration_ns = 50'000'000;
   Writer w(path, options);
@@ -41,7 +43,7 @@ struct Shared {
   }
 }
 
-class Crash : public ::testing::TestWithParam<Compression> {};
+class Crash : public ::testing::TestWithParam<std::tuple<Compression, bool>> {};
 
 TEST_P(Crash, KilledRecorderLeavesEveryWrittenChunkReadable) {
   for (int round = 0; round < 3; ++round) {
@@ -51,7 +53,7 @@ TEST_P(Crash, KilledRecorderLeavesEveryWrittenChunkReadable) {
     auto* shared = new (mem) Shared;
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
-    if (child == 0) RecordForever(path, shared, GetParam());
+    if (child == 0) RecordForever(path, shared, std::get<0>(GetParam()), std::get<1>(GetParam()));
     const std::uint64_t target = 5000 + 3000 * static_cast<std::uint64_t>(round);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (shared->written.load(std::memory_order_acquire) < target && std::chrono::steady_clock::now() < deadline)
@@ -89,7 +91,9 @@ TEST_P(Crash, KilledRecorderLeavesEveryWrittenChunkReadable) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Recording, Crash, ::testing::Values(Compression::kZstd, Compression::kNone));
+INSTANTIATE_TEST_SUITE_P(Recording, Crash,
+                         ::testing::Combine(::testing::Values(Compression::kZstd, Compression::kNone),
+                                            ::testing::Bool()));
 
 }  // namespace
 }  // namespace avfed::mcap

@@ -39,6 +39,7 @@ struct RoundTripCase {
   Compression compression;
   std::uint64_t chunk_size;
   std::uint64_t chunk_duration_ns;
+  bool background_io = false;
 };
 
 class RoundTrip : public ::testing::TestWithParam<RoundTripCase> {};
@@ -49,6 +50,7 @@ TEST_P(RoundTrip, EveryMessageComesBackEqualThroughScanAndIndex) {
   options.compression = GetParam().compression;
   options.chunk_size_bytes = GetParam().chunk_size;
   options.chunk_duration_ns = GetParam().chunk_duration_ns;
+  options.background_io = GetParam().background_io;
   std::vector<ExpectedMessage> written;
   WriterTotals totals;
   {
@@ -101,7 +103,9 @@ INSTANTIATE_TEST_SUITE_P(Recording, RoundTrip,
                                            RoundTripCase{Compression::kNone, 1u << 20, 1'000'000'000},
                                            RoundTripCase{Compression::kZstd, 4096, 0},
                                            RoundTripCase{Compression::kNone, 512, 0},
-                                           RoundTripCase{Compression::kZstd, 1u << 30, 250'000'000}));
+                                           RoundTripCase{Compression::kZstd, 1u << 30, 250'000'000},
+                                           RoundTripCase{Compression::kZstd, 1024, 0, true},
+                                           RoundTripCase{Compression::kNone, 300, 0, true}));
 
 TEST(Chunking, SizeLimitBoundsEveryChunk) {
   const auto path = test::TempPath("chunk_size.mcap");

@@ -14,7 +14,8 @@
 // MessageIndex records, is written with one write(2) call, so a process killed at any point
 // leaves a file whose complete chunks a stream reader recovers (see reader.hpp).
 //
-// Not thread-safe: one writer per thread, or serialize calls.
+// Not thread-safe: one writer per thread, or serialize calls (background_io adds an internal
+// I/O thread but does not make the API callable from several threads).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -42,6 +43,12 @@ struct WriterOptions {
   std::uint64_t chunk_size_bytes = 1u << 20;         // uncompressed records per chunk
   std::uint64_t chunk_duration_ns = 1'000'000'000;   // logical time per chunk (0 = no limit)
   bool fsync_each_chunk = false;                     // also survive a power cut, at a cost
+  // true: compression and write(2) run on a writer-owned thread, so the caller only serializes
+  // messages into the open chunk. At most max_queued_chunks sealed chunks (and records) wait
+  // for that thread; beyond that the caller blocks. A crash then loses the open chunk plus
+  // whatever is still queued (messages_pending()). I/O errors surface at the next call or Close().
+  bool background_io = false;
+  std::size_t max_queued_chunks = 2;
 };
 
 // What Close() wrote, for logs and tests.

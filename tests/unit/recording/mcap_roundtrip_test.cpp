@@ -11,6 +11,15 @@ namespace {
 
 using test::ExpectedMessage;
 
+class RemoveScratchDirectory : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ignored;
+    std::filesystem::remove_all(test::TempDir(), ignored);
+  }
+};
+const auto* const kScratchCleanup = ::testing::AddGlobalTestEnvironment(new RemoveScratchDirectory);
+
 std::vector<ExpectedMessage> Collect(std::span<const std::uint8_t> file, ScanReport* report = nullptr,
                                      const ScanOptions& options = {}) {
   std::vector<ExpectedMessage> got;

@@ -13,8 +13,13 @@
 
 namespace avfed::mcap::test {
 
+// Per-process scratch directory, removed when the test program ends (mcap_roundtrip_test.cpp).
+inline std::filesystem::path TempDir() {
+  return std::filesystem::temp_directory_path() / ("avfed_mcap_test_" + std::to_string(::getpid()));
+}
+
 inline std::filesystem::path TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("avfed_mcap_test_" + std::to_string(::getpid()));
+  const auto dir = TempDir();
   std::filesystem::create_directories(dir);
   return dir / name;
 }

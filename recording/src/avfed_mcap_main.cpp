@@ -2,6 +2,8 @@
 //   avfed-mcap info FILE                 exit 0 complete, 3 cut short (readable to its last chunk), 1 damaged
 //   avfed-mcap check FILE                strict validation (every CRC, summary against data); exit 0 or 1
 //   avfed-mcap export FILE --csv DIR [--topic T]...   one CSV per topic; exit 0, 3 if the input was cut short
+//   avfed-mcap recover FILE -o OUT       rewrite what is readable as a complete file; exit 0 nothing lost,
+//                                        3 lossy (cut short or damaged), 1 nothing recoverable
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -31,6 +33,10 @@ int main(int argc, char** argv) {
   exp->add_option("FILE", file, "MCAP file")->required();
   exp->add_option("--csv", csv_dir, "Output directory (one CSV per topic)")->required();
   exp->add_option("--topic", topics, "Only these topics (repeatable)");
+  std::string recover_out;
+  auto* rec = app.add_subcommand("recover", "Rewrite every readable message of a cut-short or damaged file into a complete one");
+  rec->add_option("FILE", file, "MCAP file")->required();
+  rec->add_option("-o,--output", recover_out, "Output MCAP file")->required();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -63,6 +69,16 @@ int main(int argc, char** argv) {
       if (result.cut_short) {
         std::cerr << "warning: " << file << " was cut short at byte " << result.readable_bytes << ": "
                   << result.cut_short_reason << "\n";
+        return kExitCutShort;
+      }
+      return kExitOk;
+    }
+    if (*rec) {
+      const avfed::mcap::MappedFile mapped(file);
+      const avfed::mcap::RecoverResult r = avfed::mcap::Recover(mapped.bytes(), recover_out);
+      std::cout << recover_out << ": " << r.messages << " messages, " << r.metadata_records << " metadata records\n";
+      if (r.lossy) {
+        std::cerr << "warning: input readable only to byte " << r.readable_bytes << ": " << r.reason << "\n";
         return kExitCutShort;
       }
       return kExitOk;

@@ -283,4 +283,36 @@ CsvExportResult ExportCsv(std::span<const std::uint8_t> file, const std::filesys
   return result;
 }
 
+RecoverResult Recover(std::span<const std::uint8_t> file, const std::filesystem::path& out,
+                      const WriterOptions& options) {
+  ScanOptions scan_options;
+  scan_options.report_corruption = true;
+  const ScanReport layout = ScanFile(file, {}, scan_options);
+  RecoverResult result;
+  result.lossy = layout.truncated || layout.corrupt;
+  result.readable_bytes = layout.truncated ? layout.truncated_at : layout.corrupt ? layout.corrupt_at : file.size();
+  result.reason = layout.corrupt ? layout.error : layout.truncation;
+
+  WriterOptions writer_options = options;
+  writer_options.profile = layout.header.profile;
+  Writer w(out, writer_options);
+  std::map<std::uint16_t, std::uint16_t> schema_ids, channel_ids;
+  for (const auto& [id, s] : layout.schemas) schema_ids[id] = w.AddSchema(s.name, s.encoding, s.data);
+  for (const auto& [id, c] : layout.channels) {
+    const std::uint16_t schema = c.schema_id == 0 ? 0 : schema_ids.at(c.schema_id);
+    channel_ids[id] = w.AddChannel(schema, c.topic, c.message_encoding, c.metadata);
+  }
+  // The second scan stops where the first did (same input, same options): same messages.
+  ScanFile(file, [&](const MessageView& m) {
+    w.WriteMessage(channel_ids.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data);
+    ++result.messages;
+  }, scan_options);
+  for (const MetadataRecord& m : layout.metadata) {
+    w.WriteMetadata(m.name, m.entries);
+    ++result.metadata_records;
+  }
+  w.Close();
+  return result;
+}
+
 }  // namespace avfed::mcap

@@ -145,6 +145,20 @@ try {
 }
 check(indexedRefusedCut, "indexed reader refuses the cut file (no footer)");
 
+// ---- 2b. the recovered copy of the cut file opens with the indexed reader ----
+const recoveredBytes = new Uint8Array(await readFile(join(dir, "run_recovered.mcap")));
+const recovered = await McapIndexedReader.Initialize({ readable: readableOf(recoveredBytes), decompressHandlers });
+check(recovered.statistics.messageCount === BigInt(expected.cutMessageCount),
+  `recovered file: Statistics says ${recovered.statistics.messageCount}, want ${expected.cutMessageCount}`);
+let recoveredCount = 0;
+const recoveredTopic = new Map([...recovered.channelsById].map(([id, ch]) => [id, ch.topic]));
+for await (const msg of recovered.readMessages({ validateCrcs: true })) {
+  recoveredCount += 1;
+  const want = byKey.get(`${recoveredTopic.get(msg.channelId)}#${msg.sequence}`);
+  check(want && hex(msg.data) === want.data, `recovered payload ${recoveredTopic.get(msg.channelId)}#${msg.sequence}`);
+}
+check(recoveredCount === expected.cutMessageCount, `recovered file yields ${recoveredCount}`);
+
 // ---- 3. omgidl-serialization values == avfed-mcap CSV export ----
 function parseCsv(text) {
   const rows = [];
@@ -233,5 +247,6 @@ if (failures) {
 }
 console.log(
   `OK: ${indexedCount} messages via McapIndexedReader, ${whole.messages} via McapStreamReader, cut file ` +
-    `${partial.messages} (= avfed ${expected.cutMessageCount}), ${compared} decoded values equal to the CSV export`,
+    `${partial.messages} (= avfed ${expected.cutMessageCount}; recovered copy ${recoveredCount} via the indexed ` +
+    `reader), ${compared} decoded values equal to the CSV export`,
 );

@@ -1,6 +1,7 @@
 // Writes the files tests/node/mcap_check.mjs opens with the official TypeScript reader:
 //   OUT/run.mcap       a complete recording (generated avfed types + a hand-encoded float/bool type)
 //   OUT/run_cut.mcap   the same file cut inside its last chunks, as after a crash
+//   OUT/run_recovered.mcap   avfed-mcap recover of run_cut.mcap
 //   OUT/csv/*.csv      avfed-mcap's CSV export of run.mcap
 //   OUT/expected.json  every message (topic, sequence, times, payload hex) and the counts
 #include <fstream>
@@ -142,6 +143,7 @@ int main(int argc, char** argv) {
     o.write(reinterpret_cast<const char*>(full.bytes().data()), static_cast<std::streamsize>(cut));
   }
   const mcap::ScanReport cut_scan = mcap::ScanFile(full.bytes().first(cut));
+  mcap::Recover(full.bytes().first(cut), out / "run_recovered.mcap");
   std::filesystem::remove_all(out / "csv");
   const mcap::CsvExportResult csv = mcap::ExportCsv(full.bytes(), out / "csv");
 

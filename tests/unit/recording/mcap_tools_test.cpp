@@ -161,6 +161,42 @@ TEST(Tools, PayloadNotMatchingItsSchemaIsAnErrorNamingTopicAndOffset) {
   }
 }
 
+TEST(Tools, RecoverRewritesTheReadablePartAsACompleteFile) {
+  const auto crashed = WriteTypedRun("recover_in.mcap", 400, false);
+  auto bytes = test::ReadAll(crashed);
+  bytes.resize(bytes.size() * 3 / 4);
+  std::vector<std::pair<std::uint64_t, std::vector<std::uint8_t>>> before, after;
+  const ScanReport in = ScanFile(bytes, [&](const MessageView& m) {
+    before.emplace_back(m.log_time, std::vector<std::uint8_t>(m.data.begin(), m.data.end()));
+  });
+  ASSERT_TRUE(in.truncated);
+  const auto out = test::TempPath("recover_out.mcap");
+  const RecoverResult r = Recover(bytes, out);
+  EXPECT_TRUE(r.lossy);
+  EXPECT_EQ(r.messages, in.message_count);
+  EXPECT_EQ(r.readable_bytes, in.truncated_at);
+  const MappedFile recovered(out);
+  const ScanReport valid = ValidateFile(recovered.bytes());  // complete, indexed, every CRC right
+  EXPECT_EQ(valid.message_count, in.message_count);
+  EXPECT_EQ(valid.channels.size(), in.channels.size());
+  ScanFile(recovered.bytes(), [&](const MessageView& m) {
+    after.emplace_back(m.log_time, std::vector<std::uint8_t>(m.data.begin(), m.data.end()));
+  });
+  EXPECT_EQ(after, before);
+  const InfoReport info = Info(recovered.bytes());
+  EXPECT_TRUE(info.complete);
+  EXPECT_FALSE(info.cut_short);
+
+  const auto complete = WriteTypedRun("recover_complete.mcap", 100);
+  const MappedFile whole(complete);
+  const RecoverResult same = Recover(whole.bytes(), test::TempPath("recover_same.mcap"));
+  EXPECT_FALSE(same.lossy);
+  EXPECT_EQ(same.messages, 120u);
+  EXPECT_EQ(same.metadata_records, 1u);
+  const std::vector<std::uint8_t> not_mcap = {'h', 'e', 'l', 'l', 'o', '!', '!', '!', '!'};
+  EXPECT_THROW(Recover(not_mcap, test::TempPath("recover_none.mcap")), McapError);
+}
+
 TEST(DdsChannel, TypeHashRoundTripsAndTheReplayerGuardNamesBothHashes) {
   EXPECT_EQ(FormatTypeHash(0xfb327a5342a8c4e3ull), "0xfb327a5342a8c4e3");
   EXPECT_EQ(ParseTypeHash("0xfb327a5342a8c4e3"), 0xfb327a5342a8c4e3ull);
@@ -205,6 +241,11 @@ TEST(Tools, CommandLineExitCodes) {
   EXPECT_EQ(run(exe + " export " + good.string() + " --csv " + test::TempPath("cli_csv").string()), 0);
   EXPECT_EQ(run(exe + " export " + crashed.string() + " --csv " + test::TempPath("cli_csv2").string()), 3);
   EXPECT_TRUE(std::filesystem::exists(test::TempPath("cli_csv") / "avfed_progress.csv"));
+  const auto recovered = test::TempPath("cli_recovered.mcap");
+  EXPECT_EQ(run(exe + " recover " + crashed.string() + " -o " + recovered.string()), 3);
+  EXPECT_EQ(run(exe + " check " + recovered.string()), 0);
+  EXPECT_EQ(run(exe + " recover " + good.string() + " -o " + test::TempPath("cli_same.mcap").string()), 0);
+  EXPECT_EQ(run(exe + " recover " + garbage.string() + " -o " + test::TempPath("cli_none.mcap").string()), 1);
 }
 
 }  // namespace

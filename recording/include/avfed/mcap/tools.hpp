@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "avfed/mcap/format.hpp"
+#include "avfed/mcap/writer.hpp"
 
 namespace avfed::mcap {
 
@@ -77,6 +78,21 @@ struct CsvExportResult {
 // topic, message and byte offset for a payload that does not match its schema.
 CsvExportResult ExportCsv(std::span<const std::uint8_t> file, const std::filesystem::path& out_dir,
                           const CsvExportOptions& options = {});
+
+struct RecoverResult {
+  std::uint64_t messages = 0;          // written to the output
+  std::uint64_t metadata_records = 0;
+  bool lossy = false;                  // the input was cut short or damaged: data beyond readable_bytes is lost
+  std::uint64_t readable_bytes = 0;
+  std::string reason;                  // why it was lossy
+};
+
+// Rewrites everything readable in `file` (every message of every complete chunk, every schema,
+// channel and metadata record) into a new, complete, indexed file at `out`, like `mcap
+// recover`. Schema and channel ids are renumbered densely; metadata records move after the
+// messages. Throws McapError when the input is not MCAP at all.
+RecoverResult Recover(std::span<const std::uint8_t> file, const std::filesystem::path& out,
+                      const WriterOptions& options = {});
 
 // RFC 4180 field quoting (exposed for tests).
 std::string CsvField(const std::string& text);

@@ -101,7 +101,7 @@ class Writer {
   bool is_open() const;
   std::uint64_t bytes_written() const;       // bytes handed to the OS so far
   std::uint64_t messages_on_disk() const;    // messages in chunks already written (survive a crash)
-  std::uint64_t messages_pending() const;    // messages in the open chunk (lost if the process dies now)
+  std::uint64_t messages_pending() const;    // messages not yet written: open chunk + I/O queue (lost if the process dies now)
 
  private:
   struct State;

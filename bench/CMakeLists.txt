@@ -7,3 +7,9 @@ endif()
 add_executable(sensors_bench sensors_bench.cpp)
 target_link_libraries(sensors_bench PRIVATE avfed_models_imu avfed_models_sensors avfed_models_navaid
   avfed_models_navigator benchmark::benchmark)
+# Recording benchmarks (avfed_mcap): writer samples/s and MB/s with and without zstd, reader scan.
+if(NOT TARGET benchmark::benchmark)
+  find_package(benchmark REQUIRED)
+endif()
+add_executable(mcap_writer_bench mcap_writer_bench.cpp)
+target_link_libraries(mcap_writer_bench PRIVATE avfed_mcap benchmark::benchmark)

@@ -5,5 +5,9 @@ cd "$(dirname "$0")/.."
 ./deploy/setup-debian.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$(nproc)"
+# The official MCAP reader for the recording check (tests/node; skipped by CTest if absent).
+if command -v npm > /dev/null && [[ ! -d tests/node/node_modules ]]; then
+  (cd tests/node && npm ci --no-audit --no-fund --loglevel=error) || echo "warning: npm ci failed; the Node MCAP check will be skipped"
+fi
 # Federation tests start many processes on 2 cores: run them one at a time.
 ctest --test-dir build --output-on-failure -j1 "$@"

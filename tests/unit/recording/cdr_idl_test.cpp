@@ -108,8 +108,22 @@ TEST(CdrIdl, GeneratedTypesDecodeToTheirOwnValues) {
   control.horizon = 1ll << 40;
   control.message.assign(std::string(255, 'm'));
   ExpectDecoderAgreesWithCodec(control);
-  EXPECT_EQ(CdrSchema::Parse(TypeTraits<msg::Control>::kIdl, "avfed::Control").column_names().size(),
-            3u + 1 + 1 + 1 + 4 + 1 + 1 + 1 + 1 + 32u * 6 + 1);
+  // One column per leaf field, counted from the generated visitor (not by hand: the IDL changes).
+  struct LeafCounter {
+    std::size_t n = 0;
+    template <class T>
+    void operator()(const char*, const T& v) {
+      if constexpr (std::is_array_v<T>) {
+        for (const auto& e : v) (*this)("", e);
+      } else if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T> || requires { T::kBound; }) {
+        ++n;
+      } else {
+        VisitFields(*this, v);
+      }
+    }
+  } leaves;
+  VisitFields(leaves, control);
+  EXPECT_EQ(CdrSchema::Parse(TypeTraits<msg::Control>::kIdl, "avfed::Control").column_names().size(), leaves.n);
 }
 
 TEST(CdrIdl, SubsetFeaturesAndEncodings) {

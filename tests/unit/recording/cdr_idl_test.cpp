@@ -74,6 +74,21 @@ void ExpectDecoderAgreesWithCodec(const T& value) {
   }
 }
 
+// One column per leaf field, counted from the generated visitor (not by hand: the IDL changes).
+struct LeafCounter {
+  std::size_t n = 0;
+  template <class T>
+  void operator()(const char*, const T& v) {
+    if constexpr (std::is_array_v<T>) {
+      for (const auto& e : v) (*this)("", e);
+    } else if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T> || requires { T::kBound; }) {
+      ++n;
+    } else {
+      VisitFields(*this, v);
+    }
+  }
+};
+
 TEST(CdrIdl, GeneratedTypesDecodeToTheirOwnValues) {
   std::mt19937_64 rng(7);
   msg::Stamp stamp{-123456789012345ll, 7, 42};
@@ -108,20 +123,7 @@ TEST(CdrIdl, GeneratedTypesDecodeToTheirOwnValues) {
   control.horizon = 1ll << 40;
   control.message.assign(std::string(255, 'm'));
   ExpectDecoderAgreesWithCodec(control);
-  // One column per leaf field, counted from the generated visitor (not by hand: the IDL changes).
-  struct LeafCounter {
-    std::size_t n = 0;
-    template <class T>
-    void operator()(const char*, const T& v) {
-      if constexpr (std::is_array_v<T>) {
-        for (const auto& e : v) (*this)("", e);
-      } else if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T> || requires { T::kBound; }) {
-        ++n;
-      } else {
-        VisitFields(*this, v);
-      }
-    }
-  } leaves;
+  LeafCounter leaves;
   VisitFields(leaves, control);
   EXPECT_EQ(CdrSchema::Parse(TypeTraits<msg::Control>::kIdl, "avfed::Control").column_names().size(), leaves.n);
 }

@@ -480,6 +480,16 @@ def generate(p, path, plain_dir, cyc_dir):
             cpp += loops(m, "x", lambda e, m=m: read_expr(p, m, e), "  ")
         cpp.append("}")
 
+    # Registration of the sample types (structs whose first member is the Stamp header).
+    samples = [d for d in defs if isinstance(d, Struct) and d.members[0].name == "header"
+               and d.members[0].type == "avfed::Stamp" and not d.members[0].dims]
+    # (defined in the _cyclone library: TypeOps carries the idlc descriptor)
+    h.append("\nnamespace avfed { struct TypeOps; }")
+    h.append("namespace avfed::msg::registry {")
+    h.append(f"void {registry_function(rel)}(std::vector<const ::avfed::TypeOps*>& out);")
+    h.append("}")
+    h.insert(4, "#include <vector>")
+
     os.makedirs(os.path.join(plain_dir, rel_dir), exist_ok=True)
     write_if_changed(os.path.join(plain_dir, rel_dir, base + ".hpp"), "\n".join(h) + "\n")
     write_if_changed(os.path.join(plain_dir, rel_dir, base + "_types.cpp"), "\n".join(cpp) + "\n")
@@ -503,8 +513,17 @@ def generate(p, path, plain_dir, cyc_dir):
             c.append(f"static_assert(sizeof({full}::{m.name}) == sizeof({cn}::{m.name}), "
                      f"\"{d.scoped}.{m.name}: size differs from idlc\");")
         c.append(f"const void* avfed::TypeTraits<{full}>::CycloneDescriptor() {{ return &{cn}_desc; }}")
+    c.append('#include "avfed/type_ops.hpp"')
+    c.append(f"void avfed::msg::registry::{registry_function(rel)}(std::vector<const ::avfed::TypeOps*>& out) {{")
+    for d in samples:
+        c.append(f"  out.push_back(&::avfed::OpsOf<{cxx_name(d.scoped)}>());")
+    c.append("}")
     os.makedirs(os.path.join(cyc_dir, rel_dir), exist_ok=True)
     write_if_changed(os.path.join(cyc_dir, rel_dir, base + "_cyclone.cpp"), "\n".join(c) + "\n")
+
+
+def registry_function(rel):
+    return "Types_" + re.sub(r"[^A-Za-z0-9]", "_", os.path.splitext(rel)[0])
 
 
 def write_expr(p, m, e):

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/testfeds/register.hpp"
@@ -52,4 +53,16 @@ TEST(InProcess, RunDigestDependsOnEveryFederateAndTheOrder) {
 TEST(CountFrames, CountsInstantsWhereAnythingRuns) {
   EXPECT_EQ(fedkit::CountFrames({2, 3}, 12), 9u);  // 0 2 3 4 6 8 9 10 12
   EXPECT_EQ(fedkit::CountFrames({5}, 4), 1u);
+}
+
+TEST(TypeRegistry, EverySampleTypeOfTheBuildIsRegisteredOnce) {
+  std::set<std::string> names;
+  for (const TypeOps* t : AllTypes()) EXPECT_TRUE(names.insert(t->name).second) << t->name;
+  for (const char* n : {"avfed::Join", "avfed::Control", "avfed::Progress", "avfed::test::Vector12", "avfed::ImuBodyRate"})
+    EXPECT_TRUE(names.count(n)) << n;
+  EXPECT_EQ(names.count("avfed::Stamp"), 0u) << "Stamp has no header of its own: not a sample type";
+  const TypeOps* v = FindType("avfed::test::Vector12");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->hash, TypeTraits<msg::test::Vector12>::kHash);
+  EXPECT_EQ(FindType("avfed::Nope"), nullptr);
 }

@@ -20,7 +20,7 @@
 
 #include "avfed/clock/schedule.hpp"
 #include "avfed/fedkit/scenario.hpp"
-#include "avfed/fedkit/type_ops.hpp"
+#include "avfed/type_ops.hpp"
 #include "avfed/models/random.hpp"
 
 namespace avfed::fedkit {

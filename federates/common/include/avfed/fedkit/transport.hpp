@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "avfed/fedkit/type_ops.hpp"
+#include "avfed/type_ops.hpp"
 
 namespace avfed::fedkit {
 

@@ -3,12 +3,13 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "avfed/codec.hpp"
 #include "avfed/stamp.hpp"
 
-namespace avfed::fedkit {
+namespace avfed {
 
 struct TypeOps {
   const char* name;  // IDL scoped name, e.g. "avfed::Join": the DDS type name for both vendors
@@ -39,4 +40,14 @@ const TypeOps& OpsOf() {
   return ops;
 }
 
+// Every generated message type of this build that carries a Stamp header (built from the IDL list
+// by CMake: federates/CMakeLists.txt). The recorder and replayer resolve recorded types here.
+const std::vector<const TypeOps*>& AllTypes();
+const TypeOps* FindType(std::string_view name);
+
+}  // namespace avfed
+
+namespace avfed::fedkit {
+using avfed::OpsOf;
+using avfed::TypeOps;
 }  // namespace avfed::fedkit

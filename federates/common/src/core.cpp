@@ -33,6 +33,7 @@ std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>&
 std::uint64_t RunDigest(const std::vector<std::pair<std::string, std::uint64_t>>& federate_digests) {
   std::uint64_t d = 0;
   for (const auto& [name, digest] : federate_digests) {
+    if (digest == 0) continue;  // published nothing (see the header)
     d = XXH3_64bits_withSeed(name.data(), name.size(), d);
     unsigned char le[8];
     for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(digest >> (8 * i));
@@ -47,8 +48,9 @@ std::string Hex(std::uint64_t v) {
   return buf;
 }
 
-FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec& spec, const Registry& registry)
-    : scenario_(scenario), spec_(spec) {
+FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec& spec, const Registry& registry,
+                                   std::vector<PublishedTopic> topics)
+    : scenario_(scenario), spec_(spec), topics_(std::move(topics)) {
   const CoreFactory* factory = registry.Find(spec.kind);
   if (!factory) {
     std::string kinds;
@@ -56,7 +58,7 @@ FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec&
     throw ScenarioError(scenario.file + ": federate '" + spec.name + "': unknown kind '" + spec.kind +
                         "' (this program knows: " + kinds + ")");
   }
-  Context ctx(scenario_, spec_, ports_);
+  Context ctx(scenario_, spec_, ports_, &topics_, &run_digest_);
   core_ = (*factory)(ctx);
   spec_.config->RejectUnknownKeys();
 }

@@ -63,9 +63,18 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
   RunSummary summary;
   std::vector<std::unique_ptr<FederateInstance>> instances;
   std::vector<clock::FederateDecl> decls;
+  std::vector<PublishedTopic> topics;
   for (const auto& spec : scenario.federates) {
-    if (spec.rate.IsZero()) continue;
+    if (spec.rate.IsZero() || registry.IsObserver(spec.kind)) continue;
     instances.push_back(std::make_unique<FederateInstance>(scenario, spec, registry));
+    decls.push_back(instances.back()->Declaration());
+    for (const auto& o : instances.back()->ports().outputs())
+      topics.push_back({o->topic, o->type, o->type->name, o->type->hash, spec.name, "inprocess"});
+  }
+  // Observers last: they see every topic the others publish.
+  for (const auto& spec : scenario.federates) {
+    if (spec.rate.IsZero() || !registry.IsObserver(spec.kind)) continue;
+    instances.push_back(std::make_unique<FederateInstance>(scenario, spec, registry, topics));
     decls.push_back(instances.back()->Declaration());
   }
   const auto schedule = clock::Schedule::Derive(decls, scenario.duration);
@@ -120,11 +129,14 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
   }
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (auto* inst : by_index) {
-    inst->Finish();
     summary.digests.emplace_back(inst->name(), inst->digest());
     summary.samples.push_back(inst->samples());
   }
   summary.run_digest = RunDigest(summary.digests);
+  for (auto* inst : by_index) {
+    inst->SetRunDigest(Hex(summary.run_digest));
+    inst->Finish();
+  }
   summary.ok = true;
   summary.master_peak_rss_kib = PeakRssKib();
   return summary;

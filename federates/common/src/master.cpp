@@ -401,6 +401,10 @@ class Master {
     msg::Control c{};
     c.run_id.assign(opt_.run_id);
     c.kind = msg::ControlKind::CONTROL_STOP;
+    // Every federate's final digest is in: observers (the recorder) store the run digest.
+    std::vector<std::pair<std::string, std::uint64_t>> digests;
+    for (const auto& f : schedule_.federates()) digests.emplace_back(f.name, members_.at(f.name).digest);
+    c.message.assign("run_digest=" + Hex(RunDigest(digests)));
     control_w_->Write(&c);
     const bool all = protocol::WaitUntil(
         [&] {

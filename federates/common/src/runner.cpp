@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <deque>
 #include <iostream>
+#include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "avfed/fedkit/executive.hpp"
@@ -50,13 +52,14 @@ struct OutputState {
 
 class FederateRunner {
  public:
-  FederateRunner(const Registry& registry, const FederateOptions& opt) : opt_(opt), scenario_(LoadScenario(opt.scenario_file)) {
+  FederateRunner(const Registry& registry, const FederateOptions& opt)
+      : registry_(registry), opt_(opt), scenario_(LoadScenario(opt.scenario_file)) {
     if (opt_.seed) scenario_.seed = *opt_.seed;
     if (opt_.domain) scenario_.domain = *opt_.domain;
     spec_ = scenario_.Find(opt_.name);
     if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
     if (spec_->rate.IsZero()) throw FederateError("federate '" + opt_.name + "' has rate 0 (off) in " + scenario_.file);
-    instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);
+    if (!registry.IsObserver(spec_->kind)) instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);
   }
 
   int Run() {
@@ -84,6 +87,7 @@ class FederateRunner {
       }
       cv_.notify_one();
     };
+    if (!instance_) ObserveTopicsThenConstruct();
     join_w_ = transport_->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
     control_r_ = transport_->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), [this, notify] {
       control_dirty_ = true;
@@ -146,6 +150,39 @@ class FederateRunner {
   }
 
  private:
+  // An observer (recorder) learns the run's topics from the other federates' joins, which are
+  // durable, before it declares its own inputs.
+  void ObserveTopicsThenConstruct() {
+    auto joins = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
+    std::map<std::string, msg::Join> seen;
+    std::set<std::string> expected;
+    for (const auto& f : scenario_.federates)
+      if (!f.rate.IsZero() && !registry_.IsObserver(f.kind) && f.name != opt_.name) expected.insert(f.name);
+    msg::Join j{};
+    const bool all = protocol::WaitUntil(
+        [&] {
+          while (joins->Take(&j))
+            if (j.run_id.view() == opt_.run_id && expected.count(j.federate.str())) seen[j.federate.str()] = j;
+          return seen.size() == expected.size();
+        },
+        scenario_.join_timeout_s);
+    if (!all) {
+      std::string missing;
+      for (const auto& n : expected)
+        if (!seen.count(n)) missing += (missing.empty() ? "'" : ", '") + n + "'";
+      throw FederateError("observer '" + opt_.name + "': federate(s) " + missing + " did not join within " +
+                          std::to_string(scenario_.join_timeout_s) + " s");
+    }
+    std::vector<PublishedTopic> topics;
+    for (const auto& [name, join] : seen)
+      for (int k = 0; k < join.port_count; ++k) {
+        const auto& p = join.ports[k];
+        if (p.direction != msg::PortDirection::PORT_OUTPUT) continue;
+        topics.push_back({p.topic.str(), FindType(p.type_name.view()), p.type_name.str(), p.type_hash, name, join.vendor.str()});
+      }
+    instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry_, topics);
+  }
+
   void SendJoin() {
     msg::Join j{};
     j.header.instant = -1;
@@ -316,7 +353,10 @@ class FederateRunner {
       if (!ForMe(c)) continue;
       switch (c.kind) {
         case msg::ControlKind::CONTROL_GRANT: granted_ = std::max(granted_, c.horizon); break;
-        case msg::ControlKind::CONTROL_STOP: stop_received_ = true; break;
+        case msg::ControlKind::CONTROL_STOP:
+          stop_received_ = true;
+          if (c.message.view().starts_with("run_digest=")) instance_->SetRunDigest(c.message.str().substr(11));
+          break;
         case msg::ControlKind::CONTROL_ABORT:
         case msg::ControlKind::CONTROL_REJECT:
           throw FederateError("the master aborted the run: " + c.message.str());
@@ -470,6 +510,7 @@ class FederateRunner {
     return std::string(host).substr(0, 63);
   }
 
+  const Registry& registry_;
   FederateOptions opt_;
   std::string host_ = HostName();
   Scenario scenario_;

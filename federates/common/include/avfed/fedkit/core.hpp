@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -97,10 +98,49 @@ class Output {
   OutputSlot* slot_;
 };
 
+// A topic some other federate of the run publishes: what an observer core (recorder) can read.
+struct PublishedTopic {
+  std::string topic;
+  const TypeOps* type = nullptr;  // nullptr: a type this binary was not built with
+  std::string type_name;
+  std::uint64_t type_hash = 0;
+  std::string producer;
+  std::string vendor;  // federated runs only
+};
+
+// Type-erased ports, for cores whose topics are known only at run time (recorder, replayer).
+class RawInput {
+ public:
+  explicit RawInput(InputSlot& slot) : slot_(&slot) {}
+  const void* Get() const { return slot_->current; }
+  const TypeOps& type() const { return *slot_->type; }
+  const std::string& topic() const { return slot_->topic; }
+
+ private:
+  InputSlot* slot_;
+};
+
+class RawOutput {
+ public:
+  explicit RawOutput(OutputSlot& slot) : slot_(&slot) {}
+  // `sample` is a plain struct of the port's type.
+  void Write(const void* sample) {
+    if (slot_->written) throw std::logic_error("output '" + slot_->topic + "' written twice in one step");
+    slot_->staged.assign(static_cast<const std::uint8_t*>(sample), static_cast<const std::uint8_t*>(sample) + slot_->type->size);
+    slot_->written = true;
+  }
+  const TypeOps& type() const { return *slot_->type; }
+  const std::string& topic() const { return slot_->topic; }
+
+ private:
+  OutputSlot* slot_;
+};
+
 class Context {
  public:
-  Context(const Scenario& scenario, const FederateSpec& spec, PortSet& ports)
-      : scenario_(scenario), spec_(spec), ports_(ports) {}
+  Context(const Scenario& scenario, const FederateSpec& spec, PortSet& ports, const std::vector<PublishedTopic>* topics = nullptr,
+          const std::string* run_digest = nullptr)
+      : scenario_(scenario), spec_(spec), ports_(ports), topics_(topics), run_digest_(run_digest) {}
   const std::string& name() const { return spec_.name; }
   const Scenario& scenario() const { return scenario_; }
   const Config& config() const { return *spec_.config; }
@@ -118,11 +158,25 @@ class Context {
   Output<T> Out(std::string topic) {
     return Output<T>(ports_.AddOutput(std::move(topic), OpsOf<T>()));
   }
+  RawInput InRaw(std::string topic, const TypeOps& type, Timing timing = Timing::kSameInstant) {
+    return RawInput(ports_.AddInput(std::move(topic), type, timing));
+  }
+  RawOutput OutRaw(std::string topic, const TypeOps& type) { return RawOutput(ports_.AddOutput(std::move(topic), type)); }
+
+  // Observer kinds only: every topic the run's other federates publish (empty for other kinds).
+  const std::vector<PublishedTopic>& Topics() const {
+    static const std::vector<PublishedTopic> none;
+    return topics_ ? *topics_ : none;
+  }
+  // The run digest, known once the run has completed (empty before; read it in Finish()).
+  std::string run_digest() const { return run_digest_ ? *run_digest_ : std::string(); }
 
  private:
   const Scenario& scenario_;
   const FederateSpec& spec_;
   PortSet& ports_;
+  const std::vector<PublishedTopic>* topics_;
+  const std::string* run_digest_;
 };
 
 class Core {
@@ -143,6 +197,14 @@ class Registry {
   void Add(const std::string& kind) {
     Add(kind, [](Context& ctx) { return std::make_unique<C>(ctx); });
   }
+  // An observer is constructed after the run's other federates have declared their ports, and
+  // sees their topics through Context::Topics() (the recorder).
+  template <class C>
+  void AddObserver(const std::string& kind) {
+    Add<C>(kind);
+    observers_.insert(kind);
+  }
+  bool IsObserver(const std::string& kind) const { return observers_.count(kind) > 0; }
   const CoreFactory* Find(const std::string& kind) const {
     auto it = factories_.find(kind);
     return it == factories_.end() ? nullptr : &it->second;
@@ -151,18 +213,22 @@ class Registry {
 
  private:
   std::map<std::string, CoreFactory> factories_;
+  std::set<std::string> observers_;
 };
 
 // Chained digest of everything a federate publishes (XXH3-64 over each sample's XCDR1 bytes).
 std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>& cdr);
-// One hash over all federates' digests in schedule order.
+// One hash over all federates' digests in schedule order. Federates that publish nothing (a
+// recorder) are left out, so observing a run never changes its digest.
 std::uint64_t RunDigest(const std::vector<std::pair<std::string, std::uint64_t>>& federate_digests);
 std::string Hex(std::uint64_t v);
 
 // A core with its ports, its digest and its step counter: what both executives drive.
 class FederateInstance {
  public:
-  FederateInstance(const Scenario& scenario, const FederateSpec& spec, const Registry& registry);
+  FederateInstance(const Scenario& scenario, const FederateSpec& spec, const Registry& registry,
+                   std::vector<PublishedTopic> topics = {});
+  void SetRunDigest(const std::string& digest) { run_digest_ = digest; }
   const std::string& name() const { return spec_.name; }
   const FederateSpec& spec() const { return spec_; }
   PortSet& ports() { return ports_; }
@@ -182,6 +248,8 @@ class FederateInstance {
   const Scenario& scenario_;
   const FederateSpec& spec_;
   PortSet ports_;
+  std::vector<PublishedTopic> topics_;
+  std::string run_digest_;
   std::unique_ptr<Core> core_;
   std::uint64_t digest_ = 0;
   std::uint64_t samples_ = 0;

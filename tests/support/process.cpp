@@ -96,6 +96,15 @@ ProcessResult BackgroundProcess::Wait(double timeout_s) {
   return WaitFor(pid_, timeout_s, start_, log_);
 }
 
+bool BackgroundProcess::WaitForOutput(const std::string& needle, double timeout_s) const {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ReadFile(log_).find(needle) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
 std::string BinDir() {
   if (const char* d = std::getenv("AVFED_BIN_DIR")) return d;
   char buf[4096] = {};

@@ -27,6 +27,8 @@ class BackgroundProcess {
   ~BackgroundProcess();
   int pid() const { return pid_; }
   ProcessResult Wait(double timeout_s);
+  // Polls the output so far until it contains `needle`; true if it did within timeout_s.
+  bool WaitForOutput(const std::string& needle, double timeout_s) const;
 
  private:
   int pid_ = -1;

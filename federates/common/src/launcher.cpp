@@ -179,9 +179,10 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
     mo.realtime_factor = o.realtime;
     mo.verbose = o.verbose;
     mo.interface_address = o.interface_address;
-    const RunSummary s = RunMaster(sc, mo);
-    std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
-    PrintSummary(s, "federated");
+    const RunSummary s = RunMaster(sc, mo, [&](const RunSummary& summary) {
+      std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
+      PrintSummary(summary, "federated");
+    });
     rc = s.ok ? 0 : 1;
     Reap(children, s.ok ? 10.0 : 3.0);
   }

@@ -48,7 +48,11 @@ class Master {
   }
 
   ~Master() {
-    beat_stop_ = true;
+    {
+      std::lock_guard l(beat_mu_);
+      beat_stop_ = true;
+    }
+    beat_cv_.notify_one();
     if (beat_.joinable()) beat_.join();
     join_r_.reset();
     progress_r_.reset();
@@ -117,7 +121,8 @@ class Master {
           beat_w_->Write(&c);
         } catch (...) {
         }
-        std::this_thread::sleep_for(std::chrono::duration<double>(sc_.liveness_timeout_s / 5));
+        std::unique_lock l(beat_mu_);
+        beat_cv_.wait_for(l, std::chrono::duration<double>(sc_.liveness_timeout_s / 5), [&] { return beat_stop_.load(); });
       }
     });
   }
@@ -425,7 +430,7 @@ class Master {
       c.kind = msg::ControlKind::CONTROL_ABORT;
       c.message.assign(why.substr(0, 255));
       control_w_->Write(&c);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let the abort leave
     } catch (...) {
     }
   }
@@ -450,14 +455,19 @@ class Master {
   std::unique_ptr<Reader> join_r_, progress_r_;
   std::unique_ptr<Writer> control_w_, beat_w_;
   std::thread beat_;
+  std::mutex beat_mu_;
+  std::condition_variable beat_cv_;
   std::atomic<bool> beat_stop_{false};
 };
 
 }  // namespace
 
-RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options) {
+RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options,
+                     const std::function<void(const RunSummary&)>& on_summary) {
   Master m(scenario, options);
-  return m.Run();
+  RunSummary s = m.Run();
+  if (on_summary) on_summary(s);
+  return s;
 }
 
 }  // namespace avfed::fedkit

@@ -143,7 +143,8 @@ class FederateRunner {
 
   void ReportFailure(const std::string& what) {
     try {
-      if (progress_w_) SendProgress(msg::ProgressKind::PROGRESS_FAILED, completed_, what);
+      if (!progress_w_ || master_lost_ || aborted_by_master_) return;  // nobody to tell, or it knows
+      SendProgress(msg::ProgressKind::PROGRESS_FAILED, completed_, what);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let the report leave
     } catch (...) {
     }
@@ -306,16 +307,26 @@ class FederateRunner {
     progress_w_->Write(&p);
   }
 
+  // Sends a heartbeat every liveness/5 and watches the master's beats every 25 ms, on its own
+  // thread: a long model step cannot make this federate look dead, nor hide a dead master.
   void HeartbeatLoop() {
-    const auto period = std::chrono::duration<double>(scenario_.liveness_timeout_s / 5);
+    const double period = scenario_.liveness_timeout_s / 5;
+    auto last_sent = Clock::now() - std::chrono::hours(1);
     while (!stop_heartbeat_) {
-      std::this_thread::sleep_for(period);
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
       if (stop_heartbeat_) break;
-      try {
-        SendProgress(msg::ProgressKind::PROGRESS_HEARTBEAT, completed_.load(), "");
-      } catch (...) {
+      if (protocol::Since(last_sent) >= period) {
+        last_sent = Clock::now();
+        try {
+          SendProgress(msg::ProgressKind::PROGRESS_HEARTBEAT, completed_.load(), "");
+        } catch (...) {
+        }
       }
       double age;
+      try {
+        DrainBeats();
+      } catch (...) {
+      }
       {
         std::lock_guard l(mu_);
         age = protocol::Since(last_master_beat_);
@@ -359,11 +370,11 @@ class FederateRunner {
           break;
         case msg::ControlKind::CONTROL_ABORT:
         case msg::ControlKind::CONTROL_REJECT:
+          aborted_by_master_ = true;
           throw FederateError("the master aborted the run: " + c.message.str());
         default: break;
       }
     }
-    if (all) DrainBeats();
     for (auto& i : inputs_) {
       if (!i.dirty->exchange(false) && !all) continue;
       while (i.reader->Take(i.scratch.data())) {
@@ -535,7 +546,7 @@ class FederateRunner {
   std::string waiting_on_;
   std::atomic<bool> running_{false}, closing_{false}, busy_{false}, pending_{false}, finished_{false}, failed_{false};
   std::exception_ptr error_;
-  std::atomic<bool> control_dirty_{true}, sweep_{true};
+  std::atomic<bool> control_dirty_{true}, sweep_{true}, aborted_by_master_{false};
   std::size_t missing_input_ = 0;
   Instant missing_instant_ = 0;
   std::atomic<Instant> waiting_for_{-1};

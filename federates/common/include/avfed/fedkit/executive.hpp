@@ -2,6 +2,7 @@
 // executive (the reference). Both print the same summary.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,8 +40,11 @@ struct MasterOptions {
   std::string interface_address;
 };
 
-// Runs the master of one federated run of `scenario` and returns its summary.
-RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options);
+// Runs the master of one federated run of `scenario` and returns its summary. `on_summary`, if
+// given, sees the summary as soon as the run has ended, before DDS teardown (which can take a
+// while): the moment a failure is reported is the moment it was detected.
+RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options,
+                     const std::function<void(const RunSummary&)>& on_summary = {});
 
 // Runs every active federate of the scenario in this process, sequentially, in schedule order.
 RunSummary RunInProcess(const Scenario& scenario, const Registry& registry);

@@ -2,3 +2,4 @@ add_library(avfed_codec INTERFACE)
 target_include_directories(avfed_codec INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 avfed_idl(NAME avfed_types_core FILES avfed/stamp.idl avfed/clock.idl)
+avfed_idl(NAME avfed_types_helicopter FILES avfed/helicopter.idl avfed/winds.idl DEPENDS avfed_types_core)

@@ -4,3 +4,8 @@ avfed_add_test(NAME random_test SOURCES unit/models/random_test.cpp LIBS avfed_m
 avfed_add_test(NAME idl_codec_test SOURCES unit/idl/codec_test.cpp
   LIBS avfed_types_core avfed_types_core_cyclone avfed_types_core_fastdds LABELS core)
 target_include_directories(idl_codec_test PRIVATE support)
+
+# Helicopter and winds (issue 3): pure models, the STABDER tool and the wire types.
+avfed_add_test(NAME helicopter_wire_test SOURCES unit/helicopter/wire_test.cpp
+  LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds LABELS helicopter)
+target_include_directories(helicopter_wire_test PRIVATE support)

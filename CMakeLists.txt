@@ -40,3 +40,6 @@ add_subdirectory(models)
 add_subdirectory(federates)
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+# The STABDER trim-and-linearize tool (issue 3); its table is committed under models/helicopter/data.
+add_subdirectory(tools/stabder)

@@ -2,3 +2,6 @@
 add_library(avfed_models_common STATIC common/src/random.cpp)
 target_include_directories(avfed_models_common PUBLIC common/include)
 target_link_libraries(avfed_models_common PUBLIC Eigen3::Eigen)
+
+# Helicopter and winds (issue 3).
+add_subdirectory(helicopter)

@@ -1,0 +1,4 @@
+# CH-47B helicopter model (NASA TM X-3491): pure C++ and Eigen, no DDS.
+add_library(avfed_models_helicopter STATIC src/params.cpp src/stabder_table.cpp)
+target_include_directories(avfed_models_helicopter PUBLIC include)
+target_link_libraries(avfed_models_helicopter PUBLIC avfed_models_common Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)

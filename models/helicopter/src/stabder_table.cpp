@@ -1,0 +1,154 @@
+#include "avfed/models/helicopter/stabder_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "avfed/models/helicopter/params.hpp"
+
+namespace avfed::models::helicopter {
+
+std::string ItemName(int item) {
+  if (item < kTrimItemCount) return kTrimItemNames[item];
+  const int k = item - kTrimItemCount;
+  return std::string(kForceNames[k / kDerivativeCols]) + "_" + kVariableNames[k % kDerivativeCols];
+}
+
+std::string ItemUnit(int item) {
+  static const char* trim_units[kTrimItemCount] = {"rad", "rad", "m", "m", "m", "m", "m/s", "m/s", "m/s"};
+  if (item < kTrimItemCount) return trim_units[item];
+  const int k = item - kTrimItemCount;
+  const int row = k / kDerivativeCols, col = k % kDerivativeCols;
+  const std::string num = row < 3 ? "m/s2" : "rad/s2";
+  const std::string den = col < 3 ? "(m/s)" : col < 6 ? "(rad/s)" : "m";
+  return num + " per " + den;
+}
+
+std::array<double, 4> FitCubic(const std::vector<double>& x, const std::vector<double>& y) {
+  Eigen::MatrixXd A(x.size(), 4);
+  Eigen::VectorXd b(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    A(i, 0) = 1;
+    A(i, 1) = x[i];
+    A(i, 2) = x[i] * x[i];
+    A(i, 3) = x[i] * x[i] * x[i];
+    b(i) = y[i];
+  }
+  const Eigen::Vector4d c = A.colPivHouseholderQr().solve(b);
+  return {c(0), c(1), c(2), c(3)};
+}
+
+StabderTable StabderTable::Load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError("cannot open STABDER table " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Parse(ss.str(), path);
+}
+
+namespace {
+std::vector<double> Array(const toml::table& t, const std::string& key, const std::string& file) {
+  const auto* a = t.at_path(key).as_array();
+  if (!a) throw ParameterError(file + ": missing array '" + key + "'");
+  std::vector<double> v;
+  for (const auto& e : *a) {
+    auto d = e.value<double>();
+    if (!d) throw ParameterError(file + ": non-numeric element in '" + key + "'");
+    v.push_back(*d);
+  }
+  return v;
+}
+std::vector<std::vector<double>> Matrix(const toml::table& t, const std::string& key, const std::string& file) {
+  const auto* a = t.at_path(key).as_array();
+  if (!a) throw ParameterError(file + ": missing table item '" + key + "'");
+  std::vector<std::vector<double>> rows;
+  for (const auto& r : *a) {
+    const auto* ra = r.as_array();
+    if (!ra) throw ParameterError(file + ": '" + key + "' must be an array of arrays");
+    std::vector<double> row;
+    for (const auto& e : *ra) {
+      auto d = e.value<double>();
+      if (!d) throw ParameterError(file + ": non-numeric element in '" + key + "'");
+      row.push_back(*d);
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+}  // namespace
+
+StabderTable StabderTable::Parse(const std::string& text, const std::string& name) {
+  toml::table t;
+  try {
+    t = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << name << ": " << e.description() << " at line " << e.source().begin.line;
+    throw ParameterError(os.str());
+  }
+  StabderTable s;
+  s.airspeeds_kt_ = Array(t, "header.airspeeds_kt", name);
+  s.descent_rates_ = Array(t, "header.descent_rates_mps", name);
+  s.parameter_hash_ = t.at_path("header.parameter_hash").value_or(std::string());
+  const std::size_t nv = s.airspeeds_kt_.size(), nd = s.descent_rates_.size();
+  if (nv < 4 || nd < 2) throw ParameterError(name + ": grid too small for a cubic fit");
+  s.raw_.assign(kItemCount * nd * nv, 0);
+  s.fit_.assign(kItemCount * nd * 4, 0);
+  for (int item = 0; item < kItemCount; ++item) {
+    const auto raw = Matrix(t, "raw." + ItemName(item), name);
+    const auto fit = Matrix(t, "fit." + ItemName(item), name);
+    if (raw.size() != nd || fit.size() != nd) throw ParameterError(name + ": item '" + ItemName(item) + "' has the wrong number of descent rows");
+    for (std::size_t d = 0; d < nd; ++d) {
+      if (raw[d].size() != nv || fit[d].size() != 4)
+        throw ParameterError(name + ": item '" + ItemName(item) + "' row " + std::to_string(d) + " has the wrong length");
+      for (std::size_t v = 0; v < nv; ++v) s.raw_[(item * nd + d) * nv + v] = raw[d][v];
+      for (int k = 0; k < 4; ++k) s.fit_[(item * nd + d) * 4 + k] = fit[d][k];
+    }
+  }
+  return s;
+}
+
+double StabderTable::Raw(int item, std::size_t d, std::size_t v) const {
+  return raw_[(item * descent_rates_.size() + d) * airspeeds_kt_.size() + v];
+}
+double StabderTable::Fit(int item, std::size_t d, int k) const { return fit_[(item * descent_rates_.size() + d) * 4 + k]; }
+
+StabderPoint StabderTable::Evaluate(double airspeed_mps, double descent_rate_mps) const {
+  StabderPoint p;
+  const double kt_per_mps = 3600.0 / 1852.0;
+  double v_kt = airspeed_mps * kt_per_mps;
+  double hd = descent_rate_mps;
+  const double vmin = airspeeds_kt_.front(), vmax = airspeeds_kt_.back();
+  const double dmin = descent_rates_.front(), dmax = descent_rates_.back();
+  if (v_kt < vmin || v_kt > vmax || hd < dmin || hd > dmax) p.clamped = true;
+  v_kt = std::clamp(v_kt, vmin, vmax);
+  hd = std::clamp(hd, dmin, dmax);
+  p.airspeed_mps = v_kt / kt_per_mps;
+  p.descent_rate_mps = hd;
+  // Bracketing descent-rate columns.
+  std::size_t j = 0;
+  while (j + 2 < descent_rates_.size() && hd > descent_rates_[j + 1]) ++j;
+  const double f = (hd - descent_rates_[j]) / (descent_rates_[j + 1] - descent_rates_[j]);
+  const double x = v_kt / 100.0;
+  std::array<double, kItemCount> val;
+  for (int item = 0; item < kItemCount; ++item) {
+    std::array<double, 4> c0, c1;
+    for (int k = 0; k < 4; ++k) {
+      c0[k] = Fit(item, j, k);
+      c1[k] = Fit(item, j + 1, k);
+    }
+    const double y0 = EvalCubic(c0, x), y1 = EvalCubic(c1, x);
+    val[item] = y0 + f * (y1 - y0);
+  }
+  p.pitch = val[0];
+  p.roll = val[1];
+  for (int k = 0; k < 4; ++k) p.sticks[k] = val[2 + k];
+  p.air_velocity_body = {val[6], val[7], val[8]};
+  for (int r = 0; r < kDerivativeRows; ++r)
+    for (int c = 0; c < kDerivativeCols; ++c) p.derivatives(r, c) = val[kTrimItemCount + r * kDerivativeCols + c];
+  return p;
+}
+
+}  // namespace avfed::models::helicopter

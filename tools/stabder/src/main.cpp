@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   std::string params = std::string(AVFED_SOURCE_DIR) + "/models/helicopter/data/ch47b.toml";
   std::string table = std::string(AVFED_SOURCE_DIR) + "/models/helicopter/data/stabder_table.toml";
   bool check = false, write = false, summary = false, trim_only = false;
-  double trim_kt = 0, trim_descent = 0;
+  double trim_kt = 0, trim_descent = 0, step_scale = 1;
   app.add_option("--params", params, "parameter file (TOML)");
   app.add_option("--table", table, "table file to write or check");
   app.add_flag("--check", check, "regenerate and exit 0 only if equal to the committed table within tolerance");
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.add_flag("--summary", summary, "print residuals, fit quality and eigenvalues");
   auto* trim_opt = app.add_option("--trim-kt", trim_kt, "trim one point at this airspeed (kt) and print it");
   app.add_option("--trim-descent", trim_descent, "descent rate for --trim-kt (m/s, positive down)");
+  app.add_option("--step-scale", step_scale, "scale of the finite-difference steps for --trim-kt");
   CLI11_PARSE(app, argc, argv);
   trim_only = trim_opt->count() > 0;
   try {
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
                     rr.power_w / 1000, rr.induced_velocity_mps, rr.interference_ratio, rr.coning, rr.flap_cos, rr.flap_sin,
                     rr.advance_ratio, rr.vrs_factor);
       }
-      const auto D = st::Linearize(model, r);
+      const auto D = st::Linearize(model, r, step_scale);
       std::cout << "derivatives (rows X/m Y/m Z/m L/Ixx M/Iyy N/Izz; cols u v w p q r dB dC dS dR):\n" << D << "\n";
       return r.converged ? 0 : 1;
     }

@@ -227,9 +227,11 @@ void TandemModel::Residual(const std::array<RotorInput, 2>& in, const RotorState
     const Vector3d sep = p_.rotors[j].hub_body_m - p_.rotors[o].hub_body_m;
     const double dist = std::hypot(sep.x(), sep.y());
     // Air flows backwards over the vehicle in forward flight: downstream direction = -hub velocity.
-    const double cosd = (-vo.x() * sep.x() / dist) / std::sqrt(horiz2 + 1e-4);
-    const double downstream = cosd > 0 ? cosd * cosd : 0.0;
-    const double drop = dist * vert * std::sqrt(horiz2) / (horiz2 + vert * vert + 1e-9);
+    // Smooth in the hub velocity everywhere (also through hover), so central differences are clean.
+    const double horiz = std::sqrt(horiz2 + 9.0);  // 3 m/s blend: wider than the FD steps
+    const double cosd = (-vo.x() * sep.x() / dist) / horiz;
+    const double downstream = 0.25 * (1 + cosd) * (1 + cosd);
+    const double drop = dist * vert * horiz / (horiz2 + vert * vert + 1e-9);
     const double gap = drop + (p_.rotors[o].hub_body_m.z() - p_.rotors[j].hub_body_m.z());
     const double width = p_.wake_width * p_.radius;
     const double k = (1 - skew) * p_.hover_mutual_factor +
@@ -243,6 +245,7 @@ void TandemModel::Residual(const std::array<RotorInput, 2>& in, const RotorState
     std::array<double, 3> flap;
     RotorPass(rin, xe, F, M, flap);
     const double T = -F.z();
+    const double power = M.z() * p_.omega;  // drag torque (CCW frame: along +z) x rotor speed
     const double ct = T / (rho * disc_area_ * OmR * OmR);
     const double mu2 = (rin.hub_velocity.x() * rin.hub_velocity.x() + rin.hub_velocity.y() * rin.hub_velocity.y()) / (OmR * OmR);
     const double muz = rin.hub_velocity.z() / OmR;
@@ -279,7 +282,7 @@ void TandemModel::Residual(const std::array<RotorInput, 2>& in, const RotorState
       loads->moment_body_nm += Mb;
       auto& rep = loads->rotor[j];
       rep.thrust_n = T;
-      rep.power_w = -sgn * 0.0 + std::abs(M.z()) * p_.omega;  // aerodynamic torque x rotor speed
+      rep.power_w = power;
       rep.induced_velocity_mps = (xj[3] + lam_int) * OmR;
       rep.interference_ratio = k;
       rep.coning = xj[0];

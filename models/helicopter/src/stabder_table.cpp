@@ -40,6 +40,23 @@ std::array<double, 4> FitCubic(const std::vector<double>& x, const std::vector<d
   return {c(0), c(1), c(2), c(3)};
 }
 
+Eigen::Vector3d ZeroSideslipAirVelocity(double V, double hd, double th, double ph, double* crab) {
+  double psi = 0;
+  if (std::abs(V) > 1e-6) {
+    // v_body = 0: a cos(psi) + b sin(psi) = c; take the root nearest zero.
+    const double a = V * std::sin(ph) * std::sin(th), b = -V * std::cos(ph), c = -hd * std::sin(ph) * std::cos(th);
+    const double R = std::hypot(a, b), d = std::atan2(b, a), ac = std::acos(std::clamp(c / R, -1.0, 1.0));
+    const double p1 = std::remainder(d + ac, 2 * M_PI), p2 = std::remainder(d - ac, 2 * M_PI);
+    psi = std::abs(p1) < std::abs(p2) ? p1 : p2;
+  }
+  if (crab) *crab = psi;
+  const double cf = std::cos(ph), sf = std::sin(ph), ct = std::cos(th), st = std::sin(th), cp = std::cos(psi), sp = std::sin(psi);
+  Eigen::Matrix3d Cnb;  // body -> NED, yaw-pitch-roll
+  Cnb << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp, -st,
+      sf * ct, cf * ct;
+  return Cnb.transpose() * Eigen::Vector3d(V, 0, hd);
+}
+
 StabderTable StabderTable::Load(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ParameterError("cannot open STABDER table " + path);

@@ -17,22 +17,7 @@ Vector3d GravityBody(double g, double pitch, double roll) {
 }
 
 Vector3d TrimAirVelocity(const FlightCondition& fc, double th, double ph, double* heading) {
-  const double V = fc.airspeed_mps, hd = fc.descent_rate_mps;
-  double psi = 0;
-  if (std::abs(V) > 1e-6) {
-    // Zero sideslip: a cos(psi) + b sin(psi) = c, take the root nearest zero heading.
-    const double a = V * std::sin(ph) * std::sin(th), b = -V * std::cos(ph), c = -hd * std::sin(ph) * std::cos(th);
-    const double R = std::hypot(a, b), d = std::atan2(b, a), ac = std::acos(std::clamp(c / R, -1.0, 1.0));
-    auto wrap = [](double x) { return std::remainder(x, 2 * M_PI); };
-    const double p1 = wrap(d + ac), p2 = wrap(d - ac);
-    psi = std::abs(p1) < std::abs(p2) ? p1 : p2;
-  }
-  if (heading) *heading = psi;
-  const double cf = std::cos(ph), sf = std::sin(ph), ct = std::cos(th), st = std::sin(th), cp = std::cos(psi), sp = std::sin(psi);
-  Eigen::Matrix3d Cnb;  // body -> NED
-  Cnb << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-      -st, sf * ct, cf * ct;
-  return Cnb.transpose() * Vector3d(V, 0, hd);
+  return mh::ZeroSideslipAirVelocity(fc.airspeed_mps, fc.descent_rate_mps, th, ph, heading);
 }
 
 Eigen::Matrix<double, 6, 1> NormalizedLoads(const TandemModel& m, const Loads& l) {

@@ -27,6 +27,11 @@ std::string ItemUnit(int item);
 std::array<double, 4> FitCubic(const std::vector<double>& x, const std::vector<double>& y);
 inline double EvalCubic(const std::array<double, 4>& c, double x) { return c[0] + x * (c[1] + x * (c[2] + x * c[3])); }
 
+// Body air velocity for horizontal airspeed V (signed), descent rate (down) and attitude, with the
+// heading crabbed so that sideslip is zero (the table's trim convention); crab = that heading
+// relative to the air track. Shared by the tool and the run-time model.
+Eigen::Vector3d ZeroSideslipAirVelocity(double airspeed, double descent_rate, double pitch, double roll, double* crab = nullptr);
+
 using DerivativeMatrix = Eigen::Matrix<double, kDerivativeRows, kDerivativeCols>;
 
 // Trims and derivatives at one operating point.

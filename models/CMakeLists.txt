@@ -5,3 +5,4 @@ target_link_libraries(avfed_models_common PUBLIC Eigen3::Eigen)
 
 # Helicopter and winds (issue 3).
 add_subdirectory(helicopter)
+add_subdirectory(winds)

@@ -9,3 +9,6 @@ target_include_directories(idl_codec_test PRIVATE support)
 avfed_add_test(NAME helicopter_wire_test SOURCES unit/helicopter/wire_test.cpp
   LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds LABELS helicopter)
 target_include_directories(helicopter_wire_test PRIVATE support)
+avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test.cpp unit/helicopter/rotor_test.cpp
+  LIBS avfed_stabder LABELS helicopter)
+target_compile_definitions(helicopter_stabder_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")

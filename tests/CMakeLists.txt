@@ -12,3 +12,6 @@ target_include_directories(helicopter_wire_test PRIVATE support)
 avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test.cpp unit/helicopter/rotor_test.cpp
   LIBS avfed_stabder LABELS helicopter)
 target_compile_definitions(helicopter_stabder_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_test.cpp
+  LIBS avfed_models_helicopter LABELS helicopter)
+target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")

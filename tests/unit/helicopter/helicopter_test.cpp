@@ -261,3 +261,153 @@ TEST(Helicopter, TrimmedFlightHoldsItsStateFor60Seconds) {
     EXPECT_LT(std::abs(s.kin.altitude_down - s0.kin.altitude_down), 10.0) << kt;
   }
 }
+
+TEST(Helicopter, StepIndependenceAtHalfTheFrameInterval) {
+  // A small longitudinal doublet at 60 kt: 32 Hz and 64 Hz runs agree.
+  const auto& m = Model();
+  auto run = [&](int rate) {
+    mh::HelicopterState s = m.Initialize(Start(60 * kKnot), Vector3d::Zero(), 0);
+    const double dt = 1.0 / rate;
+    for (int k = 0; k < rate * 3; ++k) {
+      mh::HelicopterInputs in;
+      in.stick_valid = true;
+      for (int c = 0; c < 4; ++c) in.stick_m[c] = s.op.sticks[c];
+      const double t = k * dt;
+      in.stick_m[0] += t < 0.5 ? 0.00635 : t < 1.0 ? -0.00635 : 0.0;
+      m.Step(in, t, dt, s);
+    }
+    return s.kin;
+  };
+  const auto a = run(32), b = run(64);
+  std::printf("step independence: q %.6f vs %.6f, pitch %.6f vs %.6f\n", a.rates_body.y(), b.rates_body.y(), a.pitch, b.pitch);
+  EXPECT_NEAR(a.pitch, b.pitch, 0.03 * std::abs(b.pitch - 0.0548) + 1e-4);
+  EXPECT_NEAR(a.rates_body.y(), b.rates_body.y(), 0.05 * std::abs(b.rates_body.y()) + 1e-4);
+  EXPECT_NEAR((a.velocity_ned - b.velocity_ned).norm(), 0, 0.01);
+}
+
+TEST(Helicopter, OperatingPointFollowsTheMemoLimitsAndRecomputesOnlyOnChange) {
+  const auto& m = Model();
+  mh::HelicopterState s = m.Initialize(Start(40 * kKnot), Vector3d::Zero(), 0);
+  EXPECT_EQ(s.operating_point_updates, 1);
+  const double dt = 1.0 / 32;
+  mh::HelicopterInputs in;
+  in.commanded_airspeed_mps = 100 * kKnot;  // far above the actual 40 kt
+  in.commanded_descent_rate_mps = -5;       // climb command, far from level
+  m.Step(in, 0, dt, s);                      // not yet due: t < 1 s
+  EXPECT_EQ(s.operating_point_updates, 1);
+  for (int k = 1; k < 32; ++k) m.Step(in, k * dt, dt, s);  // state at t = 1 s
+  EXPECT_EQ(s.operating_point_updates, 1);
+  double va, da;
+  mh::HelicopterModel::ActualAirData(s.kin, Vector3d::Zero(), va, da);
+  m.Step(in, 32 * dt, dt, s);  // due at t = 1 s
+  EXPECT_EQ(s.operating_point_updates, 2);
+  EXPECT_NEAR(s.op.airspeed_mps, va + 9.6 * kKnot, 1e-3);  // actual + 9.6 kt (the memo's 16.2 ft/s)
+  EXPECT_NEAR(s.op.descent_rate_mps, da - 1.5, 1e-9);
+  // A command within the window is taken as is, and an unchanged one is not recomputed.
+  mh::HelicopterState h = m.Initialize(Start(0), Vector3d::Zero(), 0);
+  mh::HelicopterInputs hold;
+  hold.commanded_airspeed_mps = 2.0;
+  hold.commanded_descent_rate_mps = 0.5;
+  for (int k = 0; k < 32 * 5; ++k) m.Step(hold, k * dt, dt, h);
+  EXPECT_DOUBLE_EQ(h.op.airspeed_mps, 2.0);
+  EXPECT_DOUBLE_EQ(h.op.descent_rate_mps, 0.5);
+  EXPECT_EQ(h.operating_point_updates, 2);  // changed once at t = 1 s, then unchanged
+}
+
+TEST(Helicopter, OperatingPointOutsideTheTableIsClampedAndFlagged) {
+  const auto p = Model().Table().Evaluate(200 * kKnot, 15);
+  EXPECT_TRUE(p.clamped);
+  EXPECT_NEAR(p.airspeed_mps, 160 * kKnot, 1e-12);
+  EXPECT_DOUBLE_EQ(p.descent_rate_mps, 10.16);
+  EXPECT_FALSE(Model().Table().Evaluate(50 * kKnot, 1).clamped);
+}
+
+TEST(Helicopter, InitializationFromTheFirstWaypointFollowsMemoEquations26And27) {
+  const auto& m = Model();
+  mh::InitialConditions ic = Start(30.48, 90 * kDeg);
+  ic.along_track_error = -30.48;
+  ic.cross_track_error = 10;
+  ic.altitude_error = 3.04;
+  ic.groundspeed_error = 0.9144;
+  ic.pitch_error = 0.01;
+  ic.bank_error = -0.02;
+  ic.heading_error = 0.03;
+  // Wind from 180 deg (south) at 6.1 m/s: blows north; track east.
+  const double W = 6.1, eta = M_PI;
+  const Vector3d wind(-W * std::cos(eta), -W * std::sin(eta), 0);
+  const auto s = m.Initialize(ic, wind, 0);
+  const double vg = 30.48 + 0.9144, psi0 = 90 * kDeg;
+  const double xa = std::sqrt(vg * vg + W * W + 2 * vg * W * std::cos(eta - psi0));  // eq. 26
+  const double psiH = psi0 + std::asin(W * std::sin(eta - psi0) / xa);            // eq. 27
+  EXPECT_NEAR(s.op.airspeed_mps, xa, 1e-9);
+  double crab = 0;
+  mh::ZeroSideslipAirVelocity(s.op.airspeed_mps, 0, s.op.pitch, s.op.roll, &crab);
+  EXPECT_NEAR(s.kin.yaw, psiH + crab + 0.03, 1e-9);
+  EXPECT_NEAR(s.kin.pitch, s.op.pitch + 0.01, 1e-15);
+  EXPECT_NEAR(s.kin.roll, s.op.roll - 0.02, 1e-15);
+  EXPECT_NEAR(s.kin.velocity_ned.y(), vg, 1e-12);
+  EXPECT_NEAR(s.kin.velocity_ned.x(), 0, 1e-12);
+  const double RH = 6378163.1 + 426.7 - 3.04;
+  EXPECT_NEAR((s.kin.longitude - ic.longitude) * RH * std::cos(ic.latitude), -30.48, 1e-6);  // along track: east
+  EXPECT_NEAR((s.kin.latitude - ic.latitude) * RH, -10, 1e-6);                              // cross track: right of east = south
+  EXPECT_DOUBLE_EQ(s.kin.altitude_down, -426.7 + 3.04);
+  // Equivalent sticks start at the trims, and the first output is self-consistent.
+  const auto o = m.Observe(s, mh::HelicopterInputs{.wind_ned = wind}, 0);
+  for (int c = 0; c < 4; ++c) EXPECT_NEAR(o.perturbation_stick_m[c], 0, 1e-15);
+  EXPECT_NEAR(o.airspeed_body.norm(), xa, 1e-9);
+}
+
+TEST(Helicopter, UncoupledBlocksByDefaultAndCouplingOnRequest) {
+  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  for (bool coupled : {false, true}) {
+    cfg.coupled = coupled;
+    const mh::HelicopterModel m(cfg, Model().Table());
+    const auto s = m.Initialize(Start(60 * kKnot), Vector3d::Zero(), 0);
+    Vector3d f, w;
+    m.Forces(s.kin, s, Vector3d::Zero(), {0, 0, 0.01, 0}, f, w);  // lateral stick only
+    const auto s_ref = s;
+    Vector3d f0, w0;
+    m.Forces(s_ref.kin, s_ref, Vector3d::Zero(), {0, 0, 0, 0}, f0, w0);
+    if (!coupled) {
+      EXPECT_DOUBLE_EQ(f.x(), f0.x());  // no longitudinal force from a lateral input
+      EXPECT_DOUBLE_EQ(f.z(), f0.z());
+      EXPECT_DOUBLE_EQ(w.y(), w0.y());
+    } else {
+      EXPECT_NE(f.z(), f0.z());
+    }
+    EXPECT_GT(w.x(), w0.x());  // right stick rolls right
+  }
+}
+
+TEST(Helicopter, NonFiniteStateStopsTheRunNamingTheState) {
+  const auto& m = Model();
+  auto s = m.Initialize(Start(20), Vector3d::Zero(), 0);
+  s.kin.rates_body.y() = std::nan("");
+  try {
+    m.Step(mh::HelicopterInputs{}, 2.0, 1.0 / 32, s);
+    FAIL() << "no exception";
+  } catch (const mh::NonFiniteStateError& e) {
+    EXPECT_NE(std::string(e.what()).find("'"), std::string::npos);
+    EXPECT_NEAR(e.time_s, 2.0 + 1.0 / 32, 1e-12);
+  }
+}
+
+TEST(Helicopter, MalformedParameterFileNamesTheKey) {
+  const std::string good = "[vehicle]\nixx = { value = 1.0 }\n";
+  const auto f = mh::ParameterFile::Parse(good, "test.toml");
+  EXPECT_DOUBLE_EQ(f.Number("vehicle.ixx"), 1.0);
+  try {
+    mh::HelicopterConfig::FromParameters(f);
+    FAIL();
+  } catch (const mh::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.iyy"), std::string::npos) << e.what();
+  }
+  try {
+    mh::ParameterFile::Parse("[vehicle]\nixx = { value = \"heavy\" }\n", "bad.toml").Number("vehicle.ixx");
+    FAIL();
+  } catch (const mh::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.ixx"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(mh::ParameterFile::Parse("[vehicle\n", "broken.toml"), mh::ParameterError);
+  EXPECT_THROW(mh::StabderTable::Parse("[header]\nairspeeds_kt = [1.0]\n", "t.toml"), mh::ParameterError);
+}

@@ -121,7 +121,8 @@ WindSample WindModel::Step(const WindInputs& in, std::int64_t k, double dt, Wind
   o.direction_from_north_rad = dir;
   o.vertical_speed_mps = vertical;
   // The direction names the tail of the vector (where the wind comes from): the air moves the other way.
-  o.wind_ned = {-speed * std::cos(dir), -speed * std::sin(dir), vertical};
+  // 0 - x (not -x): no wind gives +0.0, bit-identical to model 1.
+  o.wind_ned = {0.0 - speed * std::cos(dir), 0.0 - speed * std::sin(dir), vertical};
   return o;
 }
 

@@ -7,7 +7,8 @@ target_include_directories(idl_codec_test PRIVATE support)
 
 # Helicopter and winds (issue 3): pure models, the STABDER tool and the wire types.
 avfed_add_test(NAME helicopter_wire_test SOURCES unit/helicopter/wire_test.cpp
-  LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds LABELS helicopter)
+  LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds avfed_models_helicopter_msg
+  LABELS helicopter)
 target_include_directories(helicopter_wire_test PRIVATE support)
 avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test.cpp unit/helicopter/rotor_test.cpp
   LIBS avfed_stabder LABELS helicopter)

@@ -3,3 +3,8 @@ add_library(avfed_models_helicopter STATIC src/params.cpp src/stabder_table.cpp 
   src/helicopter.cpp)
 target_include_directories(avfed_models_helicopter PUBLIC include)
 target_link_libraries(avfed_models_helicopter PUBLIC avfed_models_common Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+
+# Model <-> IDL message mapping for the federate wrappers (plain generated structs, no DDS).
+add_library(avfed_models_helicopter_msg STATIC msg/src/messages.cpp)
+target_include_directories(avfed_models_helicopter_msg PUBLIC msg/include)
+target_link_libraries(avfed_models_helicopter_msg PUBLIC avfed_models_helicopter avfed_models_winds avfed_types_helicopter)

@@ -29,7 +29,7 @@ struct HelicopterConfig {
   double ixx = 0, iyy = 0, izz = 0, ixz = 0;  // kg m^2 (memo printout)
   EarthModel earth;
   ActuatorConfig actuators;
-  double airspeed_window_mps = 4.9385;  // 9.6 kt (memo STABDER)
+  double airspeed_window_mps = 9.6 * 1852.0 / 3600.0;  // 9.6 kt (memo STABDER)
   double descent_window_mps = 1.5;      // memo STABDER
   double operating_point_period_s = 1;  // memo STABDER
   bool coupled = false;                 // memo eq. 15: uncoupled blocks by default

@@ -83,7 +83,7 @@ void HelicopterModel::UpdateOperatingPoint(const HelicopterInputs& in, double t,
   };
   const double v_op = pick(va, in.commanded_airspeed_mps, cfg_.airspeed_window_mps);
   const double d_op = pick(da, in.commanded_descent_rate_mps, cfg_.descent_window_mps);
-  const StabderPoint p = table_.Evaluate(v_op, d_op);
+  const StabderPoint p = table_.Evaluate(v_op, d_op, cfg_.table_method);
   if (s.operating_point_updates == 0 || p.airspeed_mps != s.op.airspeed_mps || p.descent_rate_mps != s.op.descent_rate_mps) {
     s.op = Masked(p, cfg_.coupled);
     // Airspeed trims from the operating point and trim attitude (zero-sideslip relation), so a
@@ -127,7 +127,7 @@ HelicopterState HelicopterModel::Initialize(const InitialConditions& ic, const V
   const double xa = std::hypot(air.x(), air.y());
   const double air_track = xa > 1e-6 ? std::atan2(air.y(), air.x()) : track;
   // Trims from the table at that airspeed; then set 3 (attitude errors).
-  s.op = Masked(table_.Evaluate(xa, air.z()), cfg_.coupled);
+  s.op = Masked(table_.Evaluate(xa, air.z(), cfg_.table_method), cfg_.coupled);
   double crab = 0;
   s.op.air_velocity_body = ZeroSideslipAirVelocity(s.op.airspeed_mps, s.op.descent_rate_mps, s.op.pitch, s.op.roll, &crab);
   s.operating_point_updates = 1;

@@ -132,7 +132,7 @@ double StabderTable::Raw(int item, std::size_t d, std::size_t v) const {
 }
 double StabderTable::Fit(int item, std::size_t d, int k) const { return fit_[(item * descent_rates_.size() + d) * 4 + k]; }
 
-StabderPoint StabderTable::Evaluate(double airspeed_mps, double descent_rate_mps) const {
+StabderPoint StabderTable::Evaluate(double airspeed_mps, double descent_rate_mps, TableMethod method) const {
   StabderPoint p;
   const double kt_per_mps = 3600.0 / 1852.0;
   double v_kt = airspeed_mps * kt_per_mps;
@@ -150,13 +150,24 @@ StabderPoint StabderTable::Evaluate(double airspeed_mps, double descent_rate_mps
   const double f = (hd - descent_rates_[j]) / (descent_rates_[j + 1] - descent_rates_[j]);
   const double x = v_kt / 100.0;
   std::array<double, kItemCount> val;
+  // Bracketing airspeeds, for the raw-linear method.
+  std::size_t i = 0;
+  while (i + 2 < airspeeds_kt_.size() && v_kt > airspeeds_kt_[i + 1]) ++i;
+  const double g = (v_kt - airspeeds_kt_[i]) / (airspeeds_kt_[i + 1] - airspeeds_kt_[i]);
   for (int item = 0; item < kItemCount; ++item) {
-    std::array<double, 4> c0, c1;
-    for (int k = 0; k < 4; ++k) {
-      c0[k] = Fit(item, j, k);
-      c1[k] = Fit(item, j + 1, k);
+    double y0, y1;
+    if (method == TableMethod::kCubicFit) {
+      std::array<double, 4> c0, c1;
+      for (int k = 0; k < 4; ++k) {
+        c0[k] = Fit(item, j, k);
+        c1[k] = Fit(item, j + 1, k);
+      }
+      y0 = EvalCubic(c0, x);
+      y1 = EvalCubic(c1, x);
+    } else {
+      y0 = Raw(item, j, i) + g * (Raw(item, j, i + 1) - Raw(item, j, i));
+      y1 = Raw(item, j + 1, i) + g * (Raw(item, j + 1, i + 1) - Raw(item, j + 1, i));
     }
-    const double y0 = EvalCubic(c0, x), y1 = EvalCubic(c1, x);
     val[item] = y0 + f * (y1 - y0);
   }
   p.pitch = val[0];

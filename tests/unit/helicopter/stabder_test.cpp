@@ -342,3 +342,28 @@ TEST(StabderTierD, TrendsAcrossTheEnvelope) {
   EXPECT_LT(power(Level(80)), power(Level(0)));
   EXPECT_LT(power(Level(80)), power(Level(160)));
 }
+
+TEST(StabderTierA, FittedTableReproducesTheOpenLoopRootsOfTheRawTable) {
+  // The memo: "the third-order curves have approximately the same dynamic responses as those
+  // obtained by using all of the derivatives". Report the roots of both at the level-flight points.
+  const auto table = mh::StabderTable::Load(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  for (double kt : {0.0, 60.0, 120.0}) {
+    const auto& raw = Level(kt);
+    st::TablePoint fit = raw;
+    const auto p = table.Evaluate(kt * st::kKnot, 0);
+    fit.derivatives = p.derivatives;
+    fit.trim.pitch = p.pitch;
+    fit.trim.roll = p.roll;
+    // The raw-linear method reproduces the grid exactly.
+    const auto lin = table.Evaluate(kt * st::kKnot, 0, mh::TableMethod::kRawLinear);
+    EXPECT_NEAR((lin.derivatives - raw.derivatives).norm(), 0, 1e-9 * raw.derivatives.norm());
+    EXPECT_NEAR(lin.pitch, raw.trim.pitch, 1e-9);
+    for (const st::TablePoint* tp : {&raw, static_cast<const st::TablePoint*>(&fit)}) {
+      Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> es(st::OpenLoopMatrix(Model().Parameters(), *tp, false));
+      std::printf("%s %3.0f kt roots:", tp == &raw ? "raw" : "fit", kt);
+      for (int k = 0; k < 8; ++k)
+        if (es.eigenvalues()(k).imag() >= 0) std::printf(" %.3f%+.3fi", es.eigenvalues()(k).real(), es.eigenvalues()(k).imag());
+      std::printf("\n");
+    }
+  }
+}

@@ -33,6 +33,7 @@ struct HelicopterConfig {
   double descent_window_mps = 1.5;      // memo STABDER
   double operating_point_period_s = 1;  // memo STABDER
   bool coupled = false;                 // memo eq. 15: uncoupled blocks by default
+  TableMethod table_method = TableMethod::kCubicFit;  // memo: cubic in airspeed
 
   // Reads [vehicle], [actuators], [controls].stick_throw_*, [earth] and [stabder] of the parameter file.
   static HelicopterConfig FromParameters(const ParameterFile& f);

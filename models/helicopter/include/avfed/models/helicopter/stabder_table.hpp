@@ -45,6 +45,11 @@ struct StabderPoint {
   bool clamped = false;
 };
 
+// How the table is evaluated between grid airspeeds: the memo's cubic fit (default), or
+// straight-line interpolation of the raw grid values (exact at the grid points; useful near hover,
+// where one cubic over -40..160 kt smears the transition region).
+enum class TableMethod { kCubicFit, kRawLinear };
+
 class StabderTable {
  public:
   static StabderTable Load(const std::string& path);
@@ -52,7 +57,7 @@ class StabderTable {
 
   // Cubic in airspeed for the two bracketing descent-rate columns, linear in descent rate;
   // operating points outside the grid are clamped to it (flagged).
-  StabderPoint Evaluate(double airspeed_mps, double descent_rate_mps) const;
+  StabderPoint Evaluate(double airspeed_mps, double descent_rate_mps, TableMethod method = TableMethod::kCubicFit) const;
   // The raw grid value (no fit), for validation.
   double Raw(int item, std::size_t descent_index, std::size_t airspeed_index) const;
   double Fit(int item, std::size_t descent_index, int power) const;

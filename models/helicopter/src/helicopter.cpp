@@ -35,6 +35,42 @@ HelicopterConfig HelicopterConfig::FromParameters(const ParameterFile& f) {
   return c;
 }
 
+void HelicopterConfig::ApplyScenario(const ParameterFile& f, const std::string& sec) {
+  if (f.Has(sec + ".rate_hz")) rate_hz = f.Number(sec + ".rate_hz");
+  if (!(rate_hz > 0)) throw ParameterError(f.Name() + ": " + sec + ".rate_hz must be positive");
+  if (f.Has(sec + ".coupled")) coupled = f.Flag(sec + ".coupled");
+  if (f.Has(sec + ".table_method")) {
+    const std::string m = f.Text(sec + ".table_method");
+    if (m == "cubic_fit") table_method = TableMethod::kCubicFit;
+    else if (m == "raw_linear") table_method = TableMethod::kRawLinear;
+    else throw ParameterError(f.Name() + ": " + sec + ".table_method must be \"cubic_fit\" or \"raw_linear\", not \"" + m + "\"");
+  }
+}
+
+InitialConditions InitialConditions::FromParameters(const ParameterFile& f, const std::string& sec) {
+  InitialConditions ic;
+  const double deg = M_PI / 180;
+  auto opt = [&](const char* key, double& v, double scale) {
+    if (f.Has(sec + "." + key)) v = f.Number(sec + "." + key) * scale;
+  };
+  opt("latitude_deg", ic.latitude, deg);
+  opt("longitude_deg", ic.longitude, deg);
+  opt("altitude_down_m", ic.altitude_down, 1);
+  opt("groundspeed_mps", ic.groundspeed, 1);
+  opt("ground_track_deg", ic.ground_track, deg);
+  opt("altitude_rate_up_mps", ic.altitude_rate_up, 1);
+  opt("along_track_error_m", ic.along_track_error, 1);
+  opt("cross_track_error_m", ic.cross_track_error, 1);
+  opt("altitude_error_m", ic.altitude_error, 1);
+  opt("groundspeed_error_mps", ic.groundspeed_error, 1);
+  opt("ground_track_error_deg", ic.ground_track_error, deg);
+  opt("altitude_rate_error_mps", ic.altitude_rate_error, 1);
+  opt("pitch_error_deg", ic.pitch_error, deg);
+  opt("bank_error_deg", ic.bank_error, deg);
+  opt("heading_error_deg", ic.heading_error, deg);
+  return ic;
+}
+
 HelicopterModel::HelicopterModel(HelicopterConfig config, StabderTable table) : cfg_(std::move(config)), table_(std::move(table)) {
   if (!(cfg_.rate_hz > 0)) throw std::invalid_argument("helicopter rate_hz must be positive");
   disc_ = ActuatorDiscretization::Make(cfg_.actuators, 1.0 / cfg_.rate_hz);

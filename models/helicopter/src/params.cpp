@@ -74,6 +74,18 @@ std::vector<double> ParameterFile::Numbers(std::string_view key) const {
   return out;
 }
 
+bool ParameterFile::Flag(std::string_view key) const {
+  const toml::node* v = Entry(impl_->table, key, name_);
+  if (auto b = v->value<bool>()) return *b;
+  throw ParameterError(name_ + ": parameter '" + std::string(key) + "' is not a boolean");
+}
+
+std::string ParameterFile::Text(std::string_view key) const {
+  const toml::node* v = Entry(impl_->table, key, name_);
+  if (auto t = v->value<std::string>()) return *t;
+  throw ParameterError(name_ + ": parameter '" + std::string(key) + "' is not a string");
+}
+
 std::string HashHex(std::uint64_t h) {
   char buf[24];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));

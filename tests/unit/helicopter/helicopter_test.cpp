@@ -411,3 +411,27 @@ TEST(Helicopter, MalformedParameterFileNamesTheKey) {
   EXPECT_THROW(mh::ParameterFile::Parse("[vehicle\n", "broken.toml"), mh::ParameterError);
   EXPECT_THROW(mh::StabderTable::Parse("[header]\nairspeeds_kt = [1.0]\n", "t.toml"), mh::ParameterError);
 }
+
+TEST(Helicopter, ScenarioOptionsAndInitialConditionsLoadFromToml) {
+  const auto f = mh::ParameterFile::Parse(
+      "[helicopter]\nrate_hz = 64.0\ncoupled = true\ntable_method = \"raw_linear\"\n"
+      "[helicopter.initial]\nlatitude_deg = 40.64\nlongitude_deg = -74.067\naltitude_down_m = -426.7\n"
+      "groundspeed_mps = 30.48\nalong_track_error_m = -30.48\naltitude_error_m = 3.04\ngroundspeed_error_mps = 0.9144\n",
+      "scenario.toml");
+  mh::HelicopterConfig c;
+  c.ApplyScenario(f);
+  EXPECT_DOUBLE_EQ(c.rate_hz, 64);
+  EXPECT_TRUE(c.coupled);
+  EXPECT_EQ(c.table_method, mh::TableMethod::kRawLinear);
+  const auto ic = mh::InitialConditions::FromParameters(f);
+  EXPECT_NEAR(ic.latitude, 40.64 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(ic.along_track_error, -30.48);
+  EXPECT_DOUBLE_EQ(ic.heading_error, 0);
+  const auto bad = mh::ParameterFile::Parse("[helicopter]\ntable_method = \"spline\"\n", "s.toml");
+  try {
+    c.ApplyScenario(bad);
+    FAIL();
+  } catch (const mh::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("helicopter.table_method"), std::string::npos);
+  }
+}

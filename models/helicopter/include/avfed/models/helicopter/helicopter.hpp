@@ -37,6 +37,9 @@ struct HelicopterConfig {
 
   // Reads [vehicle], [actuators], [controls].stick_throw_*, [earth] and [stabder] of the parameter file.
   static HelicopterConfig FromParameters(const ParameterFile& f);
+  // Scenario options, all optional: <section>.rate_hz, .coupled (bool), .table_method
+  // ("cubic_fit" | "raw_linear"). Errors name the key.
+  void ApplyScenario(const ParameterFile& scenario, const std::string& section = "helicopter");
 };
 
 // First waypoint, its desired velocity, and the three sets of initial errors (memo "Helicopter
@@ -52,6 +55,13 @@ struct InitialConditions {
   double groundspeed_error = 0, ground_track_error = 0, altitude_rate_error = 0;
   // Set 3, body referenced: pitch, bank, heading.
   double pitch_error = 0, bank_error = 0, heading_error = 0;
+
+  // All optional (default 0), degrees for angles: <section>.latitude_deg, .longitude_deg,
+  // .altitude_down_m, .groundspeed_mps, .ground_track_deg, .altitude_rate_up_mps,
+  // .along_track_error_m, .cross_track_error_m, .altitude_error_m, .groundspeed_error_mps,
+  // .ground_track_error_deg, .altitude_rate_error_mps, .pitch_error_deg, .bank_error_deg,
+  // .heading_error_deg.
+  static InitialConditions FromParameters(const ParameterFile& scenario, const std::string& section = "helicopter.initial");
 };
 
 struct HelicopterInputs {

@@ -28,6 +28,8 @@ class ParameterFile {
   double Number(std::string_view dotted_key) const;
   std::vector<double> Numbers(std::string_view dotted_key) const;
   bool Has(std::string_view dotted_key) const;
+  bool Flag(std::string_view dotted_key) const;         // a TOML boolean
+  std::string Text(std::string_view dotted_key) const;  // a TOML string
   std::uint64_t Hash() const { return hash_; }
   const std::string& Name() const { return name_; }
 

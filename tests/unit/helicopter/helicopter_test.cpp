@@ -133,6 +133,24 @@ TEST(Kinematics, FreeFallTowardsTheCentreOfTheEarth) {
   EXPECT_NEAR(s.velocity_ned.head<2>().norm(), 0, 1e-15);
 }
 
+TEST(Kinematics, BallisticFlightConservesEnergyOnTheSphere) {
+  // With zero specific force the transport term is normal to V: 0.5 V^2 + g h is invariant.
+  mh::EarthModel e;
+  mh::KinematicState s;
+  s.latitude = 60 * kDeg;
+  s.altitude_down = -2000;
+  s.velocity_ned = {30, 40, -10};
+  const auto none = [](const mh::KinematicState&, Vector3d& f, Vector3d& w) {
+    f.setZero();
+    w.setZero();
+  };
+  auto energy = [&](const mh::KinematicState& x) { return 0.5 * x.velocity_ned.squaredNorm() - e.gravity_mps2 * x.altitude_down; };
+  const double e0 = energy(s);
+  for (int k = 0; k < 32 * 15; ++k) s = mh::IntegrateRk4(s, 1.0 / 32, none, e);
+  EXPECT_NEAR(energy(s), e0, 1e-9 * e0);
+  EXPECT_GT(s.velocity_ned.z(), 0);  // falling after 15 s
+}
+
 TEST(Kinematics, GreatCircleAtConstantGroundspeed) {
   mh::EarthModel e;
   const double V = 50, track = 60 * kDeg, L0 = 40.64 * kDeg, l0 = -74.067 * kDeg, Z = -500;
@@ -434,4 +452,28 @@ TEST(Helicopter, ScenarioOptionsAndInitialConditionsLoadFromToml) {
   } catch (const mh::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("helicopter.table_method"), std::string::npos);
   }
+}
+
+TEST(Helicopter, OutputsAreConsistentWithTheStateAndEachOther) {
+  const auto& m = Model();
+  auto s = m.Initialize(Start(40 * kKnot, 45 * kDeg), Vector3d(2, -1, 0), 0);
+  mh::HelicopterInputs in;
+  in.wind_ned = {2, -1, 0};
+  in.stick_valid = true;
+  in.stick_m = s.op.sticks;
+  in.stick_m[2] += 0.005;  // some lateral stick to make the rates non-zero
+  mh::HelicopterOutputs prev = m.Observe(s, in, 0);
+  const double dt = 1.0 / 32;
+  for (int k = 0; k < 16; ++k) {
+    const auto o = m.Step(in, k * dt, dt, s);
+    EXPECT_NEAR((o.body_to_ned * o.body_to_ned.transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-14);
+    EXPECT_NEAR((o.body_to_ned.transpose() * o.kin.velocity_ned - o.velocity_body).norm(), 0, 1e-12);
+    EXPECT_NEAR((o.airspeed_body - o.body_to_ned.transpose() * (o.kin.velocity_ned - in.wind_ned)).norm(), 0, 1e-12);
+    EXPECT_NEAR(std::tan(o.angle_of_attack), o.airspeed_body.z() / o.airspeed_body.x(), 1e-12);
+    // Euler rates integrate to the Euler angles (trapezoid over a frame).
+    EXPECT_NEAR(o.kin.roll - prev.kin.roll, 0.5 * dt * (o.euler_rates.x() + prev.euler_rates.x()), 2e-6);
+    EXPECT_NEAR(o.kin.altitude_down - prev.kin.altitude_down, 0.5 * dt * (o.kin.velocity_ned.z() + prev.kin.velocity_ned.z()), 1e-6);
+    prev = o;
+  }
+  EXPECT_GT(s.kin.rates_body.x(), 0);  // right stick: rolling right
 }

@@ -52,6 +52,14 @@ TEST(Winds, ModelThreeWithZeroSigmaEqualsModelTwoBitForBit) {
   }
 }
 
+TEST(Winds, ModelThreeWithNoDataEqualsModelOne) {
+  mw::WindConfig three;
+  three.model = 3;
+  const mw::WindModel a(mw::WindConfig{}), b(three);
+  mw::WindState sa, sb;
+  for (int k = 0; k < 50; ++k) EXPECT_TRUE(BitEqual(a.Step({-100, 20}, k, 1.0 / 32, sa), b.Step({-100, 20}, k, 1.0 / 32, sb)));
+}
+
 TEST(Winds, ShearIsInterpolatedLinearlyAndHeldOutside) {
   const mw::WindModel m(MemoShear(2));
   mw::WindState s;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "avfed/models/helicopter/params.hpp"
@@ -366,4 +368,26 @@ TEST(StabderTierA, FittedTableReproducesTheOpenLoopRootsOfTheRawTable) {
       std::printf("\n");
     }
   }
+}
+
+TEST(StabderTool, CheckRejectsATamperedTable) {
+  const char* bin = std::getenv("AVFED_BIN_DIR");
+  if (!bin) GTEST_SKIP() << "AVFED_BIN_DIR not set";
+  std::ifstream in(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  // Change one raw value of M_q (first row, first column) by 1 %.
+  const auto key = text.find("\nM_q = [\n  [");
+  ASSERT_NE(key, std::string::npos);
+  const auto start = key + std::string("\nM_q = [\n  [").size();
+  const auto end = text.find(',', start);
+  const double v = std::stod(text.substr(start, end - start));
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v * 1.01);
+  text.replace(start, end - start, buf);
+  const std::string path = ::testing::TempDir() + "tampered_stabder_table.toml";
+  std::ofstream(path) << text;
+  const std::string cmd = std::string(bin) + "/avfed-stabder --check --table " + path + " > /dev/null 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
 }

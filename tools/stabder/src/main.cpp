@@ -51,7 +51,9 @@ int main(int argc, char** argv) {
       std::cout << "derivatives (rows X/m Y/m Z/m L/Ixx M/Iyy N/Izz; cols u v w p q r dB dC dS dR):\n" << D << "\n";
       return r.converged ? 0 : 1;
     }
-    st::Table t = st::BuildTable(model, pf.Numbers("stabder.airspeeds_kt"), pf.Numbers("stabder.descent_rates"));
+    // The h/2 step check (A2) only feeds the diagnostics section, which --check does not compare.
+    const bool step_check = write || summary || !check;
+    st::Table t = st::BuildTable(model, pf.Numbers("stabder.airspeeds_kt"), pf.Numbers("stabder.descent_rates"), step_check);
     t.parameter_file = "models/helicopter/data/ch47b.toml";
     t.parameter_hash = pf.Hash();
     const std::string text = st::WriteTable(t);

@@ -391,3 +391,19 @@ TEST(StabderTool, CheckRejectsATamperedTable) {
   const std::string cmd = std::string(bin) + "/avfed-stabder --check --table " + path + " > /dev/null 2>&1";
   EXPECT_NE(std::system(cmd.c_str()), 0);
 }
+
+TEST(StabderModel, LongitudinalCyclicTrimLevelsTheFuselageAtSpeed) {
+  // LCT tilts both discs forward above 60 kt, so the fuselage needs less nose-down attitude.
+  st::TandemParameters p = Model().Parameters();
+  EXPECT_EQ(p.LongitudinalCyclicTrim(0, 100 * st::kKnot), 0.0);
+  p.lct_tilt[0] = {0, 4 * kDeg};
+  p.lct_tilt[1] = {0, 4 * kDeg};
+  const st::TandemModel with_lct(p);
+  EXPECT_NEAR(p.LongitudinalCyclicTrim(1, 110 * st::kKnot), 2 * kDeg, 1e-12);
+  EXPECT_EQ(p.LongitudinalCyclicTrim(1, 30 * st::kKnot), 0.0);
+  const auto base = st::Trim(Model(), {120 * st::kKnot, 0});
+  const auto lct = st::Trim(with_lct, {120 * st::kKnot, 0});
+  ASSERT_TRUE(lct.converged);
+  std::printf("LCT 2.4 deg at 120 kt: trim pitch %.2f deg -> %.2f deg\n", base.pitch / kDeg, lct.pitch / kDeg);
+  EXPECT_GT(lct.pitch, base.pitch + 1 * kDeg);
+}

@@ -99,8 +99,27 @@ TandemParameters TandemParameters::FromFile(const avfed::models::helicopter::Par
   p.dcp_gearing = f.Number("controls.dcp_gearing");
   p.lateral_gearing = f.Number("controls.lateral_gearing");
   p.directional_gearing = f.Number("controls.directional_gearing");
-  p.longitudinal_cyclic_trim = f.Number("controls.longitudinal_cyclic_trim");
+  for (double kt : f.Numbers("controls.lct_schedule_airspeeds")) p.lct_airspeeds_mps.push_back(kt * 1852.0 / 3600.0);
+  p.lct_tilt[0] = f.Numbers("controls.lct_forward_rotor");
+  p.lct_tilt[1] = f.Numbers("controls.lct_aft_rotor");
+  for (const auto& t : p.lct_tilt)
+    if (t.size() != p.lct_airspeeds_mps.size() || t.empty())
+      throw avfed::models::helicopter::ParameterError(f.Name() + ": controls.lct_* arrays must be non-empty and of equal length");
+  for (std::size_t i = 1; i < p.lct_airspeeds_mps.size(); ++i)
+    if (!(p.lct_airspeeds_mps[i] > p.lct_airspeeds_mps[i - 1]))
+      throw avfed::models::helicopter::ParameterError(f.Name() + ": controls.lct_schedule_airspeeds must increase");
   return p;
+}
+
+double TandemParameters::LongitudinalCyclicTrim(int rotor, double v) const {
+  const auto& x = lct_airspeeds_mps;
+  const auto& y = lct_tilt[rotor];
+  if (x.empty()) return 0;
+  if (v <= x.front()) return y.front();
+  if (v >= x.back()) return y.back();
+  std::size_t i = 0;
+  while (v > x[i + 1]) ++i;
+  return y[i] + (v - x[i]) / (x[i + 1] - x[i]) * (y[i + 1] - y[i]);
 }
 
 struct TandemModel::RotorInput {
@@ -318,7 +337,7 @@ Loads TandemModel::Evaluate(const Vector3d& air_velocity_body, const Vector3d& r
     const double tilt_right = p_.lateral_gearing * st.lateral + (j == 0 ? 1.0 : -1.0) * p_.directional_gearing * st.directional;
     // CCW frame: cosine pitch (max over the tail) flaps the disc left 90 deg later; sine pitch flaps it back.
     in[j].theta_cos = -sgn * tilt_right;
-    in[j].theta_sin = -p_.longitudinal_cyclic_trim;
+    in[j].theta_sin = -p_.LongitudinalCyclicTrim(j, air_velocity_body.x());
   }
   // Inner equilibrium: chord-Newton on the 8 flap/inflow residuals, FD Jacobian refreshed when slow.
   std::array<double, 8> r{}, r2{};

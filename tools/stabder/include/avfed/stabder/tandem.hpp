@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "avfed/models/helicopter/params.hpp"
 
@@ -36,7 +37,12 @@ struct TandemParameters {
   double yaw_munk_volume = 0, fin_area = 0, fin_lift_slope = 0, fin_x = 0, fin_z = 0;
   // Controls (stick metres -> blade radians)
   double collective_pitch_at_mid = 0, collective_gearing = 0, dcp_gearing = 0, lateral_gearing = 0;
-  double directional_gearing = 0, longitudinal_cyclic_trim = 0;
+  double directional_gearing = 0;
+  // Longitudinal cyclic trim: forward disc tilt per rotor, piecewise linear in forward airspeed
+  // (body x air velocity, as a pitot-driven schedule), held constant outside the breakpoints.
+  std::vector<double> lct_airspeeds_mps;
+  std::array<std::vector<double>, 2> lct_tilt;
+  double LongitudinalCyclicTrim(int rotor, double forward_airspeed) const;
 
   static TandemParameters FromFile(const avfed::models::helicopter::ParameterFile& f);
 };

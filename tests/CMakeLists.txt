@@ -14,6 +14,6 @@ avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test
   LIBS avfed_stabder LABELS helicopter)
 target_compile_definitions(helicopter_stabder_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_test.cpp
-  LIBS avfed_models_helicopter LABELS helicopter)
+  LIBS avfed_models_helicopter avfed_models_winds LABELS helicopter)
 target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds LABELS helicopter)

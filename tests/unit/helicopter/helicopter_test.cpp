@@ -477,3 +477,39 @@ TEST(Helicopter, OutputsAreConsistentWithTheStateAndEachOther) {
   }
   EXPECT_GT(s.kin.rates_body.x(), 0);  // right stick: rolling right
 }
+
+#include "avfed/models/winds/winds.hpp"
+
+TEST(Helicopter, MemoExampleRunInitializesNearThePrintoutTrim) {
+  // SYSTEM.md section 4: waypoint 1, initial errors, wind model 2 shear; 20 s with a weak attitude loop.
+  namespace mw = avfed::models::winds;
+  const auto& m = Model();
+  mw::WindConfig wc;
+  wc.model = 2;
+  wc.shear = {{0, 3.05, 180 * kDeg}, {304.8, 6.10, 235 * kDeg}};
+  const mw::WindModel winds(wc);
+  mw::WindState ws;
+  mh::InitialConditions ic = Start(30.48, M_PI / 2);  // waypoint 2 lies due east
+  ic.along_track_error = -30.48;
+  ic.altitude_error = 3.040;
+  ic.groundspeed_error = 0.9144;
+  const double dt = 1.0 / 32;
+  auto w0 = winds.Step({ic.altitude_down + ic.altitude_error, 31.39}, 0, dt, ws);
+  auto s = m.Initialize(ic, w0.wind_ned, 0);
+  std::printf("memo example t = 0: airspeed %.2f ft/s, trim pitch %.3f deg, roll %.3f deg (printout 84.4 ft/s, 3.756, -0.33)\n",
+              s.op.airspeed_mps / 0.3048, s.op.pitch / kDeg, s.op.roll / kDeg);
+  EXPECT_NEAR(s.op.pitch / kDeg, 3.756, 1.5);
+  for (int k = 0; k < 32 * 20; ++k) {
+    const auto w = winds.Step({s.kin.altitude_down, std::hypot(s.kin.velocity_ned.x(), s.kin.velocity_ned.y())}, k + 1, dt, ws);
+    mh::HelicopterInputs in;
+    in.wind_ned = w.wind_ned;
+    in.stick_valid = true;
+    const auto& op = s.op;
+    const auto& r = s.kin.rates_body;
+    in.stick_m = {op.sticks[0] + 0.1 * (s.kin.pitch - op.pitch) + 0.05 * r.y(), op.sticks[1],
+                  op.sticks[2] - 0.1 * (s.kin.roll - op.roll) - 0.05 * r.x(), op.sticks[3] - 0.1 * r.z()};
+    const auto o = m.Step(in, k * dt, dt, s);
+    ASSERT_TRUE(std::isfinite(o.kin.latitude));
+  }
+  EXPECT_NEAR(std::hypot(s.kin.velocity_ned.x(), s.kin.velocity_ned.y()), 31.39, 3.0);
+}

@@ -41,3 +41,6 @@ add_subdirectory(federates)
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(recording)
+
+# The STABDER trim-and-linearize tool (issue 3); its table is committed under models/helicopter/data.
+add_subdirectory(tools/stabder)

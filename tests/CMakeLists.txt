@@ -97,3 +97,7 @@ avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_tes
   LIBS avfed_models_helicopter avfed_models_winds LABELS helicopter)
 target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds LABELS helicopter)
+# The avionics federates (issues 3 and 4) under the federation core.
+avfed_add_test(NAME federation_avionics_test SOURCES federation/avionics_test.cpp LIBS avfed_test_support
+  LABELS "federation;helicopter;sensors" TIMEOUT 900)
+add_dependencies(federation_avionics_test avfed avfed-avionics)

@@ -45,7 +45,7 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::printf("frames: %llu\n", static_cast<unsigned long long>(s.frames));
   std::printf("wall time: %.3f s\n", s.wall_s);
   std::printf("frames per second: %.1f\n", s.wall_s > 0 ? static_cast<double>(s.frames) / s.wall_s : 0.0);
-  if (s.master_peak_rss_kib > 0) {
+  if (s.master_peak_rss_kib > 0 && !s.peak_rss_kib.empty()) {
     long worst = 0;
     std::string who;
     for (std::size_t i = 0; i < s.peak_rss_kib.size() && i < s.digests.size(); ++i)

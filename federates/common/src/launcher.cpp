@@ -154,7 +154,7 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
   signal(SIGTERM, OnSignal);
   for (std::size_t k : order) {
     const FederateSpec& f = *to_start[k];
-    std::filesystem::path prog = f.program;
+    std::filesystem::path prog = f.program.empty() ? registry.ProgramFor(f.kind) : f.program;
     if (prog.is_relative()) prog = bin / prog;
     if (!std::filesystem::exists(prog))
       throw ScenarioError(sc.file + ": federate '" + f.name + "': program " + prog.string() + " not found");

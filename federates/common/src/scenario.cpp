@@ -119,6 +119,20 @@ clock::Rational Config::Exact(const std::string& key, std::optional<clock::Ratio
   Fail(key, "must be a number such as 32, 0.1 or \"1/3\"");
 }
 
+const toml::table& Config::Raw() const {
+  static const toml::table empty;
+  if (!table_) return empty;
+  for (const auto& [k, v] : *table_) used_->insert(std::string(k.str()));
+  return *table_;
+}
+
+std::string Config::Path(const std::string& key, std::optional<std::string> fallback) const {
+  const std::string p = String(key, std::move(fallback));
+  if (p.empty() || p.front() == '/') return p;
+  const auto slash = file_.rfind('/');
+  return slash == std::string::npos ? p : file_.substr(0, slash + 1) + p;
+}
+
 Config Config::Table(const std::string& key) const {
   used_->insert(key);
   const toml::node* n = Find(key);
@@ -215,7 +229,7 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
     spec.name = name;
     if (name.size() > 63) f.Fail("", "federate names are at most 63 characters");
     spec.kind = f.String("kind");
-    spec.program = f.String("program", "avfed-" + spec.kind);
+    spec.program = f.String("program", "");
     spec.rate = f.Exact("rate");
     if (spec.rate.num < 0) f.Fail("rate", "must not be negative (0 turns the federate off)");
     spec.host = f.String("host", "");

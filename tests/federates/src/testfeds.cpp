@@ -198,6 +198,7 @@ class Relay : public Core {
 }  // namespace
 
 void RegisterAll(fedkit::Registry& r) {
+  r.SetProgram("avfed-test-federate");
   r.Add<Oscillator>("oscillator");
   r.Add<Damper>("damper");
   r.Add<Sampler>("sampler");

@@ -40,7 +40,7 @@ TEST(Scenario, ParsesRunNetworkAndFederates) {
   EXPECT_EQ(s.domain, 17);
   ASSERT_EQ(s.federates.size(), 2u);
   EXPECT_EQ(s.federates[0].name, "heli");
-  EXPECT_EQ(s.federates[0].program, "avfed-helicopter");
+  EXPECT_EQ(s.federates[0].program, "");  // the launcher asks the registry which program hosts the kind
   EXPECT_EQ(s.federates[1].rate, (avfed::clock::Rational{1, 10}));  // 0.1 exactly
   EXPECT_DOUBLE_EQ(s.federates[0].config->Number("gain"), 2.5);
   EXPECT_TRUE(s.peers.empty());  // loopback by default

@@ -192,7 +192,16 @@ using CoreFactory = std::function<std::unique_ptr<Core>(Context&)>;
 // Kinds of core this binary can host (the in-process executive hosts every registered kind).
 class Registry {
  public:
-  void Add(const std::string& kind, CoreFactory factory) { factories_[kind] = std::move(factory); }
+  void Add(const std::string& kind, CoreFactory factory) {
+    factories_[kind] = std::move(factory);
+    if (!program_.empty()) programs_[kind] = program_;
+  }
+  // The executable that hosts the kinds added after this call (the launcher's default program).
+  void SetProgram(const std::string& program) { program_ = program; }
+  std::string ProgramFor(const std::string& kind) const {
+    auto it = programs_.find(kind);
+    return it == programs_.end() ? "avfed-" + kind : it->second;
+  }
   template <class C>
   void Add(const std::string& kind) {
     Add(kind, [](Context& ctx) { return std::make_unique<C>(ctx); });
@@ -214,6 +223,8 @@ class Registry {
  private:
   std::map<std::string, CoreFactory> factories_;
   std::set<std::string> observers_;
+  std::map<std::string, std::string> programs_;
+  std::string program_;
 };
 
 // Chained digest of everything a federate publishes (XXH3-64 over each sample's XCDR1 bytes).

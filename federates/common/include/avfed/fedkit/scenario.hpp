@@ -34,6 +34,10 @@ class Config {
   clock::Rational Exact(const std::string& key, std::optional<clock::Rational> fallback = std::nullopt) const;
   bool Has(const std::string& key) const;
   void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else
+  // The whole table, for a model's own loader that checks its keys itself (every key is claimed).
+  const toml::table& Raw() const;
+  // A path relative to the scenario file's directory (absolute paths pass through).
+  std::string Path(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
   Config Table(const std::string& key) const;  // an empty view when absent
   std::vector<Config> Tables(const std::string& key) const;  // array of tables
 
@@ -57,7 +61,7 @@ class Config {
 struct FederateSpec {
   std::string name;
   std::string kind;     // which core (registry key)
-  std::string program;  // executable, default "avfed-<kind>" beside bin/avfed
+  std::string program;  // executable beside bin/avfed; empty: the one that hosts the kind
   clock::Rational rate;
   std::string host;     // informational: where `avfed run --only` expects it
   std::shared_ptr<Config> config;

@@ -1,0 +1,23 @@
+#include "avfed/avionics/register.hpp"
+
+#include "avfed/avionics/plant.hpp"
+#include "avfed/avionics/sensors.hpp"
+
+namespace avfed::avionics {
+
+void RegisterAll(fedkit::Registry& r) {
+  r.SetProgram("avfed-avionics");
+  r.Add<Helicopter>("helicopter");
+  r.Add<Winds>("winds");
+  r.Add<Imu>("imu");
+  r.Add<AirData>("air_data");
+  r.Add<Groundspeed>("groundspeed");
+  r.Add<HeadingReference>("heading_reference");
+  r.Add<AbsoluteAltitude>("absolute_altitude");
+  r.Add<Dme>("dme");
+  r.Add<Mls>("mls");
+  r.Add<RangeDifference>("range_difference");
+  r.Add<Navigator>("navigator");
+}
+
+}  // namespace avfed::avionics

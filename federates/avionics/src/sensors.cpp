@@ -1,0 +1,204 @@
+// IMU, onboard-sensor, navaid and navigation-computer federates (issue 4): each reads the
+// helicopter's truth of this instant and publishes its model's measurement.
+#include "avfed/avionics/sensors.hpp"
+
+#include "avfed/models/imu_toml.hpp"
+#include "avfed/models/navaid_toml.hpp"
+#include "avfed/models/navigator_toml.hpp"
+#include "avfed/models/onboard_sensors_toml.hpp"
+#include "avfed/models/sensor_msgs.hpp"
+
+namespace avfed::avionics {
+
+namespace m = avfed::models;
+using fedkit::Context;
+using fedkit::StepInfo;
+using fedkit::Timing;
+
+namespace {
+
+std::string PathOf(const Context& ctx) { return "federates." + ctx.name() + ".config"; }
+m::RandomContext Rc(const Context& ctx) { return {ctx.seed(), ctx.name()}; }
+
+m::imu::Kind ImuKind(const Context& ctx) {
+  const std::string k = ctx.config().String("module");
+  if (k == "attitude") return m::imu::Kind::kAttitude;
+  if (k == "rate_gyro") return m::imu::Kind::kRateGyro;
+  if (k == "linear_accelerometer") return m::imu::Kind::kLinearAccel;
+  if (k == "angular_accelerometer") return m::imu::Kind::kAngularAccel;
+  ctx.config().Fail("module", "must be attitude, rate_gyro, linear_accelerometer or angular_accelerometer");
+}
+
+const char* DefaultImuTopic(m::imu::Kind k) {
+  switch (k) {
+    case m::imu::Kind::kAttitude: return "imu_attitude";
+    case m::imu::Kind::kRateGyro: return "imu_rate_gyro";
+    case m::imu::Kind::kLinearAccel: return "imu_linear_accelerometer";
+    case m::imu::Kind::kAngularAccel: return "imu_angular_accelerometer";
+  }
+  return "imu";
+}
+
+m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
+  m::imu::ImuTruth t;
+  t.euler_rad = {h.pitch_rad, h.roll_rad, h.yaw_rad};
+  t.body_rate_rad_s = {h.rates_body_radps[0], h.rates_body_radps[1], h.rates_body_radps[2]};
+  t.specific_force_mps2 = {h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]};
+  t.angular_accel_rad_s2 = {h.angular_accel_body_radps2[0], h.angular_accel_body_radps2[1], h.angular_accel_body_radps2[2]};
+  return t;
+}
+
+// Everything but the config keys the wrapper itself reads goes to the model's loader, which
+// rejects unknown keys naming them.
+toml::table ModelTable(const Context& ctx, std::initializer_list<const char*> wrapper_keys) {
+  toml::table t = ctx.config().Raw();
+  for (const char* k : wrapper_keys) t.erase(k);
+  return t;
+}
+
+}  // namespace
+
+Imu::Imu(Context& ctx)
+    : kind_(ImuKind(ctx)),
+      model_(m::imu::LoadImuConfig(ModelTable(ctx, {"module", "topic", "helicopter_topic"}), kind_, PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))) {
+  const std::string topic = ctx.config().String("topic", DefaultImuTopic(kind_));
+  switch (kind_) {
+    case m::imu::Kind::kAttitude: attitude_.emplace(ctx.Out<msg::ImuAttitude>(topic)); break;
+    case m::imu::Kind::kRateGyro: rate_.emplace(ctx.Out<msg::ImuBodyRate>(topic)); break;
+    case m::imu::Kind::kLinearAccel: force_.emplace(ctx.Out<msg::ImuSpecificForce>(topic)); break;
+    case m::imu::Kind::kAngularAccel: angular_.emplace(ctx.Out<msg::ImuAngularAccel>(topic)); break;
+  }
+}
+
+void Imu::Step(const StepInfo& s) {
+  const auto y = model_.Step(m::imu::InputsFor(kind_, TruthOf(truth_.Value())), s.time_s, s.dt_s, state_);
+  const msg::Stamp h{};
+  if (attitude_) attitude_->Write(m::msgs::ToAttitudeMsg(y, h));
+  if (rate_) rate_->Write(m::msgs::ToBodyRateMsg(y, h));
+  if (force_) force_->Write(m::msgs::ToSpecificForceMsg(y, h));
+  if (angular_) angular_->Write(m::msgs::ToAngularAccelMsg(y, h));
+}
+
+AirData::AirData(Context& ctx)
+    : model_(m::sensors::LoadAirDataConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::AirData>(ctx.config().String("topic", "air_data"))) {}
+
+void AirData::Step(const StepInfo& s) {
+  const auto& h = truth_.Value();
+  m::sensors::AirDataInputs in{h.airspeed_body_mps[0], h.airspeed_body_mps[1], h.airspeed_body_mps[2],
+                               h.altitude_down_m,       h.angle_of_attack_rad,   h.sideslip_rad};
+  out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+Groundspeed::Groundspeed(Context& ctx)
+    : model_(m::sensors::LoadGroundspeedConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::GroundVelocity>(ctx.config().String("topic", "groundspeed"))) {}
+
+void Groundspeed::Step(const StepInfo& s) {
+  const auto& h = truth_.Value();
+  m::sensors::GroundspeedInputs in{h.velocity_ned_mps[0], h.velocity_ned_mps[1], h.velocity_ned_mps[2]};
+  out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+HeadingReference::HeadingReference(Context& ctx)
+    : model_(m::sensors::LoadHeadingConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::HeadingReference>(ctx.config().String("topic", "heading_reference"))) {}
+
+void HeadingReference::Step(const StepInfo& s) {
+  const auto& h = truth_.Value();
+  m::sensors::HeadingInputs in{h.velocity_ned_mps[0], h.velocity_ned_mps[1]};
+  out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+AbsoluteAltitude::AbsoluteAltitude(Context& ctx)
+    : terrain_height_m_(ctx.config().Number("terrain_height_m", 0.0)),
+      model_(m::sensors::LoadAbsoluteAltitudeConfig(ModelTable(ctx, {"topic", "helicopter_topic", "terrain_height_m"}),
+                                                    PathOf(ctx)),
+             Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::AbsoluteAltitude>(ctx.config().String("topic", "absolute_altitude"))) {}
+
+void AbsoluteAltitude::Step(const StepInfo& s) {
+  m::sensors::AbsoluteAltitudeInputs in{truth_.Value().altitude_down_m, terrain_height_m_};
+  out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+namespace {
+m::navaid::NavaidInputs NavaidInputsOf(const msg::HelicopterOutput& h) {
+  // The desired position (for the model-2 nominal measurement) is the guidance's nominal
+  // position; until a guidance topic is wired it is the actual position.
+  return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, h.latitude_rad, h.longitude_rad, h.altitude_down_m};
+}
+}  // namespace
+
+Dme::Dme(Context& ctx)
+    : model_(m::navaid::LoadDmeConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::DmeRanges>(ctx.config().String("topic", ctx.name()))) {}
+
+void Dme::Step(const StepInfo& s) {
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+Mls::Mls(Context& ctx)
+    : model_(m::navaid::LoadMlsConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::MlsAngles>(ctx.config().String("topic", ctx.name()))) {}
+
+void Mls::Step(const StepInfo& s) {
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+RangeDifference::RangeDifference(Context& ctx)
+    : model_(m::navaid::LoadRangeDifferenceConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      out_(ctx.Out<msg::RangeDifference>(ctx.config().String("topic", ctx.name()))) {}
+
+void RangeDifference::Step(const StepInfo& s) {
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+Navigator::Navigator(Context& ctx)
+    : model_(m::navigator::LoadNavigatorConfig(
+          ModelTable(ctx, {"topic", "helicopter_topic", "rate_gyro_topic", "accelerometer_topic"}), PathOf(ctx))),
+      state_(model_.InitialState()),
+      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      gyro_(ctx.In<msg::ImuBodyRate>(ctx.config().String("rate_gyro_topic", "imu_rate_gyro"))),
+      accel_(ctx.In<msg::ImuSpecificForce>(ctx.config().String("accelerometer_topic", "imu_linear_accelerometer"))),
+      out_(ctx.Out<msg::NavigatorSolution>(ctx.config().String("topic", "navigator"))) {}
+
+void Navigator::Step(const StepInfo& s) {
+  const auto& h = truth_.Value();
+  m::navigator::NavigatorInputs in;
+  in.lat_rad = h.latitude_rad;
+  in.lon_rad = h.longitude_rad;
+  in.z_m = h.altitude_down_m;
+  in.v_north_mps = h.velocity_ned_mps[0];
+  in.v_east_mps = h.velocity_ned_mps[1];
+  in.v_down_mps = h.velocity_ned_mps[2];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) in.c_b_n(r, c) = h.dcm_body_to_ned[3 * r + c];
+  in.specific_force_b = Eigen::Vector3d(h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]);
+  // The INS is forced by what its instruments get wrong (TM X-3491 navigation computer).
+  if (const auto* g = gyro_.Get())
+    in.gyro_error_b = Eigen::Vector3d(g->p_rad_s - h.rates_body_radps[0], g->q_rad_s - h.rates_body_radps[1],
+                                      g->r_rad_s - h.rates_body_radps[2]);
+  if (const auto* a = accel_.Get())
+    in.accel_error_b = Eigen::Vector3d(a->fx_mps2 - h.specific_force_body_mps2[0], a->fy_mps2 - h.specific_force_body_mps2[1],
+                                       a->fz_mps2 - h.specific_force_body_mps2[2]);
+  out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
+}
+
+}  // namespace avfed::avionics

@@ -51,3 +51,16 @@ TEST(Avionics, BadConfigurationNamesTheKey) {
   const auto table = ErrorOf("a6.toml", {{"ground_track_deg = 90\\.0", "ground_track_deg = 90.0\n[federates.helicopter.config]\ntable_method = \"spline\""}});
   EXPECT_NE(table.find("table_method"), std::string::npos) << table;
 }
+
+TEST(Avionics, ANonFiniteStateStopsTheRunNamingFederateStateAndInstant) {
+  // A NaN wind (TOML allows nan) poisons the helicopter's state at its first step.
+  std::string text = std::regex_replace(ReadFile(Scenario()), std::regex("shear_speeds_mps = \\[3\\.05, 6\\.10\\]"),
+                                        "shear_speeds_mps = [nan, nan]");
+  const std::string s = WriteTemp("nan.toml", text);
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("federate 'helicopter' failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at instant 5: helicopter state 'velocity_north' is not finite"), std::string::npos) << r.output;
+  ExpectNothingLeft(run_id);
+}

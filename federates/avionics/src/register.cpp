@@ -1,6 +1,7 @@
 #include "avfed/avionics/register.hpp"
 
 #include "avfed/avionics/plant.hpp"
+#include "avfed/avionics/printer.hpp"
 #include "avfed/avionics/sensors.hpp"
 
 namespace avfed::avionics {
@@ -18,6 +19,7 @@ void RegisterAll(fedkit::Registry& r) {
   r.Add<Mls>("mls");
   r.Add<RangeDifference>("range_difference");
   r.Add<Navigator>("navigator");
+  r.AddObserver<Printer>("printer");
 }
 
 }  // namespace avfed::avionics

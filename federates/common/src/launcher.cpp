@@ -107,6 +107,9 @@ void Reap(std::vector<Child>& children, double timeout_s) {
 
 int RunCommand(const Registry& registry, const RunOptions& o) {
   Scenario sc = LoadScenario(o.scenario);
+  // Printout units reach printer federates (in this process and its children) by environment:
+  // they change what is printed, never what is computed.
+  if (!o.units.empty()) setenv("AVFED_PRINT_UNITS", o.units.c_str(), 1);
   if (o.seed) sc.seed = *o.seed;
   if (o.domain) sc.domain = *o.domain;
   if (o.executive == "inprocess") {
@@ -221,6 +224,7 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   run->add_option("--max-start-delay", ro.max_start_delay_s, "random delay before each federate start, seconds (testing)");
   run->add_flag("-v,--verbose", ro.verbose, "print joins and the schedule");
   run->add_option("--interface", ro.interface_address, "this host's address for DDS traffic (default: loopback)");
+  run->add_option("--units", ro.units, "printout units: si (default) or us (feet, degrees)")->check(CLI::IsMember({"si", "us"}));
 
   std::string schedule_file;
   auto* sched = app.add_subcommand("schedule", "print the derived schedule of a scenario (in-process declarations)");

@@ -23,6 +23,7 @@ struct RunOptions {
   double max_start_delay_s = 0;
   bool verbose = false;
   std::string interface_address;
+  std::string units;  // printout units for printer federates: si | us
 };
 
 int AvfedMain(const Registry& registry, int argc, char** argv);

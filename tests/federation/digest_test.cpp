@@ -63,3 +63,20 @@ TEST(Determinism, TheSeedChangesTheNoiseReproducibly) {
   EXPECT_NE(RunDigestOf(a.output), Golden());
   EXPECT_EQ(FederatedDigest({"--seed", "7"}), RunDigestOf(a.output));
 }
+
+TEST(Determinism, TwoConcurrentRunsInOneDomainDoNotMix) {
+  // Same scenario, same domain, at the same time: only the run ids (DDS partitions) differ.
+  const std::string domain = std::to_string(NextDomain());
+  const std::string a = NextRunId(), b = NextRunId();
+  BackgroundProcess first({Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--run-id", a, "--domain", domain});
+  BackgroundProcess second({Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--run-id", b, "--domain", domain,
+                            "--dds", "mixed"});
+  const auto ra = first.Wait(120);
+  const auto rb = second.Wait(120);
+  EXPECT_EQ(ra.exit_code, 0) << ra.output;
+  EXPECT_EQ(rb.exit_code, 0) << rb.output;
+  EXPECT_EQ(RunDigestOf(ra.output), Golden());
+  EXPECT_EQ(RunDigestOf(rb.output), Golden());
+  ExpectNothingLeft(a);
+  ExpectNothingLeft(b);
+}

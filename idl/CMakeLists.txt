@@ -8,3 +8,4 @@ avfed_idl(NAME avfed_types_test FILES avfed/testfed.idl DEPENDS avfed_types_core
 avfed_idl(NAME avfed_types_sensors
   FILES avfed/imu.idl avfed/sensors.idl avfed/navaid.idl avfed/navigator.idl
   DEPENDS avfed_types_core)
+avfed_idl(NAME avfed_types_helicopter FILES avfed/helicopter.idl avfed/winds.idl DEPENDS avfed_types_core)

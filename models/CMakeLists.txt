@@ -29,3 +29,6 @@ add_library(avfed_models_sensor_msgs STATIC sensor_msgs/src/sensor_msgs.cpp)
 target_include_directories(avfed_models_sensor_msgs PUBLIC sensor_msgs/include)
 target_link_libraries(avfed_models_sensor_msgs PUBLIC avfed_models_imu avfed_models_sensors avfed_models_navaid
   avfed_models_navigator avfed_types_sensors)
+# Helicopter and winds (issue 3).
+add_subdirectory(helicopter)
+add_subdirectory(winds)

@@ -51,3 +51,15 @@ avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_
   LIBS avfed_models_imu avfed_models_navigator LABELS sensors)
 avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp
   LIBS avfed_models_sensor_msgs LABELS sensors)
+# Helicopter and winds (issue 3): pure models, the STABDER tool and the wire types.
+avfed_add_test(NAME helicopter_wire_test SOURCES unit/helicopter/wire_test.cpp
+  LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds avfed_models_helicopter_msg
+  LABELS helicopter)
+target_include_directories(helicopter_wire_test PRIVATE support)
+avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test.cpp unit/helicopter/rotor_test.cpp
+  LIBS avfed_stabder LABELS helicopter)
+target_compile_definitions(helicopter_stabder_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_test.cpp
+  LIBS avfed_models_helicopter LABELS helicopter)
+target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds LABELS helicopter)

@@ -1,0 +1,413 @@
+// Run-time CH-47B model against closed forms: actuators and second-order sections, kinematics on
+// the spherical Earth (free fall, great circle, constant-rate turn), attitude conventions,
+// trimmed flight, STABDER operating-point logic, initialization (memo eqs. 26-27), bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "avfed/models/helicopter/helicopter.hpp"
+#include "avfed/models/helicopter/params.hpp"
+
+namespace mh = avfed::models::helicopter;
+using Eigen::Vector3d;
+
+namespace {
+constexpr double kDeg = M_PI / 180, kKnot = 1852.0 / 3600.0;
+
+std::string SourceDir() {
+  const char* s = std::getenv("AVFED_SOURCE_DIR");
+  return s ? s : AVFED_TEST_SOURCE_DIR;
+}
+const mh::HelicopterModel& Model() {
+  static const mh::HelicopterModel m = mh::HelicopterModel::Load(SourceDir() + "/models/helicopter/data/ch47b.toml",
+                                                                 SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  return m;
+}
+mh::InitialConditions Start(double speed, double track = 0, double climb = 0) {
+  mh::InitialConditions ic;
+  ic.latitude = 40.64 * kDeg;
+  ic.longitude = -74.067 * kDeg;
+  ic.altitude_down = -426.7;
+  ic.groundspeed = speed;
+  ic.ground_track = track;
+  ic.altitude_rate_up = climb;
+  return ic;
+}
+}  // namespace
+
+TEST(Actuators, SecondOrderSectionsMatchTheirAnalyticStepResponses) {
+  const double dt = 1.0 / 32;
+  for (int section = 0; section < 2; ++section) {
+    mh::ActuatorConfig c;
+    // Isolate one section by making the other one very fast.
+    if (section == 0) c.boost_natural_frequency = 1e5, c.boost_damping = 0.7;
+    else c.flapping_natural_frequency = 1e5, c.flapping_damping = 0.7;
+    const auto d = mh::ActuatorDiscretization::Make(c, dt);
+    mh::ActuatorChannelState s;
+    const double step = 0.001;  // small enough that the rate limit does not act within a frame
+    for (int k = 1; k <= 64; ++k) {
+      const double y = mh::StepChannel(c, d, 1, step, s);
+      const double truth = section == 0 ? mh::SecondOrderStep(0.6, 24, k * dt) : mh::SecondOrderStep(0.55, 50, k * dt);
+      EXPECT_NEAR(y / step, truth, 2e-3) << "section " << section << " frame " << k;
+    }
+  }
+}
+
+TEST(Actuators, CascadeIsExactAgainstFineIntegration) {
+  mh::ActuatorConfig c;
+  const double dt = 1.0 / 32;
+  const auto d = mh::ActuatorDiscretization::Make(c, dt);
+  mh::ActuatorChannelState s;
+  double x[4] = {0, 0, 0, 0};
+  const double u = 0.002;
+  for (int k = 1; k <= 32; ++k) {
+    mh::StepChannel(c, d, 0, u, s);
+    const int n = 2000;
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i) {  // RK4 of the 4-state cascade
+      auto f = [&](const double* y, double* dy) {
+        dy[0] = y[1];
+        dy[1] = 2500 * (u - y[0]) - 2 * 0.55 * 50 * y[1];
+        dy[2] = y[3];
+        dy[3] = 576 * (y[0] - y[2]) - 2 * 0.6 * 24 * y[3];
+      };
+      double k1[4], k2[4], k3[4], k4[4], t[4];
+      f(x, k1);
+      for (int j = 0; j < 4; ++j) t[j] = x[j] + h / 2 * k1[j];
+      f(t, k2);
+      for (int j = 0; j < 4; ++j) t[j] = x[j] + h / 2 * k2[j];
+      f(t, k3);
+      for (int j = 0; j < 4; ++j) t[j] = x[j] + h * k3[j];
+      f(t, k4);
+      for (int j = 0; j < 4; ++j) x[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    }
+    EXPECT_NEAR(s.boost, x[0], 1e-12);
+    EXPECT_NEAR(s.flap, x[2], 1e-12);
+  }
+}
+
+TEST(Actuators, PositionAndRateLimitsAreEnforced) {
+  mh::ActuatorConfig c;
+  c.gain = {0.4, 0.4, 0.4, 0.4};
+  const double dt = 1.0 / 32;
+  const auto d = mh::ActuatorDiscretization::Make(c, dt);
+  mh::ActuatorChannelState s;
+  double prev = 0;
+  for (int k = 0; k < 200; ++k) {
+    mh::StepChannel(c, d, 2, 1.0, s);  // 1 m of stick: far beyond the travel
+    EXPECT_LE(s.actuator_m - prev, 0.0762 * dt + 1e-15);
+    EXPECT_LE(s.actuator_m, 0.0508);
+    prev = s.actuator_m;
+  }
+  EXPECT_DOUBLE_EQ(s.actuator_m, 0.0508);
+  EXPECT_NEAR(s.flap / c.gain[2], 0.0508 / 0.4, 1e-9);  // equivalent stick = 1/gain x actuator
+  // 0.0508 m at 0.0762 m/s takes 2/3 s: 21.33 frames.
+  mh::ActuatorChannelState r;
+  int frames = 0;
+  while (r.actuator_m < 0.0508 && frames < 100) {
+    mh::StepChannel(c, d, 2, 1.0, r);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 22);
+}
+
+TEST(Kinematics, FreeFallTowardsTheCentreOfTheEarth) {
+  mh::EarthModel e;
+  mh::KinematicState s;
+  s.latitude = 40 * kDeg;
+  s.longitude = -74 * kDeg;
+  s.altitude_down = -1000;
+  const auto none = [](const mh::KinematicState&, Vector3d& f, Vector3d& w) {
+    f.setZero();
+    w.setZero();
+  };
+  const double dt = 1.0 / 32;
+  for (int k = 0; k < 320; ++k) s = mh::IntegrateRk4(s, dt, none, e);
+  const double t = 10;
+  EXPECT_NEAR(s.altitude_down, -1000 + 0.5 * e.gravity_mps2 * t * t, 1e-9);
+  EXPECT_NEAR(s.velocity_ned.z(), e.gravity_mps2 * t, 1e-10);
+  EXPECT_DOUBLE_EQ(s.latitude, 40 * kDeg);
+  EXPECT_DOUBLE_EQ(s.longitude, -74 * kDeg);
+  EXPECT_NEAR(s.velocity_ned.head<2>().norm(), 0, 1e-15);
+}
+
+TEST(Kinematics, GreatCircleAtConstantGroundspeed) {
+  mh::EarthModel e;
+  const double V = 50, track = 60 * kDeg, L0 = 40.64 * kDeg, l0 = -74.067 * kDeg, Z = -500;
+  mh::KinematicState s;
+  s.latitude = L0;
+  s.longitude = l0;
+  s.altitude_down = Z;
+  s.yaw = track;
+  s.velocity_ned = {V * std::cos(track), V * std::sin(track), 0};
+  const double RH = e.radius_m - Z;
+  // Body level along the path: it turns with the great-circle plane at V / RH (pitch-down rate),
+  // and the specific force carries the weight less the centripetal term.
+  s.rates_body = {0, -V / RH, 0};
+  const auto forces = [&](const mh::KinematicState&, Vector3d& f, Vector3d& w) {
+    f = {0, 0, -(e.gravity_mps2 - V * V / RH)};
+    w.setZero();
+  };
+  const double dt = 1.0 / 32, T = 600;
+  for (int k = 0; k < static_cast<int>(T * 32); ++k) s = mh::IntegrateRk4(s, dt, forces, e);
+  const double delta = V * T / RH;
+  const double L = std::asin(std::sin(L0) * std::cos(delta) + std::cos(L0) * std::sin(delta) * std::cos(track));
+  const double l = l0 + std::atan2(std::sin(track) * std::sin(delta) * std::cos(L0), std::cos(delta) - std::sin(L0) * std::sin(L));
+  EXPECT_NEAR((s.latitude - L) * RH, 0, 0.01);
+  EXPECT_NEAR((s.longitude - l) * RH * std::cos(L), 0, 0.01);
+  EXPECT_NEAR(s.altitude_down, Z, 1e-4);
+  EXPECT_NEAR(s.velocity_ned.norm(), V, 1e-6);
+  EXPECT_NEAR(s.pitch, 0, 1e-9);
+  EXPECT_NEAR(s.roll, 0, 1e-9);
+}
+
+TEST(Kinematics, ConstantRateCoordinatedTurn) {
+  for (double radius : {6378163.1, 1e11}) {  // the memo's Earth, and a nearly flat one
+    mh::EarthModel e;
+    e.radius_m = radius;
+    const double V = 50, omega = 0.1, bank = std::atan(V * omega / e.gravity_mps2);
+    mh::KinematicState s;
+    s.latitude = 40 * kDeg;
+    s.altitude_down = -300;
+    s.roll = bank;
+    s.velocity_ned = {V, 0, 0};
+    s.rates_body = {0, omega * std::sin(bank), omega * std::cos(bank)};
+    const auto forces = [&](const mh::KinematicState&, Vector3d& f, Vector3d& w) {
+      f = {0, 0, -e.gravity_mps2 / std::cos(bank)};
+      w.setZero();
+    };
+    const double dt = 1.0 / 32;
+    for (int k = 0; k < 32 * 60; ++k) s = mh::IntegrateRk4(s, dt, forces, e);
+    const double t = 60, RH = e.radius_m + 300;
+    const double north = (s.latitude - 40 * kDeg) * RH, east = s.longitude * RH * std::cos(40 * kDeg);
+    // On the memo's Earth the local-level frame turns at V / R under a constant inertial rate, which
+    // tilts the turn by ~5e-4 rad over the minute: metres, not a closed form; flat: millimetres.
+    const double tol = radius > 1e8 ? 1e-3 : 2.0;
+    EXPECT_NEAR(north, V / omega * std::sin(omega * t), tol) << radius;
+    EXPECT_NEAR(east, V / omega * (1 - std::cos(omega * t)), tol) << radius;
+    EXPECT_NEAR(std::remainder(s.yaw - omega * t, 2 * M_PI), 0, radius > 1e8 ? 1e-6 : 1e-3);
+    EXPECT_NEAR(s.altitude_down, -300, radius > 1e8 ? 1e-3 : 0.5);
+  }
+}
+
+TEST(Kinematics, EulerAnglesAndDirectionCosinesFollowTheConventions) {
+  const Eigen::Matrix3d C = mh::BodyToNed(0.3, -0.2, 2.0);
+  EXPECT_NEAR((C * C.transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-15);
+  EXPECT_NEAR(C.determinant(), 1, 1e-15);
+  EXPECT_LT((mh::BodyToNed(0, 0.1, 0) * Vector3d::UnitX()).z(), 0);   // nose up: nose above the horizon
+  EXPECT_GT((mh::BodyToNed(0.1, 0, 0) * Vector3d::UnitY()).z(), 0);   // right roll: right side down
+  EXPECT_NEAR((mh::BodyToNed(0, 0, M_PI / 2) * Vector3d::UnitX()).y(), 1, 1e-15);  // yaw 90: nose east
+  // A pure body roll rate rolls right and changes nothing else (no transport at rest).
+  mh::KinematicState s;
+  s.rates_body = {0.1, 0, 0};
+  const auto d = mh::KinematicRates(s, Vector3d(0, 0, -9.80665), Vector3d::Zero(), mh::EarthModel{});
+  EXPECT_DOUBLE_EQ(d.roll, 0.1);
+  EXPECT_DOUBLE_EQ(d.pitch, 0);
+  EXPECT_DOUBLE_EQ(d.yaw, 0);
+  EXPECT_NEAR(d.velocity_ned.norm(), 0, 1e-15);
+}
+
+TEST(Helicopter, TrimmedFlightHoldsItsStateFor60Seconds) {
+  // Hover, open loop, on the memo's Earth: the initialization is an exact equilibrium.
+  const auto& m = Model();
+  const double dt = 1.0 / 32;
+  {
+    mh::HelicopterState s = m.Initialize(Start(0, 30 * kDeg), Vector3d::Zero(), 0);
+    const auto s0 = s;
+    mh::HelicopterInputs in;  // sticks not valid: the actuators hold trim
+    for (int k = 0; k < 32 * 60; ++k) m.Step(in, k * dt, dt, s);
+    EXPECT_LT((s.kin.velocity_ned - s0.kin.velocity_ned).norm(), 1e-8);
+    EXPECT_LT(std::abs(s.kin.pitch - s0.kin.pitch), 1e-9);
+    EXPECT_LT(std::abs(s.kin.altitude_down - s0.kin.altitude_down), 1e-6);
+  }
+  // Forward flight: the bare CH-47B airframe is open-loop unstable (pitch divergence +0.35 1/s at
+  // 60 kt, +0.83 1/s at 120 kt), so rounding alone grows by e^21..e^50 in 60 s. Open loop we check
+  // the equilibrium itself (flat Earth, 5 s); over 60 s on the memo's Earth a weak attitude and
+  // rate loop (as the memo's control computer provides) must hold the state.
+  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  cfg.earth.radius_m = 1e12;
+  const mh::HelicopterModel flat(cfg, m.Table());
+  for (double kt : {60.0, 120.0}) {
+    mh::HelicopterState s = flat.Initialize(Start(kt * kKnot, 30 * kDeg), Vector3d::Zero(), 0);
+    const auto s0 = s;
+    mh::HelicopterInputs in;
+    for (int k = 0; k < 32 * 5; ++k) flat.Step(in, k * dt, dt, s);
+    EXPECT_LT((s.kin.velocity_ned - s0.kin.velocity_ned).norm(), 1e-6) << kt;
+    EXPECT_LT(std::abs(s.kin.pitch - s0.kin.pitch), 1e-7) << kt;
+  }
+  for (double kt : {60.0, 120.0}) {
+    mh::HelicopterState s = m.Initialize(Start(kt * kKnot, 30 * kDeg), Vector3d::Zero(), 0);
+    const auto s0 = s;
+    double worst_v = 0, worst_att = 0;
+    for (int k = 0; k < 32 * 60; ++k) {
+      mh::HelicopterInputs in;
+      in.stick_valid = true;
+      const auto& op = s.op;
+      const auto& w = s.kin.rates_body;
+      in.stick_m = {op.sticks[0] + 0.1 * (s.kin.pitch - op.pitch) + 0.05 * w.y(), op.sticks[1],
+                    op.sticks[2] - 0.1 * (s.kin.roll - op.roll) - 0.05 * w.x(), op.sticks[3] - 0.1 * w.z()};
+      in.commanded_airspeed_mps = kt * kKnot;
+      in.commanded_descent_rate_mps = 0;
+      m.Step(in, k * dt, dt, s);
+      worst_v = std::max(worst_v, (s.kin.velocity_ned - s0.kin.velocity_ned).norm());
+      worst_att = std::max({worst_att, std::abs(s.kin.pitch - s0.kin.pitch), std::abs(s.kin.roll - s0.kin.roll)});
+    }
+    std::printf("hold %3.0f kt 60 s with attitude loop: max |dV| %.3g m/s, attitude %.3g rad, altitude %.3g m, op updates %lld\n",
+                kt, worst_v, worst_att, s.kin.altitude_down - s0.kin.altitude_down, static_cast<long long>(s.operating_point_updates));
+    EXPECT_LT(worst_v, 0.5) << kt;
+    EXPECT_LT(worst_att, 0.01) << kt;
+    EXPECT_LT(std::abs(s.kin.altitude_down - s0.kin.altitude_down), 10.0) << kt;
+  }
+}
+
+TEST(Helicopter, StepIndependenceAtHalfTheFrameInterval) {
+  // A small longitudinal doublet at 60 kt: 32 Hz and 64 Hz runs agree.
+  const auto& m = Model();
+  auto run = [&](int rate) {
+    mh::HelicopterState s = m.Initialize(Start(60 * kKnot), Vector3d::Zero(), 0);
+    const double dt = 1.0 / rate;
+    for (int k = 0; k < rate * 3; ++k) {
+      mh::HelicopterInputs in;
+      in.stick_valid = true;
+      for (int c = 0; c < 4; ++c) in.stick_m[c] = s.op.sticks[c];
+      const double t = k * dt;
+      in.stick_m[0] += t < 0.5 ? 0.00635 : t < 1.0 ? -0.00635 : 0.0;
+      m.Step(in, t, dt, s);
+    }
+    return s.kin;
+  };
+  const auto a = run(32), b = run(64);
+  std::printf("step independence: q %.6f vs %.6f, pitch %.6f vs %.6f\n", a.rates_body.y(), b.rates_body.y(), a.pitch, b.pitch);
+  EXPECT_NEAR(a.pitch, b.pitch, 0.03 * std::abs(b.pitch - 0.0548) + 1e-4);
+  EXPECT_NEAR(a.rates_body.y(), b.rates_body.y(), 0.05 * std::abs(b.rates_body.y()) + 1e-4);
+  EXPECT_NEAR((a.velocity_ned - b.velocity_ned).norm(), 0, 0.01);
+}
+
+TEST(Helicopter, OperatingPointFollowsTheMemoLimitsAndRecomputesOnlyOnChange) {
+  const auto& m = Model();
+  mh::HelicopterState s = m.Initialize(Start(40 * kKnot), Vector3d::Zero(), 0);
+  EXPECT_EQ(s.operating_point_updates, 1);
+  const double dt = 1.0 / 32;
+  mh::HelicopterInputs in;
+  in.commanded_airspeed_mps = 100 * kKnot;  // far above the actual 40 kt
+  in.commanded_descent_rate_mps = -5;       // climb command, far from level
+  m.Step(in, 0, dt, s);                      // not yet due: t < 1 s
+  EXPECT_EQ(s.operating_point_updates, 1);
+  for (int k = 1; k < 32; ++k) m.Step(in, k * dt, dt, s);  // state at t = 1 s
+  EXPECT_EQ(s.operating_point_updates, 1);
+  double va, da;
+  mh::HelicopterModel::ActualAirData(s.kin, Vector3d::Zero(), va, da);
+  m.Step(in, 32 * dt, dt, s);  // due at t = 1 s
+  EXPECT_EQ(s.operating_point_updates, 2);
+  EXPECT_NEAR(s.op.airspeed_mps, va + 9.6 * kKnot, 1e-3);  // actual + 9.6 kt (the memo's 16.2 ft/s)
+  EXPECT_NEAR(s.op.descent_rate_mps, da - 1.5, 1e-9);
+  // A command within the window is taken as is, and an unchanged one is not recomputed.
+  mh::HelicopterState h = m.Initialize(Start(0), Vector3d::Zero(), 0);
+  mh::HelicopterInputs hold;
+  hold.commanded_airspeed_mps = 2.0;
+  hold.commanded_descent_rate_mps = 0.5;
+  for (int k = 0; k < 32 * 5; ++k) m.Step(hold, k * dt, dt, h);
+  EXPECT_DOUBLE_EQ(h.op.airspeed_mps, 2.0);
+  EXPECT_DOUBLE_EQ(h.op.descent_rate_mps, 0.5);
+  EXPECT_EQ(h.operating_point_updates, 2);  // changed once at t = 1 s, then unchanged
+}
+
+TEST(Helicopter, OperatingPointOutsideTheTableIsClampedAndFlagged) {
+  const auto p = Model().Table().Evaluate(200 * kKnot, 15);
+  EXPECT_TRUE(p.clamped);
+  EXPECT_NEAR(p.airspeed_mps, 160 * kKnot, 1e-12);
+  EXPECT_DOUBLE_EQ(p.descent_rate_mps, 10.16);
+  EXPECT_FALSE(Model().Table().Evaluate(50 * kKnot, 1).clamped);
+}
+
+TEST(Helicopter, InitializationFromTheFirstWaypointFollowsMemoEquations26And27) {
+  const auto& m = Model();
+  mh::InitialConditions ic = Start(30.48, 90 * kDeg);
+  ic.along_track_error = -30.48;
+  ic.cross_track_error = 10;
+  ic.altitude_error = 3.04;
+  ic.groundspeed_error = 0.9144;
+  ic.pitch_error = 0.01;
+  ic.bank_error = -0.02;
+  ic.heading_error = 0.03;
+  // Wind from 180 deg (south) at 6.1 m/s: blows north; track east.
+  const double W = 6.1, eta = M_PI;
+  const Vector3d wind(-W * std::cos(eta), -W * std::sin(eta), 0);
+  const auto s = m.Initialize(ic, wind, 0);
+  const double vg = 30.48 + 0.9144, psi0 = 90 * kDeg;
+  const double xa = std::sqrt(vg * vg + W * W + 2 * vg * W * std::cos(eta - psi0));  // eq. 26
+  const double psiH = psi0 + std::asin(W * std::sin(eta - psi0) / xa);            // eq. 27
+  EXPECT_NEAR(s.op.airspeed_mps, xa, 1e-9);
+  double crab = 0;
+  mh::ZeroSideslipAirVelocity(s.op.airspeed_mps, 0, s.op.pitch, s.op.roll, &crab);
+  EXPECT_NEAR(s.kin.yaw, psiH + crab + 0.03, 1e-9);
+  EXPECT_NEAR(s.kin.pitch, s.op.pitch + 0.01, 1e-15);
+  EXPECT_NEAR(s.kin.roll, s.op.roll - 0.02, 1e-15);
+  EXPECT_NEAR(s.kin.velocity_ned.y(), vg, 1e-12);
+  EXPECT_NEAR(s.kin.velocity_ned.x(), 0, 1e-12);
+  const double RH = 6378163.1 + 426.7 - 3.04;
+  EXPECT_NEAR((s.kin.longitude - ic.longitude) * RH * std::cos(ic.latitude), -30.48, 1e-6);  // along track: east
+  EXPECT_NEAR((s.kin.latitude - ic.latitude) * RH, -10, 1e-6);                              // cross track: right of east = south
+  EXPECT_DOUBLE_EQ(s.kin.altitude_down, -426.7 + 3.04);
+  // Equivalent sticks start at the trims, and the first output is self-consistent.
+  const auto o = m.Observe(s, mh::HelicopterInputs{.wind_ned = wind}, 0);
+  for (int c = 0; c < 4; ++c) EXPECT_NEAR(o.perturbation_stick_m[c], 0, 1e-15);
+  EXPECT_NEAR(o.airspeed_body.norm(), xa, 1e-9);
+}
+
+TEST(Helicopter, UncoupledBlocksByDefaultAndCouplingOnRequest) {
+  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  for (bool coupled : {false, true}) {
+    cfg.coupled = coupled;
+    const mh::HelicopterModel m(cfg, Model().Table());
+    const auto s = m.Initialize(Start(60 * kKnot), Vector3d::Zero(), 0);
+    Vector3d f, w;
+    m.Forces(s.kin, s, Vector3d::Zero(), {0, 0, 0.01, 0}, f, w);  // lateral stick only
+    const auto s_ref = s;
+    Vector3d f0, w0;
+    m.Forces(s_ref.kin, s_ref, Vector3d::Zero(), {0, 0, 0, 0}, f0, w0);
+    if (!coupled) {
+      EXPECT_DOUBLE_EQ(f.x(), f0.x());  // no longitudinal force from a lateral input
+      EXPECT_DOUBLE_EQ(f.z(), f0.z());
+      EXPECT_DOUBLE_EQ(w.y(), w0.y());
+    } else {
+      EXPECT_NE(f.z(), f0.z());
+    }
+    EXPECT_GT(w.x(), w0.x());  // right stick rolls right
+  }
+}
+
+TEST(Helicopter, NonFiniteStateStopsTheRunNamingTheState) {
+  const auto& m = Model();
+  auto s = m.Initialize(Start(20), Vector3d::Zero(), 0);
+  s.kin.rates_body.y() = std::nan("");
+  try {
+    m.Step(mh::HelicopterInputs{}, 2.0, 1.0 / 32, s);
+    FAIL() << "no exception";
+  } catch (const mh::NonFiniteStateError& e) {
+    EXPECT_NE(std::string(e.what()).find("'"), std::string::npos);
+    EXPECT_NEAR(e.time_s, 2.0 + 1.0 / 32, 1e-12);
+  }
+}
+
+TEST(Helicopter, MalformedParameterFileNamesTheKey) {
+  const std::string good = "[vehicle]\nixx = { value = 1.0 }\n";
+  const auto f = mh::ParameterFile::Parse(good, "test.toml");
+  EXPECT_DOUBLE_EQ(f.Number("vehicle.ixx"), 1.0);
+  try {
+    mh::HelicopterConfig::FromParameters(f);
+    FAIL();
+  } catch (const mh::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.iyy"), std::string::npos) << e.what();
+  }
+  try {
+    mh::ParameterFile::Parse("[vehicle]\nixx = { value = \"heavy\" }\n", "bad.toml").Number("vehicle.ixx");
+    FAIL();
+  } catch (const mh::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.ixx"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(mh::ParameterFile::Parse("[vehicle\n", "broken.toml"), mh::ParameterError);
+  EXPECT_THROW(mh::StabderTable::Parse("[header]\nairspeeds_kt = [1.0]\n", "t.toml"), mh::ParameterError);
+}

@@ -9,3 +9,6 @@ avfed_idl(NAME avfed_types_sensors
   FILES avfed/imu.idl avfed/sensors.idl avfed/navaid.idl avfed/navigator.idl
   DEPENDS avfed_types_core)
 avfed_idl(NAME avfed_types_helicopter FILES avfed/helicopter.idl avfed/winds.idl DEPENDS avfed_types_core)
+
+# Estimator, guidance, pilot and cockpit instruments (issue 5); stick commands reuse StickCommand.
+avfed_idl(NAME avfed_types_loop FILES avfed/loop.idl DEPENDS avfed_types_core)

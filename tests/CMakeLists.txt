@@ -63,3 +63,7 @@ avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_tes
   LIBS avfed_models_helicopter LABELS helicopter)
 target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds LABELS helicopter)
+# Estimator, guidance, control computer, pilot and cockpit instruments (issue 5).
+avfed_add_test(NAME loop_wire_test SOURCES unit/loop/wire_loop_test.cpp
+  LIBS avfed_types_loop avfed_types_loop_cyclone avfed_types_loop_fastdds LABELS loop)
+target_include_directories(loop_wire_test PRIVATE support)

@@ -32,3 +32,12 @@ target_link_libraries(avfed_models_sensor_msgs PUBLIC avfed_models_imu avfed_mod
 # Helicopter and winds (issue 3).
 add_subdirectory(helicopter)
 add_subdirectory(winds)
+
+# Estimator, guidance, control computer, pilot and cockpit instruments (issue 5). Pure models.
+add_library(avfed_models_guidance STATIC guidance/src/guidance.cpp)
+target_include_directories(avfed_models_guidance PUBLIC guidance/include)
+target_link_libraries(avfed_models_guidance PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+
+add_library(avfed_models_cockpit STATIC cockpit/src/cockpit.cpp)
+target_include_directories(avfed_models_cockpit PUBLIC cockpit/include)
+target_link_libraries(avfed_models_cockpit PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)

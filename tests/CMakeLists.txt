@@ -67,3 +67,5 @@ avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp
 avfed_add_test(NAME loop_wire_test SOURCES unit/loop/wire_loop_test.cpp
   LIBS avfed_types_loop avfed_types_loop_cyclone avfed_types_loop_fastdds LABELS loop)
 target_include_directories(loop_wire_test PRIVATE support)
+avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance LABELS loop)
+avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit LABELS loop)

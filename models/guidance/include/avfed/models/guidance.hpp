@@ -1,0 +1,156 @@
+// Guidance system (NASA TM X-3491, "Guidance System"; SYSTEM.md 3.8 and 4). Pure model: no DDS.
+//
+// Model pairs (nominal trajectory + steering laws):
+//   "enroute" (pair 1, default): up to 10 waypoints. Submodules as in the memo:
+//     LEGSWCH  leg k flies from waypoint k to k+1; the leg switches when the along-track distance to
+//              go is <= the fly-by turn lead d = R tan(|dchi| / 2), R = V^2 / (g tan(phi_max)) at the
+//              waypoint's velocity (0 at the last waypoint: switch when it is passed).
+//     VELCOM   commanded groundspeed moves from the leg's start velocity to the end waypoint's
+//              velocity at a bounded rate (acceleration_limit, default 0.3 m/s^2, SYSTEM.md 4).
+//     CLIMB    nominal altitude linear in along-track distance between the waypoints' altitudes,
+//              over the straight part of the leg (held through the fly-by turns);
+//              nominal altitude rate = that gradient x commanded groundspeed.
+//     ALTHOLD  altitude-hold steering: zdot_cmd = zdot_nom + k_h (z_nom - z), |zdot_cmd| <= 3 m/s.
+//     LATTURN  commanded track = leg course + cross-track correction -atan(y / lookahead) (at most
+//              max_intercept; off during the fly-by turn), moved at most at the turn rate
+//              g tan(phi_max) / V (so a leg switch flies the fly-by arc of radius R); nominal
+//              bank = atan(V chi_dot / g) (coordinated turn).
+//     PSITION  nominal position = the aircraft's projection on the current leg, nominal altitude.
+//   "spiral_descent" (pair 2): the same enroute legs, then (after the last waypoint, or at once with
+//     one waypoint) a descending circle about the spiral centre: groundspeed from the wind triangle
+//     for the commanded airspeed along the circle's tangent, track = tangent + radial correction
+//     atan((r - R) / lookahead) toward the circle, nominal turn rate V/R (bank atan(V^2/(g R))),
+//     descent at descent_rate from the entry altitude to final_height above the pad; then a final
+//     approach straight to the pad (groundspeed min(V, 0.1 d)) and a vertical descent to it.
+//     Ref.: Hoffman & Hollister, "A Spiral Guidance Approach Concept for Commercial VTOL
+//     Operations", NASA CR-132651, 1975 (memo ref. 5).
+// Overrides: ATC then pilot commands replace the automatic targets channel by channel (pilot
+// highest); they still obey the acceleration, turn-rate and climb-rate bounds.
+// Velocity perturbation commands: dV_n = V_cmd - V_est (geographic), dV_b = C_n^b dV_n with the
+// estimated attitude (memo "Guidance System").
+// Geometry: each leg is flown in the local north-east plane of its start waypoint (flat-Earth
+// projection n = R dL, e = R cos(L0) dlambda; legs are a few km, error < 1e-3 relative).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace avfed::models::guidance {
+
+inline constexpr std::size_t kMaxWaypoints = 10;
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+enum class GuidanceModel { kEnroute = 1, kSpiralDescent = 2 };
+enum class Phase { kEnroute = 0, kSpiral = 1, kFinal = 2, kLanded = 3, kComplete = 4 };
+enum class Source { kAuto = 0, kAtc = 1, kPilot = 2 };
+
+struct Waypoint {
+  double lat_rad = 0, lon_rad = 0;
+  double altitude_down_m = 0;     // Z positive down (memo sign: negative = above)
+  double velocity_mps = 0;        // desired groundspeed
+  double descent_rate_mps = kNaN; // optional (stored; not used by the present laws, as in the memo)
+  double time_s = kNaN;           // optional nominal time (idem)
+};
+
+struct SpiralConfig {
+  double pad_lat_rad = 0, pad_lon_rad = 0, pad_altitude_down_m = 0;
+  double centre_lat_rad = kNaN, centre_lon_rad = kNaN;  // default: the pad
+  double airspeed_mps = 20.0;       // default ~39 kt
+  double radius_m = 400.0;          // default
+  int direction = 1;                // +1 right (clockwise from above), -1 left; default right
+  double descent_rate_mps = 2.54;   // 500 ft/min, positive down
+  double final_height_m = 30.0;     // height above the pad where the spiral ends
+};
+
+struct GuidanceConfig {
+  bool enabled = true;
+  double rate_hz = 0.0;
+  GuidanceModel model = GuidanceModel::kEnroute;
+  std::vector<Waypoint> waypoints;
+  double max_bank_rad = 20.0 * std::numbers::pi / 180.0;
+  double acceleration_limit_mps2 = 0.3;
+  double climb_rate_limit_mps = 3.0;
+  double altitude_gain_per_s = 0.2;
+  double lookahead_m = 300.0;
+  double max_intercept_rad = 30.0 * std::numbers::pi / 180.0;
+  double gravity_mps2 = 9.80665;
+  double earth_radius_m = 6378163.1;
+  SpiralConfig spiral;
+};
+
+// One override source (ATC or pilot): each channel replaces the automatic target when set.
+struct Override {
+  bool groundspeed_set = false, track_set = false, altitude_set = false, climb_rate_set = false;
+  double groundspeed_mps = 0, track_rad = 0, altitude_down_m = 0, climb_rate_mps = 0;
+};
+
+struct GuidanceInputs {
+  double lat_rad = 0, lon_rad = 0, altitude_down_m = 0;  // estimated position
+  std::array<double, 3> velocity_ned_mps{};              // estimated velocity
+  std::array<double, 3> wind_ned_mps{};                  // estimated wind (heading, spiral airspeed)
+  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;       // measured attitude (body rotation)
+  Override atc, pilot;
+};
+
+struct GuidanceOutput {
+  double groundspeed_mps = 0, track_rad = 0, altitude_down_m = 0, climb_rate_mps = 0;
+  double bank_rad = 0, heading_rad = 0, turn_rate_radps = 0;
+  std::array<double, 3> velocity_ned_mps{};
+  std::array<double, 3> velocity_error_body_mps{};
+  double nominal_lat_rad = 0, nominal_lon_rad = 0, nominal_altitude_down_m = 0;
+  double cross_track_m = 0, along_track_to_go_m = 0;
+  double airspeed_mps = 0;
+  int leg_index = 0;
+  Phase phase = Phase::kEnroute;
+  std::array<Source, 4> source{};  // groundspeed, track, altitude, climb rate
+};
+
+struct GuidanceState {
+  bool started = false;
+  int leg = 0;
+  Phase phase = Phase::kEnroute;
+  double groundspeed_cmd_mps = 0;
+  double track_ref_rad = 0;
+  bool turning = false;  // flying the fly-by turn after a leg switch
+  double z_ref_m = 0;  // spiral: reference altitude (descends at descent_rate)
+};
+
+// Fly-by turn geometry used by LEGSWCH and the validation.
+double TurnRadius(const GuidanceConfig& c, double speed_mps);
+double LegCourse(const GuidanceConfig& c, std::size_t from);   // rad
+double LegLength(const GuidanceConfig& c, std::size_t from);   // m
+double TurnLead(const GuidanceConfig& c, std::size_t at);      // m, 0 at the first and last waypoints
+
+// Throws ConfigError naming the key: no waypoint or more than 10 ("guidance.waypoints"), enroute
+// with one waypoint, a leg shorter than its two turn leads or than the turn radius
+// ("guidance.waypoints[k]"), non-positive velocity, spiral radius below the minimum turn radius.
+void Validate(const GuidanceConfig& c, std::string_view path = "guidance");
+
+class Guidance {
+ public:
+  explicit Guidance(const GuidanceConfig& c);  // validates
+  const GuidanceConfig& config() const { return c_; }
+  GuidanceState InitialState() const { return {}; }
+  GuidanceOutput Step(const GuidanceInputs& in, double time_s, double dt_s, GuidanceState& s) const;
+
+ private:
+  GuidanceConfig c_;
+  double centre_lat_, centre_lon_;
+};
+
+// [guidance]: enabled, rate_hz, model ("enroute" | "spiral_descent"), max_bank_deg,
+// acceleration_limit_mps2, climb_rate_limit_mps, altitude_gain_per_s, lookahead_m,
+// max_intercept_deg; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
+// down), velocity_mps, descent_rate_mps (opt.), time_s (opt.); [guidance.spiral]:
+// pad_latitude_deg, pad_longitude_deg, pad_altitude_m, centre_latitude_deg, centre_longitude_deg,
+// airspeed_mps, radius_m, direction ("right" | "left"), descent_rate_mps, final_height_m.
+GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path = "guidance");
+
+double WrapPi(double a);
+
+}  // namespace avfed::models::guidance

@@ -1,0 +1,375 @@
+#include "avfed/models/guidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "avfed/models/toml_config.hpp"
+
+namespace avfed::models::guidance {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Ne {
+  double n = 0, e = 0;
+};
+
+// Flat-Earth projection in the north-east plane of (lat0, lon0).
+Ne ToLocal(double lat0, double lon0, double lat, double lon, double re) {
+  return {(lat - lat0) * re, WrapPi(lon - lon0) * re * std::cos(lat0)};
+}
+void FromLocal(double lat0, double lon0, Ne p, double re, double& lat, double& lon) {
+  lat = lat0 + p.n / re;
+  lon = lon0 + p.e / (re * std::cos(lat0));
+}
+
+double Clamp(double x, double lim) { return std::clamp(x, -lim, lim); }
+
+// C_b^n for yaw-pitch-roll Euler angles (memo eq. 22 order); returns C_b^n' v (NED -> body).
+std::array<double, 3> NedToBody(double phi, double theta, double psi, const std::array<double, 3>& v) {
+  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  const double c[3][3] = {{ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp},
+                          {ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp},
+                          {-st, sf * ct, cf * ct}};
+  std::array<double, 3> b{};
+  for (int j = 0; j < 3; ++j) b[j] = c[0][j] * v[0] + c[1][j] * v[1] + c[2][j] * v[2];
+  return b;
+}
+
+}  // namespace
+
+double WrapPi(double a) {
+  a = std::remainder(a, 2.0 * kPi);
+  return a;
+}
+
+double TurnRadius(const GuidanceConfig& c, double speed_mps) {
+  return speed_mps * speed_mps / (c.gravity_mps2 * std::tan(c.max_bank_rad));
+}
+
+double LegCourse(const GuidanceConfig& c, std::size_t from) {
+  const Waypoint& a = c.waypoints[from];
+  const Waypoint& b = c.waypoints[from + 1];
+  const Ne d = ToLocal(a.lat_rad, a.lon_rad, b.lat_rad, b.lon_rad, c.earth_radius_m);
+  return std::atan2(d.e, d.n);
+}
+
+double LegLength(const GuidanceConfig& c, std::size_t from) {
+  const Waypoint& a = c.waypoints[from];
+  const Waypoint& b = c.waypoints[from + 1];
+  const Ne d = ToLocal(a.lat_rad, a.lon_rad, b.lat_rad, b.lon_rad, c.earth_radius_m);
+  return std::hypot(d.n, d.e);
+}
+
+double TurnLead(const GuidanceConfig& c, std::size_t at) {
+  if (at == 0 || at + 1 >= c.waypoints.size()) return 0.0;
+  const double dchi = WrapPi(LegCourse(c, at) - LegCourse(c, at - 1));
+  return TurnRadius(c, c.waypoints[at].velocity_mps) * std::tan(0.5 * std::fabs(dchi));
+}
+
+void Validate(const GuidanceConfig& c, std::string_view path) {
+  const std::size_t n = c.waypoints.size();
+  if (n == 0) cfg::Fail(path, "waypoints", "at least one waypoint is required");
+  if (n > kMaxWaypoints) cfg::Fail(path, "waypoints", "at most 10 waypoints (got " + std::to_string(n) + ")");
+  if (c.model == GuidanceModel::kEnroute && n < 2)
+    cfg::Fail(path, "waypoints", "the enroute model needs at least two waypoints (one waypoint: spiral_descent)");
+  if (!(c.max_bank_rad > 0.0 && c.max_bank_rad < 1.2)) cfg::Fail(path, "max_bank_deg", "must be in (0, 68.75) deg");
+  if (!(c.acceleration_limit_mps2 > 0.0)) cfg::Fail(path, "acceleration_limit_mps2", "must be > 0");
+  if (!(c.climb_rate_limit_mps > 0.0)) cfg::Fail(path, "climb_rate_limit_mps", "must be > 0");
+  if (!(c.altitude_gain_per_s >= 0.0)) cfg::Fail(path, "altitude_gain_per_s", "must be >= 0");
+  if (!(c.lookahead_m > 0.0)) cfg::Fail(path, "lookahead_m", "must be > 0");
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string key = "waypoints[" + std::to_string(k) + "]";
+    const Waypoint& w = c.waypoints[k];
+    if (!(w.velocity_mps > 0.0)) cfg::Fail(path, key + ".velocity_mps", "must be > 0");
+    if (!(std::fabs(w.lat_rad) < 1.4)) cfg::Fail(path, key + ".latitude_deg", "must be within +-80 deg");
+  }
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double len = LegLength(c, k);
+    const double need_lead = TurnLead(c, k) + TurnLead(c, k + 1);
+    const double radius = TurnRadius(c, std::max(c.waypoints[k].velocity_mps, c.waypoints[k + 1].velocity_mps));
+    const double need = std::max(need_lead, radius);
+    if (!(len >= need) || !std::isfinite(need_lead))
+      cfg::Fail(path, "waypoints[" + std::to_string(k + 1) + "]",
+                "waypoint closer than the turn radius allows: leg " + std::to_string(k) + " is " +
+                    std::to_string(len) + " m, the turns need " + std::to_string(need) + " m");
+  }
+  if (c.model == GuidanceModel::kSpiralDescent) {
+    const SpiralConfig& s = c.spiral;
+    const std::string sp = std::string(path) + ".spiral";
+    if (!(s.airspeed_mps > 0.0)) cfg::Fail(sp, "airspeed_mps", "must be > 0");
+    const double rmin = TurnRadius(c, s.airspeed_mps);
+    if (!(s.radius_m >= rmin))
+      cfg::Fail(sp, "radius_m", "below the minimum turn radius " + std::to_string(rmin) + " m at the spiral airspeed");
+    if (s.direction != 1 && s.direction != -1) cfg::Fail(sp, "direction", "must be \"right\" or \"left\"");
+    if (!(s.descent_rate_mps > 0.0 && s.descent_rate_mps <= c.climb_rate_limit_mps))
+      cfg::Fail(sp, "descent_rate_mps", "must be in (0, climb_rate_limit_mps]");
+    if (!(s.final_height_m >= 0.0)) cfg::Fail(sp, "final_height_m", "must be >= 0");
+  }
+}
+
+Guidance::Guidance(const GuidanceConfig& c) : c_(c) {
+  Validate(c_);
+  centre_lat_ = std::isnan(c_.spiral.centre_lat_rad) ? c_.spiral.pad_lat_rad : c_.spiral.centre_lat_rad;
+  centre_lon_ = std::isnan(c_.spiral.centre_lon_rad) ? c_.spiral.pad_lon_rad : c_.spiral.centre_lon_rad;
+}
+
+GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, double dt_s, GuidanceState& s) const {
+  const auto& wp = c_.waypoints;
+  const std::size_t n = wp.size();
+  const double re = c_.earth_radius_m;
+  const SpiralConfig& sp = c_.spiral;
+  const double vgh = std::hypot(in.velocity_ned_mps[0], in.velocity_ned_mps[1]);
+  GuidanceOutput o;
+
+  if (!s.started) {
+    s.started = true;
+    s.leg = 0;
+    s.groundspeed_cmd_mps = wp[0].velocity_mps;
+    if (n == 1) {
+      s.phase = Phase::kSpiral;
+      s.z_ref_m = in.altitude_down_m;
+      s.track_ref_rad = vgh > 1.0 ? std::atan2(in.velocity_ned_mps[1], in.velocity_ned_mps[0]) : 0.0;
+    } else {
+      s.phase = Phase::kEnroute;
+      s.track_ref_rad = LegCourse(c_, 0);
+    }
+  }
+
+  // LEGSWCH.
+  while (s.phase == Phase::kEnroute) {
+    const std::size_t k = static_cast<std::size_t>(s.leg);
+    const Waypoint& a = wp[k];
+    const double chi = LegCourse(c_, k), len = LegLength(c_, k);
+    const Ne p = ToLocal(a.lat_rad, a.lon_rad, in.lat_rad, in.lon_rad, re);
+    const double along = p.n * std::cos(chi) + p.e * std::sin(chi);
+    const bool last = (k + 2 == n);
+    if (!last && len - along <= TurnLead(c_, k + 1)) {
+      ++s.leg;
+      s.turning = true;
+      continue;
+    }
+    if (last && along >= len) {
+      if (c_.model == GuidanceModel::kSpiralDescent) {
+        s.phase = Phase::kSpiral;
+        s.z_ref_m = wp[n - 1].altitude_down_m;
+      } else {
+        s.phase = Phase::kComplete;
+      }
+    }
+    break;
+  }
+
+  double v_target = 0, chi_target = s.track_ref_rad, z_nom = in.altitude_down_m, zdot_nom = 0;
+  Ne nominal_local;
+  double nom_lat0 = 0, nom_lon0 = 0;
+  if (s.phase == Phase::kEnroute || s.phase == Phase::kComplete) {
+    const std::size_t k = static_cast<std::size_t>(s.leg);
+    const Waypoint& a = wp[k];
+    const Waypoint& b = wp[k + 1];
+    const double chi = LegCourse(c_, k), len = LegLength(c_, k);
+    const Ne p = ToLocal(a.lat_rad, a.lon_rad, in.lat_rad, in.lon_rad, re);
+    const double along = p.n * std::cos(chi) + p.e * std::sin(chi);
+    const double cross = -p.n * std::sin(chi) + p.e * std::cos(chi);
+    // CLIMB: the altitude changes between the end of the turn onto the leg and the start of the
+    // turn off it, and is held through the fly-by turns (continuous at the leg switch).
+    const double lead_a = TurnLead(c_, k), lead_b = TurnLead(c_, k + 1);
+    const double span = len - lead_a - lead_b;
+    const double frac = std::clamp((along - lead_a) / span, 0.0, 1.0);
+    v_target = b.velocity_mps;                                                             // VELCOM
+    z_nom = a.altitude_down_m + (b.altitude_down_m - a.altitude_down_m) * frac;
+    if (s.phase == Phase::kEnroute && frac > 0.0 && frac < 1.0)
+      zdot_nom = (b.altitude_down_m - a.altitude_down_m) / span * s.groundspeed_cmd_mps;
+    // LATTURN: during the fly-by turn the track moves at the turn rate alone; then the
+    // cross-track correction holds the aircraft on the leg.
+    if (s.turning && std::fabs(WrapPi(chi - s.track_ref_rad)) < 1e-9) s.turning = false;
+    chi_target = s.turning ? chi : chi - Clamp(std::atan(cross / c_.lookahead_m), c_.max_intercept_rad);
+    o.cross_track_m = cross;
+    o.along_track_to_go_m = len - along;
+    nom_lat0 = a.lat_rad;
+    nom_lon0 = a.lon_rad;
+    nominal_local = {along * std::cos(chi), along * std::sin(chi)};                         // PSITION
+  } else {
+    const Ne pc = ToLocal(centre_lat_, centre_lon_, in.lat_rad, in.lon_rad, re);
+    const Ne pp = ToLocal(sp.pad_lat_rad, sp.pad_lon_rad, in.lat_rad, in.lon_rad, re);
+    const double z_final = sp.pad_altitude_down_m - sp.final_height_m;
+    const double dist_pad = std::hypot(pp.n, pp.e);
+    if (s.phase == Phase::kSpiral && s.z_ref_m >= z_final && std::fabs(in.altitude_down_m - z_final) < 5.0)
+      s.phase = Phase::kFinal;
+    if (s.phase == Phase::kFinal && dist_pad < 3.0 && in.altitude_down_m >= sp.pad_altitude_down_m - 0.3)
+      s.phase = Phase::kLanded;
+    if (s.phase == Phase::kSpiral) {
+      const double r = std::hypot(pc.n, pc.e);
+      const double beta = std::atan2(pc.e, pc.n);
+      const double d = sp.direction;
+      chi_target = WrapPi(beta + d * 0.5 * kPi +
+                          d * Clamp(std::atan((r - sp.radius_m) / c_.lookahead_m), c_.max_intercept_rad));
+      // Wind triangle along the commanded track for the commanded airspeed.
+      const double wt = in.wind_ned_mps[0] * std::cos(chi_target) + in.wind_ned_mps[1] * std::sin(chi_target);
+      const double wn = -in.wind_ned_mps[0] * std::sin(chi_target) + in.wind_ned_mps[1] * std::cos(chi_target);
+      v_target = std::max(0.0, wt + std::sqrt(std::max(0.0, sp.airspeed_mps * sp.airspeed_mps - wn * wn)));
+      if (s.z_ref_m < z_final) {
+        s.z_ref_m = std::min(z_final, s.z_ref_m + sp.descent_rate_mps * dt_s);
+        zdot_nom = sp.descent_rate_mps;
+      }
+      z_nom = s.z_ref_m;
+      nom_lat0 = centre_lat_;
+      nom_lon0 = centre_lon_;
+      nominal_local = {sp.radius_m * std::cos(beta), sp.radius_m * std::sin(beta)};
+      o.cross_track_m = d * (sp.radius_m - r);  // positive right of the circle's direction of travel
+      o.along_track_to_go_m = (s.z_ref_m < z_final) ? (z_final - s.z_ref_m) / sp.descent_rate_mps * v_target : 0.0;
+    } else {
+      // Final approach to the pad, then vertical descent.
+      if (dist_pad > 1.0) chi_target = std::atan2(-pp.e, -pp.n);
+      v_target = (s.phase == Phase::kLanded) ? 0.0 : std::min(sp.airspeed_mps, 0.1 * dist_pad);
+      if (s.phase == Phase::kFinal && dist_pad < 20.0 && s.z_ref_m < sp.pad_altitude_down_m) {
+        constexpr double kTouchdownRate = 0.5;
+        s.z_ref_m = std::min(sp.pad_altitude_down_m, s.z_ref_m + kTouchdownRate * dt_s);
+        zdot_nom = kTouchdownRate;
+      }
+      z_nom = s.z_ref_m;
+      nom_lat0 = sp.pad_lat_rad;
+      nom_lon0 = sp.pad_lon_rad;
+      nominal_local = {0.0, 0.0};
+      o.along_track_to_go_m = dist_pad;
+    }
+  }
+
+  // Overrides, channel by channel: pilot > ATC > automatic.
+  auto pick = [&](bool pilot_set, double pilot_v, bool atc_set, double atc_v, double& target, Source& src) {
+    if (pilot_set) {
+      target = pilot_v;
+      src = Source::kPilot;
+    } else if (atc_set) {
+      target = atc_v;
+      src = Source::kAtc;
+    } else {
+      src = Source::kAuto;
+    }
+  };
+  pick(in.pilot.groundspeed_set, in.pilot.groundspeed_mps, in.atc.groundspeed_set, in.atc.groundspeed_mps, v_target,
+       o.source[0]);
+  pick(in.pilot.track_set, in.pilot.track_rad, in.atc.track_set, in.atc.track_rad, chi_target, o.source[1]);
+  const double z_auto = z_nom;
+  pick(in.pilot.altitude_set, in.pilot.altitude_down_m, in.atc.altitude_set, in.atc.altitude_down_m, z_nom,
+       o.source[2]);
+  if (z_nom != z_auto) zdot_nom = 0.0;  // an altitude override is held, not ramped
+  double climb_override = 0.0;
+  pick(in.pilot.climb_rate_set, in.pilot.climb_rate_mps, in.atc.climb_rate_set, in.atc.climb_rate_mps,
+       climb_override, o.source[3]);
+
+  // Bounded rates.
+  const double dv = std::max(0.0, v_target) - s.groundspeed_cmd_mps;
+  s.groundspeed_cmd_mps += Clamp(dv, c_.acceleration_limit_mps2 * dt_s);
+  const double vg = s.groundspeed_cmd_mps;
+  // Fly-by turn: the arc radius of the waypoint's velocity (the lead LEGSWCH used), whatever the
+  // speed ramp does meanwhile; otherwise the bank limit.
+  const double omega_max =
+      s.turning ? vg / TurnRadius(c_, wp[static_cast<std::size_t>(s.leg)].velocity_mps)
+                : c_.gravity_mps2 * std::tan(c_.max_bank_rad) / std::max(vg, 5.0);
+  const double dchi = Clamp(WrapPi(chi_target - s.track_ref_rad), omega_max * dt_s);
+  s.track_ref_rad = WrapPi(s.track_ref_rad + dchi);
+  o.turn_rate_radps = dt_s > 0.0 ? dchi / dt_s : 0.0;
+  double zdot_cmd = (o.source[3] != Source::kAuto) ? -climb_override
+                                                   : zdot_nom + c_.altitude_gain_per_s * (z_nom - in.altitude_down_m);  // ALTHOLD
+  zdot_cmd = Clamp(zdot_cmd, c_.climb_rate_limit_mps);
+  if (s.phase == Phase::kLanded && o.source[3] == Source::kAuto) zdot_cmd = 0.0;
+
+  o.groundspeed_mps = vg;
+  o.track_rad = s.track_ref_rad;
+  o.altitude_down_m = z_nom;
+  o.climb_rate_mps = -zdot_cmd;
+  o.bank_rad = std::atan(vg * o.turn_rate_radps / c_.gravity_mps2);
+  o.velocity_ned_mps = {vg * std::cos(o.track_rad), vg * std::sin(o.track_rad), zdot_cmd};
+  const double an = o.velocity_ned_mps[0] - in.wind_ned_mps[0], ae = o.velocity_ned_mps[1] - in.wind_ned_mps[1];
+  o.heading_rad = std::hypot(an, ae) > 0.5 ? std::atan2(ae, an) : o.track_rad;
+  o.airspeed_mps = std::sqrt(an * an + ae * ae + std::pow(zdot_cmd - in.wind_ned_mps[2], 2));
+  const std::array<double, 3> dvn = {o.velocity_ned_mps[0] - in.velocity_ned_mps[0],
+                                     o.velocity_ned_mps[1] - in.velocity_ned_mps[1],
+                                     o.velocity_ned_mps[2] - in.velocity_ned_mps[2]};
+  o.velocity_error_body_mps = NedToBody(in.roll_rad, in.pitch_rad, in.yaw_rad, dvn);
+  FromLocal(nom_lat0, nom_lon0, nominal_local, re, o.nominal_lat_rad, o.nominal_lon_rad);
+  o.nominal_altitude_down_m = z_nom;
+  o.leg_index = s.leg;
+  o.phase = s.phase;
+  return o;
+}
+
+GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
+  constexpr double d2r = kPi / 180.0;
+  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "max_bank_deg", "acceleration_limit_mps2",
+                                   "climb_rate_limit_mps", "altitude_gain_per_s", "lookahead_m", "max_intercept_deg",
+                                   "waypoints", "spiral"});
+  GuidanceConfig c;
+  c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
+  c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
+  const std::string model = cfg::GetString(t, path, "model", "enroute");
+  if (model == "enroute") {
+    c.model = GuidanceModel::kEnroute;
+  } else if (model == "spiral_descent") {
+    c.model = GuidanceModel::kSpiralDescent;
+  } else {
+    cfg::Fail(path, "model", "unknown model \"" + model + "\" (enroute, spiral_descent)");
+  }
+  c.max_bank_rad = cfg::GetDouble(t, path, "max_bank_deg", 20.0) * d2r;
+  c.acceleration_limit_mps2 = cfg::GetDouble(t, path, "acceleration_limit_mps2", c.acceleration_limit_mps2);
+  c.climb_rate_limit_mps = cfg::GetDouble(t, path, "climb_rate_limit_mps", c.climb_rate_limit_mps);
+  c.altitude_gain_per_s = cfg::GetDouble(t, path, "altitude_gain_per_s", c.altitude_gain_per_s);
+  c.lookahead_m = cfg::GetDouble(t, path, "lookahead_m", c.lookahead_m);
+  c.max_intercept_rad = cfg::GetDouble(t, path, "max_intercept_deg", 30.0) * d2r;
+  const std::string wkey = cfg::Join(path, "waypoints");
+  if (const auto* arr = t["waypoints"].as_array()) {
+    std::size_t k = 0;
+    for (const auto& node : *arr) {
+      const std::string p = wkey + "[" + std::to_string(k++) + "]";
+      const auto* w = node.as_table();
+      if (!w) throw ConfigError(p + ": must be a table");
+      cfg::RejectUnknownKeys(*w, p, {"latitude_deg", "longitude_deg", "altitude_m", "velocity_mps",
+                                     "descent_rate_mps", "time_s"});
+      for (const char* req : {"latitude_deg", "longitude_deg", "altitude_m", "velocity_mps"})
+        if (!w->contains(req)) cfg::Fail(p, req, "required");
+      Waypoint wp;
+      wp.lat_rad = cfg::GetDouble(*w, p, "latitude_deg", 0) * d2r;
+      wp.lon_rad = cfg::GetDouble(*w, p, "longitude_deg", 0) * d2r;
+      wp.altitude_down_m = cfg::GetDouble(*w, p, "altitude_m", 0);
+      wp.velocity_mps = cfg::GetDouble(*w, p, "velocity_mps", 0);
+      wp.descent_rate_mps = cfg::GetDouble(*w, p, "descent_rate_mps", kNaN);
+      wp.time_s = cfg::GetDouble(*w, p, "time_s", kNaN);
+      c.waypoints.push_back(wp);
+    }
+  } else if (t.contains("waypoints")) {
+    throw ConfigError(wkey + ": must be an array of tables");
+  }
+  if (const auto* s = t["spiral"].as_table()) {
+    const std::string p = cfg::Join(path, "spiral");
+    cfg::RejectUnknownKeys(*s, p, {"pad_latitude_deg", "pad_longitude_deg", "pad_altitude_m", "centre_latitude_deg",
+                                   "centre_longitude_deg", "airspeed_mps", "radius_m", "direction",
+                                   "descent_rate_mps", "final_height_m"});
+    SpiralConfig& sc = c.spiral;
+    sc.pad_lat_rad = cfg::GetDouble(*s, p, "pad_latitude_deg", 0) * d2r;
+    sc.pad_lon_rad = cfg::GetDouble(*s, p, "pad_longitude_deg", 0) * d2r;
+    sc.pad_altitude_down_m = cfg::GetDouble(*s, p, "pad_altitude_m", 0);
+    sc.centre_lat_rad = cfg::GetDouble(*s, p, "centre_latitude_deg", kNaN) * d2r;
+    sc.centre_lon_rad = cfg::GetDouble(*s, p, "centre_longitude_deg", kNaN) * d2r;
+    sc.airspeed_mps = cfg::GetDouble(*s, p, "airspeed_mps", sc.airspeed_mps);
+    sc.radius_m = cfg::GetDouble(*s, p, "radius_m", sc.radius_m);
+    const std::string dir = cfg::GetString(*s, p, "direction", "right");
+    if (dir == "right") {
+      sc.direction = 1;
+    } else if (dir == "left") {
+      sc.direction = -1;
+    } else {
+      cfg::Fail(p, "direction", "unknown direction \"" + dir + "\" (right, left)");
+    }
+    sc.descent_rate_mps = cfg::GetDouble(*s, p, "descent_rate_mps", sc.descent_rate_mps);
+    sc.final_height_m = cfg::GetDouble(*s, p, "final_height_m", sc.final_height_m);
+  } else if (c.model == GuidanceModel::kSpiralDescent) {
+    cfg::Fail(path, "spiral", "the spiral_descent model needs a [spiral] table (landing pad)");
+  }
+  Validate(c, path);
+  return c;
+}
+
+}  // namespace avfed::models::guidance

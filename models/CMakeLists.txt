@@ -41,3 +41,8 @@ target_link_libraries(avfed_models_guidance PUBLIC avfed_models_sensor_errors to
 add_library(avfed_models_cockpit STATIC cockpit/src/cockpit.cpp)
 target_include_directories(avfed_models_cockpit PUBLIC cockpit/include)
 target_link_libraries(avfed_models_cockpit PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+
+add_library(avfed_models_control STATIC control/src/control.cpp)
+target_include_directories(avfed_models_control PUBLIC control/include)
+target_link_libraries(avfed_models_control PUBLIC avfed_models_helicopter avfed_models_sensor_errors
+  tomlplusplus::tomlplusplus Eigen3::Eigen)

@@ -46,3 +46,8 @@ add_library(avfed_models_control STATIC control/src/control.cpp)
 target_include_directories(avfed_models_control PUBLIC control/include)
 target_link_libraries(avfed_models_control PUBLIC avfed_models_helicopter avfed_models_sensor_errors
   tomlplusplus::tomlplusplus Eigen3::Eigen)
+
+add_library(avfed_models_estimator STATIC estimator/src/estimator.cpp)
+target_include_directories(avfed_models_estimator PUBLIC estimator/include)
+target_link_libraries(avfed_models_estimator PUBLIC avfed_models_navigator avfed_models_navaid
+  avfed_models_sensor_errors tomlplusplus::tomlplusplus Eigen3::Eigen)

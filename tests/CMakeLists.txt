@@ -70,3 +70,5 @@ target_include_directories(loop_wire_test PRIVATE support)
 avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance LABELS loop)
 avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit LABELS loop)
 avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control LABELS loop)
+avfed_add_test(NAME loop_estimator_test SOURCES unit/loop/estimator_test.cpp
+  LIBS avfed_models_estimator avfed_models_imu LABELS loop)

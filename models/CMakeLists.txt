@@ -51,3 +51,7 @@ add_library(avfed_models_estimator STATIC estimator/src/estimator.cpp)
 target_include_directories(avfed_models_estimator PUBLIC estimator/include)
 target_link_libraries(avfed_models_estimator PUBLIC avfed_models_navigator avfed_models_navaid
   avfed_models_sensor_errors tomlplusplus::tomlplusplus Eigen3::Eigen)
+
+add_library(avfed_models_pilot STATIC pilot/src/pilot.cpp)
+target_include_directories(avfed_models_pilot PUBLIC pilot/include)
+target_link_libraries(avfed_models_pilot PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)

@@ -72,3 +72,4 @@ avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS av
 avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control LABELS loop)
 avfed_add_test(NAME loop_estimator_test SOURCES unit/loop/estimator_test.cpp
   LIBS avfed_models_estimator avfed_models_imu LABELS loop)
+avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot LABELS loop)

@@ -35,6 +35,42 @@ HelicopterConfig HelicopterConfig::FromParameters(const ParameterFile& f) {
   return c;
 }
 
+void HelicopterConfig::ApplyScenario(const ParameterFile& f, const std::string& sec) {
+  if (f.Has(sec + ".rate_hz")) rate_hz = f.Number(sec + ".rate_hz");
+  if (!(rate_hz > 0)) throw ParameterError(f.Name() + ": " + sec + ".rate_hz must be positive");
+  if (f.Has(sec + ".coupled")) coupled = f.Flag(sec + ".coupled");
+  if (f.Has(sec + ".table_method")) {
+    const std::string m = f.Text(sec + ".table_method");
+    if (m == "cubic_fit") table_method = TableMethod::kCubicFit;
+    else if (m == "raw_linear") table_method = TableMethod::kRawLinear;
+    else throw ParameterError(f.Name() + ": " + sec + ".table_method must be \"cubic_fit\" or \"raw_linear\", not \"" + m + "\"");
+  }
+}
+
+InitialConditions InitialConditions::FromParameters(const ParameterFile& f, const std::string& sec) {
+  InitialConditions ic;
+  const double deg = M_PI / 180;
+  auto opt = [&](const char* key, double& v, double scale) {
+    if (f.Has(sec + "." + key)) v = f.Number(sec + "." + key) * scale;
+  };
+  opt("latitude_deg", ic.latitude, deg);
+  opt("longitude_deg", ic.longitude, deg);
+  opt("altitude_down_m", ic.altitude_down, 1);
+  opt("groundspeed_mps", ic.groundspeed, 1);
+  opt("ground_track_deg", ic.ground_track, deg);
+  opt("altitude_rate_up_mps", ic.altitude_rate_up, 1);
+  opt("along_track_error_m", ic.along_track_error, 1);
+  opt("cross_track_error_m", ic.cross_track_error, 1);
+  opt("altitude_error_m", ic.altitude_error, 1);
+  opt("groundspeed_error_mps", ic.groundspeed_error, 1);
+  opt("ground_track_error_deg", ic.ground_track_error, deg);
+  opt("altitude_rate_error_mps", ic.altitude_rate_error, 1);
+  opt("pitch_error_deg", ic.pitch_error, deg);
+  opt("bank_error_deg", ic.bank_error, deg);
+  opt("heading_error_deg", ic.heading_error, deg);
+  return ic;
+}
+
 HelicopterModel::HelicopterModel(HelicopterConfig config, StabderTable table) : cfg_(std::move(config)), table_(std::move(table)) {
   if (!(cfg_.rate_hz > 0)) throw std::invalid_argument("helicopter rate_hz must be positive");
   disc_ = ActuatorDiscretization::Make(cfg_.actuators, 1.0 / cfg_.rate_hz);
@@ -83,7 +119,7 @@ void HelicopterModel::UpdateOperatingPoint(const HelicopterInputs& in, double t,
   };
   const double v_op = pick(va, in.commanded_airspeed_mps, cfg_.airspeed_window_mps);
   const double d_op = pick(da, in.commanded_descent_rate_mps, cfg_.descent_window_mps);
-  const StabderPoint p = table_.Evaluate(v_op, d_op);
+  const StabderPoint p = table_.Evaluate(v_op, d_op, cfg_.table_method);
   if (s.operating_point_updates == 0 || p.airspeed_mps != s.op.airspeed_mps || p.descent_rate_mps != s.op.descent_rate_mps) {
     s.op = Masked(p, cfg_.coupled);
     // Airspeed trims from the operating point and trim attitude (zero-sideslip relation), so a
@@ -127,7 +163,7 @@ HelicopterState HelicopterModel::Initialize(const InitialConditions& ic, const V
   const double xa = std::hypot(air.x(), air.y());
   const double air_track = xa > 1e-6 ? std::atan2(air.y(), air.x()) : track;
   // Trims from the table at that airspeed; then set 3 (attitude errors).
-  s.op = Masked(table_.Evaluate(xa, air.z()), cfg_.coupled);
+  s.op = Masked(table_.Evaluate(xa, air.z(), cfg_.table_method), cfg_.coupled);
   double crab = 0;
   s.op.air_velocity_body = ZeroSideslipAirVelocity(s.op.airspeed_mps, s.op.descent_rate_mps, s.op.pitch, s.op.roll, &crab);
   s.operating_point_updates = 1;

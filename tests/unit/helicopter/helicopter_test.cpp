@@ -133,6 +133,24 @@ TEST(Kinematics, FreeFallTowardsTheCentreOfTheEarth) {
   EXPECT_NEAR(s.velocity_ned.head<2>().norm(), 0, 1e-15);
 }
 
+TEST(Kinematics, BallisticFlightConservesEnergyOnTheSphere) {
+  // With zero specific force the transport term is normal to V: 0.5 V^2 + g h is invariant.
+  mh::EarthModel e;
+  mh::KinematicState s;
+  s.latitude = 60 * kDeg;
+  s.altitude_down = -2000;
+  s.velocity_ned = {30, 40, -10};
+  const auto none = [](const mh::KinematicState&, Vector3d& f, Vector3d& w) {
+    f.setZero();
+    w.setZero();
+  };
+  auto energy = [&](const mh::KinematicState& x) { return 0.5 * x.velocity_ned.squaredNorm() - e.gravity_mps2 * x.altitude_down; };
+  const double e0 = energy(s);
+  for (int k = 0; k < 32 * 15; ++k) s = mh::IntegrateRk4(s, 1.0 / 32, none, e);
+  EXPECT_NEAR(energy(s), e0, 1e-9 * e0);
+  EXPECT_GT(s.velocity_ned.z(), 0);  // falling after 15 s
+}
+
 TEST(Kinematics, GreatCircleAtConstantGroundspeed) {
   mh::EarthModel e;
   const double V = 50, track = 60 * kDeg, L0 = 40.64 * kDeg, l0 = -74.067 * kDeg, Z = -500;
@@ -410,4 +428,88 @@ TEST(Helicopter, MalformedParameterFileNamesTheKey) {
   }
   EXPECT_THROW(mh::ParameterFile::Parse("[vehicle\n", "broken.toml"), mh::ParameterError);
   EXPECT_THROW(mh::StabderTable::Parse("[header]\nairspeeds_kt = [1.0]\n", "t.toml"), mh::ParameterError);
+}
+
+TEST(Helicopter, ScenarioOptionsAndInitialConditionsLoadFromToml) {
+  const auto f = mh::ParameterFile::Parse(
+      "[helicopter]\nrate_hz = 64.0\ncoupled = true\ntable_method = \"raw_linear\"\n"
+      "[helicopter.initial]\nlatitude_deg = 40.64\nlongitude_deg = -74.067\naltitude_down_m = -426.7\n"
+      "groundspeed_mps = 30.48\nalong_track_error_m = -30.48\naltitude_error_m = 3.04\ngroundspeed_error_mps = 0.9144\n",
+      "scenario.toml");
+  mh::HelicopterConfig c;
+  c.ApplyScenario(f);
+  EXPECT_DOUBLE_EQ(c.rate_hz, 64);
+  EXPECT_TRUE(c.coupled);
+  EXPECT_EQ(c.table_method, mh::TableMethod::kRawLinear);
+  const auto ic = mh::InitialConditions::FromParameters(f);
+  EXPECT_NEAR(ic.latitude, 40.64 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(ic.along_track_error, -30.48);
+  EXPECT_DOUBLE_EQ(ic.heading_error, 0);
+  const auto bad = mh::ParameterFile::Parse("[helicopter]\ntable_method = \"spline\"\n", "s.toml");
+  try {
+    c.ApplyScenario(bad);
+    FAIL();
+  } catch (const mh::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("helicopter.table_method"), std::string::npos);
+  }
+}
+
+TEST(Helicopter, OutputsAreConsistentWithTheStateAndEachOther) {
+  const auto& m = Model();
+  auto s = m.Initialize(Start(40 * kKnot, 45 * kDeg), Vector3d(2, -1, 0), 0);
+  mh::HelicopterInputs in;
+  in.wind_ned = {2, -1, 0};
+  in.stick_valid = true;
+  in.stick_m = s.op.sticks;
+  in.stick_m[2] += 0.005;  // some lateral stick to make the rates non-zero
+  mh::HelicopterOutputs prev = m.Observe(s, in, 0);
+  const double dt = 1.0 / 32;
+  for (int k = 0; k < 16; ++k) {
+    const auto o = m.Step(in, k * dt, dt, s);
+    EXPECT_NEAR((o.body_to_ned * o.body_to_ned.transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-14);
+    EXPECT_NEAR((o.body_to_ned.transpose() * o.kin.velocity_ned - o.velocity_body).norm(), 0, 1e-12);
+    EXPECT_NEAR((o.airspeed_body - o.body_to_ned.transpose() * (o.kin.velocity_ned - in.wind_ned)).norm(), 0, 1e-12);
+    EXPECT_NEAR(std::tan(o.angle_of_attack), o.airspeed_body.z() / o.airspeed_body.x(), 1e-12);
+    // Euler rates integrate to the Euler angles (trapezoid over a frame).
+    EXPECT_NEAR(o.kin.roll - prev.kin.roll, 0.5 * dt * (o.euler_rates.x() + prev.euler_rates.x()), 2e-6);
+    EXPECT_NEAR(o.kin.altitude_down - prev.kin.altitude_down, 0.5 * dt * (o.kin.velocity_ned.z() + prev.kin.velocity_ned.z()), 1e-6);
+    prev = o;
+  }
+  EXPECT_GT(s.kin.rates_body.x(), 0);  // right stick: rolling right
+}
+
+#include "avfed/models/winds/winds.hpp"
+
+TEST(Helicopter, MemoExampleRunInitializesNearThePrintoutTrim) {
+  // SYSTEM.md section 4: waypoint 1, initial errors, wind model 2 shear; 20 s with a weak attitude loop.
+  namespace mw = avfed::models::winds;
+  const auto& m = Model();
+  mw::WindConfig wc;
+  wc.model = 2;
+  wc.shear = {{0, 3.05, 180 * kDeg}, {304.8, 6.10, 235 * kDeg}};
+  const mw::WindModel winds(wc);
+  mw::WindState ws;
+  mh::InitialConditions ic = Start(30.48, M_PI / 2);  // waypoint 2 lies due east
+  ic.along_track_error = -30.48;
+  ic.altitude_error = 3.040;
+  ic.groundspeed_error = 0.9144;
+  const double dt = 1.0 / 32;
+  auto w0 = winds.Step({ic.altitude_down + ic.altitude_error, 31.39}, 0, dt, ws);
+  auto s = m.Initialize(ic, w0.wind_ned, 0);
+  std::printf("memo example t = 0: airspeed %.2f ft/s, trim pitch %.3f deg, roll %.3f deg (printout 84.4 ft/s, 3.756, -0.33)\n",
+              s.op.airspeed_mps / 0.3048, s.op.pitch / kDeg, s.op.roll / kDeg);
+  EXPECT_NEAR(s.op.pitch / kDeg, 3.756, 1.5);
+  for (int k = 0; k < 32 * 20; ++k) {
+    const auto w = winds.Step({s.kin.altitude_down, std::hypot(s.kin.velocity_ned.x(), s.kin.velocity_ned.y())}, k + 1, dt, ws);
+    mh::HelicopterInputs in;
+    in.wind_ned = w.wind_ned;
+    in.stick_valid = true;
+    const auto& op = s.op;
+    const auto& r = s.kin.rates_body;
+    in.stick_m = {op.sticks[0] + 0.1 * (s.kin.pitch - op.pitch) + 0.05 * r.y(), op.sticks[1],
+                  op.sticks[2] - 0.1 * (s.kin.roll - op.roll) - 0.05 * r.x(), op.sticks[3] - 0.1 * r.z()};
+    const auto o = m.Step(in, k * dt, dt, s);
+    ASSERT_TRUE(std::isfinite(o.kin.latitude));
+  }
+  EXPECT_NEAR(std::hypot(s.kin.velocity_ned.x(), s.kin.velocity_ned.y()), 31.39, 3.0);
 }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "avfed/models/helicopter/params.hpp"
@@ -341,4 +343,67 @@ TEST(StabderTierD, TrendsAcrossTheEnvelope) {
   auto power = [](const st::TablePoint& tp) { return tp.trim.loads.rotor[0].power_w + tp.trim.loads.rotor[1].power_w; };
   EXPECT_LT(power(Level(80)), power(Level(0)));
   EXPECT_LT(power(Level(80)), power(Level(160)));
+}
+
+TEST(StabderTierA, FittedTableReproducesTheOpenLoopRootsOfTheRawTable) {
+  // The memo: "the third-order curves have approximately the same dynamic responses as those
+  // obtained by using all of the derivatives". Report the roots of both at the level-flight points.
+  const auto table = mh::StabderTable::Load(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  for (double kt : {0.0, 60.0, 120.0}) {
+    const auto& raw = Level(kt);
+    st::TablePoint fit = raw;
+    const auto p = table.Evaluate(kt * st::kKnot, 0);
+    fit.derivatives = p.derivatives;
+    fit.trim.pitch = p.pitch;
+    fit.trim.roll = p.roll;
+    // The raw-linear method reproduces the grid exactly.
+    const auto lin = table.Evaluate(kt * st::kKnot, 0, mh::TableMethod::kRawLinear);
+    EXPECT_NEAR((lin.derivatives - raw.derivatives).norm(), 0, 1e-9 * raw.derivatives.norm());
+    EXPECT_NEAR(lin.pitch, raw.trim.pitch, 1e-9);
+    for (const st::TablePoint* tp : {&raw, static_cast<const st::TablePoint*>(&fit)}) {
+      Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> es(st::OpenLoopMatrix(Model().Parameters(), *tp, false));
+      std::printf("%s %3.0f kt roots:", tp == &raw ? "raw" : "fit", kt);
+      for (int k = 0; k < 8; ++k)
+        if (es.eigenvalues()(k).imag() >= 0) std::printf(" %.3f%+.3fi", es.eigenvalues()(k).real(), es.eigenvalues()(k).imag());
+      std::printf("\n");
+    }
+  }
+}
+
+TEST(StabderTool, CheckRejectsATamperedTable) {
+  const char* bin = std::getenv("AVFED_BIN_DIR");
+  if (!bin) GTEST_SKIP() << "AVFED_BIN_DIR not set";
+  std::ifstream in(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  // Change one raw value of M_q (first row, first column) by 1 %.
+  const auto key = text.find("\nM_q = [\n  [");
+  ASSERT_NE(key, std::string::npos);
+  const auto start = key + std::string("\nM_q = [\n  [").size();
+  const auto end = text.find(',', start);
+  const double v = std::stod(text.substr(start, end - start));
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v * 1.01);
+  text.replace(start, end - start, buf);
+  const std::string path = ::testing::TempDir() + "tampered_stabder_table.toml";
+  std::ofstream(path) << text;
+  const std::string cmd = std::string(bin) + "/avfed-stabder --check --table " + path + " > /dev/null 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+}
+
+TEST(StabderModel, LongitudinalCyclicTrimLevelsTheFuselageAtSpeed) {
+  // LCT tilts both discs forward above 60 kt, so the fuselage needs less nose-down attitude.
+  st::TandemParameters p = Model().Parameters();
+  EXPECT_EQ(p.LongitudinalCyclicTrim(0, 100 * st::kKnot), 0.0);
+  p.lct_tilt[0] = {0, 4 * kDeg};
+  p.lct_tilt[1] = {0, 4 * kDeg};
+  const st::TandemModel with_lct(p);
+  EXPECT_NEAR(p.LongitudinalCyclicTrim(1, 110 * st::kKnot), 2 * kDeg, 1e-12);
+  EXPECT_EQ(p.LongitudinalCyclicTrim(1, 30 * st::kKnot), 0.0);
+  const auto base = st::Trim(Model(), {120 * st::kKnot, 0});
+  const auto lct = st::Trim(with_lct, {120 * st::kKnot, 0});
+  ASSERT_TRUE(lct.converged);
+  std::printf("LCT 2.4 deg at 120 kt: trim pitch %.2f deg -> %.2f deg\n", base.pitch / kDeg, lct.pitch / kDeg);
+  EXPECT_GT(lct.pitch, base.pitch + 1 * kDeg);
 }

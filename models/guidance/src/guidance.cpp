@@ -10,6 +10,8 @@ namespace avfed::models::guidance {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+constexpr double kTurnDoneRad = 0.5 * kPi / 180.0;  // the fly-by turn ends within 0.5 deg of the course
+constexpr double kMinTurnSpeed = 5.0;               // below: no bank dynamics (hover, final)
 
 struct Ne {
   double n = 0, e = 0;
@@ -63,6 +65,13 @@ double LegLength(const GuidanceConfig& c, std::size_t from) {
   return std::hypot(d.n, d.e);
 }
 
+double SwitchDistance(const GuidanceConfig& c, std::size_t at) {
+  if (at == 0 || at + 1 >= c.waypoints.size()) return 0.0;
+  // Roll-in anticipation: half the time to roll to the turn's bank (the bank limit) at the roll
+  // rate limit, at the waypoint's velocity.
+  return TurnLead(c, at) + 0.5 * c.waypoints[at].velocity_mps * c.max_bank_rad / c.roll_rate_limit_rad_s;
+}
+
 double TurnLead(const GuidanceConfig& c, std::size_t at) {
   if (at == 0 || at + 1 >= c.waypoints.size()) return 0.0;
   const double dchi = WrapPi(LegCourse(c, at) - LegCourse(c, at - 1));
@@ -80,6 +89,8 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
   if (!(c.climb_rate_limit_mps > 0.0)) cfg::Fail(path, "climb_rate_limit_mps", "must be > 0");
   if (!(c.altitude_gain_per_s >= 0.0)) cfg::Fail(path, "altitude_gain_per_s", "must be >= 0");
   if (!(c.lookahead_m > 0.0)) cfg::Fail(path, "lookahead_m", "must be > 0");
+  if (!(c.roll_rate_limit_rad_s > 0.0)) cfg::Fail(path, "roll_rate_limit_deg_s", "must be > 0");
+  if (!(c.track_gain_per_s > 0.0)) cfg::Fail(path, "track_gain_per_s", "must be > 0");
   for (std::size_t k = 0; k < n; ++k) {
     const std::string key = "waypoints[" + std::to_string(k) + "]";
     const Waypoint& w = c.waypoints[k];
@@ -88,7 +99,7 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
   }
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double len = LegLength(c, k);
-    const double need_lead = TurnLead(c, k) + TurnLead(c, k + 1);
+    const double need_lead = SwitchDistance(c, k) + SwitchDistance(c, k + 1);
     const double radius = TurnRadius(c, std::max(c.waypoints[k].velocity_mps, c.waypoints[k + 1].velocity_mps));
     const double need = std::max(need_lead, radius);
     if (!(len >= need) || !std::isfinite(need_lead))
@@ -146,7 +157,7 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
     const Ne p = ToLocal(a.lat_rad, a.lon_rad, in.lat_rad, in.lon_rad, re);
     const double along = p.n * std::cos(chi) + p.e * std::sin(chi);
     const bool last = (k + 2 == n);
-    if (!last && len - along <= TurnLead(c_, k + 1)) {
+    if (!last && len - along <= SwitchDistance(c_, k + 1)) {
       ++s.leg;
       s.turning = true;
       continue;
@@ -162,7 +173,7 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
     break;
   }
 
-  double v_target = 0, chi_target = s.track_ref_rad, z_nom = in.altitude_down_m, zdot_nom = 0;
+  double v_target = 0, chi_target = s.track_ref_rad, z_nom = in.altitude_down_m, zdot_nom = 0, omega_ff = 0;
   Ne nominal_local;
   double nom_lat0 = 0, nom_lon0 = 0;
   if (s.phase == Phase::kEnroute || s.phase == Phase::kComplete) {
@@ -184,7 +195,7 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
       zdot_nom = (b.altitude_down_m - a.altitude_down_m) / span * s.groundspeed_cmd_mps;
     // LATTURN: during the fly-by turn the track moves at the turn rate alone; then the
     // cross-track correction holds the aircraft on the leg.
-    if (s.turning && std::fabs(WrapPi(chi - s.track_ref_rad)) < 1e-9) s.turning = false;
+    if (s.turning && std::fabs(WrapPi(chi - s.track_ref_rad)) < kTurnDoneRad) s.turning = false;
     chi_target = s.turning ? chi : chi - Clamp(std::atan(cross / c_.lookahead_m), c_.max_intercept_rad);
     o.cross_track_m = cross;
     o.along_track_to_go_m = len - along;
@@ -210,6 +221,7 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
       const double wt = in.wind_ned_mps[0] * std::cos(chi_target) + in.wind_ned_mps[1] * std::sin(chi_target);
       const double wn = -in.wind_ned_mps[0] * std::sin(chi_target) + in.wind_ned_mps[1] * std::cos(chi_target);
       v_target = std::max(0.0, wt + std::sqrt(std::max(0.0, sp.airspeed_mps * sp.airspeed_mps - wn * wn)));
+      omega_ff = d * s.groundspeed_cmd_mps / sp.radius_m;  // the circle's turn rate (feed-forward)
       if (s.z_ref_m < z_final) {
         s.z_ref_m = std::min(z_final, s.z_ref_m + sp.descent_rate_mps * dt_s);
         zdot_nom = sp.descent_rate_mps;
@@ -264,14 +276,25 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   const double dv = std::max(0.0, v_target) - s.groundspeed_cmd_mps;
   s.groundspeed_cmd_mps += Clamp(dv, c_.acceleration_limit_mps2 * dt_s);
   const double vg = s.groundspeed_cmd_mps;
-  // Fly-by turn: the arc radius of the waypoint's velocity (the lead LEGSWCH used), whatever the
-  // speed ramp does meanwhile; otherwise the bank limit.
+  // LATTURN: desired track rate = feed-forward + track_gain x track error, at most the fly-by
+  // arc's rate (radius of the waypoint's velocity, the lead LEGSWCH used) or the bank limit; the
+  // bank command follows it at the roll-rate limit and the track moves at the coordinated-turn
+  // rate of that bank, so bank and track commands are continuous.
   const double omega_max =
       s.turning ? vg / TurnRadius(c_, wp[static_cast<std::size_t>(s.leg)].velocity_mps)
                 : c_.gravity_mps2 * std::tan(c_.max_bank_rad) / std::max(vg, 5.0);
-  const double dchi = Clamp(WrapPi(chi_target - s.track_ref_rad), omega_max * dt_s);
-  s.track_ref_rad = WrapPi(s.track_ref_rad + dchi);
-  o.turn_rate_radps = dt_s > 0.0 ? dchi / dt_s : 0.0;
+  const double track_err = WrapPi(chi_target - s.track_ref_rad);
+  const double omega_d = Clamp(omega_ff + c_.track_gain_per_s * track_err, omega_max);
+  double omega = omega_d;
+  if (vg >= kMinTurnSpeed) {
+    const double bank_d = std::atan(vg * omega_d / c_.gravity_mps2);
+    s.bank_cmd_rad += Clamp(bank_d - s.bank_cmd_rad, c_.roll_rate_limit_rad_s * dt_s);
+    omega = c_.gravity_mps2 * std::tan(s.bank_cmd_rad) / vg;
+  } else {
+    s.bank_cmd_rad = std::atan(vg * omega / c_.gravity_mps2);
+  }
+  s.track_ref_rad = WrapPi(s.track_ref_rad + omega * dt_s);
+  o.turn_rate_radps = omega;
   double zdot_cmd = (o.source[3] != Source::kAuto) ? -climb_override
                                                    : zdot_nom + c_.altitude_gain_per_s * (z_nom - in.altitude_down_m);  // ALTHOLD
   zdot_cmd = Clamp(zdot_cmd, c_.climb_rate_limit_mps);
@@ -281,7 +304,7 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   o.track_rad = s.track_ref_rad;
   o.altitude_down_m = z_nom;
   o.climb_rate_mps = -zdot_cmd;
-  o.bank_rad = std::atan(vg * o.turn_rate_radps / c_.gravity_mps2);
+  o.bank_rad = s.bank_cmd_rad;
   o.velocity_ned_mps = {vg * std::cos(o.track_rad), vg * std::sin(o.track_rad), zdot_cmd};
   const double an = o.velocity_ned_mps[0] - in.wind_ned_mps[0], ae = o.velocity_ned_mps[1] - in.wind_ned_mps[1];
   o.heading_rad = std::hypot(an, ae) > 0.5 ? std::atan2(ae, an) : o.track_rad;
@@ -301,7 +324,7 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   constexpr double d2r = kPi / 180.0;
   cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "max_bank_deg", "acceleration_limit_mps2",
                                    "climb_rate_limit_mps", "altitude_gain_per_s", "lookahead_m", "max_intercept_deg",
-                                   "waypoints", "spiral"});
+                                   "roll_rate_limit_deg_s", "track_gain_per_s", "waypoints", "spiral"});
   GuidanceConfig c;
   c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
   c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
@@ -319,6 +342,8 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   c.altitude_gain_per_s = cfg::GetDouble(t, path, "altitude_gain_per_s", c.altitude_gain_per_s);
   c.lookahead_m = cfg::GetDouble(t, path, "lookahead_m", c.lookahead_m);
   c.max_intercept_rad = cfg::GetDouble(t, path, "max_intercept_deg", 30.0) * d2r;
+  c.roll_rate_limit_rad_s = cfg::GetDouble(t, path, "roll_rate_limit_deg_s", 5.0) * d2r;
+  c.track_gain_per_s = cfg::GetDouble(t, path, "track_gain_per_s", c.track_gain_per_s);
   const std::string wkey = cfg::Join(path, "waypoints");
   if (const auto* arr = t["waypoints"].as_array()) {
     std::size_t k = 0;

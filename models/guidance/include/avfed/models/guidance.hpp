@@ -4,17 +4,20 @@
 //   "enroute" (pair 1, default): up to 10 waypoints. Submodules as in the memo:
 //     LEGSWCH  leg k flies from waypoint k to k+1; the leg switches when the along-track distance to
 //              go is <= the fly-by turn lead d = R tan(|dchi| / 2), R = V^2 / (g tan(phi_max)) at the
-//              waypoint's velocity (0 at the last waypoint: switch when it is passed).
+//              waypoint's velocity, plus the roll-in anticipation 0.5 V phi_max / roll_rate_limit
+//              (0 at the last waypoint: switch when it is passed).
 //     VELCOM   commanded groundspeed moves from the leg's start velocity to the end waypoint's
 //              velocity at a bounded rate (acceleration_limit, default 0.3 m/s^2, SYSTEM.md 4).
 //     CLIMB    nominal altitude linear in along-track distance between the waypoints' altitudes,
 //              over the straight part of the leg (held through the fly-by turns);
 //              nominal altitude rate = that gradient x commanded groundspeed.
 //     ALTHOLD  altitude-hold steering: zdot_cmd = zdot_nom + k_h (z_nom - z), |zdot_cmd| <= 3 m/s.
-//     LATTURN  commanded track = leg course + cross-track correction -atan(y / lookahead) (at most
-//              max_intercept; off during the fly-by turn), moved at most at the turn rate
-//              g tan(phi_max) / V (so a leg switch flies the fly-by arc of radius R); nominal
-//              bank = atan(V chi_dot / g) (coordinated turn).
+//     LATTURN  target track = leg course + cross-track correction -atan(y / lookahead) (at most
+//              max_intercept; off during the fly-by turn). Desired track rate = track_gain x
+//              track error (+ the spiral's V/R feed-forward), at most V/R (fly-by arc) or
+//              g tan(phi_max)/V; the bank command moves toward atan(V rate / g) at the roll-rate
+//              limit (5 deg/s) and the track at the coordinated-turn rate g tan(bank)/V, so the
+//              bank, track and heading commands are continuous.
 //     PSITION  nominal position = the aircraft's projection on the current leg, nominal altitude.
 //   "spiral_descent" (pair 2): the same enroute legs, then (after the last waypoint, or at once with
 //     one waypoint) a descending circle about the spiral centre: groundspeed from the wind triangle
@@ -78,6 +81,8 @@ struct GuidanceConfig {
   double altitude_gain_per_s = 0.2;
   double lookahead_m = 300.0;
   double max_intercept_rad = 30.0 * std::numbers::pi / 180.0;
+  double roll_rate_limit_rad_s = 5.0 * std::numbers::pi / 180.0;  // bank command rate limit
+  double track_gain_per_s = 0.5;                                    // track error -> track rate
   double gravity_mps2 = 9.80665;
   double earth_radius_m = 6378163.1;
   SpiralConfig spiral;
@@ -117,6 +122,7 @@ struct GuidanceState {
   double groundspeed_cmd_mps = 0;
   double track_ref_rad = 0;
   bool turning = false;  // flying the fly-by turn after a leg switch
+  double bank_cmd_rad = 0;
   double z_ref_m = 0;  // spiral: reference altitude (descends at descent_rate)
 };
 
@@ -125,6 +131,8 @@ double TurnRadius(const GuidanceConfig& c, double speed_mps);
 double LegCourse(const GuidanceConfig& c, std::size_t from);   // rad
 double LegLength(const GuidanceConfig& c, std::size_t from);   // m
 double TurnLead(const GuidanceConfig& c, std::size_t at);      // m, 0 at the first and last waypoints
+// LEGSWCH's switch distance: the turn lead plus the roll-in anticipation 0.5 V phi_max / roll_rate.
+double SwitchDistance(const GuidanceConfig& c, std::size_t at);
 
 // Throws ConfigError naming the key: no waypoint or more than 10 ("guidance.waypoints"), enroute
 // with one waypoint, a leg shorter than its two turn leads or than the turn radius
@@ -145,7 +153,7 @@ class Guidance {
 
 // [guidance]: enabled, rate_hz, model ("enroute" | "spiral_descent"), max_bank_deg,
 // acceleration_limit_mps2, climb_rate_limit_mps, altitude_gain_per_s, lookahead_m,
-// max_intercept_deg; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
+// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
 // down), velocity_mps, descent_rate_mps (opt.), time_s (opt.); [guidance.spiral]:
 // pad_latitude_deg, pad_longitude_deg, pad_altitude_m, centre_latitude_deg, centre_longitude_deg,
 // airspeed_mps, radius_m, direction ("right" | "left"), descent_rate_mps, final_height_m.

@@ -86,15 +86,33 @@ navaid::MlsConfig MlsSet(double noise) {
   return m;
 }
 
+navaid::RangeDifferenceConfig LoranSet() {
+  navaid::RangeDifferenceConfig c;
+  c.rate_hz = 1.0;
+  c.model = navaid::NavaidModel::kWithNominal;
+  c.master.position = Geo(41.25, -69.98, 0.0);   // Loran-C 9960 chain stations (approximate)
+  c.slaves[0].position = Geo(46.81, -67.93, 0.0);
+  c.slaves[1].position = Geo(41.25, -72.28, 0.0);
+  c.master.estimated = c.master.position;
+  c.slaves[0].estimated = c.slaves[0].position;
+  c.slaves[1].estimated = c.slaves[1].position;
+  c.noise_sigma_m = 15.0;
+  return c;
+}
+
 struct RunResult {
   std::vector<double> nees;     // per estimator sample
   double nav_err2 = 0, est_err2 = 0;  // summed squared horizontal position errors (last half)
   long n = 0;
   double max_pos_err = 0, max_vel_err = 0;
   long used = 0;
+  double nis = 0;
 };
 
-RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise, double mls_noise, bool use_mls = true) {
+// aid: 0 = DME + MLS (model 1 navaids, linearized about the estimate); 1 = Loran range
+// differences with nominal measurements (model 2) and the filter linearized about the nominal path.
+RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise, double mls_noise, bool use_mls = true,
+              int aid = 0) {
   const double dt = 0.1;
   const auto traj = Trajectory(dt, seconds);
   imu::ImuConfig gyro = imu::DefaultImuConfig(imu::Kind::kRateGyro);
@@ -132,8 +150,15 @@ RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise,
   EstimatorConfig ec;
   ec.model = EstimatorModel::kKalman;
   ec.kalman.navigator = nc;
-  ec.kalman.dme = {DmeSet(dme_noise)};
-  if (use_mls) ec.kalman.mls = {MlsSet(mls_noise)};
+  const navaid::RangeDifferenceModel loran(LoranSet(), {seed, "loran"});
+  auto ls = loran.InitialState();
+  if (aid == 0) {
+    ec.kalman.dme = {DmeSet(dme_noise)};
+    if (use_mls) ec.kalman.mls = {MlsSet(mls_noise)};
+  } else {
+    ec.kalman.range_difference = {LoranSet()};
+    ec.kalman.linearize = estimator::Linearization::kNominal;
+  }
   ec.kalman.tilt_sigma_rad = {1e-6, 1e-6, 1e-6};
   ec.kalman.position_sigma_m = 1.0;
   ec.kalman.velocity_sigma_mps = 0.01;
@@ -175,15 +200,27 @@ RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise,
     navaid::NavaidInputs na{p.lat, p.lon, p.z, p.lat, p.lon, p.z};
     if (k % 10 == 0) dme_out = dme.Step(na, t, 1.0, ds);
     if (k % 2 == 0) mls_out = mls.Step(na, t, 0.2, ms);
+    std::optional<navaid::RangeDifferenceOutput> rd_out;
+    if (aid == 1 && k % 10 == 0) rd_out = loran.Step(na, t, 1.0, ls);
     estimator::EstimatorInputs ei;
     ei.navigator = no;
     ei.c_b_n = cbn;
     ei.specific_force_b = f_m;
     ei.rates_b = w_m;
-    ei.dme = {dme_out};
-    if (use_mls) ei.mls = {mls_out};
+    if (aid == 0) {
+      ei.dme = {dme_out};
+      if (use_mls) ei.mls = {mls_out};
+    } else {
+      ei.range_difference = {rd_out};
+      // Desired position: the nominal path (here the truth plus a 50 m offset, as guidance would
+      // command a nearby nominal point).
+      ei.desired_lat_rad = p.lat + 50.0 / kRe;
+      ei.desired_lon_rad = p.lon;
+      ei.desired_z_m = p.z;
+    }
     const auto eo = est.Step(ei, t, k == 0 ? 0.0 : dt, es);
     r.used += eo.measurements_used;
+    r.nis += eo.nis_sum;
     // NEES over the seven navigator states of the seven-state model (dZ, dZ' are held at zero).
     const int idx[7] = {0, 1, 2, 3, 4, 6, 7};
     Eigen::Matrix<double, 7, 1> e;
@@ -262,14 +299,16 @@ TEST(Estimator, MonteCarloNeesConsistentAndBeatsTheNavigator) {
   constexpr int kRuns = 16;
   constexpr double kSeconds = 600.0;
   std::vector<double> mean;
-  double nav2 = 0, est2 = 0;
-  long n = 0;
+  double nav2 = 0, est2 = 0, nis = 0;
+  long n = 0, updates = 0;
   for (int run = 0; run < kRuns; ++run) {
     const RunResult r = Fly(1000 + static_cast<std::uint64_t>(run), kSeconds, true, 30.0, 3e-4);
     if (mean.empty()) mean.assign(r.nees.size(), 0.0);
     if (std::getenv("AVFED_NEES_TRACE")) std::printf("run %d NEES at 300 s %.2f, at the end %.2f\n", run, r.nees[3000], r.nees.back());
     for (std::size_t k = 0; k < r.nees.size(); ++k) mean[k] += r.nees[k] / kRuns;
     nav2 += r.nav_err2;
+    nis += r.nis;
+    updates += r.used;
     est2 += r.est_err2;
     n += r.n;
   }
@@ -291,10 +330,22 @@ TEST(Estimator, MonteCarloNeesConsistentAndBeatsTheNavigator) {
               avg, lo, hi, 100.0 * inside / count);
   std::printf("horizontal position RMS over 300-600 s: navigator %.1f m, estimator %.2f m, factor %.1f\n", nav_rms,
               est_rms, nav_rms / est_rms);
+  const double mean_nis = nis / static_cast<double>(updates);
+  std::printf("NIS: mean %.3f over %ld scalar updates (expected 1)\n", mean_nis, updates);
+  EXPECT_NEAR(mean_nis, 1.0, 0.1);
   EXPECT_GT(avg, lo);
   EXPECT_LT(avg, hi);
   EXPECT_GE(static_cast<double>(inside) / count, 0.90);
   EXPECT_GE(nav_rms / est_rms, 10.0);
+}
+
+TEST(Estimator, LoranWithNominalMeasurementsBeatsTheNavigator) {
+  const RunResult r = Fly(77, 600.0, true, 30.0, 3e-4, false, 1);
+  const double nav = std::sqrt(r.nav_err2 / r.n), est = std::sqrt(r.est_err2 / r.n);
+  std::printf("Loran (nominal linearization): navigator %.1f m, estimator %.2f m, NIS mean %.3f\n", nav, est,
+              r.nis / static_cast<double>(r.used));
+  EXPECT_GT(r.used, 1000);
+  EXPECT_GE(nav / est, 10.0);
 }
 
 TEST(Estimator, BadInputNamesTheKey) {

@@ -131,10 +131,16 @@ TEST(Guidance, SpiralGeometryMatchesClosedForm) {
   PointMass p{c.waypoints[0].lat_rad, c.waypoints[0].lon_rad, -300.0, {0.0, v, 0.0}};
   const double dt = 1.0 / 32.0;
   double beta_prev = 0, turned = 0, r_dev = 0, bank_dev = 0, zrate_dev = 0;
-  bool final_seen = false;
+  bool final_seen = false, landed = false;
+  double landed_dist = 1e9, landed_z = 1e9;
   const double bank_closed = std::atan(v * v / (9.80665 * radius));
-  for (long k = 0; k < 32L * 200; ++k) {
+  for (long k = 0; k < 32L * 320; ++k) {
     const GuidanceOutput o = g.Step(p.Inputs(), k * dt, k == 0 ? 0.0 : dt, s);
+    if (o.phase == Phase::kLanded && !landed) {
+      landed = true;
+      landed_dist = std::hypot((p.lat - lat0) * kRe, (p.lon - lon0) * kRe * std::cos(lat0));
+      landed_z = p.z;
+    }
     const double n = (p.lat - lat0) * kRe, e = (p.lon - lon0) * kRe * std::cos(lat0);
     const double beta = std::atan2(e, n);
     if (k > 0 && o.phase == Phase::kSpiral) turned += WrapPi(beta - beta_prev);
@@ -155,6 +161,9 @@ TEST(Guidance, SpiralGeometryMatchesClosedForm) {
   EXPECT_LT(zrate_dev, 0.01);            // descent rate
   EXPECT_GT(turned, 0.0);                // clockwise (right) seen from above
   EXPECT_TRUE(final_seen);               // reached final_height above the pad
+  EXPECT_TRUE(landed);                   // final approach and vertical descent onto the pad
+  EXPECT_LT(landed_dist, 3.0);
+  EXPECT_NEAR(landed_z, 0.0, 0.5);
   // Time to descend 270 m at 2.54 m/s: the angle turned is V/R per second.
   EXPECT_NEAR(turned / (v / radius), 270.0 / 2.54, 3.0);
 }

@@ -57,7 +57,7 @@ target_include_directories(avfed_models_pilot PUBLIC pilot/include)
 target_link_libraries(avfed_models_pilot PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
 
 # Loop model outputs <-> IDL samples for the federate wrappers (plain generated structs, no DDS).
-add_library(avfed_models_loop_msgs STATIC loop_msgs/src/loop_msgs.cpp)
+add_library(avfed_models_loop_msgs STATIC loop_msgs/src/loop_msgs.cpp loop_msgs/src/loop_print.cpp)
 target_include_directories(avfed_models_loop_msgs PUBLIC loop_msgs/include)
 target_link_libraries(avfed_models_loop_msgs PUBLIC avfed_models_estimator avfed_models_guidance avfed_models_control
   avfed_models_pilot avfed_models_cockpit avfed_types_loop avfed_types_helicopter)

@@ -64,3 +64,23 @@ TEST(LoopMsgs, StickPilotEstimatorCockpit) {
   k.ball_bank_rad = 0.01;
   EXPECT_EQ(msgs::ToMsg(k, {}).ball_bank_rad, 0.01);
 }
+
+#include "avfed/models/loop_print.hpp"
+
+TEST(LoopPrint, SiAndUsUnits) {
+  guidance::GuidanceOutput g;
+  g.groundspeed_mps = 30.48;
+  g.altitude_down_m = -426.72;
+  const std::string si = print::Guidance(g, 10.0, print::Units::kSI);
+  const std::string us = print::Guidance(g, 10.0, print::Units::kUS);
+  EXPECT_NE(si.find("30.480 m/s"), std::string::npos) << si;
+  EXPECT_NE(us.find("100.000 ft/s"), std::string::npos) << us;
+  EXPECT_NE(us.find("-1400.000 ft"), std::string::npos) << us;
+  guidance::GuidanceConfig c;
+  c.waypoints = {{0.7, -1.29, -426.7, 30.48}, {0.7, -1.2895, -335.3, 24.38}};
+  const std::string t = print::Trajectory(c, print::Units::kSI);
+  EXPECT_NE(t.find("WAYPOINT  2"), std::string::npos) << t;
+  control::ControlOutput o;
+  o.stick_m = {0.0254, 0, 0, 0};
+  EXPECT_NE(print::Controller(o, 0, print::Units::kUS).find("1.0000"), std::string::npos);
+}

@@ -324,7 +324,8 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   constexpr double d2r = kPi / 180.0;
   cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "max_bank_deg", "acceleration_limit_mps2",
                                    "climb_rate_limit_mps", "altitude_gain_per_s", "lookahead_m", "max_intercept_deg",
-                                   "roll_rate_limit_deg_s", "track_gain_per_s", "waypoints", "spiral"});
+                                   "roll_rate_limit_deg_s", "track_gain_per_s", "accept_atc_overrides",
+                                   "accept_pilot_overrides", "waypoints", "spiral"});
   GuidanceConfig c;
   c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
   c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
@@ -344,6 +345,8 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   c.max_intercept_rad = cfg::GetDouble(t, path, "max_intercept_deg", 30.0) * d2r;
   c.roll_rate_limit_rad_s = cfg::GetDouble(t, path, "roll_rate_limit_deg_s", 5.0) * d2r;
   c.track_gain_per_s = cfg::GetDouble(t, path, "track_gain_per_s", c.track_gain_per_s);
+  c.accept_atc_overrides = cfg::GetBool(t, path, "accept_atc_overrides", false);
+  c.accept_pilot_overrides = cfg::GetBool(t, path, "accept_pilot_overrides", false);
   const std::string wkey = cfg::Join(path, "waypoints");
   if (const auto* arr = t["waypoints"].as_array()) {
     std::size_t k = 0;
@@ -395,6 +398,77 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   }
   Validate(c, path);
   return c;
+}
+
+Override OverrideScript::At(double time_s) const {
+  Override o;
+  for (const OverrideSegment& seg : segments) {
+    if (!(time_s >= seg.start_s && time_s < seg.end_s)) continue;
+    const Override& c = seg.command;
+    if (c.groundspeed_set) {
+      o.groundspeed_set = true;
+      o.groundspeed_mps = c.groundspeed_mps;
+    }
+    if (c.track_set) {
+      o.track_set = true;
+      o.track_rad = c.track_rad;
+    }
+    if (c.altitude_set) {
+      o.altitude_set = true;
+      o.altitude_down_m = c.altitude_down_m;
+    }
+    if (c.climb_rate_set) {
+      o.climb_rate_set = true;
+      o.climb_rate_mps = c.climb_rate_mps;
+    }
+  }
+  return o;
+}
+
+OverrideScript LoadOverrideScript(const toml::table& t, std::string_view path, std::string_view key) {
+  OverrideScript script;
+  const auto node = t[key];
+  if (!node) return script;
+  const auto* arr = node.as_array();
+  if (!arr) cfg::Fail(path, key, "must be an array of tables");
+  std::size_t k = 0;
+  for (const auto& item : *arr) {
+    const std::string p = cfg::Join(path, std::string(key) + "[" + std::to_string(k++) + "]");
+    const auto* seg = item.as_table();
+    if (!seg) throw ConfigError(p + ": must be a table");
+    cfg::RejectUnknownKeys(*seg, p, {"start_s", "end_s", "groundspeed_mps", "track_deg", "altitude_m", "climb_rate_mps"});
+    OverrideSegment s;
+    s.start_s = cfg::GetDouble(*seg, p, "start_s", 0.0);
+    s.end_s = cfg::GetDouble(*seg, p, "end_s", 0.0);
+    if (!(s.start_s >= 0.0 && s.end_s > s.start_s)) cfg::Fail(p, "end_s", "needs 0 <= start_s < end_s");
+    Override& c = s.command;
+    if (seg->contains("groundspeed_mps")) {
+      c.groundspeed_set = true;
+      c.groundspeed_mps = cfg::GetNonNegative(*seg, p, "groundspeed_mps", 0.0);
+    }
+    if (seg->contains("track_deg")) {
+      c.track_set = true;
+      c.track_rad = cfg::GetDouble(*seg, p, "track_deg", 0.0) * kPi / 180.0;
+    }
+    if (seg->contains("altitude_m")) {
+      c.altitude_set = true;
+      c.altitude_down_m = cfg::GetDouble(*seg, p, "altitude_m", 0.0);
+    }
+    if (seg->contains("climb_rate_mps")) {
+      c.climb_rate_set = true;
+      c.climb_rate_mps = cfg::GetDouble(*seg, p, "climb_rate_mps", 0.0);
+    }
+    script.segments.push_back(s);
+  }
+  return script;
+}
+
+void ValidateOverrideSources(const GuidanceConfig& c, bool atc_federate_present, bool pilot_federate_present,
+                             std::string_view path) {
+  if (c.accept_pilot_overrides && !pilot_federate_present)
+    cfg::Fail(path, "accept_pilot_overrides", "pilot overrides need a pilot federate in the run");
+  if (c.accept_atc_overrides && !atc_federate_present)
+    cfg::Fail(path, "accept_atc_overrides", "ATC overrides need an ATC federate in the run");
 }
 
 }  // namespace avfed::models::guidance

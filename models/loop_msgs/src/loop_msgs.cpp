@@ -98,6 +98,32 @@ void FromMsg(const avfed::msg::PilotStick& p, control::PilotInput& in) {
   for (int i = 0; i < 4; ++i) in.engaged[i] = p.engaged[i];
 }
 
+avfed::msg::GuidanceOverride ToMsg(const guidance::Override& o, int source, const avfed::msg::Stamp& st) {
+  avfed::msg::GuidanceOverride m;
+  m.header = st;
+  m.source = source;
+  m.groundspeed_set = o.groundspeed_set;
+  m.groundspeed_mps = o.groundspeed_mps;
+  m.track_set = o.track_set;
+  m.track_rad = o.track_rad;
+  m.altitude_set = o.altitude_set;
+  m.altitude_down_m = o.altitude_down_m;
+  m.climb_rate_set = o.climb_rate_set;
+  m.climb_rate_mps = o.climb_rate_mps;
+  return m;
+}
+
+void FromMsg(const avfed::msg::GuidanceOverride& m, guidance::Override& o) {
+  o.groundspeed_set = m.groundspeed_set;
+  o.groundspeed_mps = m.groundspeed_mps;
+  o.track_set = m.track_set;
+  o.track_rad = m.track_rad;
+  o.altitude_set = m.altitude_set;
+  o.altitude_down_m = m.altitude_down_m;
+  o.climb_rate_set = m.climb_rate_set;
+  o.climb_rate_mps = m.climb_rate_mps;
+}
+
 void FromMsg(const avfed::msg::EstimatorOutput& e, guidance::GuidanceInputs& in) {
   in.lat_rad = e.latitude_rad;
   in.lon_rad = e.longitude_rad;

@@ -217,6 +217,37 @@ TEST(Guidance, OverridePriorityPilotOverAtc) {
   EXPECT_DOUBLE_EQ(o.climb_rate_mps, -1.0);
 }
 
+TEST(Guidance, OverrideScriptsAndSources) {
+  const auto t = toml::parse(
+      "[atc]\n[[atc.commands]]\nstart_s=10\nend_s=20\ngroundspeed_mps=25\n"
+      "[[atc.commands]]\nstart_s=15\nend_s=30\naltitude_m=-500\ntrack_deg=45\n");
+  const OverrideScript s = LoadOverrideScript(t["atc"].ref<toml::table>(), "atc", "commands");
+  EXPECT_FALSE(s.At(5.0).groundspeed_set);
+  EXPECT_TRUE(s.At(12.0).groundspeed_set);
+  EXPECT_FALSE(s.At(12.0).altitude_set);
+  const Override o = s.At(17.0);
+  EXPECT_TRUE(o.groundspeed_set && o.altitude_set && o.track_set);
+  EXPECT_NEAR(o.track_rad, std::numbers::pi / 4, 1e-15);
+  EXPECT_FALSE(s.At(20.0).groundspeed_set);
+  try {
+    (void)LoadOverrideScript(toml::parse("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=2\n")["atc"].ref<toml::table>(),
+                             "atc", "commands");
+    ADD_FAILURE();
+  } catch (const avfed::models::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("atc.commands[0].end_s"), std::string::npos) << e.what();
+  }
+  // Pilot override without a pilot federate.
+  GuidanceConfig c = MemoWaypoints();
+  c.accept_pilot_overrides = true;
+  try {
+    ValidateOverrideSources(c, false, false);
+    ADD_FAILURE();
+  } catch (const avfed::models::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("guidance.accept_pilot_overrides"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(ValidateOverrideSources(c, false, true));
+}
+
 TEST(Guidance, VelocityPerturbationRotatedToBody) {
   const Guidance g(MemoWaypoints());
   GuidanceState s = g.InitialState();

@@ -31,6 +31,22 @@ TEST(LoopMsgs, GuidanceToControlInputsRoundTrip) {
   EXPECT_EQ(in.schedule_descent_rate_mps, 1.5);
 }
 
+TEST(LoopMsgs, OverrideRoundTrip) {
+  guidance::Override o;
+  o.track_set = true;
+  o.track_rad = 0.5;
+  o.climb_rate_set = true;
+  o.climb_rate_mps = -1.0;
+  const auto m = msgs::ToMsg(o, 2, {5, 1, 0});
+  EXPECT_EQ(m.source, 2);
+  guidance::Override back;
+  msgs::FromMsg(m, back);
+  EXPECT_TRUE(back.track_set);
+  EXPECT_FALSE(back.groundspeed_set);
+  EXPECT_EQ(back.track_rad, 0.5);
+  EXPECT_EQ(back.climb_rate_mps, -1.0);
+}
+
 TEST(LoopMsgs, StickPilotEstimatorCockpit) {
   control::ControlOutput c;
   c.stick_m = {0.01, 0.02, 0.03, 0.04};

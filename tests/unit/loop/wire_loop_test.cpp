@@ -14,4 +14,5 @@ TEST(WireConformance, EveryLoopTypeMatchesBothVendors) {
   CheckType<avfed::msg::GuidanceCommand, avfed::GuidanceCommand, avfed::GuidanceCommandPubSubType>();
   CheckType<avfed::msg::PilotStick, avfed::PilotStick, avfed::PilotStickPubSubType>();
   CheckType<avfed::msg::CockpitInstruments, avfed::CockpitInstruments, avfed::CockpitInstrumentsPubSubType>();
+  CheckType<avfed::msg::GuidanceOverride, avfed::GuidanceOverride, avfed::GuidanceOverridePubSubType>();
 }

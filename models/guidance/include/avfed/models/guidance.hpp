@@ -86,6 +86,9 @@ struct GuidanceConfig {
   double gravity_mps2 = 9.80665;
   double earth_radius_m = 6378163.1;
   SpiralConfig spiral;
+  // Which override sources the guidance federate subscribes to (GuidanceOverride topics).
+  bool accept_atc_overrides = false;
+  bool accept_pilot_overrides = false;
 };
 
 // One override source (ATC or pilot): each channel replaces the automatic target when set.
@@ -93,6 +96,24 @@ struct Override {
   bool groundspeed_set = false, track_set = false, altitude_set = false, climb_rate_set = false;
   double groundspeed_mps = 0, track_rad = 0, altitude_down_m = 0, climb_rate_mps = 0;
 };
+
+// Time-tagged override commands (an ATC profile, or the pilot's guidance commands): each segment
+// sets the channels it names for start_s <= t < end_s; later segments win per channel.
+struct OverrideSegment {
+  double start_s = 0, end_s = 0;
+  Override command;
+};
+struct OverrideScript {
+  std::vector<OverrideSegment> segments;
+  Override At(double time_s) const;
+};
+// Array `key` of tables {start_s, end_s, groundspeed_mps?, track_deg?, altitude_m?, climb_rate_mps?}
+// in `t` (e.g. [[atc.commands]] or [[pilot.guidance]]); errors name "<path>.<key>[i].<field>".
+OverrideScript LoadOverrideScript(const toml::table& t, std::string_view path, std::string_view key);
+// Scenario check: overrides accepted from a source that has no federate in the run.
+// Throws ConfigError "guidance.accept_pilot_overrides: ..." / "guidance.accept_atc_overrides: ...".
+void ValidateOverrideSources(const GuidanceConfig& c, bool atc_federate_present, bool pilot_federate_present,
+                             std::string_view path = "guidance");
 
 struct GuidanceInputs {
   double lat_rad = 0, lon_rad = 0, altitude_down_m = 0;  // estimated position
@@ -153,7 +174,8 @@ class Guidance {
 
 // [guidance]: enabled, rate_hz, model ("enroute" | "spiral_descent"), max_bank_deg,
 // acceleration_limit_mps2, climb_rate_limit_mps, altitude_gain_per_s, lookahead_m,
-// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
+// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s, accept_atc_overrides,
+// accept_pilot_overrides; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
 // down), velocity_mps, descent_rate_mps (opt.), time_s (opt.); [guidance.spiral]:
 // pad_latitude_deg, pad_longitude_deg, pad_altitude_m, centre_latitude_deg, centre_longitude_deg,
 // airspeed_mps, radius_m, direction ("right" | "left"), descent_rate_mps, final_height_m.

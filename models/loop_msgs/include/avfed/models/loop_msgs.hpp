@@ -23,6 +23,9 @@ avfed::msg::CockpitInstruments ToMsg(const cockpit::CockpitOutput& o, const avfe
 // the attitude and rates are filled by the wrapper from the IMU samples.
 void FromMsg(const avfed::msg::GuidanceCommand& g, control::ControlInputs& in);
 void FromMsg(const avfed::msg::PilotStick& p, control::PilotInput& in);
+// Override commands (ATC: source 1, pilot: source 2) <-> GuidanceOverride samples.
+avfed::msg::GuidanceOverride ToMsg(const guidance::Override& o, int source, const avfed::msg::Stamp& st);
+void FromMsg(const avfed::msg::GuidanceOverride& m, guidance::Override& o);
 // Guidance inputs from the estimator sample (position, velocity, wind).
 void FromMsg(const avfed::msg::EstimatorOutput& e, guidance::GuidanceInputs& in);
 

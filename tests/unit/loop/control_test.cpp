@@ -146,6 +146,23 @@ TEST(Control, ClosedLoopModesMeetDampingAndBandwidthOverTheTable) {
   EXPECT_GE(slowest, 0.25);
 }
 
+TEST(Control, CoupledDesignMeetsTheSameRequirement) {
+  ControlConfig c;
+  c.table_path = TablePath();
+  c.coupled = true;  // memo eq. 15 coupling blocks in the design and check model
+  const ControlComputer cc(c);
+  double min_damping = 1e9, slowest = 1e9;
+  for (double d : cc.schedule().descent_rates_mps)
+    for (double v : cc.schedule().airspeeds_mps) {
+      const Modes m = ClosedLoopModes(cc, v, d);
+      min_damping = std::min(min_damping, m.min_damping);
+      slowest = std::min(slowest, m.slowest);
+    }
+  std::printf("coupled design over the table: min damping %.3f, slowest mode %.3f rad/s\n", min_damping, slowest);
+  EXPECT_GE(min_damping, 0.5);
+  EXPECT_GE(slowest, 0.25);
+}
+
 // Documented step-response requirements (linear model with the rotor lag, 0..140 kt):
 //   u, v: 90 % rise <= 5 s, overshoot <= 35 % (the integral action's zero; guidance never steps
 //         the speed: with its 0.3 m/s^2 ramp of 3 m/s the overshoot is <= 20 % of the change),

@@ -75,4 +75,4 @@ avfed_add_test(NAME loop_estimator_test SOURCES unit/loop/estimator_test.cpp
 avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot LABELS loop)
 avfed_add_test(NAME loop_msgs_test SOURCES unit/loop/loop_msgs_test.cpp LIBS avfed_models_loop_msgs LABELS loop)
 avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
-  LIBS avfed_models_guidance avfed_models_control avfed_models_helicopter LABELS loop)
+  LIBS avfed_models_guidance avfed_models_control avfed_models_cockpit avfed_models_helicopter LABELS loop)

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "avfed/models/cockpit.hpp"
 #include "avfed/models/control.hpp"
 #include "avfed/models/guidance.hpp"
 #include "avfed/models/helicopter/helicopter.hpp"
@@ -59,6 +60,9 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
   hin.wind_ned = wind;
   mh::HelicopterOutputs y = heli.Observe(hs, hin, 0.0);
   double max_v_err = 0, max_z_err = 0, max_track_err = 0, max_stick = 0;
+  const cockpit::Cockpit ck(cockpit::CockpitConfig{});
+  cockpit::CockpitState cks = ck.InitialState();
+  double max_ball = 0, max_bank_in_turn = 0;
   double leg_v_err = 0, leg_z_err = 0, leg_track_err = 0;  // steady legs: 20-85 s and 120-150 s
   double v_err_20 = 0, z_err_20 = 0;
   bool saturated = false;
@@ -101,6 +105,22 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
       std::printf("memo run at 20 s: groundspeed %.3f (cmd %.3f) m/s, Z %.2f (cmd %.2f) m, track %.2f (cmd %.2f) deg\n",
                   vg, g.groundspeed_mps, y.kin.altitude_down, g.altitude_down_m, track / kD2r, g.track_rad / kD2r);
     }
+    {
+      cockpit::CockpitInputs ki;
+      ki.velocity_body_mps = {y.velocity_body.x(), y.velocity_body.y(), y.velocity_body.z()};
+      ki.true_airspeed_mps = y.true_airspeed;
+      ki.height_m = -y.kin.altitude_down;
+      ki.roll_rad = y.kin.roll;
+      ki.pitch_rad = y.kin.pitch;
+      ki.yaw_rad = y.kin.yaw;
+      ki.yaw_rate_radps = y.euler_rates.z();
+      ki.specific_force_body_mps2 = {y.specific_force_body.x(), y.specific_force_body.y(), y.specific_force_body.z()};
+      const cockpit::CockpitOutput ko = ck.Step(ki, t, k == 0 ? 0.0 : dt, cks);
+      if (t >= 20.0) {
+        max_ball = std::max(max_ball, std::fabs(ko.ball_bank_rad));
+        if (gs.turning) max_bank_in_turn = std::max(max_bank_in_turn, std::fabs(ko.horizon_bank_rad));
+      }
+    }
     if (t >= 20.0) {
       max_v_err = std::max(max_v_err, std::fabs(vg - g.groundspeed_mps));
       max_z_err = std::max(max_z_err, std::fabs(y.kin.altitude_down - g.altitude_down_m));
@@ -127,6 +147,10 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
               max_v_err, max_z_err, max_track_err / kD2r, max_stick, legs + 1);
   std::printf("steady legs (20-85 s, 120-150 s): max |groundspeed error| %.3f m/s, max |altitude error| %.2f m, "
               "max |track error| %.2f deg\n", leg_v_err, leg_z_err, leg_track_err / kD2r);
+  std::printf("cockpit: max |ball bank| %.3f deg with up to %.1f deg of bank in the turn\n", max_ball / kD2r,
+              max_bank_in_turn / kD2r);
+  EXPECT_LT(max_ball, 2.0 * kD2r);  // the law flies coordinated turns
+  EXPECT_GT(max_bank_in_turn, 10.0 * kD2r);
   EXPECT_FALSE(saturated);
   EXPECT_EQ(legs, 1);
   EXPECT_LT(max_v_err, 2.0);

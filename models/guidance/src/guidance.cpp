@@ -12,6 +12,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTurnDoneRad = 0.5 * kPi / 180.0;  // the fly-by turn ends within 0.5 deg of the course
 constexpr double kMinTurnSpeed = 5.0;               // below: no bank dynamics (hover, final)
+constexpr double kMinHeadingAirspeed = 5.0;         // below: the heading command is held
 
 struct Ne {
   double n = 0, e = 0;
@@ -91,6 +92,7 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
   if (!(c.lookahead_m > 0.0)) cfg::Fail(path, "lookahead_m", "must be > 0");
   if (!(c.roll_rate_limit_rad_s > 0.0)) cfg::Fail(path, "roll_rate_limit_deg_s", "must be > 0");
   if (!(c.track_gain_per_s > 0.0)) cfg::Fail(path, "track_gain_per_s", "must be > 0");
+  if (!(c.heading_rate_limit_rad_s > 0.0)) cfg::Fail(path, "heading_rate_limit_deg_s", "must be > 0");
   for (std::size_t k = 0; k < n; ++k) {
     const std::string key = "waypoints[" + std::to_string(k) + "]";
     const Waypoint& w = c.waypoints[k];
@@ -307,7 +309,17 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   o.bank_rad = s.bank_cmd_rad;
   o.velocity_ned_mps = {vg * std::cos(o.track_rad), vg * std::sin(o.track_rad), zdot_cmd};
   const double an = o.velocity_ned_mps[0] - in.wind_ned_mps[0], ae = o.velocity_ned_mps[1] - in.wind_ned_mps[1];
-  o.heading_rad = std::hypot(an, ae) > 0.5 ? std::atan2(ae, an) : o.track_rad;
+  // Heading: along the commanded air velocity; held below kMinHeadingAirspeed (the air vector's
+  // direction is undefined near hover) and moved at most at heading_rate_limit.
+  const double air_h = std::hypot(an, ae);
+  if (!s.heading_started) {
+    s.heading_started = true;
+    s.heading_cmd_rad = air_h > kMinHeadingAirspeed ? std::atan2(ae, an) : in.yaw_rad;
+  }
+  const double heading_target = air_h > kMinHeadingAirspeed ? std::atan2(ae, an) : s.heading_cmd_rad;
+  s.heading_cmd_rad =
+      WrapPi(s.heading_cmd_rad + Clamp(WrapPi(heading_target - s.heading_cmd_rad), c_.heading_rate_limit_rad_s * dt_s));
+  o.heading_rad = s.heading_cmd_rad;
   o.airspeed_mps = std::sqrt(an * an + ae * ae + std::pow(zdot_cmd - in.wind_ned_mps[2], 2));
   const std::array<double, 3> dvn = {o.velocity_ned_mps[0] - in.velocity_ned_mps[0],
                                      o.velocity_ned_mps[1] - in.velocity_ned_mps[1],
@@ -324,7 +336,7 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   constexpr double d2r = kPi / 180.0;
   cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "max_bank_deg", "acceleration_limit_mps2",
                                    "climb_rate_limit_mps", "altitude_gain_per_s", "lookahead_m", "max_intercept_deg",
-                                   "roll_rate_limit_deg_s", "track_gain_per_s", "accept_atc_overrides",
+                                   "roll_rate_limit_deg_s", "track_gain_per_s", "heading_rate_limit_deg_s", "accept_atc_overrides",
                                    "accept_pilot_overrides", "waypoints", "spiral"});
   GuidanceConfig c;
   c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
@@ -345,6 +357,7 @@ GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
   c.max_intercept_rad = cfg::GetDouble(t, path, "max_intercept_deg", 30.0) * d2r;
   c.roll_rate_limit_rad_s = cfg::GetDouble(t, path, "roll_rate_limit_deg_s", 5.0) * d2r;
   c.track_gain_per_s = cfg::GetDouble(t, path, "track_gain_per_s", c.track_gain_per_s);
+  c.heading_rate_limit_rad_s = cfg::GetDouble(t, path, "heading_rate_limit_deg_s", 10.0) * d2r;
   c.accept_atc_overrides = cfg::GetBool(t, path, "accept_atc_overrides", false);
   c.accept_pilot_overrides = cfg::GetBool(t, path, "accept_pilot_overrides", false);
   const std::string wkey = cfg::Join(path, "waypoints");

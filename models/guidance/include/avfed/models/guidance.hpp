@@ -29,6 +29,8 @@
 //     Operations", NASA CR-132651, 1975 (memo ref. 5).
 // Overrides: ATC then pilot commands replace the automatic targets channel by channel (pilot
 // highest); they still obey the acceleration, turn-rate and climb-rate bounds.
+// Heading command: the direction of the commanded air velocity (track corrected for the wind),
+// rate limited (10 deg/s) and held when the commanded airspeed is below 5 m/s (near hover).
 // Velocity perturbation commands: dV_n = V_cmd - V_est (geographic), dV_b = C_n^b dV_n with the
 // estimated attitude (memo "Guidance System").
 // Geometry: each leg is flown in the local north-east plane of its start waypoint (flat-Earth
@@ -83,6 +85,7 @@ struct GuidanceConfig {
   double max_intercept_rad = 30.0 * std::numbers::pi / 180.0;
   double roll_rate_limit_rad_s = 5.0 * std::numbers::pi / 180.0;  // bank command rate limit
   double track_gain_per_s = 0.5;                                    // track error -> track rate
+  double heading_rate_limit_rad_s = 10.0 * std::numbers::pi / 180.0;  // heading command rate limit
   double gravity_mps2 = 9.80665;
   double earth_radius_m = 6378163.1;
   SpiralConfig spiral;
@@ -144,6 +147,8 @@ struct GuidanceState {
   double track_ref_rad = 0;
   bool turning = false;  // flying the fly-by turn after a leg switch
   double bank_cmd_rad = 0;
+  bool heading_started = false;
+  double heading_cmd_rad = 0;
   double z_ref_m = 0;  // spiral: reference altitude (descends at descent_rate)
 };
 
@@ -174,7 +179,7 @@ class Guidance {
 
 // [guidance]: enabled, rate_hz, model ("enroute" | "spiral_descent"), max_bank_deg,
 // acceleration_limit_mps2, climb_rate_limit_mps, altitude_gain_per_s, lookahead_m,
-// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s, accept_atc_overrides,
+// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s, heading_rate_limit_deg_s, accept_atc_overrides,
 // accept_pilot_overrides; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
 // down), velocity_mps, descent_rate_mps (opt.), time_s (opt.); [guidance.spiral]:
 // pad_latitude_deg, pad_longitude_deg, pad_altitude_m, centre_latitude_deg, centre_longitude_deg,

@@ -12,3 +12,8 @@ find_package(benchmark REQUIRED)
 add_executable(avfed_helicopter_bench helicopter_bench.cpp)
 target_compile_definitions(avfed_helicopter_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 target_link_libraries(avfed_helicopter_bench PRIVATE avfed_models_helicopter avfed_models_winds avfed_stabder benchmark::benchmark)
+# Loop models (issue 5): estimator, guidance, control computer, cockpit step cost.
+add_executable(loop_bench loop_bench.cpp)
+target_compile_definitions(loop_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+target_link_libraries(loop_bench PRIVATE avfed_models_estimator avfed_models_guidance avfed_models_control
+  avfed_models_cockpit benchmark::benchmark)

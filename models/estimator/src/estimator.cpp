@@ -120,8 +120,15 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
     return o;
   }
   const navigator::NavigatorOutput& nav = in.navigator;
+  auto air_data_wind = [&](EstimatorOutput& out) {
+    if (c_.wind != WindSource::kAirData || !in.air_velocity_body) return;
+    const Eigen::Vector3d air_n = in.c_b_n * *in.air_velocity_body;
+    out.wind_ned_mps = {out.velocity_ned_mps[0] - air_n.x(), out.velocity_ned_mps[1] - air_n.y(),
+                        out.velocity_ned_mps[2] - air_n.z()};
+  };
   if (c_.model == EstimatorModel::kPassThrough) {
     Correct(c_.kalman.navigator, nav, Vector15::Zero(), o);
+    air_data_wind(o);
     return o;
   }
 
@@ -291,6 +298,7 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
   (void)time_s;
 
   Correct(k.navigator, nav, s.x, o);
+  air_data_wind(o);
   o.error_estimate = s.x;
   o.covariance = s.p;
   const Eigen::Matrix<double, 9, 9> j = ToMetric(k.navigator, nav);
@@ -303,7 +311,7 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
 
 EstimatorConfig LoadEstimatorConfig(const toml::table& t, const navigator::NavigatorConfig& nav,
                                     const std::vector<navaid::NavaidModuleConfig>& navaids, std::string_view path) {
-  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "kalman"});
+  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "wind", "kalman"});
   EstimatorConfig c;
   c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
   c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
@@ -316,6 +324,14 @@ EstimatorConfig LoadEstimatorConfig(const toml::table& t, const navigator::Navig
     c.model = EstimatorModel::kKalman;
   } else {
     cfg::Fail(path, "model", "unknown model \"" + model + "\" (perfect, pass_through, kalman)");
+  }
+  const std::string wind = cfg::GetString(t, path, "wind", "input");
+  if (wind == "input") {
+    c.wind = WindSource::kInput;
+  } else if (wind == "air_data") {
+    c.wind = WindSource::kAirData;
+  } else {
+    cfg::Fail(path, "wind", "unknown wind source \"" + wind + "\" (input, air_data)");
   }
   KalmanConfig& k = c.kalman;
   k.navigator = nav;

@@ -293,6 +293,17 @@ TEST(Estimator, PerfectInputsEqualTruthForEveryModel) {
   EXPECT_EQ(o2.lat_rad, 0.7001);
   EXPECT_EQ(o2.velocity_ned_mps[1], 3.0);
   EXPECT_EQ(o2.tilt_ned_rad[0], 1e-6);
+  // Wind from the air data (wind triangle): ground velocity (0, 3, 0), heading east, body airspeed
+  // (5, 0, 0) -> wind (0, -2, 0).
+  EstimatorConfig c3 = c2;
+  c3.wind = estimator::WindSource::kAirData;
+  const Estimator e3(c3);
+  auto s3 = e3.InitialState();
+  in.c_b_n = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  in.air_velocity_body = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const auto o3 = e3.Step(in, 0.0, 0.0, s3);
+  EXPECT_NEAR(o3.wind_ned_mps[0], 0.0, 1e-12);
+  EXPECT_NEAR(o3.wind_ned_mps[1], -2.0, 1e-12);
 }
 
 TEST(Estimator, MonteCarloNeesConsistentAndBeatsTheNavigator) {
@@ -361,4 +372,5 @@ TEST(Estimator, BadInputNamesTheKey) {
   expect_key("[estimator]\nmodel='kalman'\n", "estimator.kalman");  // nothing to aid, nothing to fuse
   expect_key("[estimator]\nmodel='kalman'\n[estimator.kalman]\nlinearize='x'\n", "estimator.kalman.linearize");
   expect_key("[estimator]\nmodle='kalman'\n", "estimator.modle");
+  expect_key("[estimator]\nwind='sonar'\n", "estimator.wind");
 }

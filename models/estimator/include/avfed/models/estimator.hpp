@@ -52,6 +52,11 @@ using Matrix15 = Eigen::Matrix<double, kNx, kNx>;
 
 enum class EstimatorModel { kPerfect = 1, kPassThrough = 2, kKalman = 3 };
 enum class Linearization { kEstimate, kNominal };
+// Wind estimate: "input" = the wind input (the truth wind: there is no wind error model);
+// "air_data" = estimated ground velocity - C_b^n (air-data body airspeed), the wind triangle
+// (falls back to the input while no air-data sample is given). Not a filter state: no other
+// measurement observes it.
+enum class WindSource { kInput, kAirData };
 
 struct KalmanConfig {
   // The navigator being aided: its model (seven_state removes the vertical channel), Earth radius,
@@ -84,6 +89,7 @@ struct EstimatorConfig {
   bool enabled = true;
   double rate_hz = 0.0;
   EstimatorModel model = EstimatorModel::kPerfect;
+  WindSource wind = WindSource::kInput;  // models 2 and 3 (model 1: always the input)
   KalmanConfig kalman;
 };
 
@@ -96,6 +102,7 @@ struct EstimatorInputs {
   Truth truth;                                 // model 1 (helicopter output)
   navigator::NavigatorOutput navigator;        // models 2 and 3
   std::array<double, 3> wind_ned_mps{};        // wind estimate source (truth wind: no wind error model)
+  std::optional<Eigen::Vector3d> air_velocity_body;  // air-data sensor u, v, w airspeed (wind = "air_data")
   // Model 3 process model: measured attitude (direction cosines body -> NED), specific force and
   // body rates (IMU outputs).
   Eigen::Matrix3d c_b_n = Eigen::Matrix3d::Identity();
@@ -156,7 +163,8 @@ class Estimator {
   double dme_sigma_, mls_az_sigma_, mls_el_sigma_, rd_sigma_;
 };
 
-// [estimator]: enabled, rate_hz, model ("perfect" | "pass_through" | "kalman"); [estimator.kalman]:
+// [estimator]: enabled, rate_hz, model ("perfect" | "pass_through" | "kalman"), wind ("input" |
+// "air_data"); [estimator.kalman]:
 // tilt_sigma_rad[3], position_sigma_m, velocity_sigma_mps, accel_bias_sigma_mps2[3],
 // gyro_scale_sigma[3], accel_noise_psd, gyro_noise_psd, accel_bias_walk_psd, gyro_scale_walk_psd,
 // dme_sigma_m, mls_azimuth_sigma_rad, mls_elevation_sigma_rad, rd_sigma_m, gate_nis,

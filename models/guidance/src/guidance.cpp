@@ -320,7 +320,9 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   s.heading_cmd_rad =
       WrapPi(s.heading_cmd_rad + Clamp(WrapPi(heading_target - s.heading_cmd_rad), c_.heading_rate_limit_rad_s * dt_s));
   o.heading_rad = s.heading_cmd_rad;
-  o.airspeed_mps = std::sqrt(an * an + ae * ae + std::pow(zdot_cmd - in.wind_ned_mps[2], 2));
+  // Commanded horizontal airspeed along the commanded heading, signed (negative = rearward flight):
+  // the STABDER operating point and the control computer's gain schedule.
+  o.airspeed_mps = an * std::cos(o.heading_rad) + ae * std::sin(o.heading_rad);
   const std::array<double, 3> dvn = {o.velocity_ned_mps[0] - in.velocity_ned_mps[0],
                                      o.velocity_ned_mps[1] - in.velocity_ned_mps[1],
                                      o.velocity_ned_mps[2] - in.velocity_ned_mps[2]};

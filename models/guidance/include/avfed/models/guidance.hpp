@@ -133,7 +133,7 @@ struct GuidanceOutput {
   std::array<double, 3> velocity_error_body_mps{};
   double nominal_lat_rad = 0, nominal_lon_rad = 0, nominal_altitude_down_m = 0;
   double cross_track_m = 0, along_track_to_go_m = 0;
-  double airspeed_mps = 0;
+  double airspeed_mps = 0;  // commanded horizontal airspeed along the heading, signed (schedule)
   int leg_index = 0;
   Phase phase = Phase::kEnroute;
   std::array<Source, 4> source{};  // groundspeed, track, altitude, climb rate

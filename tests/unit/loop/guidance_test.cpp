@@ -262,6 +262,8 @@ TEST(Guidance, VelocityPerturbationRotatedToBody) {
   EXPECT_NEAR(o.velocity_error_body_mps[0], 30.48 - 29.48, 1e-9);
   EXPECT_NEAR(o.velocity_error_body_mps[1], -o.velocity_ned_mps[0], 1e-9);
   EXPECT_NEAR(o.velocity_error_body_mps[2], o.velocity_ned_mps[2] - 0.5, 1e-9);
+  EXPECT_NEAR(o.heading_rad, std::numbers::pi / 2, 1e-12);  // no wind: heading = track
+  EXPECT_NEAR(o.airspeed_mps, 30.48, 1e-9);                 // signed, along the heading
 }
 
 TEST(Guidance, BadInputNamesTheKey) {

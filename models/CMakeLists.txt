@@ -32,3 +32,32 @@ target_link_libraries(avfed_models_sensor_msgs PUBLIC avfed_models_imu avfed_mod
 # Helicopter and winds (issue 3).
 add_subdirectory(helicopter)
 add_subdirectory(winds)
+
+# Estimator, guidance, control computer, pilot and cockpit instruments (issue 5). Pure models.
+add_library(avfed_models_guidance STATIC guidance/src/guidance.cpp)
+target_include_directories(avfed_models_guidance PUBLIC guidance/include)
+target_link_libraries(avfed_models_guidance PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+
+add_library(avfed_models_cockpit STATIC cockpit/src/cockpit.cpp)
+target_include_directories(avfed_models_cockpit PUBLIC cockpit/include)
+target_link_libraries(avfed_models_cockpit PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+
+add_library(avfed_models_control STATIC control/src/control.cpp)
+target_include_directories(avfed_models_control PUBLIC control/include)
+target_link_libraries(avfed_models_control PUBLIC avfed_models_helicopter avfed_models_sensor_errors
+  tomlplusplus::tomlplusplus Eigen3::Eigen)
+
+add_library(avfed_models_estimator STATIC estimator/src/estimator.cpp)
+target_include_directories(avfed_models_estimator PUBLIC estimator/include)
+target_link_libraries(avfed_models_estimator PUBLIC avfed_models_navigator avfed_models_navaid
+  avfed_models_sensor_errors tomlplusplus::tomlplusplus Eigen3::Eigen)
+
+add_library(avfed_models_pilot STATIC pilot/src/pilot.cpp)
+target_include_directories(avfed_models_pilot PUBLIC pilot/include)
+target_link_libraries(avfed_models_pilot PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+
+# Loop model outputs <-> IDL samples for the federate wrappers (plain generated structs, no DDS).
+add_library(avfed_models_loop_msgs STATIC loop_msgs/src/loop_msgs.cpp loop_msgs/src/loop_print.cpp)
+target_include_directories(avfed_models_loop_msgs PUBLIC loop_msgs/include)
+target_link_libraries(avfed_models_loop_msgs PUBLIC avfed_models_estimator avfed_models_guidance avfed_models_control
+  avfed_models_pilot avfed_models_cockpit avfed_types_loop avfed_types_helicopter)

@@ -101,3 +101,16 @@ avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp
 avfed_add_test(NAME federation_avionics_test SOURCES federation/avionics_test.cpp LIBS avfed_test_support
   LABELS "federation;helicopter;sensors" TIMEOUT 900)
 add_dependencies(federation_avionics_test avfed avfed-avionics)
+# Estimator, guidance, control computer, pilot and cockpit instruments (issue 5).
+avfed_add_test(NAME loop_wire_test SOURCES unit/loop/wire_loop_test.cpp
+  LIBS avfed_types_loop avfed_types_loop_cyclone avfed_types_loop_fastdds LABELS loop)
+target_include_directories(loop_wire_test PRIVATE support)
+avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance LABELS loop)
+avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit LABELS loop)
+avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control LABELS loop)
+avfed_add_test(NAME loop_estimator_test SOURCES unit/loop/estimator_test.cpp
+  LIBS avfed_models_estimator avfed_models_imu LABELS loop)
+avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot LABELS loop)
+avfed_add_test(NAME loop_msgs_test SOURCES unit/loop/loop_msgs_test.cpp LIBS avfed_models_loop_msgs LABELS loop)
+avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
+  LIBS avfed_models_guidance avfed_models_control avfed_models_cockpit avfed_models_helicopter LABELS loop)

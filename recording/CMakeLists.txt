@@ -9,7 +9,8 @@ add_library(avfed_mcap STATIC
   src/writer.cpp
   src/reader.cpp
   src/cdr_idl.cpp
-  src/tools.cpp)
+  src/tools.cpp
+  src/report.cpp)
 target_include_directories(avfed_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(avfed_mcap PUBLIC avfed_codec PRIVATE PkgConfig::ZSTD)
 

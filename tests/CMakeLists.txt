@@ -85,3 +85,10 @@ else()
 endif()
 set_tests_properties(mcap_node_check PROPERTIES LABELS record FIXTURES_REQUIRED mcap_node_files
   SKIP_RETURN_CODE 77 TIMEOUT 120)
+# Record and replay federates (issue 6): real processes over both vendors.
+avfed_add_test(NAME record_federation_test SOURCES federation/record_test.cpp LIBS avfed_test_support avfed_mcap
+  LABELS record TIMEOUT 300)
+add_dependencies(record_federation_test avfed avfed-test-federate avfed-recorder avfed-replayer)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(record_federation_test PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+endif()

@@ -73,7 +73,7 @@ clock::FederateDecl FederateInstance::Declaration() const {
 
 void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_t period, int schedule_index,
                             const Publish& publish) {
-  StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_};
+  StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_, ticks.tick()};
   core_->Step(info);
   ++steps_;
   for (auto& o : ports_.outputs()) {

@@ -20,6 +20,9 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/runner.hpp"
+#include "avfed/mcap/reader.hpp"
+#include "avfed/mcap/report.hpp"
+#include "avfed/mcap/tools.hpp"
 
 namespace avfed::fedkit {
 
@@ -105,7 +108,42 @@ void Reap(std::vector<Child>& children, double timeout_s) {
     }
 }
 
-int RunCommand(const Registry& registry, const RunOptions& o) {
+std::string TomlString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '\\' || c == '"') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+// `--record FILE`: the scenario plus a recorder federate at the highest active rate (so it sees
+// every sample), written beside FILE. The master and every federate load this one file: they
+// check each other's scenario hash. Returns the derived file's path.
+std::string DeriveRecordingScenario(const std::string& scenario_file, const std::string& record_file) {
+  const Scenario sc = LoadScenario(scenario_file);
+  clock::Rational fastest{0, 1};
+  for (const auto& f : sc.federates)
+    if (!f.rate.IsZero() && fastest < f.rate) fastest = f.rate;
+  if (fastest.IsZero()) throw ScenarioError(sc.file + ": --record: the scenario has no active federate to record");
+  std::string name = "recorder";
+  for (int k = 2; sc.Find(name); ++k) name = "recorder_" + std::to_string(k);
+  const auto out = std::filesystem::absolute(record_file);
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  std::ifstream in(scenario_file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string derived = out.string() + ".scenario.toml";
+  std::ofstream o(derived, std::ios::binary | std::ios::trunc);
+  o << text.str() << "\n\n# Added by `avfed run " << scenario_file << " --record " << record_file << "`.\n[federates."
+    << name << "]\nkind = \"recorder\"\nrate = " << TomlString(fastest.ToString()) << "\nconfig = { file = "
+    << TomlString(out.string()) << " }\n";
+  if (!o) throw std::runtime_error("--record: cannot write " + derived);
+  return derived;
+}
+
+int RunCommand(const Registry& registry, RunOptions o) {
+  if (!o.record.empty()) o.scenario = DeriveRecordingScenario(o.scenario, o.record);
   Scenario sc = LoadScenario(o.scenario);
   if (o.seed) sc.seed = *o.seed;
   if (o.domain) sc.domain = *o.domain;
@@ -196,6 +234,50 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
   return rc;
 }
 
+// Exit codes of the recording tools (as avfed-mcap): 3 = usable, but the file was cut short.
+constexpr int kExitCutShort = 3;
+
+int McapInfoCommand(const std::string& file) {
+  const mcap::InfoReport report = mcap::InfoFile(file);
+  std::printf("%s", mcap::FormatInfo(report).c_str());
+  std::fflush(stdout);
+  if (report.corrupt) return 1;
+  return report.cut_short ? kExitCutShort : 0;
+}
+
+int ExportCommand(const std::string& file, const std::string& dir, const std::vector<std::string>& topics) {
+  const mcap::MappedFile mapped(file);
+  mcap::CsvExportOptions options;
+  options.topics = topics;
+  const mcap::CsvExportResult result = mcap::ExportCsv(mapped.bytes(), dir, options);
+  for (const auto& f : result.files)
+    std::printf("%s: %llu rows, %zu columns%s\n", f.path.string().c_str(), static_cast<unsigned long long>(f.rows),
+                f.columns, f.decoded ? "" : " (payload hex: no omgidl/cdr schema)");
+  for (const auto& t : topics) {
+    bool found = false;
+    for (const auto& f : result.files) found = found || f.topic == t;
+    if (!found) std::fprintf(stderr, "avfed: warning: %s: topic filter '%s' matches no channel\n", file.c_str(), t.c_str());
+  }
+  if (result.cut_short) {
+    std::fprintf(stderr, "avfed: warning: %s was cut short at byte %llu: %s\n", file.c_str(),
+                 static_cast<unsigned long long>(result.readable_bytes), result.cut_short_reason.c_str());
+    return kExitCutShort;
+  }
+  return 0;
+}
+
+int ReportCommand(const std::string& file, const std::string& out) {
+  const mcap::MappedFile mapped(file);
+  mcap::ReportOptions options;
+  options.title = "avfed recording " + std::filesystem::path(file).filename().string();
+  const mcap::ReportResult r = mcap::HtmlReport(mapped.bytes(), options);
+  std::ofstream o(out, std::ios::binary | std::ios::trunc);
+  o << r.html;
+  if (!o) throw std::runtime_error("report: cannot write " + out);
+  std::printf("%s: %zu topic(s), %zu plot(s)%s\n", out.c_str(), r.topics, r.plots, r.cut_short ? ", input cut short" : "");
+  return r.cut_short ? kExitCutShort : 0;
+}
+
 }  // namespace
 
 int AvfedMain(const Registry& registry, int argc, char** argv) {
@@ -221,6 +303,21 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   run->add_option("--max-start-delay", ro.max_start_delay_s, "random delay before each federate start, seconds (testing)");
   run->add_flag("-v,--verbose", ro.verbose, "print joins and the schedule");
   run->add_option("--interface", ro.interface_address, "this host's address for DDS traffic (default: loopback)");
+  run->add_option("--record", ro.record, "record every topic to this MCAP file (adds a recorder federate)");
+
+  std::string mcap_file, csv_dir, report_out;
+  std::vector<std::string> csv_topics;
+  auto* mcap_cmd = app.add_subcommand("mcap", "inspect MCAP recordings");
+  mcap_cmd->require_subcommand(1);
+  auto* mcap_info = mcap_cmd->add_subcommand("info", "topics, counts, time range, metadata; exit 3 if cut short, 1 damaged");
+  mcap_info->add_option("FILE", mcap_file, "MCAP file")->required();
+  auto* exp = app.add_subcommand("export", "export an MCAP recording to CSV (one file per topic); exit 3 if cut short");
+  exp->add_option("FILE", mcap_file, "MCAP file")->required();
+  exp->add_option("--csv", csv_dir, "output directory")->required();
+  exp->add_option("--topic", csv_topics, "only these topics (repeatable)");
+  auto* rep = app.add_subcommand("report", "self-contained HTML page with SVG plots of a recording");
+  rep->add_option("FILE", mcap_file, "MCAP file")->required();
+  rep->add_option("-o,--output", report_out, "HTML file to write")->required();
 
   std::string schedule_file;
   auto* sched = app.add_subcommand("schedule", "print the derived schedule of a scenario (in-process declarations)");
@@ -238,6 +335,9 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
     if (seed >= 0) ro.seed = static_cast<std::uint64_t>(seed);
     if (domain >= 0) ro.domain = domain;
     if (*run) return RunCommand(registry, ro);
+    if (*mcap_cmd) return McapInfoCommand(mcap_file);
+    if (*exp) return ExportCommand(mcap_file, csv_dir, csv_topics);
+    if (*rep) return ReportCommand(mcap_file, report_out);
     if (*sched) {
       Scenario sc = LoadScenario(schedule_file);
       std::vector<std::unique_ptr<FederateInstance>> keep;

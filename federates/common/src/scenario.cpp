@@ -102,6 +102,24 @@ std::vector<double> Config::Numbers(const std::string& key, std::optional<std::v
   return out;
 }
 
+std::vector<std::string> Config::Strings(const std::string& key, std::optional<std::vector<std::string>> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (an array of strings)");
+  }
+  const toml::array* a = n->as_array();
+  if (!a) Fail(key, "must be an array of strings");
+  std::vector<std::string> out;
+  for (const auto& e : *a) {
+    auto v = e.value<std::string>();
+    if (!v) Fail(key, "must contain only strings");
+    out.push_back(*v);
+  }
+  return out;
+}
+
 clock::Rational Config::Exact(const std::string& key, std::optional<clock::Rational> fallback) const {
   used_->insert(key);
   const toml::node* n = Find(key);

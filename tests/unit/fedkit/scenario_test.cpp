@@ -92,3 +92,13 @@ TEST(Config, TypedGettersAndUnknownKeys) {
     EXPECT_NE(std::string(e.what()).find("key 'federates.x.config.sigmma'"), std::string::npos) << e.what();
   }
 }
+
+TEST(Config, StringArrays) {
+  const auto s = ParseScenario(std::string(kMinimal) + "\n[federates.r]\nkind='k'\nrate=1\nconfig={ include = [\"a*\", \"b\"], bad = [1] }\n",
+                               "s.toml");
+  const auto& c = *s.Find("r")->config;
+  EXPECT_EQ(c.Strings("include"), (std::vector<std::string>{"a*", "b"}));
+  EXPECT_EQ(c.Strings("exclude", std::vector<std::string>{}), std::vector<std::string>{});
+  EXPECT_THROW(c.Strings("bad"), ScenarioError);
+  EXPECT_THROW(c.Strings("missing"), ScenarioError);
+}

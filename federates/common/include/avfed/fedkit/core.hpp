@@ -34,6 +34,9 @@ struct StepInfo {
   double time_s = 0;     // seconds of this instant (computed from the integer instant, never summed)
   double dt_s = 0;       // this federate's period in seconds
   std::uint64_t step = 0;  // how many steps this federate has taken before this one
+  // Seconds per tick of the run's base tick: a sample's header instant times this is its exact
+  // logical time (the recorder's MCAP log time; time_s is rounded).
+  clock::Rational tick{1, 1};
 };
 
 struct InputSlot {

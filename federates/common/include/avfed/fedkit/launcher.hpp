@@ -1,4 +1,4 @@
-// The `avfed` command line (run, schedule, federate).
+// The `avfed` command line (run, schedule, federate, mcap info, export, report).
 #pragma once
 #include <optional>
 #include <string>
@@ -23,6 +23,7 @@ struct RunOptions {
   double max_start_delay_s = 0;
   bool verbose = false;
   std::string interface_address;
+  std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };
 
 int AvfedMain(const Registry& registry, int argc, char** argv);

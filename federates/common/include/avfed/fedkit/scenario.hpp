@@ -31,6 +31,8 @@ class Config {
   bool Bool(const std::string& key, std::optional<bool> fallback = std::nullopt) const;
   std::string String(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
   std::vector<double> Numbers(const std::string& key, std::optional<std::vector<double>> fallback = std::nullopt) const;
+  std::vector<std::string> Strings(const std::string& key,
+                                   std::optional<std::vector<std::string>> fallback = std::nullopt) const;
   clock::Rational Exact(const std::string& key, std::optional<clock::Rational> fallback = std::nullopt) const;
   bool Has(const std::string& key) const;
   void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else

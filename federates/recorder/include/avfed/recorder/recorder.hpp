@@ -1,0 +1,20 @@
+// The recorder federate (issue 6): an observer core that writes every matching topic of the run
+// to an MCAP file. Kind "recorder"; executable avfed-recorder; also hosted by bin/avfed.
+//
+//   [federates.recorder]
+//   kind = "recorder"
+//   rate = 40                      # >= the rate of every producer it records (checked)
+//   config = { file = "run.mcap", include = ["*"], exclude = [], compression = "zstd", chunk_seconds = 1 }
+#pragma once
+#include "avfed/fedkit/core.hpp"
+
+namespace avfed::recorder {
+
+inline constexpr const char* kRecorderVersion = "avfed-recorder 0.1";
+
+void Register(fedkit::Registry& registry);
+
+// fnmatch(3) over a list: true if any pattern matches `topic`.
+bool MatchesAny(const std::vector<std::string>& patterns, const std::string& topic);
+
+}  // namespace avfed::recorder

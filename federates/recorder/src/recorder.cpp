@@ -1,0 +1,163 @@
+#include "avfed/recorder/recorder.hpp"
+
+#include <fnmatch.h>
+#include <xxhash.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "avfed/mcap/writer.hpp"
+
+namespace avfed::recorder {
+
+using fedkit::Context;
+using fedkit::Core;
+using fedkit::StepInfo;
+
+bool MatchesAny(const std::vector<std::string>& patterns, const std::string& topic) {
+  for (const auto& p : patterns)
+    if (fnmatch(p.c_str(), topic.c_str(), 0) == 0) return true;
+  return false;
+}
+
+namespace {
+
+std::string FileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  return fedkit::Hex(XXH3_64bits(bytes.data(), bytes.size()));
+}
+
+std::uint64_t WallNanoseconds() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+class Recorder : public Core {
+ public:
+  explicit Recorder(Context& ctx) : ctx_(ctx) {
+    const auto& cfg = ctx.config();
+    std::filesystem::path file = cfg.String("file");
+    // A relative path is relative to the scenario file, so every host resolves it the same way.
+    if (file.is_relative()) file = std::filesystem::path(ctx.scenario().file).parent_path() / file;
+    const auto include = cfg.Strings("include", std::vector<std::string>{"*"});
+    const auto exclude = cfg.Strings("exclude", std::vector<std::string>{});
+    const std::string compression = cfg.String("compression", "zstd");
+    if (compression != "zstd" && compression != "none") cfg.Fail("compression", "must be \"zstd\" or \"none\"");
+    const double chunk_seconds = cfg.Number("chunk_seconds", 1.0);
+    if (!(chunk_seconds > 0)) cfg.Fail("chunk_seconds", "must be positive");
+
+    mcap::WriterOptions wo;
+    wo.compression = compression == "zstd" ? mcap::Compression::kZstd : mcap::Compression::kNone;
+    wo.chunk_duration_ns = static_cast<std::uint64_t>(chunk_seconds * 1e9);
+    wo.background_io = true;  // the step only serializes; compression and write(2) run beside it
+
+    // Topics to record, checked before the file is created.
+    std::vector<const fedkit::PublishedTopic*> chosen;
+    for (const auto& t : ctx.Topics()) {
+      if (!MatchesAny(include, t.topic) || MatchesAny(exclude, t.topic)) continue;
+      if (!t.type)
+        cfg.Fail("include", "topic '" + t.topic + "' of federate '" + t.producer + "' has type " + t.type_name +
+                                ", which this recorder was not built with (exclude it)");
+      if (const fedkit::FederateSpec* p = ctx.scenario().Find(t.producer); p && ctx.rate() < p->rate)
+        // A slower recorder would see only some of the producer's samples.
+        throw fedkit::ScenarioError(ctx.scenario().file + ": federate '" + ctx.name() + "': key 'rate' " +
+                                    ctx.rate().ToString() + " is below the rate " + p->rate.ToString() + " of '" +
+                                    t.producer + "', whose topic '" + t.topic +
+                                    "' it records (a recorder must run at least as fast as every producer it records)");
+      chosen.push_back(&t);
+    }
+    if (chosen.empty())
+      std::fprintf(stderr, "avfed-recorder: warning: federate '%s': include/exclude filter matches none of the %zu topic(s) of the run; %s will hold no messages\n",
+                   ctx.name().c_str(), ctx.Topics().size(), file.string().c_str());
+
+    writer_ = std::make_unique<mcap::Writer>(file, wo);
+    file_ = file.string();
+    mcap::StringMap start;
+    start["scenario_file"] = ctx.scenario().file;
+    start["scenario_file_hash"] = FileHash(ctx.scenario().file);
+    start["scenario_hash"] = fedkit::Hex(ctx.scenario().hash);
+    start["scenario_name"] = ctx.scenario().name;
+    start["seed"] = std::to_string(ctx.seed());
+    start["duration_s"] = ctx.scenario().duration.ToString();
+    start["recorder"] = ctx.name();
+    start["recorder_rate"] = ctx.rate().ToString();
+    start["recorder_version"] = kRecorderVersion;
+    for (const auto* t : chosen) {
+      start["vendor." + t->producer] = t->vendor;
+      if (const auto* p = ctx.scenario().Find(t->producer)) start["rate." + t->producer] = p->rate.ToString();
+    }
+    std::map<std::string, std::uint16_t> schema_of;
+    for (const auto* t : chosen) {
+      auto [it, fresh] = schema_of.emplace(t->type->name, 0);
+      if (fresh) it->second = writer_->AddSchema(t->type->name, "omgidl", t->type->idl);
+      mcap::DdsChannelInfo info;
+      info.topic = t->topic;
+      info.type_name = t->type->name;
+      info.type_hash = t->type->hash;
+      info.qos = "reliable,keep_all,volatile";
+      info.producer = t->producer;
+      info.extra["vendor"] = t->vendor;
+      Channel c{ctx.InRaw(t->topic, *t->type), writer_->AddDdsChannel(it->second, info), t->producer};
+      channels_.push_back(std::move(c));
+    }
+    writer_->WriteMetadata("avfed.run", start);
+  }
+
+  void Step(const StepInfo& s) override {
+    const std::uint64_t wall = WallNanoseconds();
+    for (auto& c : channels_) {
+      const void* sample = c.in.Get();
+      if (!sample) continue;
+      // Same-instant inputs repeat a slower producer's latest sample: write each stamp once.
+      const msg::Stamp* h = c.in.type().header(const_cast<void*>(sample));
+      if (c.last_instant && *c.last_instant == h->instant) continue;
+      c.last_instant = h->instant;
+      c.in.type().encode(sample, bytes_);
+      writer_->WriteMessage(c.channel, h->seq, mcap::TicksToNanoseconds(h->instant, s.tick.num, s.tick.den), wall, bytes_);
+      ++c.count;
+    }
+  }
+
+  void Finish() override {
+    mcap::StringMap end;
+    end["run_digest"] = ctx_.run_digest();
+    std::uint64_t total = 0;
+    for (const auto& c : channels_) {
+      end["messages." + c.in.topic()] = std::to_string(c.count);
+      total += c.count;
+    }
+    end["messages"] = std::to_string(total);
+    writer_->WriteMetadata("avfed.run.end", end);
+    const mcap::WriterTotals t = writer_->Close();
+    std::fprintf(stderr, "avfed-recorder: %s: %llu messages on %zu channel(s), %llu chunk(s), %llu bytes\n", file_.c_str(),
+                 static_cast<unsigned long long>(t.message_count), channels_.size(),
+                 static_cast<unsigned long long>(t.chunk_count), static_cast<unsigned long long>(t.file_bytes));
+  }
+
+ private:
+  struct Channel {
+    fedkit::RawInput in;
+    std::uint16_t channel;
+    std::string producer;
+    std::optional<clock::Instant> last_instant{};
+    std::uint64_t count = 0;
+  };
+  Context ctx_;  // a copy: the one passed to the constructor is a temporary of the executive
+  std::unique_ptr<mcap::Writer> writer_;
+  std::string file_;
+  std::vector<Channel> channels_;
+  std::vector<std::uint8_t> bytes_;
+};
+
+}  // namespace
+
+void Register(fedkit::Registry& registry) { registry.AddObserver<Recorder>("recorder"); }
+
+}  // namespace avfed::recorder

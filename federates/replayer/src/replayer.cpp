@@ -1,0 +1,112 @@
+#include "avfed/replayer/replayer.hpp"
+
+#include <fnmatch.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "avfed/mcap/dds_channel.hpp"
+#include "avfed/mcap/reader.hpp"
+
+namespace avfed::replayer {
+
+using fedkit::Context;
+using fedkit::Core;
+using fedkit::StepInfo;
+
+namespace {
+
+bool Matches(const std::vector<std::string>& patterns, const std::string& topic) {
+  for (const auto& p : patterns)
+    if (fnmatch(p.c_str(), topic.c_str(), 0) == 0) return true;
+  return false;
+}
+
+std::string MetaOf(const mcap::Channel& c, const std::string& key) {
+  auto it = c.metadata.find(key);
+  return it == c.metadata.end() ? std::string() : it->second;
+}
+
+class Replayer : public Core {
+ public:
+  explicit Replayer(Context& ctx) : name_(ctx.name()) {
+    const auto& cfg = ctx.config();
+    std::filesystem::path file = cfg.String("file");
+    if (file.is_relative()) file = std::filesystem::path(ctx.scenario().file).parent_path() / file;
+    file_ = file.string();
+    const std::string producer = cfg.String("producer", ctx.name());
+    const auto topics = cfg.Strings("topics", std::vector<std::string>{"*"});
+    const std::string where = "federate '" + name_ + "': replay file " + file_ + ": ";
+
+    mcap::ScanReport report;
+    std::map<std::uint16_t, Track*> by_channel;
+    try {
+      const mcap::MappedFile mapped(file);
+      report = mcap::ScanFile(mapped.bytes());
+      for (const auto& [id, ch] : report.channels) {
+        if (MetaOf(ch, "producer") != producer || !Matches(topics, ch.topic)) continue;
+        const std::string type_name = MetaOf(ch, "type");
+        const TypeOps* live = FindType(type_name);
+        if (!live)
+          throw std::runtime_error("channel '" + ch.topic + "' has type '" + type_name +
+                                   "', which this program was not built with");
+        mcap::RequireChannelType(ch, live->name, live->hash);
+        tracks_.push_back(std::make_unique<Track>(Track{ctx.OutRaw(ch.topic, *live), {}}));
+        by_channel[id] = tracks_.back().get();
+      }
+      if (tracks_.empty())
+        throw std::runtime_error("no channel with producer '" + producer + "' matches topics filter (channels: " +
+                                 std::to_string(report.channels.size()) + ")");
+      for (const auto& m : report.metadata) {
+        auto it = m.entries.find("rate." + producer);
+        if (m.name == "avfed.run" && it != m.entries.end() && clock::Rational::Parse(it->second) != ctx.rate())
+          throw fedkit::ScenarioError(ctx.scenario().file + ": federate '" + name_ + "': key 'rate' " +
+                                      ctx.rate().ToString() + " differs from the recorded rate " + it->second + " of '" +
+                                      producer + "' (" + file_ + ")");
+      }
+      std::vector<std::uint8_t> plain;
+      mcap::ScanFile(mapped.bytes(), [&](const mcap::MessageView& m) {
+        auto it = by_channel.find(m.channel_id);
+        if (it == by_channel.end()) return;
+        const TypeOps& type = it->second->out.type();
+        plain.assign(type.size, 0);
+        type.decode(m.data.data(), m.data.size(), plain.data());
+        it->second->samples[type.header(plain.data())->instant] = plain;
+      });
+    } catch (const fedkit::ScenarioError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(where + e.what());
+    }
+    if (report.truncated)
+      std::fprintf(stderr, "avfed-replayer: warning: %sthe file was cut short (%s); it replays to its last complete chunk\n",
+                   where.c_str(), report.truncation.c_str());
+  }
+
+  void Step(const StepInfo& s) override {
+    for (auto& t : tracks_) {
+      auto it = t->samples.find(s.instant);
+      if (it == t->samples.end())
+        throw std::runtime_error("federate '" + name_ + "': replay file " + file_ + " has no sample of topic '" +
+                                 t->out.topic() + "' at instant " + std::to_string(s.instant) + " (t = " +
+                                 std::to_string(s.time_s) + " s)");
+      t->out.Write(it->second.data());
+    }
+  }
+
+ private:
+  struct Track {
+    fedkit::RawOutput out;
+    std::map<clock::Instant, std::vector<std::uint8_t>> samples;  // plain structs by header instant
+  };
+  std::string name_;
+  std::string file_;
+  std::vector<std::unique_ptr<Track>> tracks_;
+};
+
+}  // namespace
+
+void Register(fedkit::Registry& registry) { registry.Add<Replayer>("replay"); }
+
+}  // namespace avfed::replayer

@@ -1,0 +1,286 @@
+// Record and replay (issue 6): recording a run leaves its digest unchanged on every vendor mix,
+// the file counts every sample, replaying recorded federates into a live federation reproduces
+// the run digest exactly, a killed recorder leaves a file readable to its last complete chunk,
+// and bad input is refused with names.
+#include <signal.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "avfed/mcap/reader.hpp"
+#include "avfed/mcap/tools.hpp"
+#include "avfed/mcap/writer.hpp"
+#include "federation_support.hpp"
+
+using namespace avfed::testing;
+namespace mcap = avfed::mcap;
+
+namespace {
+
+std::string Golden() { return ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16); }
+
+std::string TempPath(const std::string& name) {
+  const std::string dir = "/tmp/avfed-record-" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  return dir + "/" + name;
+}
+
+// "  federate NAME  digest X  samples N" lines of a run summary.
+std::map<std::string, std::uint64_t> SamplesOf(const std::string& output) {
+  std::map<std::string, std::uint64_t> out;
+  const std::regex re(R"(federate (\S+)\s+digest [0-9a-f]+\s+samples (\d+))");
+  for (std::sregex_iterator it(output.begin(), output.end(), re), end; it != end; ++it)
+    out[(*it)[1]] = std::stoull((*it)[2]);
+  return out;
+}
+
+ProcessResult RecordRun(const std::string& file, const std::vector<std::string>& extra) {
+  const std::string run_id = NextRunId();
+  std::vector<std::string> args = {"run", Source("tests/data/multirate.toml"), "--record", file, "--run-id", run_id,
+                                   "--domain", std::to_string(NextDomain())};
+  args.insert(args.end(), extra.begin(), extra.end());
+  auto r = Avfed(args, 120);
+  ExpectNothingLeft(run_id);
+  return r;
+}
+
+// Every active federate of multirate.toml has one output: its channel holds all its samples.
+void ExpectCountsMatch(const std::string& file, const std::string& run_output) {
+  const auto info = Avfed({"mcap", "info", file});
+  EXPECT_EQ(info.exit_code, 0) << info.output;
+  const auto samples = SamplesOf(run_output);
+  // The recorder is listed with no samples and digest 0: it is left out of the run digest.
+  ASSERT_GE(samples.size(), 7u) << run_output;
+  const mcap::InfoReport report = mcap::InfoFile(file);
+  EXPECT_TRUE(report.complete);
+  std::uint64_t total = 0;
+  ASSERT_EQ(report.channels.size(), 7u);
+  for (const auto& ch : report.channels) {
+    const std::string producer = ch.metadata.at("producer");
+    EXPECT_EQ(ch.message_count, samples.at(producer)) << ch.topic;
+    EXPECT_NE(info.output.find(ch.topic), std::string::npos) << info.output;
+    total += ch.message_count;
+  }
+  EXPECT_EQ(report.message_count, total);
+  bool end_seen = false;
+  for (const auto& m : report.metadata)
+    if (m.name == "avfed.run.end") {
+      end_seen = true;
+      EXPECT_EQ(m.entries.at("run_digest"), Golden());
+      EXPECT_EQ(m.entries.at("messages"), std::to_string(total));
+    }
+  EXPECT_TRUE(end_seen);
+}
+
+// The reference recording every replay test reads (in-process: fast and exact).
+const std::string& Recording() {
+  static const std::string file = [] {
+    const std::string f = TempPath("reference.mcap");
+    const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess", "--record", f});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return f;
+  }();
+  return file;
+}
+
+// multirate.toml with oscillator and noise replayed from `file`; every other federate is live
+// (damper and mixer consume the replayed topics, damper -> oscillator is the feedback edge).
+std::string ReplayScenario(const std::string& name, const std::string& file) {
+  return MultirateWith(
+      name, {{R"(kind = "oscillator"\nprogram = "avfed-test-federate"\nrate = 40\nconfig = \{[^}]*\})",
+              "kind = \"replay\"\nprogram = \"avfed-replayer\"\nrate = 40\nconfig = { file = \"" + file + "\" }"},
+             {R"(kind = "noise"\nprogram = "avfed-test-federate"\nrate = 8\nconfig = \{[^}]*\})",
+              "kind = \"replay\"\nprogram = \"avfed-replayer\"\nrate = 8\nconfig = { file = \"" + file + "\" }"}});
+}
+
+}  // namespace
+
+TEST(Record, InProcessRecordingKeepsTheDigestAndCountsEverySample) {
+  const std::string f = TempPath("inprocess.mcap");
+  const auto r = RecordRun(f, {"--executive", "inprocess"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden());
+  ExpectCountsMatch(f, r.output);
+}
+
+class RecordVendor : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
+  const std::string f = TempPath("fed-" + GetParam() + ".mcap");
+  const auto r = RecordRun(f, {"--dds", GetParam()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
+  ExpectCountsMatch(f, r.output);
+  std::printf("[ record ] %s: %ju bytes\n", GetParam().c_str(), static_cast<std::uintmax_t>(std::filesystem::file_size(f)));
+  // The same messages as the in-process recording, byte for byte (log times, sequences, payloads).
+  const mcap::MappedFile a(f), b(Recording());
+  std::vector<std::string> ma, mb;
+  auto collect = [](std::vector<std::string>& out) {
+    return [&out](const mcap::MessageView& m) {
+      out.push_back(std::to_string(m.log_time) + "/" + std::to_string(m.sequence) + "/" +
+                    std::string(m.data.begin(), m.data.end()));
+    };
+  };
+  const auto ra = mcap::ScanFile(a.bytes(), collect(ma));
+  mcap::ScanFile(b.bytes(), collect(mb));
+  std::sort(ma.begin(), ma.end());
+  std::sort(mb.begin(), mb.end());
+  EXPECT_EQ(ma.size(), mb.size());
+  EXPECT_TRUE(ma == mb) << "federated and in-process recordings differ";
+  std::map<std::string, std::string> vendors;
+  for (const auto& m : ra.metadata)
+    for (const auto& [k, v] : m.entries)
+      if (k.rfind("vendor.", 0) == 0) vendors[k] = v;
+  EXPECT_EQ(vendors.size(), 7u);
+  if (GetParam() != "mixed") {
+    for (const auto& [k, v] : vendors) EXPECT_EQ(v, GetParam()) << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, RecordVendor, ::testing::Values("cyclone", "fastdds", "mixed"));
+
+TEST(Replay, InProcessReplayOfOscillatorAndNoiseGivesTheOriginalDigest) {
+  const auto r = Avfed({"run", ReplayScenario("replay-inproc.toml", Recording()), "--executive", "inprocess"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
+}
+
+TEST(Replay, FederatedReplayGivesTheOriginalDigest) {
+  for (const std::string dds : {"cyclone", "mixed"}) {
+    SCOPED_TRACE(dds);
+    const std::string run_id = NextRunId();
+    const auto r = Avfed({"run", ReplayScenario("replay-fed.toml", Recording()), "--dds", dds, "--run-id", run_id,
+                          "--domain", std::to_string(NextDomain())});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
+    ExpectNothingLeft(run_id);
+  }
+}
+
+TEST(Replay, RefusesASchemaWhoseHashDiffersFromTheLiveIdl) {
+  // A copy of the recording whose 'noise' channel claims another type hash.
+  const std::string bad = TempPath("badhash.mcap");
+  std::string type_name, live_hash;
+  {
+    const mcap::MappedFile in(Recording());
+    const auto scan = mcap::ScanFile(in.bytes());
+    mcap::Writer w(bad);
+    std::map<std::uint16_t, std::uint16_t> schema_ids, channel_ids;
+    for (const auto& [id, s] : scan.schemas) schema_ids[id] = w.AddSchema(s.name, s.encoding, s.data);
+    for (auto [id, c] : scan.channels) {
+      if (c.topic == "noise") {
+        type_name = c.metadata.at("type");
+        live_hash = c.metadata.at("type_hash");
+        c.metadata["type_hash"] = "0x0123456789abcdef";
+      }
+      channel_ids[id] = w.AddChannel(schema_ids.at(c.schema_id), c.topic, c.message_encoding, c.metadata);
+    }
+    mcap::ScanFile(in.bytes(), [&](const mcap::MessageView& m) {
+      w.WriteMessage(channel_ids.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data);
+    });
+    w.Close();
+  }
+  const auto r = Avfed({"run", ReplayScenario("replay-badhash.toml", bad), "--executive", "inprocess"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(type_name), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0123456789abcdef"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(live_hash.substr(2)), std::string::npos) << r.output;
+}
+
+TEST(Replay, ATruncatedRecordingFailsAtTheFirstMissingInstantNamingTopicAndInstant) {
+  const std::string cut = TempPath("cut.mcap");
+  const std::string bytes = ReadFile(Recording());
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const auto info = Avfed({"mcap", "info", cut});
+  EXPECT_EQ(info.exit_code, 3) << info.output;
+  EXPECT_NE(info.output.find("cut short"), std::string::npos) << info.output;
+  const auto r = Avfed({"run", ReplayScenario("replay-cut.toml", cut), "--executive", "inprocess"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("has no sample of topic '"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at instant "), std::string::npos) << r.output;
+}
+
+TEST(BadInput, NotMcapIsRefusedByInfoAndReplay) {
+  const std::string junk = TempPath("junk.mcap");
+  std::ofstream(junk) << "this is not an MCAP file, just text\n";
+  const auto info = Avfed({"mcap", "info", junk});
+  EXPECT_EQ(info.exit_code, 1) << info.output;
+  const auto r = Avfed({"run", ReplayScenario("replay-junk.toml", junk), "--executive", "inprocess"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(junk), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("federate '"), std::string::npos) << r.output;
+}
+
+TEST(BadInput, AFilterMatchingNothingIsAWarningAndALowRateIsAnError) {
+  const std::string f = TempPath("empty.mcap");
+  const std::string s = WriteTemp("filter.toml", ReadFile(Source("tests/data/multirate.toml")));
+  std::ofstream(s, std::ios::app) << "\n[federates.rec]\nkind = \"recorder\"\nrate = 40\nconfig = { file = \"" << f
+                                  << "\", include = [\"no_such_topic*\"] }\n";
+  const auto r = Avfed({"run", s, "--executive", "inprocess"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden());
+  EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matches none"), std::string::npos) << r.output;
+
+  const std::string slow = WriteTemp("slow.toml", ReadFile(Source("tests/data/multirate.toml")));
+  std::ofstream(slow, std::ios::app) << "\n[federates.rec]\nkind = \"recorder\"\nrate = 10\nconfig = { file = \"" << f
+                                     << "\" }\n";
+  const auto r2 = Avfed({"run", slow, "--executive", "inprocess"});
+  EXPECT_NE(r2.exit_code, 0);
+  EXPECT_NE(r2.output.find("federate 'rec': key 'rate' 10 is below the rate"), std::string::npos) << r2.output;
+}
+
+TEST(Tools, ExportAndReport) {
+  const std::string dir = TempPath("csv");
+  const auto e = Avfed({"export", Recording(), "--csv", dir});
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const std::string osc = ReadFile(dir + "/oscillator.csv");
+  std::uint64_t recorded = 0;
+  for (const auto& ch : mcap::InfoFile(Recording()).channels)
+    if (ch.topic == "oscillator") recorded = ch.message_count;
+  EXPECT_EQ(static_cast<std::uint64_t>(std::count(osc.begin(), osc.end(), '\n')), recorded + 1);  // + the header
+  EXPECT_EQ(recorded, 201u);  // 40 Hz over [0, 5] s
+  EXPECT_EQ(osc.substr(0, osc.find('\n')).find("log_time_ns,publish_time_ns,sequence"), 0u);
+  const std::string html = TempPath("report.html");
+  const auto r = Avfed({"report", Recording(), "-o", html});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string page = ReadFile(html);
+  EXPECT_NE(page.find("<svg"), std::string::npos);
+  EXPECT_NE(page.find("Topic oscillator"), std::string::npos);
+  EXPECT_NE(page.find("run_digest"), std::string::npos);
+  EXPECT_EQ(page.find("<script"), std::string::npos);
+  EXPECT_EQ(page.find("http://") , page.find("http://www.w3.org/2000/svg"));  // no external resources
+}
+
+TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
+  const std::string f = TempPath("killed.mcap");
+  const std::string run_id = NextRunId();
+  const std::string s = MultirateWith("long-record.toml", {{"duration = 5 ", "duration = 600 "}});
+  BackgroundProcess run({Bin("avfed"), "run", s, "--record", f, "--realtime", "1", "--run-id", run_id, "--domain",
+                         std::to_string(NextDomain())});
+  int victim = -1;
+  for (int i = 0; i < 1000 && victim < 0; ++i) {
+    for (int pid : ProcessesMatching("--name recorder --run-id " + run_id)) victim = pid;
+    if (victim < 0) usleep(20000);
+  }
+  ASSERT_GT(victim, 0);
+  sleep(4);  // about 3 s of logical time: at least two 1 s chunks are on disk
+  kill(victim, SIGKILL);
+  const auto r = run.Wait(30);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  ExpectNothingLeft(run_id);
+  const auto info = Avfed({"mcap", "info", f});
+  EXPECT_EQ(info.exit_code, 3) << info.output;
+  EXPECT_NE(info.output.find("cut short"), std::string::npos) << info.output;
+  const mcap::InfoReport report = mcap::InfoFile(f);
+  EXPECT_TRUE(report.cut_short);
+  EXPECT_FALSE(report.corrupt) << report.error;
+  EXPECT_GE(report.chunk_count, 1u);
+  EXPECT_GT(report.message_count, 0u);
+  std::printf("[ crash ] killed after ~4 s wall: %ju bytes on disk, %llu messages in %llu complete chunk(s), up to %.3f s logical\n",
+              static_cast<std::uintmax_t>(std::filesystem::file_size(f)), static_cast<unsigned long long>(report.message_count),
+              static_cast<unsigned long long>(report.chunk_count), static_cast<double>(report.message_end_time) * 1e-9);
+  // Every message that is there is whole: the export reads it all and says it was cut short.
+  const auto e = Avfed({"export", f, "--csv", TempPath("killed-csv")});
+  EXPECT_EQ(e.exit_code, 3) << e.output;
+}

@@ -193,7 +193,7 @@ TEST(Replay, ATruncatedRecordingFailsAtTheFirstMissingInstantNamingTopicAndInsta
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   const auto info = Avfed({"mcap", "info", cut});
   EXPECT_EQ(info.exit_code, 3) << info.output;
-  EXPECT_NE(info.output.find("cut short"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("CUT SHORT"), std::string::npos) << info.output;
   const auto r = Avfed({"run", ReplayScenario("replay-cut.toml", cut), "--executive", "inprocess"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("has no sample of topic '"), std::string::npos) << r.output;
@@ -271,7 +271,7 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
   ExpectNothingLeft(run_id);
   const auto info = Avfed({"mcap", "info", f});
   EXPECT_EQ(info.exit_code, 3) << info.output;
-  EXPECT_NE(info.output.find("cut short"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("CUT SHORT"), std::string::npos) << info.output;
   const mcap::InfoReport report = mcap::InfoFile(f);
   EXPECT_TRUE(report.cut_short);
   EXPECT_FALSE(report.corrupt) << report.error;

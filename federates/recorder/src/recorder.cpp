@@ -3,6 +3,7 @@
 #include <fnmatch.h>
 #include <xxhash.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -94,6 +95,14 @@ class Recorder : public Core {
       if (const auto* p = ctx.scenario().Find(t->producer)) start["rate." + t->producer] = p->rate.ToString();
     }
     std::map<std::string, std::uint16_t> schema_of;
+    // The schedule orders federates by layer, then name. Reading every topic puts the recorder in
+    // a layer below every publisher, so it comes after all of them and renumbers none (the
+    // executive stamps each header with the producer's index): a filtered recorder must not
+    // read fewer topics, only write fewer.
+    for (const auto& t : ctx.Topics()) {
+      if (!t.type || std::find(chosen.begin(), chosen.end(), &t) != chosen.end()) continue;
+      channels_.push_back(Channel{ctx.InRaw(t.topic, *t.type), 0, t.producer, false});
+    }
     for (const auto* t : chosen) {
       auto [it, fresh] = schema_of.emplace(t->type->name, 0);
       if (fresh) it->second = writer_->AddSchema(t->type->name, "omgidl", t->type->idl);
@@ -104,8 +113,9 @@ class Recorder : public Core {
       info.qos = "reliable,keep_all,volatile";
       info.producer = t->producer;
       info.extra["vendor"] = t->vendor;
-      Channel c{ctx.InRaw(t->topic, *t->type), writer_->AddDdsChannel(it->second, info), t->producer};
+      Channel c{ctx.InRaw(t->topic, *t->type), writer_->AddDdsChannel(it->second, info), t->producer, true};
       channels_.push_back(std::move(c));
+      ++recorded_channels_;
     }
     writer_->WriteMetadata("avfed.run", start);
   }
@@ -113,6 +123,7 @@ class Recorder : public Core {
   void Step(const StepInfo& s) override {
     const std::uint64_t wall = WallNanoseconds();
     for (auto& c : channels_) {
+      if (!c.recorded) continue;
       const void* sample = c.in.Get();
       if (!sample) continue;
       // Same-instant inputs repeat a slower producer's latest sample: write each stamp once.
@@ -130,6 +141,7 @@ class Recorder : public Core {
     end["run_digest"] = ctx_.run_digest();
     std::uint64_t total = 0;
     for (const auto& c : channels_) {
+      if (!c.recorded) continue;
       end["messages." + c.in.topic()] = std::to_string(c.count);
       total += c.count;
     }
@@ -137,7 +149,7 @@ class Recorder : public Core {
     writer_->WriteMetadata("avfed.run.end", end);
     const mcap::WriterTotals t = writer_->Close();
     std::fprintf(stderr, "avfed-recorder: %s: %llu messages on %zu channel(s), %llu chunk(s), %llu bytes\n", file_.c_str(),
-                 static_cast<unsigned long long>(t.message_count), channels_.size(),
+                 static_cast<unsigned long long>(t.message_count), recorded_channels_,
                  static_cast<unsigned long long>(t.chunk_count), static_cast<unsigned long long>(t.file_bytes));
   }
 
@@ -146,6 +158,7 @@ class Recorder : public Core {
     fedkit::RawInput in;
     std::uint16_t channel;
     std::string producer;
+    bool recorded;  // false: read only to keep the recorder last in the schedule (see above)
     std::optional<clock::Instant> last_instant{};
     std::uint64_t count = 0;
   };
@@ -153,6 +166,7 @@ class Recorder : public Core {
   std::unique_ptr<mcap::Writer> writer_;
   std::string file_;
   std::vector<Channel> channels_;
+  std::size_t recorded_channels_ = 0;
   std::vector<std::uint8_t> bytes_;
 };
 

@@ -66,3 +66,30 @@ TEST(TypeRegistry, EverySampleTypeOfTheBuildIsRegisteredOnce) {
   EXPECT_EQ(v->hash, TypeTraits<msg::test::Vector12>::kHash);
   EXPECT_EQ(FindType("avfed::Nope"), nullptr);
 }
+
+namespace {
+// Checks what StepInfo tells a core: tick * instant is the instant's exact time.
+struct TickProbe : fedkit::Core {
+  explicit TickProbe(fedkit::Context& ctx) : out(ctx.Out<msg::test::Scalar>("probe")) {}
+  void Step(const fedkit::StepInfo& s) override {
+    ++steps;
+    if (s.tick.num <= 0 || s.tick.den <= 0) bad = true;
+    if (std::abs(static_cast<double>(s.instant) * s.tick.ToDouble() - s.time_s) > 1e-12) bad = true;
+    out.Write({});
+  }
+  fedkit::Output<msg::test::Scalar> out;
+  static inline int steps = 0;
+  static inline bool bad = false;
+};
+}  // namespace
+
+TEST(InProcess, StepInfoCarriesTheBaseTick) {
+  const auto sc = fedkit::ParseScenario("[run]\nduration = 1\n[federates.a]\nkind = \"probe\"\nrate = 3\n"
+                                        "[federates.b]\nkind = \"noise\"\nrate = 4\n", "tick.toml");
+  fedkit::Registry r;
+  testfeds::RegisterAll(r);
+  r.Add<TickProbe>("probe");
+  ASSERT_TRUE(fedkit::RunInProcess(sc, r).ok);
+  EXPECT_EQ(TickProbe::steps, 4);  // 0, 1/3, 2/3, 1 s
+  EXPECT_FALSE(TickProbe::bad);
+}

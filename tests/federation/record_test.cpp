@@ -284,3 +284,31 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
   const auto e = Avfed({"export", f, "--csv", TempPath("killed-csv")});
   EXPECT_EQ(e.exit_code, 3) << e.output;
 }
+
+TEST(Crash, KillingTheWholeFederationLeavesAReadableFile) {
+  const std::string f = TempPath("killed-all.mcap");
+  const std::string run_id = NextRunId();
+  const std::string s = MultirateWith("long-record-all.toml", {{"duration = 5 ", "duration = 600 "}});
+  BackgroundProcess run({Bin("avfed"), "run", s, "--record", f, "--dds", "mixed", "--realtime", "1", "--run-id", run_id,
+                         "--domain", std::to_string(NextDomain())});
+  bool started = false;
+  for (int i = 0; i < 1000 && !started; ++i) {
+    started = !ProcessesMatching("--name recorder --run-id " + run_id).empty();
+    if (!started) usleep(20000);
+  }
+  ASSERT_TRUE(started);
+  sleep(3);
+  kill(run.pid(), SIGKILL);  // the launcher: its children get SIGTERM (PR_SET_PDEATHSIG)
+  for (int i = 0; i < 500 && !ProcessesMatching(run_id).empty(); ++i) usleep(20000);
+  for (int pid : ProcessesMatching(run_id)) kill(pid, SIGKILL);
+  (void)run.Wait(10);
+  ExpectNothingLeft(run_id);
+  const auto info = Avfed({"mcap", "info", f});
+  EXPECT_TRUE(info.exit_code == 3 || info.exit_code == 0) << info.output;
+  const mcap::InfoReport report = mcap::InfoFile(f);
+  EXPECT_FALSE(report.corrupt) << report.error;
+  EXPECT_GT(report.message_count, 0u);
+  std::printf("[ crash ] whole federation killed after ~3 s wall: %s, %llu messages, %llu chunk(s)\n",
+              report.cut_short ? "cut short" : "complete", static_cast<unsigned long long>(report.message_count),
+              static_cast<unsigned long long>(report.chunk_count));
+}

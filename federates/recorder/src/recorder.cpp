@@ -63,9 +63,12 @@ class Recorder : public Core {
     std::vector<const fedkit::PublishedTopic*> chosen;
     for (const auto& t : ctx.Topics()) {
       if (!MatchesAny(include, t.topic) || MatchesAny(exclude, t.topic)) continue;
-      if (!t.type)
-        cfg.Fail("include", "topic '" + t.topic + "' of federate '" + t.producer + "' has type " + t.type_name +
-                                ", which this recorder was not built with (exclude it)");
+      if (!t.type) {
+        // Another build's type: there is no IDL text or codec for it here.
+        std::fprintf(stderr, "avfed-recorder: warning: federate '%s': topic '%s' of '%s' has type %s, which this recorder was not built with; not recorded\n",
+                     ctx.name().c_str(), t.topic.c_str(), t.producer.c_str(), t.type_name.c_str());
+        continue;
+      }
       if (const fedkit::FederateSpec* p = ctx.scenario().Find(t.producer); p && ctx.rate() < p->rate)
         // A slower recorder would see only some of the producer's samples.
         throw fedkit::ScenarioError(ctx.scenario().file + ": federate '" + ctx.name() + "': key 'rate' " +

@@ -312,3 +312,21 @@ TEST(Crash, KillingTheWholeFederationLeavesAReadableFile) {
               report.cut_short ? "cut short" : "complete", static_cast<unsigned long long>(report.message_count),
               static_cast<unsigned long long>(report.chunk_count));
 }
+
+TEST(Replay, ReplayCommandRebuildsTheRecordedScenario) {
+  const auto a = Avfed({"replay", Recording(), "--federates", "oscillator,noise", "--executive", "inprocess"});
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_EQ(RunDigestOf(a.output), Golden()) << a.output;
+  const std::string derived = ReadFile(Recording() + ".replay.toml");
+  EXPECT_NE(derived.find("avfed-replayer"), std::string::npos) << derived;
+  EXPECT_EQ(derived.find("kind = \"recorder\""), std::string::npos) << derived;
+  const std::string run_id = NextRunId();
+  const auto b = Avfed({"replay", Recording(), "--federates", "noise", "--dds", "fastdds", "--run-id", run_id, "--domain",
+                        std::to_string(NextDomain())});
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(RunDigestOf(b.output), Golden()) << b.output;
+  ExpectNothingLeft(run_id);
+  const auto c = Avfed({"replay", Recording(), "--federates", "nobody", "--executive", "inprocess"});
+  EXPECT_NE(c.exit_code, 0);
+  EXPECT_NE(c.output.find("'nobody'"), std::string::npos) << c.output;
+}

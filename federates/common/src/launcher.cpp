@@ -142,6 +142,43 @@ std::string DeriveRecordingScenario(const std::string& scenario_file, const std:
   return derived;
 }
 
+// `avfed replay FILE --federates a,b`: the recorded scenario (metadata avfed.run scenario_text)
+// with those federates turned into replayers of FILE under their own names and rates, and the
+// recorder left out, written beside FILE. Returns the derived file's path.
+std::string DeriveReplayScenario(const std::string& record_file, const std::vector<std::string>& names) {
+  const auto file = std::filesystem::absolute(record_file);
+  const mcap::MappedFile mapped(file);
+  const mcap::ScanReport scan = mcap::ScanFile(mapped.bytes());
+  const mcap::StringMap* run = nullptr;
+  for (const auto& m : scan.metadata)
+    if (m.name == "avfed.run" && m.entries.count("scenario_text")) run = &m.entries;
+  if (!run) throw std::runtime_error(file.string() + ": no 'avfed.run' metadata with the scenario text (not written by avfed-recorder 0.1 or later)");
+  toml::table root;
+  try {
+    root = toml::parse(run->at("scenario_text"), file.string() + " (recorded scenario)");
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(file.string() + ": recorded scenario: " + std::string(e.description()));
+  }
+  toml::table* feds = root["federates"].as_table();
+  if (!feds) throw ScenarioError(file.string() + ": recorded scenario has no [federates]");
+  if (auto it = run->find("recorder"); it != run->end()) feds->erase(it->second);
+  // The recorded run may have had --seed: replay under the seed it actually ran with.
+  if (auto it = run->find("seed"); it != run->end())
+    if (toml::table* r = root["run"].as_table()) r->insert_or_assign("seed", static_cast<std::int64_t>(std::stoull(it->second)));
+  for (const auto& name : names) {
+    toml::table* f = (*feds)[name].as_table();
+    if (!f) throw ScenarioError(file.string() + ": --federates names '" + name + "', which is not a federate of the recorded scenario");
+    f->insert_or_assign("kind", "replay");
+    f->insert_or_assign("program", "avfed-replayer");
+    f->insert_or_assign("config", toml::table{{"file", file.string()}});
+  }
+  const std::string derived = file.string() + ".replay.toml";
+  std::ofstream o(derived, std::ios::binary | std::ios::trunc);
+  o << "# Written by `avfed replay " << record_file << "`: the recorded scenario, replaying some federates.\n" << root << "\n";
+  if (!o) throw std::runtime_error("replay: cannot write " + derived);
+  return derived;
+}
+
 int RunCommand(const Registry& registry, RunOptions o) {
   if (!o.record.empty()) o.scenario = DeriveRecordingScenario(o.scenario, o.record);
   Scenario sc = LoadScenario(o.scenario);
@@ -305,6 +342,18 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   run->add_option("--interface", ro.interface_address, "this host's address for DDS traffic (default: loopback)");
   run->add_option("--record", ro.record, "record every topic to this MCAP file (adds a recorder federate)");
 
+  RunOptions replay_ro;
+  std::string replay_file, replay_names;
+  auto* replay = app.add_subcommand("replay", "rerun a recorded scenario with some federates replayed from the recording");
+  replay->add_option("FILE", replay_file, "MCAP file written by --record")->required();
+  replay->add_option("--federates", replay_names, "comma-separated federates to replay (the others run live)")->required();
+  replay->add_option("--executive", replay_ro.executive, "federated or inprocess")->check(CLI::IsMember({"federated", "inprocess"}));
+  replay->add_option("--dds", replay_ro.dds, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds", "mixed"}));
+  replay->add_option("--run-id", replay_ro.run_id, "run id");
+  replay->add_option("--domain", domain, "DDS domain id");
+  replay->add_option("--realtime", replay_ro.realtime, "pace logical time to the wall clock by this factor (0 = batch)");
+  replay->add_option("--record", replay_ro.record, "record the replayed run too");
+
   std::string mcap_file, csv_dir, report_out;
   std::vector<std::string> csv_topics;
   auto* mcap_cmd = app.add_subcommand("mcap", "inspect MCAP recordings");
@@ -335,6 +384,11 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
     if (seed >= 0) ro.seed = static_cast<std::uint64_t>(seed);
     if (domain >= 0) ro.domain = domain;
     if (*run) return RunCommand(registry, ro);
+    if (*replay) {
+      replay_ro.scenario = DeriveReplayScenario(replay_file, SplitNames(replay_names));
+      if (domain >= 0) replay_ro.domain = domain;
+      return RunCommand(registry, replay_ro);
+    }
     if (*mcap_cmd) return McapInfoCommand(mcap_file);
     if (*exp) return ExportCommand(mcap_file, csv_dir, csv_topics);
     if (*rep) return ReportCommand(mcap_file, report_out);

@@ -27,12 +27,11 @@ bool MatchesAny(const std::vector<std::string>& patterns, const std::string& top
 
 namespace {
 
-std::string FileHash(const std::string& path) {
+std::string ReadWhole(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string bytes = ss.str();
-  return fedkit::Hex(XXH3_64bits(bytes.data(), bytes.size()));
+  return ss.str();
 }
 
 std::uint64_t WallNanoseconds() {
@@ -85,7 +84,9 @@ class Recorder : public Core {
     file_ = file.string();
     mcap::StringMap start;
     start["scenario_file"] = ctx.scenario().file;
-    start["scenario_file_hash"] = FileHash(ctx.scenario().file);
+    const std::string scenario_text = ReadWhole(ctx.scenario().file);
+    start["scenario_file_hash"] = fedkit::Hex(XXH3_64bits(scenario_text.data(), scenario_text.size()));
+    start["scenario_text"] = scenario_text;  // `avfed replay FILE` rebuilds the run from it
     start["scenario_hash"] = fedkit::Hex(ctx.scenario().hash);
     start["scenario_name"] = ctx.scenario().name;
     start["seed"] = std::to_string(ctx.seed());

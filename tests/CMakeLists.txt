@@ -92,3 +92,17 @@ add_dependencies(record_federation_test avfed avfed-test-federate avfed-recorder
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(record_federation_test PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
 endif()
+# The same Node check on a file the recorder federate wrote (multirate, in-process, --record).
+set(AVFED_RECORDED_NODE_DIR ${CMAKE_BINARY_DIR}/recorded_node_fixture)
+add_test(NAME record_node_fixture
+  COMMAND sh -c "$<TARGET_FILE:avfed> run ${AVFED_SOURCE_DIR}/tests/data/multirate.toml --executive inprocess --record ${AVFED_RECORDED_NODE_DIR}/src/multirate.mcap && $<TARGET_FILE:mcap_node_fixture> ${AVFED_RECORDED_NODE_DIR} --from ${AVFED_RECORDED_NODE_DIR}/src/multirate.mcap")
+set_tests_properties(record_node_fixture PROPERTIES LABELS record FIXTURES_SETUP recorded_node_files TIMEOUT 60)
+if(NODE_EXECUTABLE)
+  add_test(NAME record_node_check
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/node/mcap_check.mjs ${AVFED_RECORDED_NODE_DIR})
+else()
+  add_test(NAME record_node_check COMMAND ${CMAKE_COMMAND} -E echo "SKIP: node is not installed")
+  set_tests_properties(record_node_check PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:")
+endif()
+set_tests_properties(record_node_check PROPERTIES LABELS record FIXTURES_REQUIRED recorded_node_files
+  SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -110,10 +110,25 @@ check(indexedCount === expected.messageCount, `indexed reader yielded ${indexedC
 let metadataCount = 0;
 for await (const m of reader.readMetadata({ name: "avfed.run" })) {
   metadataCount += 1;
-  check(m.metadata.get("digest") === "0x0123456789abcdef", "metadata digest");
-  check(m.metadata.get("vendors") === "cyclone,fastdds", "metadata vendors");
+  if (expected.recorded) {
+    // Written by the recorder federate: its start record names it and the scenario.
+    check((m.metadata.get("recorder_version") ?? "").startsWith("avfed-recorder"), "metadata recorder_version");
+    check((m.metadata.get("scenario_text") ?? "").includes("[federates."), "metadata scenario_text");
+  } else {
+    check(m.metadata.get("digest") === "0x0123456789abcdef", "metadata digest");
+    check(m.metadata.get("vendors") === "cyclone,fastdds", "metadata vendors");
+  }
 }
 check(metadataCount === 1, `metadata records: ${metadataCount}`);
+if (expected.recorded) {
+  let ends = 0;
+  for await (const m of reader.readMetadata({ name: "avfed.run.end" })) {
+    ends += 1;
+    check(/^[0-9a-f]{16}$/.test(m.metadata.get("run_digest") ?? ""), "avfed.run.end run_digest");
+    check(m.metadata.get("messages") === String(expected.messageCount), "avfed.run.end message count");
+  }
+  check(ends === 1, `avfed.run.end records: ${ends}`);
+}
 
 // ---- 2. McapStreamReader on the complete file and on the crash-cut copy ----
 function streamCount(bytes, chunkSize) {
@@ -239,7 +254,7 @@ for (const [topic, file] of Object.entries(expected.csv)) {
     }
   }
 }
-check(compared > 6000, `compared ${compared} values`);
+check(compared > (expected.recorded ? 2000 : 6000), `compared ${compared} values`);
 
 if (failures) {
   console.error(`${failures} check(s) failed`);

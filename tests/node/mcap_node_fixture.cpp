@@ -43,8 +43,10 @@ std::string JsonString(const std::string& s) {
 
 int main(int argc, char** argv) {
   using namespace avfed;
-  if (argc != 2) {
-    std::cerr << "usage: mcap_node_fixture OUTDIR\n";
+  // --from FILE: check a file the recorder federate wrote instead of the synthetic one.
+  const bool from_recording = argc == 4 && std::string(argv[2]) == "--from";
+  if (argc != 2 && !from_recording) {
+    std::cerr << "usage: mcap_node_fixture OUTDIR [--from FILE.mcap]\n";
     return 2;
   }
   const std::filesystem::path out = argv[1];
@@ -58,7 +60,16 @@ int main(int argc, char** argv) {
     std::vector<std::uint8_t> data;
   };
   std::vector<Row> rows;
-  {
+  if (from_recording) {
+    std::filesystem::copy_file(argv[3], file, std::filesystem::copy_options::overwrite_existing);
+    const mcap::MappedFile recorded(file);
+    std::map<std::uint16_t, std::string> topic_of;
+    for (const auto& [id, ch] : mcap::ScanFile(recorded.bytes()).channels) topic_of[id] = ch.topic;
+    mcap::ScanFile(recorded.bytes(), [&](const mcap::MessageView& m) {
+      rows.push_back({topic_of.at(m.channel_id), m.sequence, m.log_time, m.publish_time,
+                      std::vector<std::uint8_t>(m.data.begin(), m.data.end())});
+    });
+  } else {
     mcap::WriterOptions options;
     options.chunk_size_bytes = 8192;
     options.chunk_duration_ns = 250'000'000;
@@ -150,7 +161,7 @@ int main(int argc, char** argv) {
   std::ofstream j(out / "expected.json", std::ios::trunc);
   std::map<std::string, std::uint64_t> counts;
   for (const Row& r : rows) counts[r.topic] += 1;
-  j << "{\n  \"messageCount\": " << rows.size() << ",\n  \"cutMessageCount\": " << cut_scan.message_count
+  j << "{\n  \"recorded\": " << (from_recording ? "true" : "false") << ",\n  \"messageCount\": " << rows.size() << ",\n  \"cutMessageCount\": " << cut_scan.message_count
     << ",\n  \"cutTruncatedAt\": " << cut_scan.truncated_at << ",\n  \"counts\": {";
   bool first = true;
   for (const auto& [topic, n] : counts) {

@@ -330,3 +330,12 @@ TEST(Replay, ReplayCommandRebuildsTheRecordedScenario) {
   EXPECT_NE(c.exit_code, 0);
   EXPECT_NE(c.output.find("'nobody'"), std::string::npos) << c.output;
 }
+
+TEST(Replay, AFederateWithSameInstantInputsKeepsItsLayerAndTheDigest) {
+  // mixer reads sample and noise in the same instant (layer 2); sampler reads oscillator (layer 1).
+  const auto r = Avfed({"replay", Recording(), "--federates", "mixer,sampler", "--executive", "inprocess"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
+  const std::string derived = ReadFile(Recording() + ".replay.toml");
+  EXPECT_NE(derived.find("inputs = [ 'sample', 'noise' ]"), std::string::npos) << derived;
+}

@@ -145,7 +145,8 @@ std::string DeriveRecordingScenario(const std::string& scenario_file, const std:
 // `avfed replay FILE --federates a,b`: the recorded scenario (metadata avfed.run scenario_text)
 // with those federates turned into replayers of FILE under their own names and rates, and the
 // recorder left out, written beside FILE. Returns the derived file's path.
-std::string DeriveReplayScenario(const std::string& record_file, const std::vector<std::string>& names) {
+std::string DeriveReplayScenario(const Registry& registry, const std::string& record_file,
+                                 const std::vector<std::string>& names) {
   const auto file = std::filesystem::absolute(record_file);
   const mcap::MappedFile mapped(file);
   const mcap::ScanReport scan = mcap::ScanFile(mapped.bytes());
@@ -165,12 +166,21 @@ std::string DeriveReplayScenario(const std::string& record_file, const std::vect
   // The recorded run may have had --seed: replay under the seed it actually ran with.
   if (auto it = run->find("seed"); it != run->end())
     if (toml::table* r = root["run"].as_table()) r->insert_or_assign("seed", static_cast<std::int64_t>(std::stoull(it->second)));
+  const Scenario original = ParseScenario(run->at("scenario_text"), file.string() + " (recorded scenario)");
   for (const auto& name : names) {
     toml::table* f = (*feds)[name].as_table();
-    if (!f) throw ScenarioError(file.string() + ": --federates names '" + name + "', which is not a federate of the recorded scenario");
+    const FederateSpec* spec = original.Find(name);
+    if (!f || !spec) throw ScenarioError(file.string() + ": --federates names '" + name + "', which is not a federate of the recorded scenario");
+    // The original's same-instant inputs keep the replayer in the original's schedule layer, so
+    // it gets the original index and the executive stamps the recorded headers.
+    toml::array inputs;
+    for (const auto& in : FederateInstance(original, *spec, registry).Declaration().inputs)
+      if (in.timing == clock::Timing::kSameInstant) inputs.push_back(in.topic);
     f->insert_or_assign("kind", "replay");
     f->insert_or_assign("program", "avfed-replayer");
-    f->insert_or_assign("config", toml::table{{"file", file.string()}});
+    toml::table config{{"file", file.string()}};
+    if (!inputs.empty()) config.insert("inputs", inputs);
+    f->insert_or_assign("config", config);
   }
   const std::string derived = file.string() + ".replay.toml";
   std::ofstream o(derived, std::ios::binary | std::ios::trunc);
@@ -385,7 +395,7 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
     if (domain >= 0) ro.domain = domain;
     if (*run) return RunCommand(registry, ro);
     if (*replay) {
-      replay_ro.scenario = DeriveReplayScenario(replay_file, SplitNames(replay_names));
+      replay_ro.scenario = DeriveReplayScenario(registry, replay_file, SplitNames(replay_names));
       if (domain >= 0) replay_ro.domain = domain;
       return RunCommand(registry, replay_ro);
     }

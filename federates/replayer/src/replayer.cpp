@@ -55,6 +55,16 @@ class Replayer : public Core {
         tracks_.push_back(std::make_unique<Track>(Track{ctx.OutRaw(ch.topic, *live), {}}));
         by_channel[id] = tracks_.back().get();
       }
+      // Same-instant inputs the original read: declared (and ignored) only so that the schedule
+      // puts the replayer in the original's layer, hence at the original's index.
+      for (const std::string& topic : cfg.Strings("inputs", std::vector<std::string>{})) {
+        const TypeOps* type = nullptr;
+        for (const auto& [id, ch] : report.channels)
+          if (ch.topic == topic) type = FindType(MetaOf(ch, "type"));
+        if (!type)
+          throw std::runtime_error("key 'inputs': topic '" + topic + "' is not recorded with a type this program was built with");
+        layer_inputs_.push_back(ctx.InRaw(topic, *type));
+      }
       if (tracks_.empty())
         throw std::runtime_error("no channel with producer '" + producer + "' matches topics filter (channels: " +
                                  std::to_string(report.channels.size()) + ")");
@@ -103,6 +113,7 @@ class Replayer : public Core {
   std::string name_;
   std::string file_;
   std::vector<std::unique_ptr<Track>> tracks_;
+  std::vector<fedkit::RawInput> layer_inputs_;
 };
 
 }  // namespace

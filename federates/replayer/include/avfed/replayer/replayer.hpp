@@ -6,12 +6,12 @@
 //   kind = "replay"
 //   program = "avfed-replayer"
 //   rate = 40                       # the original's rate (checked against the recording)
-//   config = { file = "run.mcap", producer = "oscillator", topics = ["*"] }
+//   config = { file = "run.mcap", producer = "oscillator", topics = ["*"], inputs = [] }
 //
 // The executive re-stamps each header (instant, schedule index, seq); with the original name,
-// rate and layer these are the recorded values, so the run digest is the original's. A core
-// whose original had same-instant inputs sits in a lower layer when replayed and gets another
-// schedule index: replay such federates only when bit-identical headers do not matter.
+// rate and layer these are the recorded values, so the run digest is the original's. The
+// schedule index follows (layer, name): `inputs` lists the original's same-instant input topics,
+// read and ignored, so the replayer keeps the original's layer (`avfed replay` fills it in).
 #pragma once
 #include "avfed/fedkit/core.hpp"
 

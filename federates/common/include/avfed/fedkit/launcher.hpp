@@ -1,4 +1,4 @@
-// The `avfed` command line (run, schedule, federate, mcap info, export, report).
+// The `avfed` command line (run, replay, schedule, federate, mcap info, export, report).
 #pragma once
 #include <optional>
 #include <string>

@@ -19,11 +19,21 @@ namespace {
 
 std::string Golden() { return ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16); }
 
+std::string TempDir() { return "/tmp/avfed-record-" + std::to_string(getpid()); }
+
 std::string TempPath(const std::string& name) {
-  const std::string dir = "/tmp/avfed-record-" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
+  std::filesystem::create_directories(TempDir());
+  return TempDir() + "/" + name;
 }
+
+// Recordings, CSVs and derived scenarios of this process go when it ends.
+struct RemoveTempDir : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(TempDir(), ec);
+  }
+};
+const auto* const kRemoveTempDir = ::testing::AddGlobalTestEnvironment(new RemoveTempDir);
 
 // "  federate NAME  digest X  samples N" lines of a run summary.
 std::map<std::string, std::uint64_t> SamplesOf(const std::string& output) {

@@ -515,6 +515,7 @@ def generate(p, path, plain_dir, cyc_dir):
         c.append(f"const void* avfed::TypeTraits<{full}>::CycloneDescriptor() {{ return &{cn}_desc; }}")
     c.append('#include "avfed/type_ops.hpp"')
     c.append(f"void avfed::msg::registry::{registry_function(rel)}(std::vector<const ::avfed::TypeOps*>& out) {{")
+    c.append("  (void)out;")
     for d in samples:
         c.append(f"  out.push_back(&::avfed::OpsOf<{cxx_name(d.scoped)}>());")
     c.append("}")

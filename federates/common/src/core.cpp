@@ -60,6 +60,7 @@ FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec&
   }
   Context ctx(scenario_, spec_, ports_, &topics_, &run_digest_);
   core_ = (*factory)(ctx);
+  producer_id_ = static_cast<std::uint32_t>(XXH32(spec.name.data(), spec.name.size(), 0));
   spec_.config->RejectUnknownKeys();
 }
 
@@ -71,9 +72,8 @@ clock::FederateDecl FederateInstance::Declaration() const {
   return d;
 }
 
-void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_t period, int schedule_index,
-                            const Publish& publish) {
-  StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_};
+void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_t period, const Publish& publish) {
+  StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_, ticks.tick()};
   core_->Step(info);
   ++steps_;
   for (auto& o : ports_.outputs()) {
@@ -83,7 +83,9 @@ void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_
     o->written = false;
     msg::Stamp* h = o->type->header(o->staged.data());
     h->instant = t;
-    h->producer = static_cast<std::uint32_t>(schedule_index);
+    // A stable id of the federate (not its schedule index): adding or removing other federates,
+    // a recorder or a replayer, never changes the bytes this federate publishes.
+    h->producer = producer_id_;
     h->seq = o->seq++;
     o->type->encode(o->staged.data(), cdr_);
     digest_ = ChainDigest(digest_, cdr_);

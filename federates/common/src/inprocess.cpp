@@ -115,7 +115,7 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
             throw std::logic_error("in-process executive: no sample of '" + plan.topic + "' at instant " +
                                    std::to_string(*src) + " for '" + sf.name + "'");
         }
-        inst.Step(t, schedule.ticks(), sf.period, sf.index, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
+        inst.Step(t, schedule.ticks(), sf.period, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
           auto& kept = store[slot.topic];
           kept.push_back({t, slot.staged});
           if (kept.size() > 2) kept.erase(kept.begin());

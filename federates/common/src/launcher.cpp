@@ -20,6 +20,9 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/runner.hpp"
+#include "avfed/mcap/reader.hpp"
+#include "avfed/mcap/report.hpp"
+#include "avfed/mcap/tools.hpp"
 
 namespace avfed::fedkit {
 
@@ -105,7 +108,89 @@ void Reap(std::vector<Child>& children, double timeout_s) {
     }
 }
 
-int RunCommand(const Registry& registry, const RunOptions& o) {
+std::string TomlString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '\\' || c == '"') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+// `--record FILE`: the scenario plus a recorder federate at the highest active rate (so it sees
+// every sample), written beside FILE. The master and every federate load this one file: they
+// check each other's scenario hash. Returns the derived file's path.
+std::string DeriveRecordingScenario(const std::string& scenario_file, const std::string& record_file) {
+  const Scenario sc = LoadScenario(scenario_file);
+  clock::Rational fastest{0, 1};
+  for (const auto& f : sc.federates)
+    if (!f.rate.IsZero() && fastest < f.rate) fastest = f.rate;
+  if (fastest.IsZero()) throw ScenarioError(sc.file + ": --record: the scenario has no active federate to record");
+  std::string name = "recorder";
+  for (int k = 2; sc.Find(name); ++k) name = "recorder_" + std::to_string(k);
+  const auto out = std::filesystem::absolute(record_file);
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  std::ifstream in(scenario_file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string derived = out.string() + ".scenario.toml";
+  std::ofstream o(derived, std::ios::binary | std::ios::trunc);
+  o << text.str() << "\n\n# Added by `avfed run " << scenario_file << " --record " << record_file << "`.\n[federates."
+    << name << "]\nkind = \"recorder\"\nrate = " << TomlString(fastest.ToString()) << "\nconfig = { file = "
+    << TomlString(out.string()) << " }\n";
+  if (!o) throw std::runtime_error("--record: cannot write " + derived);
+  return derived;
+}
+
+// `avfed replay FILE --federates a,b`: the recorded scenario (metadata avfed.run scenario_text)
+// with those federates turned into replayers of FILE under their own names and rates, and the
+// recorder left out, written beside FILE. Returns the derived file's path.
+std::string DeriveReplayScenario(const Registry& registry, const std::string& record_file,
+                                 const std::vector<std::string>& names) {
+  const auto file = std::filesystem::absolute(record_file);
+  const mcap::MappedFile mapped(file);
+  const mcap::ScanReport scan = mcap::ScanFile(mapped.bytes());
+  const mcap::StringMap* run = nullptr;
+  for (const auto& m : scan.metadata)
+    if (m.name == "avfed.run" && m.entries.count("scenario_text")) run = &m.entries;
+  if (!run) throw std::runtime_error(file.string() + ": no 'avfed.run' metadata with the scenario text (not written by avfed-recorder 0.1 or later)");
+  toml::table root;
+  try {
+    root = toml::parse(run->at("scenario_text"), file.string() + " (recorded scenario)");
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(file.string() + ": recorded scenario: " + std::string(e.description()));
+  }
+  toml::table* feds = root["federates"].as_table();
+  if (!feds) throw ScenarioError(file.string() + ": recorded scenario has no [federates]");
+  if (auto it = run->find("recorder"); it != run->end()) feds->erase(it->second);
+  // The recorded run may have had --seed: replay under the seed it actually ran with.
+  if (auto it = run->find("seed"); it != run->end())
+    if (toml::table* r = root["run"].as_table()) r->insert_or_assign("seed", static_cast<std::int64_t>(std::stoull(it->second)));
+  const Scenario original = ParseScenario(run->at("scenario_text"), file.string() + " (recorded scenario)");
+  for (const auto& name : names) {
+    toml::table* f = (*feds)[name].as_table();
+    const FederateSpec* spec = original.Find(name);
+    if (!f || !spec) throw ScenarioError(file.string() + ": --federates names '" + name + "', which is not a federate of the recorded scenario");
+    // The original's same-instant inputs keep the replayer in the original's schedule layer, so
+    // it gets the original index and the executive stamps the recorded headers.
+    toml::array inputs;
+    for (const auto& in : FederateInstance(original, *spec, registry).Declaration().inputs)
+      if (in.timing == clock::Timing::kSameInstant) inputs.push_back(in.topic);
+    f->insert_or_assign("kind", "replay");
+    f->insert_or_assign("program", "avfed-replayer");
+    toml::table config{{"file", file.string()}};
+    if (!inputs.empty()) config.insert("inputs", inputs);
+    f->insert_or_assign("config", config);
+  }
+  const std::string derived = file.string() + ".replay.toml";
+  std::ofstream o(derived, std::ios::binary | std::ios::trunc);
+  o << "# Written by `avfed replay " << record_file << "`: the recorded scenario, replaying some federates.\n" << root << "\n";
+  if (!o) throw std::runtime_error("replay: cannot write " + derived);
+  return derived;
+}
+
+int RunCommand(const Registry& registry, RunOptions o) {
+  if (!o.record.empty()) o.scenario = DeriveRecordingScenario(o.scenario, o.record);
   Scenario sc = LoadScenario(o.scenario);
   // Printout units reach printer federates (in this process and its children) by environment:
   // they change what is printed, never what is computed.
@@ -199,6 +284,50 @@ int RunCommand(const Registry& registry, const RunOptions& o) {
   return rc;
 }
 
+// Exit codes of the recording tools (as avfed-mcap): 3 = usable, but the file was cut short.
+constexpr int kExitCutShort = 3;
+
+int McapInfoCommand(const std::string& file) {
+  const mcap::InfoReport report = mcap::InfoFile(file);
+  std::printf("%s", mcap::FormatInfo(report).c_str());
+  std::fflush(stdout);
+  if (report.corrupt) return 1;
+  return report.cut_short ? kExitCutShort : 0;
+}
+
+int ExportCommand(const std::string& file, const std::string& dir, const std::vector<std::string>& topics) {
+  const mcap::MappedFile mapped(file);
+  mcap::CsvExportOptions options;
+  options.topics = topics;
+  const mcap::CsvExportResult result = mcap::ExportCsv(mapped.bytes(), dir, options);
+  for (const auto& f : result.files)
+    std::printf("%s: %llu rows, %zu columns%s\n", f.path.string().c_str(), static_cast<unsigned long long>(f.rows),
+                f.columns, f.decoded ? "" : " (payload hex: no omgidl/cdr schema)");
+  for (const auto& t : topics) {
+    bool found = false;
+    for (const auto& f : result.files) found = found || f.topic == t;
+    if (!found) std::fprintf(stderr, "avfed: warning: %s: topic filter '%s' matches no channel\n", file.c_str(), t.c_str());
+  }
+  if (result.cut_short) {
+    std::fprintf(stderr, "avfed: warning: %s was cut short at byte %llu: %s\n", file.c_str(),
+                 static_cast<unsigned long long>(result.readable_bytes), result.cut_short_reason.c_str());
+    return kExitCutShort;
+  }
+  return 0;
+}
+
+int ReportCommand(const std::string& file, const std::string& out) {
+  const mcap::MappedFile mapped(file);
+  mcap::ReportOptions options;
+  options.title = "avfed recording " + std::filesystem::path(file).filename().string();
+  const mcap::ReportResult r = mcap::HtmlReport(mapped.bytes(), options);
+  std::ofstream o(out, std::ios::binary | std::ios::trunc);
+  o << r.html;
+  if (!o) throw std::runtime_error("report: cannot write " + out);
+  std::printf("%s: %zu topic(s), %zu plot(s)%s\n", out.c_str(), r.topics, r.plots, r.cut_short ? ", input cut short" : "");
+  return r.cut_short ? kExitCutShort : 0;
+}
+
 }  // namespace
 
 int AvfedMain(const Registry& registry, int argc, char** argv) {
@@ -225,6 +354,33 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   run->add_flag("-v,--verbose", ro.verbose, "print joins and the schedule");
   run->add_option("--interface", ro.interface_address, "this host's address for DDS traffic (default: loopback)");
   run->add_option("--units", ro.units, "printout units: si (default) or us (feet, degrees)")->check(CLI::IsMember({"si", "us"}));
+  run->add_option("--record", ro.record, "record every topic to this MCAP file (adds a recorder federate)");
+
+  RunOptions replay_ro;
+  std::string replay_file, replay_names;
+  auto* replay = app.add_subcommand("replay", "rerun a recorded scenario with some federates replayed from the recording");
+  replay->add_option("FILE", replay_file, "MCAP file written by --record")->required();
+  replay->add_option("--federates", replay_names, "comma-separated federates to replay (the others run live)")->required();
+  replay->add_option("--executive", replay_ro.executive, "federated or inprocess")->check(CLI::IsMember({"federated", "inprocess"}));
+  replay->add_option("--dds", replay_ro.dds, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds", "mixed"}));
+  replay->add_option("--run-id", replay_ro.run_id, "run id");
+  replay->add_option("--domain", domain, "DDS domain id");
+  replay->add_option("--realtime", replay_ro.realtime, "pace logical time to the wall clock by this factor (0 = batch)");
+  replay->add_option("--record", replay_ro.record, "record the replayed run too");
+
+  std::string mcap_file, csv_dir, report_out;
+  std::vector<std::string> csv_topics;
+  auto* mcap_cmd = app.add_subcommand("mcap", "inspect MCAP recordings");
+  mcap_cmd->require_subcommand(1);
+  auto* mcap_info = mcap_cmd->add_subcommand("info", "topics, counts, time range, metadata; exit 3 if cut short, 1 damaged");
+  mcap_info->add_option("FILE", mcap_file, "MCAP file")->required();
+  auto* exp = app.add_subcommand("export", "export an MCAP recording to CSV (one file per topic); exit 3 if cut short");
+  exp->add_option("FILE", mcap_file, "MCAP file")->required();
+  exp->add_option("--csv", csv_dir, "output directory")->required();
+  exp->add_option("--topic", csv_topics, "only these topics (repeatable)");
+  auto* rep = app.add_subcommand("report", "self-contained HTML page with SVG plots of a recording");
+  rep->add_option("FILE", mcap_file, "MCAP file")->required();
+  rep->add_option("-o,--output", report_out, "HTML file to write")->required();
 
   std::string schedule_file;
   auto* sched = app.add_subcommand("schedule", "print the derived schedule of a scenario (in-process declarations)");
@@ -242,6 +398,14 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
     if (seed >= 0) ro.seed = static_cast<std::uint64_t>(seed);
     if (domain >= 0) ro.domain = domain;
     if (*run) return RunCommand(registry, ro);
+    if (*replay) {
+      replay_ro.scenario = DeriveReplayScenario(registry, replay_file, SplitNames(replay_names));
+      if (domain >= 0) replay_ro.domain = domain;
+      return RunCommand(registry, replay_ro);
+    }
+    if (*mcap_cmd) return McapInfoCommand(mcap_file);
+    if (*exp) return ExportCommand(mcap_file, csv_dir, csv_topics);
+    if (*rep) return ReportCommand(mcap_file, report_out);
     if (*sched) {
       Scenario sc = LoadScenario(schedule_file);
       std::vector<std::unique_ptr<FederateInstance>> keep;

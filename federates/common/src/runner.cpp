@@ -435,7 +435,7 @@ class FederateRunner {
       } else if (ResolveInputs(next_, nullptr)) {
         const Instant t = next_;
         waiting_for_ = -1;
-        instance_->Step(t, ticks_, period_, index_, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
+        instance_->Step(t, ticks_, period_, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
           for (auto& o : outputs_)
             if (o.slot == &slot) o.writer->Write(slot.staged.data());
         });

@@ -34,6 +34,9 @@ struct StepInfo {
   double time_s = 0;     // seconds of this instant (computed from the integer instant, never summed)
   double dt_s = 0;       // this federate's period in seconds
   std::uint64_t step = 0;  // how many steps this federate has taken before this one
+  // Seconds per tick of the run's base tick: a sample's header instant times this is its exact
+  // logical time (the recorder's MCAP log time; time_s is rounded).
+  clock::Rational tick{1, 1};
 };
 
 struct InputSlot {
@@ -249,7 +252,7 @@ class FederateInstance {
   // Runs one instant: inputs must already be set. Stamps, encodes and digests every output, in
   // declaration order, and hands each to `publish`. Throws if an output was not written or a
   // published value is not finite... (NaN checks are the models' business; see docs).
-  void Step(Instant t, const clock::TickBase& ticks, std::int64_t period, int schedule_index, const Publish& publish);
+  void Step(Instant t, const clock::TickBase& ticks, std::int64_t period, const Publish& publish);
   void Finish() { core_->Finish(); }
   std::uint64_t digest() const { return digest_; }
   std::uint64_t samples() const { return samples_; }
@@ -263,6 +266,7 @@ class FederateInstance {
   std::string run_digest_;
   std::unique_ptr<Core> core_;
   std::uint64_t digest_ = 0;
+  std::uint32_t producer_id_ = 0;  // XXH32 of the federate's name
   std::uint64_t samples_ = 0;
   std::uint64_t steps_ = 0;
   std::vector<std::uint8_t> cdr_;

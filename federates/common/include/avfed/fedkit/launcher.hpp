@@ -1,4 +1,4 @@
-// The `avfed` command line (run, schedule, federate).
+// The `avfed` command line (run, replay, schedule, federate, mcap info, export, report).
 #pragma once
 #include <optional>
 #include <string>
@@ -24,6 +24,7 @@ struct RunOptions {
   bool verbose = false;
   std::string interface_address;
   std::string units;  // printout units for printer federates: si | us
+  std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };
 
 int AvfedMain(const Registry& registry, int argc, char** argv);

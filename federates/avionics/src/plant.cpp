@@ -2,6 +2,8 @@
 #include <cmath>
 #include <limits>
 
+#include <toml++/toml.h>
+
 #include "avfed/avionics/plant.hpp"
 #include "avfed/models/helicopter/messages.hpp"
 #include "avfed/models/helicopter/params.hpp"
@@ -18,14 +20,37 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-heli::InitialConditions ReadInitial(const fedkit::Config& c) {
+// Memo "Helicopter initialization": the first waypoint and its desired velocity, taken from the
+// guidance federate's waypoints (track: the initial great-circle course to the second waypoint)
+// unless [initial] gives the position itself; then the three sets of initial errors.
+heli::InitialConditions ReadInitial(const Context& ctx) {
+  const fedkit::Config c = ctx.config().Table("initial");
   heli::InitialConditions ic;
-  ic.latitude = c.Number("latitude_deg", 0.0) * kDeg;
-  ic.longitude = c.Number("longitude_deg", 0.0) * kDeg;
-  ic.altitude_down = c.Number("altitude_down_m", 0.0);
-  ic.groundspeed = c.Number("groundspeed_mps", 0.0);
-  ic.ground_track = c.Number("ground_track_deg", 0.0) * kDeg;
-  ic.altitude_rate_up = c.Number("altitude_rate_up_mps", 0.0);
+  const std::string guidance = ctx.config().String("guidance", "guidance");
+  const fedkit::FederateSpec* g = ctx.scenario().Find(guidance);
+  const toml::array* wps = g ? g->config->Raw().get_as<toml::array>("waypoints") : nullptr;
+  if (!c.Has("latitude_deg") && wps && !wps->empty()) {
+    auto num = [&](const toml::table* t, const char* k, double d) { return t ? t->get(k) ? t->get(k)->value_or(d) : d : d; };
+    const toml::table* w1 = (*wps)[0].as_table();
+    const toml::table* w2 = wps->size() > 1 ? (*wps)[1].as_table() : nullptr;
+    ic.latitude = num(w1, "latitude_deg", 0) * kDeg;
+    ic.longitude = num(w1, "longitude_deg", 0) * kDeg;
+    ic.altitude_down = num(w1, "altitude_m", 0);
+    ic.groundspeed = num(w1, "velocity_mps", 0);
+    ic.altitude_rate_up = -num(w1, "descent_rate_mps", 0);
+    if (w2) {
+      const double l2 = num(w2, "latitude_deg", 0) * kDeg, dl = num(w2, "longitude_deg", 0) * kDeg - ic.longitude;
+      ic.ground_track = std::atan2(std::sin(dl) * std::cos(l2),
+                                   std::cos(ic.latitude) * std::sin(l2) - std::sin(ic.latitude) * std::cos(l2) * std::cos(dl));
+    }
+  } else {
+    ic.latitude = c.Number("latitude_deg", 0.0) * kDeg;
+    ic.longitude = c.Number("longitude_deg", 0.0) * kDeg;
+    ic.altitude_down = c.Number("altitude_down_m", 0.0);
+    ic.groundspeed = c.Number("groundspeed_mps", 0.0);
+    ic.ground_track = c.Number("ground_track_deg", 0.0) * kDeg;
+    ic.altitude_rate_up = c.Number("altitude_rate_up_mps", 0.0);
+  }
   ic.along_track_error = c.Number("along_track_error_m", 0.0);
   ic.cross_track_error = c.Number("cross_track_error_m", 0.0);
   ic.altitude_error = c.Number("altitude_error_m", 0.0);
@@ -60,9 +85,9 @@ heli::HelicopterModel LoadModel(const Context& ctx) {
 Helicopter::Helicopter(Context& ctx)
     : name_(ctx.name()),
       model_(LoadModel(ctx)),
-      initial_(ReadInitial(ctx.config().Table("initial"))),
+      initial_(ReadInitial(ctx)),
       sticks_(ctx.In<msg::StickCommand>(ctx.config().String("stick_topic", "control_sticks"), Timing::kPreviousInstant)),
-      pilot_(ctx.In<msg::StickCommand>(ctx.config().String("pilot_topic", "pilot_sticks"), Timing::kPreviousInstant)),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
       wind_(ctx.In<msg::WindOutput>(ctx.config().String("wind_topic", "wind"))),
       out_(ctx.Out<msg::HelicopterOutput>(ctx.config().String("topic", "helicopter"))) {}
 
@@ -75,10 +100,13 @@ void Helicopter::Step(const StepInfo& s) {
       state_ = model_.Initialize(initial_, in.wind_ned, s.time_s);
       y = model_.Observe(state_, in, s.time_s);
     } else {
-      // The sticks held over the last frame: the pilot's when the pilot flies (valid), else the
-      // control computer's (memo fig. 1: pilot inputs override).
-      const msg::StickCommand* cmd = pilot_.Has() && pilot_.Get()->valid ? pilot_.Get() : sticks_.Get();
-      if (cmd) heli::FromMessage(*cmd, in);
+      // The sticks held over the last frame (the control computer merges the pilot's inputs).
+      if (const auto* cmd = sticks_.Get()) heli::FromMessage(*cmd, in);
+      // STABDER's operating point follows the commanded airspeed and descent rate (memo).
+      if (const auto* g = guidance_.Get()) {
+        in.commanded_airspeed_mps = g->airspeed_mps;
+        in.commanded_descent_rate_mps = -g->climb_rate_mps;
+      }
       y = model_.Step(in, s.time_s - s.dt_s, s.dt_s, state_);
     }
     msg::HelicopterOutput m{};

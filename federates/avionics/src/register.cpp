@@ -1,5 +1,6 @@
 #include "avfed/avionics/register.hpp"
 
+#include "avfed/avionics/loop.hpp"
 #include "avfed/avionics/plant.hpp"
 #include "avfed/avionics/printer.hpp"
 #include "avfed/avionics/sensors.hpp"
@@ -19,6 +20,12 @@ void RegisterAll(fedkit::Registry& r) {
   r.Add<Mls>("mls");
   r.Add<RangeDifference>("range_difference");
   r.Add<Navigator>("navigator");
+  r.Add<Estimator>("estimator");
+  r.Add<Guidance>("guidance");
+  r.Add<Control>("control");
+  r.Add<Pilot>("pilot");
+  r.Add<Atc>("atc");
+  r.Add<Cockpit>("cockpit");
   r.AddObserver<Printer>("printer");
 }
 

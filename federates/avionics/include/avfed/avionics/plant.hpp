@@ -4,15 +4,17 @@
 
 #include "avfed/fedkit/core.hpp"
 #include "avfed/helicopter.hpp"
+#include "avfed/loop.hpp"
 #include "avfed/models/helicopter/helicopter.hpp"
 #include "avfed/models/winds/winds.hpp"
 #include "avfed/winds.hpp"
 
 namespace avfed::avionics {
 
-// Inputs: control_sticks and pilot_sticks (previous instant: the feedback edge), wind (same
-// instant). Output: helicopter. Config: parameters, table (paths), coupled, table_method, and
-// [initial] (first waypoint, desired velocity, the three sets of initial errors, memo eqs. 26-27).
+// Inputs: control_sticks and guidance (previous instant: the feedback edges), wind (same
+// instant). Output: helicopter. Config: parameters, table (paths), coupled, table_method,
+// guidance (the federate whose first waypoint starts the flight), and [initial] (the three sets
+// of initial errors, or an explicit position and velocity; memo eqs. 26-27).
 class Helicopter : public fedkit::Core {
  public:
   explicit Helicopter(fedkit::Context& ctx);
@@ -23,7 +25,8 @@ class Helicopter : public fedkit::Core {
   models::helicopter::HelicopterModel model_;
   models::helicopter::InitialConditions initial_;
   models::helicopter::HelicopterState state_;
-  fedkit::Input<msg::StickCommand> sticks_, pilot_;
+  fedkit::Input<msg::StickCommand> sticks_;
+  fedkit::Input<msg::GuidanceCommand> guidance_;
   fedkit::Input<msg::WindOutput> wind_;
   fedkit::Output<msg::HelicopterOutput> out_;
 };

@@ -195,6 +195,8 @@ int RunCommand(const Registry& registry, RunOptions o) {
   // Printout units reach printer federates (in this process and its children) by environment:
   // they change what is printed, never what is computed.
   if (!o.units.empty()) setenv("AVFED_PRINT_UNITS", o.units.c_str(), 1);
+  // A pilot's joystick is only allowed in a paced run (federates/avionics/src/loop.cpp).
+  if (o.realtime > 0) setenv("AVFED_REALTIME", std::to_string(o.realtime).c_str(), 1);
   if (o.seed) sc.seed = *o.seed;
   if (o.domain) sc.domain = *o.domain;
   if (o.executive == "inprocess") {

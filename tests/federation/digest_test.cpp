@@ -80,3 +80,15 @@ TEST(Determinism, TwoConcurrentRunsInOneDomainDoNotMix) {
   ExpectNothingLeft(a);
   ExpectNothingLeft(b);
 }
+
+TEST(Determinism, ComputingInTheReceiveCallbackGivesTheSameDigest) {
+  const std::string s = MultirateWith("callback.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\ncallback_stepping = true"}});
+  for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
+    SCOPED_TRACE(dds);
+    const std::string run_id = NextRunId();
+    const auto r = Avfed({"run", s, "--dds", dds, "--run-id", run_id, "--domain", std::to_string(NextDomain())});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), Golden());
+    ExpectNothingLeft(run_id);
+  }
+}

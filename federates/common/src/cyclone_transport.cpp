@@ -185,7 +185,9 @@ std::string CycloneConfigXml(const ParticipantConfig& c) {
          "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
          std::to_string(c.max_participants_per_host) + "</MaxAutoParticipantIndex><Peers>" + peers +
          "</Peers><LeaseDuration>" + std::to_string(c.lease_ms) +
-         "ms</LeaseDuration></Discovery><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
+         "ms</LeaseDuration></Discovery>"
+         "<Internal><Watermarks><WhcHigh>64MB</WhcHigh><WhcHighInit>64MB</WhcHighInit><WhcAdaptive>false</WhcAdaptive>"
+         "</Watermarks></Internal><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
 }
 
 std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config) {

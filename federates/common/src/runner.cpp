@@ -56,6 +56,7 @@ class FederateRunner {
       : registry_(registry), opt_(opt), scenario_(LoadScenario(opt.scenario_file)) {
     if (opt_.seed) scenario_.seed = *opt_.seed;
     if (opt_.domain) scenario_.domain = *opt_.domain;
+    step_in_callback_ = scenario_.callback_stepping;
     spec_ = scenario_.Find(opt_.name);
     if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
     if (spec_->rate.IsZero()) throw FederateError("federate '" + opt_.name + "' has rate 0 (off) in " + scenario_.file);
@@ -78,7 +79,7 @@ class FederateRunner {
     // Before the run, data callbacks only wake the main thread; during it they step the core.
     auto notify = [this] {
       if (running_) {
-        Pump();
+        Pump(step_in_callback_);
         return;
       }
       {
@@ -419,7 +420,12 @@ class FederateRunner {
 
   // Computes every instant that is granted and whose inputs are present; returns true once the
   // master's stop has arrived after the last instant. Runs on whichever thread calls Pump().
-  bool Advance() {
+  enum class Progress { kBlocked, kReady, kFinished };
+  // With may_step false (a middleware callback) only takes samples and says whether the next
+  // instant could be computed: writing from a receive thread could wait for acknowledgments that
+  // only that thread would process (Cyclone's writer-history watermarks), so only the federate's
+  // own thread computes and publishes.
+  Progress Advance(bool may_step) {
     Drain(sweep_.exchange(false));
     for (;;) {
       Drain();
@@ -427,12 +433,13 @@ class FederateRunner {
         throw FederateError("lost the master (no heartbeat for " + std::to_string(scenario_.liveness_timeout_s) +
                             " s) while at instant " + std::to_string(next_));
       if (next_ > end_) {
-        if (stop_received_) return true;
+        if (stop_received_) return Progress::kFinished;
         waiting_on_ = "the master's stop";
       } else if (next_ > granted_) {
         waiting_on_ = "a grant beyond instant " + std::to_string(granted_);
         waiting_for_ = next_;
       } else if (ResolveInputs(next_, nullptr)) {
+        if (!may_step) return Progress::kReady;
         const Instant t = next_;
         waiting_for_ = -1;
         instance_->Step(t, ticks_, period_, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
@@ -455,22 +462,28 @@ class FederateRunner {
         throw FederateError("federate '" + opt_.name + "' waited " + std::to_string(scenario_.step_timeout_s) +
                             " s for " + waiting_on_ + " (next instant " + std::to_string(next_) + ")");
       }
-      return false;
+      return Progress::kBlocked;
     }
   }
 
-  // Steps from the middleware's data callback itself when it can (no thread hand-off per sample,
-  // LOCKSTEP-NOTES §7.2); exactly one thread advances at a time, and a call that finds another
-  // one busy leaves a note so the busy one goes round again.
-  void Pump() {
+  // Exactly one thread advances the federate at a time; a call that finds another one busy leaves
+  // a note so the busy one goes round again. Callbacks (may_step false) take samples and wake the
+  // federate's thread once the next instant can be computed: one wake-up per instant, not one per
+  // sample (LOCKSTEP-NOTES §7.2).
+  void Pump(bool may_step) {
     if (!running_ || closing_) return;
     pending_ = true;
+    bool ready = false;
     while (pending_.load()) {
       bool expected = false;
       if (!busy_.compare_exchange_strong(expected, true)) return;
       while (pending_.exchange(false) && !closing_) {
         try {
-          if (!finished_ && !failed_ && Advance()) finished_ = true;
+          if (!finished_ && !failed_) {
+            const Progress p = Advance(may_step);
+            if (p == Progress::kFinished) finished_ = true;
+            ready = p == Progress::kReady;
+          }
         } catch (...) {
           std::lock_guard l(mu_);
           if (!error_) error_ = std::current_exception();
@@ -478,23 +491,29 @@ class FederateRunner {
         }
       }
       busy_ = false;
-      if (finished_ || failed_) {
-        std::lock_guard l(mu_);
-        cv_.notify_one();
-        break;
-      }
+    }
+    if (ready || finished_ || failed_) {
+      std::lock_guard l(mu_);
+      wake_ = true;
+      cv_.notify_one();
     }
   }
 
   void Loop() {
     blocked_since_ = Clock::now();
     running_ = true;
+    auto last_sweep = Clock::now();
     for (;;) {
-      sweep_ = true;  // a periodic full sweep: no notification can be lost for long
-      Pump();
+      if (protocol::Since(last_sweep) > 0.02) {
+        sweep_ = true;  // a periodic full sweep: no notification can be lost for long
+        last_sweep = Clock::now();
+      }
+      Pump(true);
       {
         std::unique_lock l(mu_);
-        cv_.wait_for(l, std::chrono::milliseconds(20), [&] { return finished_.load() || error_ || master_lost_.load(); });
+        cv_.wait_for(l, std::chrono::milliseconds(20),
+                     [&] { return wake_ || finished_.load() || error_ || master_lost_.load(); });
+        wake_ = false;
         if (error_) {
           closing_ = true;
           WaitNotBusy();
@@ -546,6 +565,9 @@ class FederateRunner {
   std::string waiting_on_;
   std::atomic<bool> running_{false}, closing_{false}, busy_{false}, pending_{false}, finished_{false}, failed_{false};
   std::exception_ptr error_;
+  bool wake_ = false;  // guarded by mu_
+  // [run] callback_stepping: compute on the middleware's receive thread (faster; see docs).
+  bool step_in_callback_ = false;
   std::atomic<bool> control_dirty_{true}, sweep_{true}, aborted_by_master_{false};
   std::size_t missing_input_ = 0;
   Instant missing_instant_ = 0;

@@ -221,6 +221,7 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   s.step_timeout_s = run.Number("step_timeout", 30.0);
   s.liveness_timeout_s = run.Number("liveness_timeout", 1.0);
   s.print_interval_s = run.Number("print_interval", 0.0);
+  s.callback_stepping = run.Bool("callback_stepping", false);
   for (const char* k : {"join_timeout", "step_timeout", "liveness_timeout"})
     if (run.Number(k, 1.0) <= 0) run.Fail(k, "must be positive");
 

@@ -80,6 +80,10 @@ struct Scenario {
   double step_timeout_s = 30;        // no federate advanced for this long: abort
   double liveness_timeout_s = 1.0;   // no heartbeat for this long: the peer is gone
   double print_interval_s = 0;       // 0: no periodic listing
+  // Federates compute inside the DDS receive callback instead of on their own thread: about 1.3x
+  // the frame rate of an all-to-all lockstep, at the price of publishing from the receive thread
+  // (docs/time-protocol.md, "Where a federate computes").
+  bool callback_stepping = false;
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
   std::vector<FederateSpec> federates;

@@ -59,3 +59,42 @@ TEST(MemoExample, BadLoopInputsNameTheKey) {
                                           "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", joystick = { device = \"/dev/input/event0\" } }\n\n[federates.printout]"}});
   EXPECT_NE(batch.find("real-time run"), std::string::npos) << batch;
 }
+
+namespace {
+std::string FederateDigest(const std::string& output, const std::string& name) {
+  const std::string key = "  federate " + name + " ";
+  const auto p = output.find(key);
+  if (p == std::string::npos) return "";
+  const auto d = output.find("digest ", p);
+  return output.substr(d + 7, 16);
+}
+}  // namespace
+
+TEST(MemoExample, ReplayedSensorsDriveTheLiveLoopBitForBit) {
+  // Record the example; then replay the helicopter, winds, IMU, navigator and cockpit topics into a
+  // federation whose estimator, guidance and control are live (issue 6 acceptance).
+  const std::string file = "/tmp/avfed-" + std::to_string(getpid()) + "-example.mcap";
+  const auto rec = Avfed({"run", Example(), "--record", file, "--domain", std::to_string(NextDomain())}, 180);
+  ASSERT_EQ(rec.exit_code, 0) << rec.output;
+  const auto rep = Avfed({"replay", file, "--federates", "helicopter,winds,imu_attitude,imu_rate_gyro,imu_linear_accelerometer,navigator,cockpit",
+                          "--dds", "mixed", "--domain", std::to_string(NextDomain())},
+                         180);
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  for (const char* live : {"estimator", "guidance", "control"}) {
+    EXPECT_EQ(FederateDigest(rep.output, live), FederateDigest(rec.output, live)) << live;
+    EXPECT_EQ(FederateDigest(rep.output, live).size(), 16u);
+  }
+  EXPECT_EQ(RunDigestOf(rep.output), RunDigestOf(rec.output));
+}
+
+TEST(MemoExample, AFederateThatDiesBeforeJoiningEndsTheRunAtOnce) {
+  std::string text = std::regex_replace(ReadFile(Example()), std::regex("config = \\{ model = \"velocity\" \\}"),
+                                        "config = { model = \"velocity\", gian = 1 }");
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", WriteTemp("dies.toml", text), "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_LT(r.seconds, 15) << r.output;
+  EXPECT_NE(r.output.find("federate 'control'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gian"), std::string::npos) << r.output;
+  ExpectNothingLeft(run_id);
+}

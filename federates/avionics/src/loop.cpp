@@ -38,10 +38,15 @@ std::vector<std::string> Names(const Context& ctx, const char* key) {
   return out;
 }
 
+// Another federate's settings; for a replayer standing in for it, the original's (kept by
+// `avfed replay` under `original`).
 const toml::table& ConfigOf(const Context& ctx, const std::string& federate, const char* key) {
   const fedkit::FederateSpec* f = ctx.scenario().Find(federate);
   if (!f) ctx.config().Fail(key, "names '" + federate + "', which is not a federate of " + ctx.scenario().file);
-  return f->config->Raw();
+  const toml::table& t = f->config->Raw();
+  if (f->kind == "replay")
+    if (const toml::table* o = t.get_as<toml::table>("original")) return *o;
+  return t;
 }
 
 bool HasActiveKind(const Context& ctx, const std::string& kind) {
@@ -103,18 +108,24 @@ Estimator::Estimator(Context& ctx)
     const fedkit::FederateSpec* f = ctx.scenario().Find(n);
     if (!f) ctx.config().Fail("navaids", "names '" + n + "', which is not a federate of " + ctx.scenario().file);
     const std::string path = "federates." + n + ".config";
-    NavaidInput in{f->kind, {}, {}, {}};
-    if (f->kind == "dme") {
-      modules.push_back({n, m::navaid::LoadDmeConfig(f->config->Raw(), path)});
+    std::string kind = f->kind;
+    if (kind == "replay") {  // a replayed navaid: its original kind, from the recorded scenario
+      const toml::table& o = ConfigOf(ctx, n, "navaids");
+      kind = o.contains("station") ? "mls" : o.contains("master") ? "range_difference" : "dme";
+    }
+    const toml::table& raw = ConfigOf(ctx, n, "navaids");
+    NavaidInput in{kind, {}, {}, {}};
+    if (kind == "dme") {
+      modules.push_back({n, m::navaid::LoadDmeConfig(raw, path)});
       in.dme.emplace(ctx.In<msg::DmeRanges>(n));
-    } else if (f->kind == "mls") {
-      modules.push_back({n, m::navaid::LoadMlsConfig(f->config->Raw(), path)});
+    } else if (kind == "mls") {
+      modules.push_back({n, m::navaid::LoadMlsConfig(raw, path)});
       in.mls.emplace(ctx.In<msg::MlsAngles>(n));
-    } else if (f->kind == "range_difference") {
-      modules.push_back({n, m::navaid::LoadRangeDifferenceConfig(f->config->Raw(), path)});
+    } else if (kind == "range_difference") {
+      modules.push_back({n, m::navaid::LoadRangeDifferenceConfig(raw, path)});
       in.rd.emplace(ctx.In<msg::RangeDifference>(n));
     } else {
-      ctx.config().Fail("navaids", "'" + n + "' is a " + f->kind + ", not a dme, mls or range_difference federate");
+      ctx.config().Fail("navaids", "'" + n + "' is a " + kind + ", not a dme, mls or range_difference federate");
     }
     navaids_.push_back(std::move(in));
   }

@@ -180,6 +180,8 @@ std::string DeriveReplayScenario(const Registry& registry, const std::string& re
     f->insert_or_assign("program", "avfed-replayer");
     toml::table config{{"file", file.string()}};
     if (!inputs.empty()) config.insert("inputs", inputs);
+    // The original's own settings stay readable (the estimator reads its navigator's error model).
+    if (const toml::table* c = (*f)["config"].as_table()) config.insert("original", *c);
     f->insert_or_assign("config", config);
   }
   const std::string derived = file.string() + ".replay.toml";
@@ -269,6 +271,20 @@ int RunCommand(const Registry& registry, RunOptions o) {
     mo.realtime_factor = o.realtime;
     mo.verbose = o.verbose;
     mo.interface_address = o.interface_address;
+    mo.external_failure = [&children]() -> std::string {
+      for (auto& c : children) {
+        if (c.exited) continue;
+        int st = 0;
+        if (waitpid(c.pid, &st, WNOHANG) == c.pid) {
+          c.exited = true;
+          c.status = st;
+          if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0))
+            return "federate '" + c.name + "' (pid " + std::to_string(c.pid) + ") exited with status " +
+                   std::to_string(WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st)) + " before the run started";
+        }
+      }
+      return "";
+    };
     const RunSummary s = RunMaster(sc, mo, [&](const RunSummary& summary) {
       std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
       PrintSummary(summary, "federated");

@@ -170,11 +170,17 @@ class Master {
     return true;
   }
 
+  void CheckExternal() {
+    if (!opt_.external_failure) return;
+    if (const std::string why = opt_.external_failure(); !why.empty()) throw MasterError(why);
+  }
+
   void Admit() {
     const auto start = Clock::now();
     std::size_t joined = 0;
     msg::Join j{};
     while (joined < members_.size()) {
+      CheckExternal();
       while (join_r_->Take(&j))
         if (HandleJoin(j)) ++joined;
       if (protocol::Since(start) > sc_.join_timeout_s)
@@ -332,6 +338,7 @@ class Master {
         throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
                           std::to_string(sc_.join_timeout_s) + " s");
       CheckLiveness(-1, false);
+      CheckExternal();
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }

@@ -152,6 +152,10 @@ class FederateRunner {
   }
 
  private:
+  // Observers of other executables: two observers (a recorder and a printer) must not wait for
+  // each other's joins. Kinds registered as observers in this binary count too.
+  static bool IsKnownObserverKind(const std::string& kind) { return kind == "recorder" || kind == "printer"; }
+
   // An observer (recorder) learns the run's topics from the other federates' joins, which are
   // durable, before it declares its own inputs.
   void ObserveTopicsThenConstruct() {
@@ -159,7 +163,8 @@ class FederateRunner {
     std::map<std::string, msg::Join> seen;
     std::set<std::string> expected;
     for (const auto& f : scenario_.federates)
-      if (!f.rate.IsZero() && !registry_.IsObserver(f.kind) && f.name != opt_.name) expected.insert(f.name);
+      if (!f.rate.IsZero() && !registry_.IsObserver(f.kind) && !IsKnownObserverKind(f.kind) && f.name != opt_.name)
+        expected.insert(f.name);
     msg::Join j{};
     const bool all = protocol::WaitUntil(
         [&] {

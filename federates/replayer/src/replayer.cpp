@@ -32,6 +32,7 @@ class Replayer : public Core {
  public:
   explicit Replayer(Context& ctx) : name_(ctx.name()) {
     const auto& cfg = ctx.config();
+    cfg.Claim("original");  // the replaced federate's own config, kept for those who read it
     std::filesystem::path file = cfg.String("file");
     if (file.is_relative()) file = std::filesystem::path(ctx.scenario().file).parent_path() / file;
     file_ = file.string();

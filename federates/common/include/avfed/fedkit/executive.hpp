@@ -38,6 +38,9 @@ struct MasterOptions {
   double realtime_factor = 0;  // 0: batch (as fast as federates answer); 1: wall-clock pace
   bool verbose = false;
   std::string interface_address;
+  // Polled while the master waits: a non-empty answer (a federate process that died before it
+  // could say so, e.g. at construction) ends the run at once with that message.
+  std::function<std::string()> external_failure;
 };
 
 // Runs the master of one federated run of `scenario` and returns its summary. `on_summary`, if

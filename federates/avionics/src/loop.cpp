@@ -8,6 +8,8 @@
 #include "avfed/models/navaid_toml.hpp"
 #include "avfed/models/navigator_toml.hpp"
 
+#include "wrapper_config.hpp"
+
 namespace avfed::avionics {
 
 namespace m = avfed::models;
@@ -17,13 +19,6 @@ using fedkit::Timing;
 
 namespace {
 
-std::string PathOf(const Context& ctx) { return "federates." + ctx.name() + ".config"; }
-
-toml::table ModelTable(const Context& ctx, std::initializer_list<const char*> wrapper_keys) {
-  toml::table t = ctx.config().Raw();
-  for (const char* k : wrapper_keys) t.erase(k);
-  return t;
-}
 
 std::vector<std::string> Names(const Context& ctx, const char* key) {
   std::vector<std::string> out;

@@ -8,6 +8,8 @@
 #include "avfed/models/onboard_sensors_toml.hpp"
 #include "avfed/models/sensor_msgs.hpp"
 
+#include "wrapper_config.hpp"
+
 namespace avfed::avionics {
 
 namespace m = avfed::models;
@@ -17,7 +19,6 @@ using fedkit::Timing;
 
 namespace {
 
-std::string PathOf(const Context& ctx) { return "federates." + ctx.name() + ".config"; }
 m::RandomContext Rc(const Context& ctx) { return {ctx.seed(), ctx.name()}; }
 
 m::imu::Kind ImuKind(const Context& ctx) {
@@ -45,14 +46,6 @@ m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
   t.body_rate_rad_s = {h.rates_body_radps[0], h.rates_body_radps[1], h.rates_body_radps[2]};
   t.specific_force_mps2 = {h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]};
   t.angular_accel_rad_s2 = {h.angular_accel_body_radps2[0], h.angular_accel_body_radps2[1], h.angular_accel_body_radps2[2]};
-  return t;
-}
-
-// Everything but the config keys the wrapper itself reads goes to the model's loader, which
-// rejects unknown keys naming them.
-toml::table ModelTable(const Context& ctx, std::initializer_list<const char*> wrapper_keys) {
-  toml::table t = ctx.config().Raw();
-  for (const char* k : wrapper_keys) t.erase(k);
   return t;
 }
 

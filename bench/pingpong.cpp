@@ -40,7 +40,6 @@ int main(int argc, char** argv) {
   const auto qos = fedkit::protocol::Stream();
   std::mutex mu;
   std::condition_variable cv;
-  std::uint32_t last_seq = 0;
   bool got = false, stop = false;
 
   if (role == "pong") {

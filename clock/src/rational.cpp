@@ -5,6 +5,9 @@
 
 namespace avfed::clock {
 
+// 128-bit intermediates keep products of 64-bit ticks exact (a GCC/Clang extension).
+__extension__ using Int128 = __int128;
+
 std::int64_t CheckedMul(std::int64_t a, std::int64_t b) {
   std::int64_t r = 0;
   if (__builtin_mul_overflow(a, b, &r)) throw std::overflow_error("integer overflow in logical-time arithmetic");
@@ -116,7 +119,7 @@ Rational operator/(const Rational& a, const Rational& b) {
 }
 
 bool operator<(const Rational& a, const Rational& b) {
-  return static_cast<__int128>(a.num) * b.den < static_cast<__int128>(b.num) * a.den;
+  return static_cast<Int128>(a.num) * b.den < static_cast<Int128>(b.num) * a.den;
 }
 
 }  // namespace avfed::clock

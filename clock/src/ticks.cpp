@@ -6,6 +6,9 @@
 
 namespace avfed::clock {
 
+// 128-bit intermediates keep products of 64-bit ticks exact (a GCC/Clang extension).
+__extension__ using Int128 = __int128;
+
 TickBase TickBase::Choose(const std::vector<DeclaredRate>& rates, const Rational& max_duration) {
   // Period of rate p/q is q/p seconds. The gcd of fractions a_i/b_i is gcd(a_i)/lcm(b_i).
   std::int64_t g = 0, l = 1;
@@ -43,11 +46,11 @@ std::int64_t TickBase::TicksFor(const Rational& seconds) const {
 }
 
 double TickBase::Seconds(Instant t) const {
-  return static_cast<double>(static_cast<__int128>(t) * tick_.num) / static_cast<double>(tick_.den);
+  return static_cast<double>(static_cast<Int128>(t) * tick_.num) / static_cast<double>(tick_.den);
 }
 
 std::int64_t TickBase::Nanoseconds(Instant t) const {
-  const __int128 n = static_cast<__int128>(t) * tick_.num * 1'000'000'000;
+  const Int128 n = static_cast<Int128>(t) * tick_.num * 1'000'000'000;
   return static_cast<std::int64_t>((n + tick_.den / 2) / tick_.den);
 }
 

@@ -57,21 +57,13 @@ target_compile_definitions(fedkit_test PRIVATE AVFED_SOURCE="${AVFED_SOURCE_DIR}
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
           unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp
-  LIBS avfed_mcap avfed_types_core LABELS record)
-# GCC 12 reports a false -Warray-bounds/-Wstringop-overflow inside avfed/codec.hpp's CdrWriter
-# constructor (vector::insert of the 4-byte header, inlined); idl_codec_test shows the same.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(mcap_recording_test PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
-endif()
+  LIBS avfed_mcap avfed_types_core avfed_models_common LABELS record)
 
 # Node check: the official TypeScript MCAP reader (@mcap/core) and @foxglove/omgidl-serialization
 # open a file written by avfed_mcap. Skipped (exit 77) when tests/node/node_modules is missing:
 # run `npm ci` in tests/node.
 add_executable(mcap_node_fixture node/mcap_node_fixture.cpp)
 target_link_libraries(mcap_node_fixture PRIVATE avfed_mcap avfed_types_core)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(mcap_node_fixture PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
-endif()
 set(AVFED_MCAP_NODE_FIXTURE_DIR ${CMAKE_BINARY_DIR}/mcap_node_fixture)
 add_test(NAME mcap_node_fixture COMMAND mcap_node_fixture ${AVFED_MCAP_NODE_FIXTURE_DIR})
 set_tests_properties(mcap_node_fixture PROPERTIES LABELS record FIXTURES_SETUP mcap_node_files TIMEOUT 60)
@@ -118,9 +110,6 @@ avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
 avfed_add_test(NAME record_federation_test SOURCES federation/record_test.cpp LIBS avfed_test_support avfed_mcap
   LABELS record TIMEOUT 300)
 add_dependencies(record_federation_test avfed avfed-test-federate avfed-recorder avfed-replayer)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(record_federation_test PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
-endif()
 # The same Node check on a file the recorder federate wrote (multirate, in-process, --record).
 set(AVFED_RECORDED_NODE_DIR ${CMAKE_BINARY_DIR}/recorded_node_fixture)
 add_test(NAME record_node_fixture

@@ -20,6 +20,7 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/runner.hpp"
+#include "avfed/models/random.hpp"
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/report.hpp"
 #include "avfed/mcap/tools.hpp"
@@ -29,7 +30,8 @@ namespace avfed::fedkit {
 namespace {
 
 std::string NewRunId() {
-  // Only an identifier: it keeps concurrent runs apart and never enters any computation.
+  // Only an identifier (a DDS partition name): it keeps concurrent runs apart and never enters
+  // any computation, so it may come from the system's entropy.
   std::random_device rd;
   std::uint64_t v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
   return "r" + Hex(v).substr(0, 12);
@@ -238,8 +240,12 @@ int RunCommand(const Registry& registry, RunOptions o) {
   };
   std::vector<std::size_t> order(to_start.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::mt19937_64 shuffle_rng(o.shuffle_seed);  // test-only start-order perturbation
-  if (o.shuffle) std::shuffle(order.begin(), order.end(), shuffle_rng);
+  // Test-only start-order and start-delay perturbation, from the project's counter-based streams.
+  const models::RandomStream perturb(o.shuffle_seed, "launcher", "start_order");
+  std::uint64_t draw = 0;
+  if (o.shuffle)
+    for (std::size_t k = order.size(); k > 1; --k)  // Fisher-Yates
+      std::swap(order[k - 1], order[static_cast<std::size_t>(perturb.Uniform(draw++) * static_cast<double>(k))]);
 
   std::vector<Child> children;
   signal(SIGINT, OnSignal);
@@ -254,10 +260,8 @@ int RunCommand(const Registry& registry, RunOptions o) {
                                      "--dds", vendor_of(k), "--domain", std::to_string(sc.domain),
                                      "--seed", std::to_string(sc.seed)};
     if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
-    if (o.max_start_delay_s > 0) {
-      std::uniform_real_distribution<double> d(0, o.max_start_delay_s);
-      std::this_thread::sleep_for(std::chrono::duration<double>(d(shuffle_rng)));
-    }
+    if (o.max_start_delay_s > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.max_start_delay_s * perturb.Uniform(draw++)));
     children.push_back({f.name, Spawn(args)});
     g_children.push_back(children.back().pid);
   }

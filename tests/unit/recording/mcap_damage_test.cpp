@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
-#include <random>
 
+#include "avfed/models/random.hpp"
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/tools.hpp"
 #include "avfed/mcap/writer.hpp"
@@ -287,7 +287,9 @@ TEST(Damage, CorruptionReportModeKeepsWhatCameBefore) {
 TEST(Damage, RandomMutationsGiveResultsOrMcapErrors) {
   const std::vector<std::uint8_t> base = MakeFile(Compression::kZstd, 1024, 120, "mutate.mcap");
   const std::vector<std::uint8_t> plain = MakeFile(Compression::kNone, 1024, 120, "mutate_plain.mcap");
-  std::mt19937_64 rng(20261212);
+  const avfed::models::RandomStream stream(20261212, "mcap_damage", "mutations");
+  std::uint64_t draw = 0;
+  auto rng = [&] { return stream.Bits(draw++); };
   int errors = 0, successes = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     std::vector<std::uint8_t> f = (trial % 2) ? base : plain;

@@ -20,19 +20,6 @@ using fedkit::Timing;
 namespace {
 
 
-std::vector<std::string> Names(const Context& ctx, const char* key) {
-  std::vector<std::string> out;
-  const auto& c = ctx.config();
-  if (!c.Has(key)) return out;
-  const toml::array* a = c.Raw().get_as<toml::array>(key);
-  if (!a) c.Fail(key, "must be an array of federate names");
-  for (const auto& e : *a) {
-    if (!e.is_string()) c.Fail(key, "must contain only federate names");
-    out.push_back(*e.value<std::string>());
-  }
-  return out;
-}
-
 // Another federate's settings; for a replayer standing in for it, the original's (kept by
 // `avfed replay` under `original`).
 const toml::table& ConfigOf(const Context& ctx, const std::string& federate, const char* key) {
@@ -99,7 +86,7 @@ Estimator::Estimator(Context& ctx)
   if (ctx.scenario().Find(nav_name))
     nav_cfg = m::navigator::LoadNavigatorConfig(ConfigOf(ctx, nav_name, "navigator"), "federates." + nav_name + ".config");
   std::vector<m::navaid::NavaidModuleConfig> modules;
-  for (const auto& n : Names(ctx, "navaids")) {
+  for (const auto& n : ctx.config().Strings("navaids", std::vector<std::string>{})) {
     const fedkit::FederateSpec* f = ctx.scenario().Find(n);
     if (!f) ctx.config().Fail("navaids", "names '" + n + "', which is not a federate of " + ctx.scenario().file);
     const std::string path = "federates." + n + ".config";

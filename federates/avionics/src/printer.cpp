@@ -40,17 +40,7 @@ const Unit* UnitOf(std::string name) {
 
 Printer::Printer(fedkit::Context& ctx) : scenario_(ctx.scenario()), name_(ctx.name()) {
   const auto& c = ctx.config();
-  const auto patterns = c.Has("topics") ? std::vector<std::string>{} : std::vector<std::string>{"*"};
-  std::vector<std::string> wanted = patterns;
-  if (c.Has("topics")) {
-    c.Claim("topics");
-    const toml::array* a = c.Raw().get_as<toml::array>("topics");
-    if (!a) c.Fail("topics", "must be an array of topic names or glob patterns");
-    for (const auto& e : *a) {
-      if (!e.is_string()) c.Fail("topics", "must contain only strings");
-      wanted.push_back(*e.value<std::string>());
-    }
-  }
+  const std::vector<std::string> wanted = c.Strings("topics", std::vector<std::string>{"*"});
   units_ = c.String("units", "si");
   if (const char* env = std::getenv("AVFED_PRINT_UNITS")) units_ = env;  // avfed run --units
   if (units_ != "si" && units_ != "us") c.Fail("units", "must be \"si\" or \"us\" (feet, degrees)");

@@ -66,9 +66,8 @@ FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec&
 
 clock::FederateDecl FederateInstance::Declaration() const {
   clock::FederateDecl d{spec_.name, spec_.rate, {}, {}};
-  auto& self = const_cast<FederateInstance&>(*this);
-  for (const auto& i : self.ports_.inputs()) d.inputs.push_back({i->topic, i->timing});
-  for (const auto& o : self.ports_.outputs()) d.outputs.push_back(o->topic);
+  for (const auto& i : ports_.inputs()) d.inputs.push_back({i->topic, i->timing});
+  for (const auto& o : ports_.outputs()) d.outputs.push_back(o->topic);
   return d;
 }
 

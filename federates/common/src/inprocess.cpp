@@ -6,16 +6,21 @@
 
 namespace avfed::fedkit {
 
+namespace {
+
+// The first instant after t at which one of the periods is due (end + 1 when none is left).
+clock::Instant NextDue(const std::vector<std::int64_t>& periods, clock::Instant t, clock::Instant end) {
+  clock::Instant next = end + 1;
+  for (auto p : periods)
+    if (p > 0) next = std::min(next, (t / p + 1) * p);
+  return next;
+}
+
+}  // namespace
+
 std::uint64_t CountFrames(const std::vector<std::int64_t>& periods, clock::Instant end) {
   std::uint64_t frames = 0;
-  clock::Instant t = 0;
-  while (t <= end) {
-    ++frames;
-    clock::Instant next = end + 1;
-    for (auto p : periods)
-      if (p > 0) next = std::min(next, (t / p + 1) * p);
-    t = next;
-  }
+  for (clock::Instant t = 0; t <= end; t = NextDue(periods, t, end)) ++frames;
   return frames;
 }
 
@@ -122,10 +127,7 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
         });
       }
     }
-    clock::Instant next = end + 1;
-    for (auto p : periods)
-      if (p > 0) next = std::min(next, (t / p + 1) * p);
-    t = next;
+    t = NextDue(periods, t, end);
   }
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (auto* inst : by_index) {

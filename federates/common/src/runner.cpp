@@ -253,7 +253,6 @@ class FederateRunner {
 
   void ApplyAccept(const msg::Control& c) {
     ticks_ = clock::TickBase::FromTick(clock::Rational::Make(c.tick_numerator, c.tick_denominator));
-    index_ = c.federate_index;
     period_ = c.period;
     end_ = c.end_instant;
     report_every_ = std::max<std::int64_t>(1, c.report_every);
@@ -400,7 +399,7 @@ class FederateRunner {
   }
 
   // Points every input at the sample the schedule names for instant t; false if one is missing.
-  bool ResolveInputs(Instant t, std::string* missing) {
+  bool ResolveInputs(Instant t) {
     for (auto& i : inputs_) {
       const auto src = clock::Schedule::SourceInstant(t, i.producer_period, i.slot->timing);
       i.slot->current = nullptr;
@@ -415,7 +414,6 @@ class FederateRunner {
                               " was skipped by its producer");
         missing_input_ = &i - inputs_.data();
         missing_instant_ = *src;
-        (void)missing;
         return false;
       }
       i.slot->current = i.cache.front().plain.data();
@@ -443,7 +441,7 @@ class FederateRunner {
       } else if (next_ > granted_) {
         waiting_on_ = "a grant beyond instant " + std::to_string(granted_);
         waiting_for_ = next_;
-      } else if (ResolveInputs(next_, nullptr)) {
+      } else if (ResolveInputs(next_)) {
         if (!may_step) return Progress::kReady;
         const Instant t = next_;
         waiting_for_ = -1;
@@ -558,7 +556,6 @@ class FederateRunner {
   std::vector<InputState> inputs_;
 
   clock::TickBase ticks_ = clock::TickBase::FromTick({1, 1});
-  int index_ = 0;
   std::int64_t period_ = 1;
   Instant end_ = 0;
   std::int64_t report_every_ = 1;

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace avfed::fedkit {
 
@@ -217,13 +218,13 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   if (s.domain < 0 || s.domain > 230) run.Fail("domain", "must be a DDS domain id from 0 to 230");
   s.lookahead = run.Exact("lookahead", clock::Rational{1, 4});
   if (s.lookahead.num <= 0) run.Fail("lookahead", "must be positive");
-  s.join_timeout_s = run.Number("join_timeout", 30.0);
-  s.step_timeout_s = run.Number("step_timeout", 30.0);
-  s.liveness_timeout_s = run.Number("liveness_timeout", 1.0);
-  s.print_interval_s = run.Number("print_interval", 0.0);
+  for (auto [key, value, fallback] : {std::tuple{"join_timeout", &s.join_timeout_s, 30.0},
+                                      std::tuple{"step_timeout", &s.step_timeout_s, 30.0},
+                                      std::tuple{"liveness_timeout", &s.liveness_timeout_s, 1.0}}) {
+    *value = run.Number(key, fallback);
+    if (*value <= 0) run.Fail(key, "must be positive");
+  }
   s.callback_stepping = run.Bool("callback_stepping", false);
-  for (const char* k : {"join_timeout", "step_timeout", "liveness_timeout"})
-    if (run.Number(k, 1.0) <= 0) run.Fail(k, "must be positive");
 
   const Config net = top.Table("network");
   net.Claim("peers");

@@ -60,6 +60,8 @@ class PortSet {
   OutputSlot& AddOutput(std::string topic, const TypeOps& type);
   std::vector<std::unique_ptr<InputSlot>>& inputs() { return inputs_; }
   std::vector<std::unique_ptr<OutputSlot>>& outputs() { return outputs_; }
+  const std::vector<std::unique_ptr<InputSlot>>& inputs() const { return inputs_; }
+  const std::vector<std::unique_ptr<OutputSlot>>& outputs() const { return outputs_; }
 
  private:
   std::vector<std::unique_ptr<InputSlot>> inputs_;
@@ -246,6 +248,7 @@ class FederateInstance {
   const std::string& name() const { return spec_.name; }
   const FederateSpec& spec() const { return spec_; }
   PortSet& ports() { return ports_; }
+  const PortSet& ports() const { return ports_; }
   clock::FederateDecl Declaration() const;
 
   using Publish = std::function<void(OutputSlot&, const std::vector<std::uint8_t>& cdr)>;

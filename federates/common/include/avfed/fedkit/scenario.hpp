@@ -79,7 +79,6 @@ struct Scenario {
   double join_timeout_s = 30;
   double step_timeout_s = 30;        // no federate advanced for this long: abort
   double liveness_timeout_s = 1.0;   // no heartbeat for this long: the peer is gone
-  double print_interval_s = 0;       // 0: no periodic listing
   // Federates compute inside the DDS receive callback instead of on their own thread: about 1.3x
   // the frame rate of an all-to-all lockstep, at the price of publishing from the receive thread
   // (docs/time-protocol.md, "Where a federate computes").

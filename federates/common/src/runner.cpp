@@ -336,7 +336,11 @@ class FederateRunner {
         std::lock_guard l(mu_);
         age = protocol::Since(last_master_beat_);
       }
-      if (age > scenario_.liveness_timeout_s) {
+      // Before the run starts the master's beat writer may still be discovering this reader
+      // (asymmetric discovery, DDS-NOTES §3): the same lenient limit as the master's own check.
+      const double limit =
+          running_ ? scenario_.liveness_timeout_s : std::max(scenario_.liveness_timeout_s, scenario_.join_timeout_s);
+      if (age > limit) {
         master_lost_ = true;
         std::lock_guard l(mu_);
         cv_.notify_one();

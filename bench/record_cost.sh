@@ -1,37 +1,50 @@
 #!/usr/bin/env bash
-# bench/record_cost.sh: frame-rate cost of recording (issue 6). Runs each scenario with and
-# without `--record`, interleaved (so drift in machine load hits both alike), and prints the
-# median frames per second of each, their ratio, and the recording's size.
-#   Usage: bench/record_cost.sh [BUILD_DIR] [REPEATS] [VENDOR]     (target: ratio >= 0.90)
+# bench/record_cost.sh: frame-rate cost of recording (issue 6: target <= 10 %, i.e. ratio >= 0.90).
+# Baseline: the same scenario without `--record`, run alternately with it in one sitting (so drift
+# in machine load hits both alike). Prints the median frames per second of each, their ratio, the
+# UDP datagrams per run (the recorder is one more reader of every topic: one more datagram per
+# sample is its floor on DDS unicast), and the recording's size.
+# Scenarios: the memo example (scenarios/tmx3491-example.toml lengthened to 120 s of logical time,
+# so start-up does not dominate), the multi-rate test federation and alltoall4.
+#   Usage: bench/record_cost.sh [BUILD_DIR] [REPEATS] [VENDOR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
-REPS=${2:-3}
+REPS=${2:-5}
 DDS=${3:-cyclone}
 BIN=$BUILD/bin
 [[ -x $BIN/avfed && -x $BIN/avfed-recorder ]] || { echo "build first: cmake --build $BUILD" >&2; exit 1; }
 DOMAIN=78
 OUT=$(mktemp -d /tmp/avfed-record-cost.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
+sed 's/^duration = 20$/duration = 120/' scenarios/tmx3491-example.toml > "$OUT/tmx3491-example-120s.toml"
 
-fps_of() {  # scenario [--record FILE] -> frames per second
-  local out
-  out=$($BIN/avfed run "$@" --dds "$DDS" --domain $DOMAIN 2>&1) || { echo "run failed: $*" >&2; echo "$out" >&2; echo nan; return; }
-  sed -n 's/^frames per second: //p' <<<"$out"
+datagrams() { awk '/^Udp:/ && $2 ~ /^[0-9]/ { print $2 }' /proc/net/snmp; }
+
+run_once() {  # scenario [--record FILE] -> "fps datagrams"
+  local out before after
+  before=$(datagrams)
+  out=$($BIN/avfed run "$@" --dds "$DDS" --domain $DOMAIN 2>&1) || { echo "run failed: $*" >&2; echo "$out" | tail -5 >&2; echo "nan 0"; return; }
+  after=$(datagrams)
+  echo "$(sed -n 's/^frames per second: //p' <<<"$out") $((after - before))"
 }
 
 median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2) }'; }
 
-printf "%-12s %-8s %12s %12s %8s %10s\n" scenario dds "fps plain" "fps record" ratio "mcap KiB"
-for scenario in tests/data/multirate.toml bench/alltoall4.toml; do
-  plain=() rec=()
+echo "record cost — $(date -u +%FT%TZ), $(nproc) cores, $REPS repeats (median), $DDS, load before: $(cut -d" " -f1-3 /proc/loadavg)"
+printf "%-26s %10s %10s %7s %12s %12s %9s\n" scenario "fps plain" "fps rec" ratio "dgrams plain" "dgrams rec" "mcap KiB"
+for scenario in "$OUT/tmx3491-example-120s.toml" tests/data/multirate.toml bench/alltoall4.toml; do
+  plain=() rec=() dplain=() drec=()
   for ((i = 0; i < REPS; i++)); do
-    plain+=("$(fps_of "$scenario")")
-    rec+=("$(fps_of "$scenario" --record "$OUT/r.mcap")")
+    read -r f d <<<"$(run_once "$scenario")"; plain+=("$f"); dplain+=("$d")
+    read -r f d <<<"$(run_once "$scenario" --record "$OUT/r.mcap")"; rec+=("$f"); drec+=("$d")
   done
   p=$(printf "%s\n" "${plain[@]}" | median)
   r=$(printf "%s\n" "${rec[@]}" | median)
+  dp=$(printf "%s\n" "${dplain[@]}" | median)
+  dr=$(printf "%s\n" "${drec[@]}" | median)
   size=$(( $(stat -c %s "$OUT/r.mcap") / 1024 ))
-  printf "%-12s %-8s %12.1f %12.1f %8.3f %10d\n" "$(basename "$scenario" .toml)" "$DDS" "$p" "$r" \
-    "$(awk -v a="$r" -v b="$p" 'BEGIN { print a / b }')" "$size"
+  printf "%-26s %10.1f %10.1f %7.3f %12.0f %12.0f %9d\n" "$(basename "$scenario" .toml)" "$p" "$r" \
+    "$(awk -v a="$r" -v b="$p" 'BEGIN { print a / b }')" "$dp" "$dr" "$size"
 done
+echo "load after: $(cut -d" " -f1-3 /proc/loadavg)"

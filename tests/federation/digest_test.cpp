@@ -92,3 +92,31 @@ TEST(Determinism, ComputingInTheReceiveCallbackGivesTheSameDigest) {
     ExpectNothingLeft(run_id);
   }
 }
+
+TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
+  // A federate nobody reads (like the recorder) does not hold the others back: with one-tick
+  // windows and a sink that sleeps 20 ms per step, the others run ahead up to the bound; the
+  // digest stays that of the in-process reference.
+  const std::string s = MultirateWith(
+      "slow_sink.toml",
+      {{"lookahead = 0\\.25", "lookahead = 0.025"},
+       {"\\[federates\\.spare_noise\\]",
+        "[federates.slow_sink]\nkind = \"stats\"\nprogram = \"avfed-test-federate\"\nrate = 10\n"
+        "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+  const auto reference = Avfed({"run", s, "--executive", "inprocess"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.output;
+  for (const char* dds : {"cyclone", "fastdds"}) {
+    SCOPED_TRACE(dds);
+    const std::string run_id = NextRunId();
+    const auto r = Avfed({"run", s, "--dds", dds, "--run-id", run_id, "--domain", std::to_string(NextDomain())});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output));
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("sink lag: at most (\\d+) of (\\d+) windows"))) << r.output;
+    const long lag = std::stol(m[1]), limit = std::stol(m[2]);
+    EXPECT_EQ(limit, 64);  // max(64 windows, one second = 40 one-tick windows)
+    EXPECT_GT(lag, 8) << "the others should have run ahead of the slow sink";
+    EXPECT_LE(lag, limit);
+    ExpectNothingLeft(run_id);
+  }
+}

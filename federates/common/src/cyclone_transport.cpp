@@ -70,6 +70,7 @@ class CycloneWriter : public Writer {
 class CycloneReader : public Reader {
  public:
   CycloneReader(std::string topic, std::function<void()> on_data) : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
+  bool HasCallback() const { return static_cast<bool>(on_data_); }
   void Attach(dds_entity_t r) { r_.reset(r); }
   bool Take(void* sample) override {
     void* buf[1] = {sample};
@@ -134,10 +135,14 @@ class CycloneTransport : public Transport {
     auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data));
     QosPtr q;
     ApplyEndpointQos(q.q, e);
-    dds_listener_t* l = dds_create_listener(reader.get());
-    dds_lset_data_available(l, &CycloneReader::OnData);
+    // No callback wanted (a polled reader): no listener, so the receive thread only stores samples.
+    dds_listener_t* l = nullptr;
+    if (reader->HasCallback()) {
+      l = dds_create_listener(reader.get());
+      dds_lset_data_available(l, &CycloneReader::OnData);
+    }
     const dds_entity_t r = dds_create_reader(subscriber_.get(), Topic(topic, type), q.q, l);
-    dds_delete_listener(l);
+    if (l) dds_delete_listener(l);
     Check(r, "create reader for '" + topic + "'");
     reader->Attach(r);
     return reader;

@@ -16,6 +16,8 @@ namespace avfed::fedkit {
 
 namespace {
 
+constexpr std::int64_t kSinkLagWindows = 64;
+
 using Clock = std::chrono::steady_clock;
 
 class MasterError : public std::runtime_error {
@@ -32,6 +34,9 @@ struct Member {
   const clock::ScheduledFederate* sched = nullptr;
   clock::Instant completed = -1;
   clock::Instant waiting_for = -1;
+  // Nobody reads its outputs (a recorder, a printer): it cannot hold anyone back, so grants do
+  // not wait for it (it may lag by kSinkLagWindows; see Grant()).
+  bool sink = false;
   std::uint64_t digest = 0;
   std::uint64_t samples = 0;
   long peak_rss_kib = 0;
@@ -247,6 +252,8 @@ class Master {
     for (const auto& f : schedule_.federates()) {
       Member& m = members_.at(f.name);
       m.sched = &f;
+      m.sink = true;
+      for (const auto& out : f.outputs) m.sink = m.sink && consumers[out] == 0;
       msg::Control c{};
       c.run_id.assign(opt_.run_id);
       c.kind = msg::ControlKind::CONTROL_ACCEPT;
@@ -362,6 +369,16 @@ class Master {
     summary.frames = CountFrames(periods, end);
     // Two windows in flight: federates never wait for the master's round trip in batch mode.
     constexpr int kWindowsInFlight = 2;
+    // Sinks (federates nobody reads: the recorder, the printer) may fall 64 windows or one second
+    // of logical time (whichever is more) behind the others: they then take and compute in batches, off the critical path. Their inputs are
+    // reliable KEEP_ALL, so what they read is the same; the bound caps the samples they queue.
+    // The end of the run (their digests, the stop) still waits for them.
+    const clock::Rational per_second = clock::Rational{1, 1} / schedule_.ticks().tick();
+    const std::int64_t sink_lag_windows =
+        std::max<std::int64_t>(kSinkLagWindows, (per_second.num / per_second.den + window_ - 1) / window_);
+    bool any_sink = false;
+    for (const auto& [n, m] : members_) any_sink = any_sink || m.sink;
+    if (any_sink) summary.sink_lag_limit_windows = sink_lag_windows;
     std::int64_t windows_granted = 0;
     const std::int64_t windows_total = end / window_ + 1;
     const auto start = Clock::now();
@@ -376,29 +393,33 @@ class Master {
       return true;
     };
     for (int k = 0; k < kWindowsInFlight && windows_granted < windows_total; ++k) grant_next();
-    std::int64_t windows_done = 0;
+    // Windows completed by every federate that others read (`ahead`), and by every federate.
+    std::int64_t windows_ahead = 0, windows_done = 0;
     auto last_progress = Clock::now();
     clock::Instant frontier = -1;
+    auto complete = [&](std::int64_t w, bool include_sinks) {
+      const clock::Instant h = window_horizon(w);
+      for (auto& [n, m] : members_)
+        if ((include_sinks || !m.sink) && m.completed < LastOwnAtOrBefore(*m.sched, h)) return false;
+      return true;
+    };
     while (windows_done < windows_total) {
       Pump();
       // A window is done when every federate has completed its last instant inside it.
-      for (;;) {
-        if (windows_done >= windows_total) break;
-        const clock::Instant h = window_horizon(windows_done);
-        bool done = true;
-        for (auto& [n, m] : members_) done = done && m.completed >= LastOwnAtOrBefore(*m.sched, h);
-        if (!done) break;
-        ++windows_done;
-        frontier = h;
+      for (; windows_ahead < windows_total && complete(windows_ahead, false); ++windows_ahead) last_progress = Clock::now();
+      for (; windows_done < windows_ahead && complete(windows_done, true); ++windows_done) {
+        frontier = window_horizon(windows_done);
         last_progress = Clock::now();
       }
-      while (windows_granted < windows_total && windows_granted < windows_done + kWindowsInFlight)
+      if (any_sink) summary.sink_lag_windows = std::max(summary.sink_lag_windows, windows_ahead - windows_done);
+      while (windows_granted < windows_total && windows_granted < windows_ahead + kWindowsInFlight &&
+             windows_granted < windows_done + sink_lag_windows)
         if (!grant_next()) break;
       CheckLiveness(frontier);
       if (protocol::Since(last_progress) > sc_.step_timeout_s) {
         std::string who;
         for (auto& [n, m] : members_)
-          if (m.completed < LastOwnAtOrBefore(*m.sched, window_horizon(windows_done)))
+          if (m.completed < LastOwnAtOrBefore(*m.sched, window_horizon(m.sink ? windows_done : windows_ahead)))
             who += (who.empty() ? "'" : ", '") + n + "' (at instant " + std::to_string(m.completed) +
                    (m.waiting_for >= 0 ? ", blocked on instant " + std::to_string(m.waiting_for) : "") + ")";
         throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s past instant " +

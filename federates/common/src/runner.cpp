@@ -59,6 +59,7 @@ class FederateRunner {
     step_in_callback_ = scenario_.callback_stepping;
     spec_ = scenario_.Find(opt_.name);
     if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
+    poll_inputs_ = registry.IsObserver(spec_->kind);
     if (spec_->rate.IsZero()) throw FederateError("federate '" + opt_.name + "' has rate 0 (off) in " + scenario_.file);
     if (!registry.IsObserver(spec_->kind)) instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);
   }
@@ -101,10 +102,16 @@ class FederateRunner {
     for (auto& i : instance_->ports().inputs()) {
       InputState s;
       s.slot = i.get();
-      s.reader = transport_->CreateReader(i->topic, *i->type, protocol::Stream(), [notify, flag = s.dirty] {
-        flag->store(true);
-        notify();
-      });
+      // An observer polls its inputs (Loop): it reads every topic of the run, and a callback per
+      // sample would cost more than the observer's own work; nobody waits for it (the master lets
+      // sinks lag), so a poll's latency costs nothing.
+      std::function<void()> on_data;
+      if (!poll_inputs_)
+        on_data = [notify, flag = s.dirty] {
+          flag->store(true);
+          notify();
+        };
+      s.reader = transport_->CreateReader(i->topic, *i->type, protocol::Stream(), std::move(on_data));
       s.scratch.resize(i->type->size);
       inputs_.push_back(std::move(s));
     }
@@ -510,15 +517,16 @@ class FederateRunner {
     blocked_since_ = Clock::now();
     running_ = true;
     auto last_sweep = Clock::now();
+    const auto wait = std::chrono::milliseconds(poll_inputs_ ? kObserverPollMs : 20);
     for (;;) {
-      if (protocol::Since(last_sweep) > 0.02) {
+      if (poll_inputs_ || protocol::Since(last_sweep) > 0.02) {
         sweep_ = true;  // a periodic full sweep: no notification can be lost for long
         last_sweep = Clock::now();
       }
       Pump(true);
       {
         std::unique_lock l(mu_);
-        cv_.wait_for(l, std::chrono::milliseconds(20),
+        cv_.wait_for(l, wait,
                      [&] { return wake_ || finished_.load() || error_ || master_lost_.load(); });
         wake_ = false;
         if (error_) {
@@ -574,6 +582,9 @@ class FederateRunner {
   bool wake_ = false;  // guarded by mu_
   // [run] callback_stepping: compute on the middleware's receive thread (faster; see docs).
   bool step_in_callback_ = false;
+  // Observer kinds (recorder, printer) take their inputs every kObserverPollMs instead of on callbacks.
+  static constexpr int kObserverPollMs = 2;
+  bool poll_inputs_ = false;
   std::atomic<bool> control_dirty_{true}, sweep_{true}, aborted_by_master_{false};
   std::size_t missing_input_ = 0;
   Instant missing_instant_ = 0;

@@ -1,4 +1,6 @@
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "avfed/testfeds/register.hpp"
 
@@ -107,8 +109,11 @@ class Stats : public Core {
  public:
   explicit Stats(Context& ctx)
       : in_(ctx.In<t::Scalar>(ctx.config().String("input", "measurement"))),
-        out_(ctx.Out<t::Scalar>(ctx.config().String("output", "statistics"))) {}
+        out_(ctx.Out<t::Scalar>(ctx.config().String("output", "statistics"))),
+        step_delay_ms_(ctx.config().Number("step_delay_ms", 0)) {}
   void Step(const StepInfo&) override {
+    // A slow consumer for the sink-lag test: wall time only, never its values.
+    if (step_delay_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(step_delay_ms_));
     if (in_.Has()) {
       sum_ += in_.Get()->value;
       ++n_;
@@ -119,6 +124,7 @@ class Stats : public Core {
  private:
   fedkit::Input<t::Scalar> in_;
   fedkit::Output<t::Scalar> out_;
+  double step_delay_ms_;
   double sum_ = 0;
   long long n_ = 0;
 };

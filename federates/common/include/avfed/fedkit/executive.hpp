@@ -23,6 +23,10 @@ struct RunSummary {
   std::vector<std::string> vendors;  // per federate, schedule order (federated runs)
   std::vector<long> peak_rss_kib;    // per federate (federated runs, reported at stop)
   long master_peak_rss_kib = 0;
+  // Federated runs with sinks (federates nobody reads): the most windows they fell behind the
+  // others, and the bound (-1: no sinks).
+  std::int64_t sink_lag_windows = -1;
+  std::int64_t sink_lag_limit_windows = -1;
 };
 
 // Peak resident set size of this process (VmHWM), KiB.

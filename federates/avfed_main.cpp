@@ -2,6 +2,7 @@
 #include "avfed/avionics/register.hpp"
 #include "avfed/fedkit/launcher.hpp"
 #include "avfed/recorder/recorder.hpp"
+#include "avfed/replayer/play_commands.hpp"
 #include "avfed/replayer/replayer.hpp"
 #include "avfed/testfeds/register.hpp"
 
@@ -11,5 +12,5 @@ int main(int argc, char** argv) {
   avfed::avionics::RegisterAll(registry);
   avfed::recorder::Register(registry);
   avfed::replayer::Register(registry);
-  return avfed::fedkit::AvfedMain(registry, argc, argv);
+  return avfed::fedkit::AvfedMain(registry, argc, argv, avfed::replayer::PlayCommands());
 }

@@ -110,6 +110,12 @@ avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
 avfed_add_test(NAME record_federation_test SOURCES federation/record_test.cpp LIBS avfed_test_support avfed_mcap
   LABELS record TIMEOUT 300)
 add_dependencies(record_federation_test avfed avfed-test-federate avfed-recorder avfed-replayer)
+# `avfed play` / `avfed echo` (issue 6, item 2): the player logic without DDS, then real processes.
+avfed_add_test(NAME playback_test SOURCES unit/replayer/playback_test.cpp
+  LIBS avfed_playback avfed_mcap avfed_types_test LABELS record)
+avfed_add_test(NAME play_federation_test SOURCES federation/play_test.cpp LIBS avfed_test_support avfed_mcap
+  LABELS record TIMEOUT 120)
+add_dependencies(play_federation_test avfed)
 # The same Node check on a file the recorder federate wrote (multirate, in-process, --record).
 set(AVFED_RECORDED_NODE_DIR ${CMAKE_BINARY_DIR}/recorded_node_fixture)
 add_test(NAME record_node_fixture

@@ -17,11 +17,15 @@ namespace avfed::testing {
 
 namespace {
 
-int Spawn(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env, const std::string& log) {
+int Spawn(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env, const std::string& log,
+          int* stdin_write_fd = nullptr) {
+  int pipe_fds[2] = {-1, -1};
+  if (stdin_write_fd && pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a timeout kills the whole tree
+    if (stdin_write_fd) dup2(pipe_fds[0], 0);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
@@ -34,6 +38,10 @@ int Spawn(const std::vector<std::string>& argv, const std::map<std::string, std:
     _exit(127);
   }
   setpgid(pid, pid);
+  if (stdin_write_fd) {
+    close(pipe_fds[0]);
+    *stdin_write_fd = pipe_fds[1];
+  }
   return pid;
 }
 
@@ -82,14 +90,34 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, double timeout_s,
   return WaitFor(pid, timeout_s, start, log);
 }
 
-BackgroundProcess::BackgroundProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env)
+BackgroundProcess::BackgroundProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
+                                     bool pipe_stdin)
     : log_(TempLog()), start_(std::chrono::steady_clock::now()) {
-  pid_ = Spawn(argv, env, log_);
+  pid_ = Spawn(argv, env, log_, pipe_stdin ? &stdin_fd_ : nullptr);
 }
 
 BackgroundProcess::~BackgroundProcess() {
   if (!done_) Wait(0);
+  CloseStdin();
 }
+
+void BackgroundProcess::WriteStdin(const std::string& text) {
+  if (stdin_fd_ < 0) throw std::runtime_error("WriteStdin: the process has no stdin pipe");
+  signal(SIGPIPE, SIG_IGN);  // a process that already exited must not take the test down
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = write(stdin_fd_, text.data() + done, text.size() - done);
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+void BackgroundProcess::CloseStdin() {
+  if (stdin_fd_ >= 0) close(stdin_fd_);
+  stdin_fd_ = -1;
+}
+
+std::string BackgroundProcess::Output() const { return ReadFile(log_); }
 
 ProcessResult BackgroundProcess::Wait(double timeout_s) {
   done_ = true;

@@ -23,15 +23,21 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, double timeout_s,
 // A process running in the background until Wait() or destruction (which kills it).
 class BackgroundProcess {
  public:
-  BackgroundProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {});
+  // pipe_stdin: the process reads what WriteStdin() sends (else it inherits this stdin).
+  BackgroundProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {},
+                    bool pipe_stdin = false);
   ~BackgroundProcess();
   int pid() const { return pid_; }
+  void WriteStdin(const std::string& text);
+  void CloseStdin();
+  std::string Output() const;  // stdout and stderr so far
   ProcessResult Wait(double timeout_s);
   // Polls the output so far until it contains `needle`; true if it did within timeout_s.
   bool WaitForOutput(const std::string& needle, double timeout_s) const;
 
  private:
   int pid_ = -1;
+  int stdin_fd_ = -1;
   std::string log_;
   std::chrono::steady_clock::time_point start_;
   bool done_ = false;

@@ -61,6 +61,9 @@ class CycloneWriter : public Writer {
     Check(dds_get_publication_matched_status(w_.get(), &st), "matched status");
     return static_cast<int>(st.current_count);
   }
+  bool WaitForAcknowledgments(double timeout_s) override {
+    return dds_wait_for_acks(w_.get(), static_cast<dds_duration_t>(timeout_s * 1e9)) == DDS_RETCODE_OK;
+  }
 
  private:
   Entity w_;

@@ -88,6 +88,12 @@ class FastWriter : public Writer {
     w_->get_publication_matched_status(st);
     return st.current_count;
   }
+  bool WaitForAcknowledgments(double timeout_s) override {
+    const auto whole = static_cast<std::int32_t>(timeout_s);
+    const auto nanos = static_cast<std::uint32_t>((timeout_s - whole) * 1e9);
+    return w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(whole, nanos)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   dds::Publisher* pub_;

@@ -352,7 +352,7 @@ int ReportCommand(const std::string& file, const std::string& out) {
 
 }  // namespace
 
-int AvfedMain(const Registry& registry, int argc, char** argv) {
+int AvfedMain(const Registry& registry, int argc, char** argv, const std::vector<ExternalCommand>& external) {
   CLI::App app{"avfed: co-simulation federation of the NASA TM X-3491 avionics loop over DDS"};
   app.require_subcommand(1);
   RunOptions ro;
@@ -411,6 +411,13 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
   std::string fed_kind;
   auto* fed = app.add_subcommand("federate", "run one federate core of this binary (any registered kind)");
   fed->allow_extras();
+  std::vector<CLI::App*> external_apps;
+  for (const auto& c : external) {
+    auto* sub = app.add_subcommand(c.name, c.description);
+    sub->prefix_command();  // every argument (--help too) goes to the command's own parser
+    sub->set_help_flag();
+    external_apps.push_back(sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -444,6 +451,14 @@ int AvfedMain(const Registry& registry, int argc, char** argv) {
       std::vector<char*> args = {argv[0]};
       for (auto& r : rest) args.push_back(r.data());
       return FederateMain(registry, static_cast<int>(args.size()), args.data());
+    }
+    for (std::size_t i = 0; i < external.size(); ++i) {
+      if (!*external_apps[i]) continue;
+      std::vector<std::string> rest = external_apps[i]->remaining();
+      std::string self = "avfed " + external[i].name;
+      std::vector<char*> args = {self.data()};
+      for (auto& r : rest) args.push_back(r.data());
+      return external[i].main(static_cast<int>(args.size()), args.data());
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "avfed: error: %s\n", e.what());

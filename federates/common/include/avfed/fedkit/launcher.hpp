@@ -1,7 +1,9 @@
 // The `avfed` command line (run, replay, schedule, federate, mcap info, export, report).
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "avfed/fedkit/core.hpp"
 
@@ -27,6 +29,14 @@ struct RunOptions {
   std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };
 
-int AvfedMain(const Registry& registry, int argc, char** argv);
+// A subcommand implemented outside fedkit (`avfed play`, `avfed echo`: federates/replayer). It
+// parses everything after its name itself; argv[0] is "avfed NAME".
+struct ExternalCommand {
+  std::string name;
+  std::string description;
+  std::function<int(int argc, char** argv)> main;
+};
+
+int AvfedMain(const Registry& registry, int argc, char** argv, const std::vector<ExternalCommand>& external = {});
 
 }  // namespace avfed::fedkit

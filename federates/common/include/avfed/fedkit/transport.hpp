@@ -40,6 +40,9 @@ class Writer {
   virtual ~Writer() = default;
   virtual void Write(const void* sample) = 0;  // a plain struct of the writer's type
   virtual int MatchedReaders() const = 0;
+  // Blocks until every matched reader acknowledged every sample written, or timeout_s passes
+  // (false). A writer about to be deleted calls it so that the last samples are not lost.
+  virtual bool WaitForAcknowledgments(double timeout_s) = 0;
 };
 
 class Reader {

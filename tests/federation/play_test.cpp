@@ -150,7 +150,7 @@ class PlayTest : public ::testing::Test {
   static std::vector<std::string> PlayArgs(const std::string& dds, int domain, const std::string& run_id,
                                            std::vector<std::string> extra) {
     std::vector<std::string> args = {Bin("avfed"), "play", file_, "--dds", dds, "--domain", std::to_string(domain),
-                                     "--run-id", run_id, "--wait-timeout", "20"};
+                                     "--run-id", run_id};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
@@ -170,7 +170,7 @@ TEST_F(PlayTest, WindowArrivesInOrderWithTheExportedValuesAndIsPaced) {
   auto echo = StartEcho("oscillator", "cyclone", 91, run_id, {"--count", "41", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
   BackgroundProcess play(PlayArgs("fastdds", 91, run_id,
-                                  {"--topics", "oscillator", "--start", "1", "--end", "2", "--rate", "2", "--wait-readers", "1"}));
+                                  {"--topics", "oscillator", "--start", "1", "--end", "2", "--rate", "2", "--wait-readers", "1", "--wait-timeout", "20"}));
   const Arrival arrival = WaitForRows(echo, 41, 40);
   const auto played = play.Wait(30);
   const auto echoed = echo.Wait(10);
@@ -198,7 +198,7 @@ TEST_F(PlayTest, LoopsDeliverTheSequenceTwice) {
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
   const auto played = RunProcess(PlayArgs("cyclone", 92, run_id,
                                           {"--topics", "energy", "--start", "0", "--end", "1", "--rate", "8", "--loops", "2",
-                                           "--wait-readers", "1"}),
+                                           "--wait-readers", "1", "--wait-timeout", "20"}),
                                  60);
   const auto echoed = echo.Wait(20);
   EXPECT_EQ(played.exit_code, 0) << played.output;
@@ -220,7 +220,7 @@ TEST_F(PlayTest, PausedStepsThroughStdinThenResumes) {
   auto echo = StartEcho("oscillator", "fastdds", 93, run_id, {"--count", "21", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
   BackgroundProcess play(PlayArgs("cyclone", 93, run_id,
-                                  {"--topics", "oscillator", "--end", "0.5", "--paused", "--wait-readers", "1"}),
+                                  {"--topics", "oscillator", "--end", "0.5", "--paused", "--wait-readers", "1", "--wait-timeout", "20"}),
                          {}, /*pipe_stdin=*/true);
   ASSERT_TRUE(play.WaitForOutput("ready:", 30)) << play.Output();
   play.WriteStdin("bogus\n");
@@ -245,7 +245,7 @@ TEST_F(PlayTest, QuitStopsPlaybackAndReportsWhatWasPublished) {
   const std::string run_id = NextRunId();
   auto echo = StartEcho("oscillator", "cyclone", 94, run_id, {"--count", "1", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
-  BackgroundProcess play(PlayArgs("cyclone", 94, run_id, {"--topics", "osc*", "--paused", "--wait-readers", "1"}), {}, true);
+  BackgroundProcess play(PlayArgs("cyclone", 94, run_id, {"--topics", "osc*", "--paused", "--wait-readers", "1", "--wait-timeout", "20"}), {}, true);
   ASSERT_TRUE(play.WaitForOutput("ready:", 30)) << play.Output();
   play.WriteStdin("step\nrate 0\n");
   ASSERT_TRUE(WaitForRows(echo, 1, 10).complete) << play.Output();

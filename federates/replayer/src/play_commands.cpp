@@ -108,6 +108,7 @@ class CommandInput {
     } else if (got == 0 || (errno != EINTR && errno != EAGAIN)) {
       lines_.Finish();
       open_ = false;
+      std::fprintf(stderr, "avfed play: stdin closed: no more commands (SIGINT or SIGTERM still quits)\n");
     }
   }
   std::optional<std::string> NextLine() { return lines_.NextLine(); }
@@ -176,7 +177,9 @@ int PlayMain(int argc, char** argv) {
       const auto matched = [&] {
         return std::all_of(writers.begin(), writers.end(), [&](const auto& w) { return w->MatchedReaders() >= wait_readers; });
       };
-      if (!protocol::WaitUntil([&] { return matched() || g_interrupted; }, wait_timeout_s) || g_interrupted) {
+      const bool all_matched = protocol::WaitUntil([&] { return matched() || g_interrupted; }, wait_timeout_s);
+      if (g_interrupted) throw PlayError("interrupted while waiting for readers (--wait-readers)");
+      if (!all_matched) {
         std::string missing;
         for (std::size_t i = 0; i < writers.size(); ++i)
           if (writers[i]->MatchedReaders() < wait_readers)
@@ -199,7 +202,7 @@ int PlayMain(int argc, char** argv) {
                  plan.instants.size(), plan.samples.size(), plan.topics.size(), Fixed(LogNsToSeconds(plan.start_ns), 3).c_str(),
                  Fixed(LogNsToSeconds(plan.end_ns), 3).c_str(), rate, loop_forever ? ", loop" : "", paused ? ", paused" : "",
                  net.dds.c_str(), net.domain, protocol::Partition(net.run_id).c_str());
-    if (input.interactive()) std::fprintf(stderr, "avfed play: %s\n", CommandHelp());
+    if (input.interactive()) std::fprintf(stderr, "avfed play: commands: %s\n", CommandHelp());
 
     const WallNs began = Now();
     Player player(plan.InstantTimes(), ps, began);

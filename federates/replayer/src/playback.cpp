@@ -52,7 +52,7 @@ std::string FormatSeconds(double ns) {
 }  // namespace
 
 const char* CommandHelp() {
-  return "commands: p|pause, r|resume, s|step (publish the next instant; pauses first), +|faster (rate x2), "
+  return "p|pause, r|resume, s|step (publish the next instant; pauses first), +|faster (rate x2), "
          "-|slower (rate /2), rate F, q|quit";
 }
 
@@ -87,7 +87,7 @@ ParsedCommand ParseCommand(std::string_view line) {
       return {std::nullopt, "'rate': " + text + " is outside [" + FormatRate(kMinRate) + ", " + FormatRate(kMaxRate) + "]"};
     return {Command{CommandKind::kSetRate, rate}, {}};
   }
-  return {std::nullopt, "unknown command '" + std::string(line) + "' (" + CommandHelp() + ")"};
+  return {std::nullopt, "unknown command '" + std::string(line) + "' (commands: " + CommandHelp() + ")"};
 }
 
 void LineSplitter::Feed(std::string_view bytes) {

@@ -1,4 +1,5 @@
-// The `avfed` command line (run, replay, schedule, federate, mcap info, export, report).
+// The `avfed` command line (run, replay, schedule, federate, mcap info, export, report; play and
+// echo come in as ExternalCommand from federates/replayer).
 #pragma once
 #include <functional>
 #include <optional>

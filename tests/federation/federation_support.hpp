@@ -20,7 +20,12 @@ inline int NextDomain() {
 
 inline std::string NextRunId() {
   static int n = 0;
-  return "t" + std::to_string(getpid()) + "x" + std::to_string(n++);
+  // Appended piecewise: `"t" + std::string&&` draws a false -Wrestrict from GCC 12 at -O3.
+  std::string id = "t";
+  id += std::to_string(getpid());
+  id += 'x';
+  id += std::to_string(n++);
+  return id;
 }
 
 inline std::string WriteTemp(const std::string& name, const std::string& text) {

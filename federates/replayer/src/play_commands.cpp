@@ -61,7 +61,9 @@ struct NetworkOptions {
     app.add_option("--dds", dds, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds"}))->capture_default_str();
     app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
     app.add_option("--run-id", run_id, "run id: the DDS partition is avfed.<run id>")->capture_default_str();
-    app.add_option("--peers", peers, "unicast discovery peers (comma-separated); default: loopback only")->delimiter(',');
+    app.add_option("--peers", peers, "unicast discovery peers (comma-separated); default: loopback only")
+        ->delimiter(',')
+        ->allow_extra_args(false);
     app.add_option("--interface", interface_address, "this host's address for DDS traffic (default: loopback)");
   }
   fedkit::ParticipantConfig Participant(const std::string& name) const {
@@ -143,7 +145,10 @@ int PlayMain(int argc, char** argv) {
   auto* loop_opt = app.add_flag("--loop", loop_forever, "repeat until quit");
   auto* loops_opt = app.add_option("--loops", loops, "play the range this many times")->check(CLI::PositiveNumber)->capture_default_str();
   loop_opt->excludes(loops_opt);
-  app.add_option("--topics", topics, "fnmatch patterns of the topics to play (default: all)")->delimiter(',');
+  // One value per occurrence (comma-separated or repeated), so FILE may follow.
+  app.add_option("--topics", topics, "fnmatch patterns of the topics to play, comma-separated or repeated (default: all)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
   net.AddTo(app);
   app.add_option("--wait-readers", wait_readers, "before playing, wait until every writer matches this many readers")
       ->check(CLI::NonNegativeNumber);

@@ -5,7 +5,7 @@
 # UDP datagrams per run (the recorder is one more reader of every topic: one more datagram per
 # sample is its floor on DDS unicast), and the recording's size.
 # Scenarios: the memo example (scenarios/tmx3491-example.toml lengthened to 120 s of logical time,
-# so start-up does not dominate), the multi-rate test federation and alltoall4.
+# so start-up does not dominate), the multi-rate test federation (lengthened to 100 s) and alltoall4.
 #   Usage: bench/record_cost.sh [BUILD_DIR] [REPEATS] [VENDOR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +18,7 @@ DOMAIN=78
 OUT=$(mktemp -d /tmp/avfed-record-cost.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 sed 's/^duration = 20$/duration = 120/' scenarios/tmx3491-example.toml > "$OUT/tmx3491-example-120s.toml"
+sed 's/^duration = 5 .*/duration = 100/' tests/data/multirate.toml > "$OUT/multirate-100s.toml"
 
 datagrams() { awk '/^Udp:/ && $2 ~ /^[0-9]/ { print $2 }' /proc/net/snmp; }
 
@@ -33,7 +34,7 @@ median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+
 
 echo "record cost — $(date -u +%FT%TZ), $(nproc) cores, $REPS repeats (median), $DDS, load before: $(cut -d" " -f1-3 /proc/loadavg)"
 printf "%-26s %10s %10s %7s %12s %12s %9s\n" scenario "fps plain" "fps rec" ratio "dgrams plain" "dgrams rec" "mcap KiB"
-for scenario in "$OUT/tmx3491-example-120s.toml" tests/data/multirate.toml bench/alltoall4.toml; do
+for scenario in "$OUT/tmx3491-example-120s.toml" "$OUT/multirate-100s.toml" bench/alltoall4.toml; do
   plain=() rec=() dplain=() drec=()
   for ((i = 0; i < REPS; i++)); do
     read -r f d <<<"$(run_once "$scenario")"; plain+=("$f"); dplain+=("$d")

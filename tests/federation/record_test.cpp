@@ -362,3 +362,45 @@ TEST(Replay, AFederateWithSameInstantInputsKeepsItsLayerAndTheDigest) {
   const std::string derived = ReadFile(Recording() + ".replay.toml");
   EXPECT_NE(derived.find("inputs = [ 'sample', 'noise' ]"), std::string::npos) << derived;
 }
+
+TEST(Replay, TopicsChooseTheFederatesThatPublishedThem) {
+  const auto a = Avfed({"replay", Recording(), "--topics", "osc*,noise", "--executive", "inprocess"});
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_EQ(RunDigestOf(a.output), Golden()) << a.output;
+  const std::string derived = ReadFile(Recording() + ".replay.toml");
+  auto section = [&](const std::string& name) {
+    const auto at = derived.find("[federates." + name + "]");
+    return at == std::string::npos ? std::string() : derived.substr(at, derived.find("[federates.", at + 1) - at);
+  };
+  const std::regex replayer("kind = ['\"]replay['\"]");
+  EXPECT_TRUE(std::regex_search(section("oscillator"), replayer)) << derived;
+  EXPECT_TRUE(std::regex_search(section("noise"), replayer)) << derived;
+  EXPECT_FALSE(std::regex_search(section("damper"), replayer)) << derived;
+  EXPECT_FALSE(section("damper").empty()) << derived;
+  const auto none = Avfed({"replay", Recording(), "--topics", "no_such_*", "--executive", "inprocess"});
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_NE(none.output.find("'no_such_*' matches no recorded topic"), std::string::npos) << none.output;
+  const auto neither = Avfed({"replay", Recording(), "--executive", "inprocess"});
+  EXPECT_NE(neither.exit_code, 0);
+  EXPECT_NE(neither.output.find("--federates or --topics"), std::string::npos) << neither.output;
+
+  // A federate with two recorded topics is replayed whole or not at all: a copy of the recording
+  // in which 'oscillator' also published an 'oscillator_copy'.
+  const std::string two = TempPath("two-topics.mcap");
+  {
+    const mcap::MappedFile in(Recording());
+    const auto scan = mcap::ScanFile(in.bytes());
+    mcap::Writer w(two);
+    std::map<std::uint16_t, std::uint16_t> schema_ids, channel_ids;
+    for (const auto& [id, s] : scan.schemas) schema_ids[id] = w.AddSchema(s.name, s.encoding, s.data);
+    for (const auto& [id, c] : scan.channels) {
+      channel_ids[id] = w.AddChannel(schema_ids.at(c.schema_id), c.topic, c.message_encoding, c.metadata);
+      if (c.topic == "oscillator") w.AddChannel(schema_ids.at(c.schema_id), "oscillator_copy", c.message_encoding, c.metadata);
+    }
+    for (const auto& m : scan.metadata) w.WriteMetadata(m.name, m.entries);
+    w.Close();
+  }
+  const auto partial = Avfed({"replay", two, "--topics", "oscillator", "--executive", "inprocess"});
+  EXPECT_NE(partial.exit_code, 0);
+  EXPECT_NE(partial.output.find("federate 'oscillator' but not its 'oscillator_copy'"), std::string::npos) << partial.output;
+}

@@ -2,6 +2,7 @@
 // this host as separate processes (or a subset with --only), or runs them in-process.
 #include "avfed/fedkit/launcher.hpp"
 
+#include <fnmatch.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -12,9 +13,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <cstring>
+#include <fstream>
+#include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -147,11 +150,45 @@ std::string DeriveRecordingScenario(const std::string& scenario_file, const std:
 // `avfed replay FILE --federates a,b`: the recorded scenario (metadata avfed.run scenario_text)
 // with those federates turned into replayers of FILE under their own names and rates, and the
 // recorder left out, written beside FILE. Returns the derived file's path.
+// `topics` (fnmatch patterns) adds the producers of the matching recorded topics; a producer
+// must then be matched whole, since a replayer stands in for all of a federate's outputs.
 std::string DeriveReplayScenario(const Registry& registry, const std::string& record_file,
-                                 const std::vector<std::string>& names) {
+                                 std::vector<std::string> names, const std::vector<std::string>& topics = {}) {
   const auto file = std::filesystem::absolute(record_file);
   const mcap::MappedFile mapped(file);
   const mcap::ScanReport scan = mcap::ScanFile(mapped.bytes());
+  if (!topics.empty()) {
+    std::map<std::string, std::vector<std::pair<std::string, bool>>> by_producer;  // topic, matched
+    std::set<std::string> patterns_used;
+    for (const auto& [id, ch] : scan.channels) {
+      auto p = ch.metadata.find("producer");
+      if (p == ch.metadata.end()) continue;
+      bool matched = false;
+      for (const auto& pattern : topics)
+        if (fnmatch(pattern.c_str(), ch.topic.c_str(), 0) == 0) {
+          matched = true;
+          patterns_used.insert(pattern);
+        }
+      by_producer[p->second].emplace_back(ch.topic, matched);
+    }
+    for (const auto& pattern : topics)
+      if (!patterns_used.count(pattern))
+        std::fprintf(stderr, "avfed replay: warning: --topics pattern '%s' matches no recorded topic of %s\n", pattern.c_str(),
+                     file.string().c_str());
+    for (const auto& [producer, list] : by_producer) {
+      std::string matched, unmatched;
+      for (const auto& [topic, m] : list) {
+        std::string& into = m ? matched : unmatched;
+        into += (into.empty() ? "'" : ", '") + topic + "'";
+      }
+      if (matched.empty()) continue;
+      if (!unmatched.empty())
+        throw ScenarioError(file.string() + ": --topics matches " + matched + " of federate '" + producer +
+                            "' but not its " + unmatched + ": a replayer stands in for a whole federate (match them too, or use --federates)");
+      if (std::find(names.begin(), names.end(), producer) == names.end()) names.push_back(producer);
+    }
+    if (names.empty()) throw ScenarioError(file.string() + ": --topics matches no recorded topic: nothing to replay");
+  }
   const mcap::StringMap* run = nullptr;
   for (const auto& m : scan.metadata)
     if (m.name == "avfed.run" && m.entries.count("scenario_text")) run = &m.entries;
@@ -382,7 +419,15 @@ int AvfedMain(const Registry& registry, int argc, char** argv, const std::vector
   std::string replay_file, replay_names;
   auto* replay = app.add_subcommand("replay", "rerun a recorded scenario with some federates replayed from the recording");
   replay->add_option("FILE", replay_file, "MCAP file written by --record")->required();
-  replay->add_option("--federates", replay_names, "comma-separated federates to replay (the others run live)")->required();
+  std::vector<std::string> replay_topics;
+  auto* replay_feds = replay->add_option("--federates", replay_names, "comma-separated federates to replay (the others run live)");
+  auto* replay_tops =
+      replay->add_option("--topics", replay_topics, "replay the federates that published these topics (fnmatch patterns, comma-separated or repeated)")
+          ->delimiter(',')
+          ->allow_extra_args(false);
+  replay->callback([replay_feds, replay_tops] {
+    if (replay_feds->count() == 0 && replay_tops->count() == 0) throw CLI::RequiredError("--federates or --topics");
+  });
   replay->add_option("--executive", replay_ro.executive, "federated or inprocess")->check(CLI::IsMember({"federated", "inprocess"}));
   replay->add_option("--dds", replay_ro.dds, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds", "mixed"}));
   replay->add_option("--run-id", replay_ro.run_id, "run id");
@@ -428,7 +473,7 @@ int AvfedMain(const Registry& registry, int argc, char** argv, const std::vector
     if (domain >= 0) ro.domain = domain;
     if (*run) return RunCommand(registry, ro);
     if (*replay) {
-      replay_ro.scenario = DeriveReplayScenario(registry, replay_file, SplitNames(replay_names));
+      replay_ro.scenario = DeriveReplayScenario(registry, replay_file, SplitNames(replay_names), replay_topics);
       if (domain >= 0) replay_ro.domain = domain;
       return RunCommand(registry, replay_ro);
     }

@@ -131,6 +131,8 @@ endif()
 set_tests_properties(record_node_check PROPERTIES LABELS record FIXTURES_REQUIRED recorded_node_files
   SKIP_RETURN_CODE 77 TIMEOUT 120)
 # The memo's example federation end to end (issue 5).
-avfed_add_test(NAME federation_loop_test SOURCES federation/loop_test.cpp LIBS avfed_test_support
+avfed_add_test(NAME federation_loop_test SOURCES federation/loop_test.cpp
+  LIBS avfed_test_support avfed_mcap avfed_types_loop avfed_types_sensors avfed_types_helicopter ${GeographicLib_LIBRARIES}
   LABELS "federation;loop" TIMEOUT 900)
+target_include_directories(federation_loop_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
 add_dependencies(federation_loop_test avfed avfed-avionics)

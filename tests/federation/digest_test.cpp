@@ -114,7 +114,7 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(r.output, m, std::regex("sink lag: at most (\\d+) of (\\d+) windows"))) << r.output;
     const long lag = std::stol(m[1]), limit = std::stol(m[2]);
-    EXPECT_EQ(limit, 64);  // max(64 windows, one second = 40 one-tick windows)
+    EXPECT_EQ(limit, 40);  // one second of logical time = 40 one-tick windows
     EXPECT_GT(lag, 8) << "the others should have run ahead of the slow sink";
     EXPECT_LE(lag, limit);
     ExpectNothingLeft(run_id);

@@ -1,5 +1,16 @@
 // The memo's example run end to end (issue 5): the same run digest in-process, on Cyclone and on
 // Fast DDS; the loop's bad inputs end the run with a message naming the key.
+#include <GeographicLib/Geocentric.hpp>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "avfed/helicopter.hpp"
+#include "avfed/loop.hpp"
+#include "avfed/mcap/reader.hpp"
+#include "avfed/navaid.hpp"
+#include "avfed/type_ops.hpp"
 #include "federation_support.hpp"
 
 using namespace avfed::testing;
@@ -97,4 +108,86 @@ TEST(MemoExample, AFederateThatDiesBeforeJoiningEndsTheRunAtOnce) {
   EXPECT_NE(r.output.find("federate 'control'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("gian"), std::string::npos) << r.output;
   ExpectNothingLeft(run_id);
+}
+
+// Model-2 navaids and the Kalman filter's linearize = "nominal" take the guidance's nominal
+// position of the previous instant as the desired position (memo "External Navaids"). Recorded
+// from the memo example with a DME added: each nominal range equals the spherical-Earth distance
+// (GeographicLib, R = 6378163.1 m, TM X-3491) from the station to guidance's nominal position one
+// frame earlier; at the first instant, before guidance has published, to the actual position.
+TEST(MemoExample, NavaidNominalMeasurementsUseTheGuidanceNominalPosition) {
+  const std::string dme =
+      "[federates.dme]\nkind = \"dme\"\nrate = 32\nconfig = { model = \"with_nominal\", noise_sigma_m = 5.0, stations = [\n"
+      "  { name = \"JFK\", lat_deg = 40.63, lon_deg = -73.77, alt_m = 5.0 },\n"
+      "  { name = \"LGA\", lat_deg = 40.78, lon_deg = -73.87, alt_m = 5.0 },\n"
+      "  { name = \"EWR\", lat_deg = 40.69, lon_deg = -74.17, alt_m = 5.0 } ] }\n\n";
+  std::string text = ReadFile(Example());
+  text = std::regex_replace(text, std::regex("config = \\{ model = \"perfect\" \\}"),
+                            "config = { model = \"kalman\", kalman = { linearize = \"nominal\" }, navaids = [\"dme\"] }");
+  text = std::regex_replace(text, std::regex("\\[federates\\.printout\\]"), dme + "[federates.printout]");
+  const std::string scenario = WriteTemp("nominal.toml", text);
+  const std::string file = WriteTemp("nominal.mcap", "");
+  const auto ref = Avfed({"run", scenario, "--executive", "inprocess", "--record", file});
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  // The estimator reads guidance too (previous instant): federated runs keep the digest.
+  const std::string run_id = NextRunId();
+  const auto fed = Avfed({"run", scenario, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+  EXPECT_EQ(fed.exit_code, 0) << fed.output;
+  EXPECT_EQ(RunDigestOf(fed.output), RunDigestOf(ref.output));
+  ExpectNothingLeft(run_id);
+
+  std::map<std::int64_t, avfed::msg::DmeRanges> ranges;
+  std::map<std::int64_t, avfed::msg::GuidanceCommand> guidance;
+  std::map<std::int64_t, avfed::msg::HelicopterOutput> truth;
+  {
+    const avfed::mcap::MappedFile mapped(file);
+    const auto report = avfed::mcap::ScanFile(mapped.bytes());
+    auto decode = [&](const avfed::mcap::MessageView& m, auto& into) {
+      using T = typename std::decay_t<decltype(into)>::mapped_type;
+      T v{};
+      avfed::OpsOf<T>().decode(m.data.data(), m.data.size(), &v);
+      into[v.header.instant] = v;
+    };
+    avfed::mcap::ScanFile(mapped.bytes(), [&](const avfed::mcap::MessageView& m) {
+      const std::string& topic = report.channels.at(m.channel_id).topic;
+      if (topic == "dme") decode(m, ranges);
+      if (topic == "guidance") decode(m, guidance);
+      if (topic == "helicopter") decode(m, truth);
+    });
+  }
+  ASSERT_EQ(ranges.size(), 641u);
+  ASSERT_EQ(guidance.size(), 641u);
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const GeographicLib::Geocentric sphere(6378163.1, 0.0);
+  const double stations[3][3] = {{40.63, -73.77, 5.0}, {40.78, -73.87, 5.0}, {40.69, -74.17, 5.0}};
+  auto distance = [&](long station, double lat_rad, double lon_rad, double altitude_down_m) {
+    double a[3], b[3];
+    sphere.Forward(stations[station][0], stations[station][1], stations[station][2], a[0], a[1], a[2]);
+    sphere.Forward(lat_rad / kDeg, lon_rad / kDeg, -altitude_down_m, b[0], b[1], b[2]);
+    return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  };
+  int checked = 0, far_from_actual = 0;
+  for (const auto& [instant, r] : ranges) {
+    const auto& h = truth.at(instant);
+    for (int c = 0; c < 3; ++c) {
+      if (!r.valid[c]) continue;
+      const long st = r.station_index[c];
+      ASSERT_GE(st, 0);
+      ASSERT_LT(st, 3);
+      const double actual = distance(st, h.latitude_rad, h.longitude_rad, h.altitude_down_m);
+      if (instant == 0) {
+        EXPECT_NEAR(r.nominal_range_m[c], actual, 1e-6) << "channel " << c;
+        continue;
+      }
+      const auto& g = guidance.at(instant - 1);
+      EXPECT_NEAR(r.nominal_range_m[c], distance(st, g.nominal_latitude_rad, g.nominal_longitude_rad, g.nominal_altitude_down_m), 1e-6)
+          << "instant " << instant << " channel " << c;
+      far_from_actual += std::abs(r.nominal_range_m[c] - actual) > 0.5;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 600);
+  // The helicopter starts 30 m behind and 3 m off the nominal path: the two positions differ.
+  EXPECT_GT(far_from_actual, checked / 2);
+  std::printf("[ nominal ] %d nominal ranges checked, %d more than 0.5 m from the actual-position range\n", checked, far_from_actual);
 }

@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <regex>
-#include <sstream>
 
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/tools.hpp"
@@ -276,18 +275,6 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
   }
   ASSERT_GT(victim, 0);
   sleep(4);  // about 3 s of logical time: at least two 1 s chunks are on disk
-  // An observer yields the CPU to the federates it may lag behind: every thread runs at nice 19
-  // (field 19 of /proc/<pid>/task/<tid>/stat, after the parenthesised name).
-  int threads = 0;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(victim) + "/task")) {
-    const std::string stat = ReadFile(task.path().string() + "/stat");
-    std::istringstream rest(stat.substr(stat.rfind(')') + 2));
-    std::string field;
-    for (int k = 3; k <= 19 && rest >> field; ++k) {}
-    EXPECT_EQ(field, "19") << task.path() << ": " << stat;
-    ++threads;
-  }
-  EXPECT_GT(threads, 3);  // the recorder's own threads and Cyclone's
   kill(victim, SIGKILL);
   const auto r = run.Wait(30);
   EXPECT_NE(r.exit_code, 0) << r.output;

@@ -80,6 +80,7 @@ Estimator::Estimator(Context& ctx)
       rates_(ctx.In<msg::ImuBodyRate>("imu_rate_gyro")),
       force_(ctx.In<msg::ImuSpecificForce>("imu_linear_accelerometer")),
       air_(ctx.In<msg::AirData>("air_data")),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
       out_(ctx.Out<msg::EstimatorOutput>(ctx.config().String("topic", "estimator"))) {
   const std::string nav_name = ctx.config().String("navigator", "navigator");
   m::navigator::NavigatorConfig nav_cfg;
@@ -111,7 +112,7 @@ Estimator::Estimator(Context& ctx)
     }
     navaids_.push_back(std::move(in));
   }
-  model_.emplace(m::estimator::LoadEstimatorConfig(ModelTable(ctx, {"navigator", "navaids", "topic", "navigator_topic"}),
+  model_.emplace(m::estimator::LoadEstimatorConfig(ModelTable(ctx, {"navigator", "navaids", "topic", "navigator_topic", "guidance_topic"}),
                                                    nav_cfg, modules, PathOf(ctx)));
   state_ = model_->InitialState();
 }
@@ -130,6 +131,13 @@ void Estimator::Step(const StepInfo& s) {
     in.navigator.lat_rad = h.latitude_rad, in.navigator.lon_rad = h.longitude_rad, in.navigator.z_m = h.altitude_down_m;
     in.navigator.v_north_mps = h.velocity_ned_mps[0], in.navigator.v_east_mps = h.velocity_ned_mps[1];
     in.navigator.v_down_mps = h.velocity_ned_mps[2];
+  }
+  // Before guidance has published (and without guidance) the navigator's position stands in.
+  if (const auto* g = guidance_.Get()) {
+    in.desired_lat_rad = g->nominal_latitude_rad, in.desired_lon_rad = g->nominal_longitude_rad;
+    in.desired_z_m = g->nominal_altitude_down_m;
+  } else {
+    in.desired_lat_rad = in.navigator.lat_rad, in.desired_lon_rad = in.navigator.lon_rad, in.desired_z_m = in.navigator.z_m;
   }
   if (const auto* a = air_.Get()) in.air_velocity_body = Eigen::Vector3d(a->u_mps, a->v_mps, a->w_mps);
   for (int r = 0; r < 3; ++r)

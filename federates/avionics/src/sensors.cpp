@@ -126,41 +126,47 @@ void AbsoluteAltitude::Step(const StepInfo& s) {
 }
 
 namespace {
-m::navaid::NavaidInputs NavaidInputsOf(const msg::HelicopterOutput& h) {
-  // The desired position (for the model-2 nominal measurement) is the guidance's nominal
-  // position; until a guidance topic is wired it is the actual position.
-  return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, h.latitude_rad, h.longitude_rad, h.altitude_down_m};
+// The desired position of the model-2 nominal measurement (memo "External Navaids") is the
+// guidance's nominal position; before guidance has published (or without guidance) the actual one.
+m::navaid::NavaidInputs NavaidInputsOf(const msg::HelicopterOutput& h, const msg::GuidanceCommand* g) {
+  if (!g) return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, h.latitude_rad, h.longitude_rad, h.altitude_down_m};
+  return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, g->nominal_latitude_rad, g->nominal_longitude_rad,
+          g->nominal_altitude_down_m};
 }
+constexpr std::initializer_list<const char*> kNavaidWiringKeys = {"topic", "helicopter_topic", "guidance_topic"};
 }  // namespace
 
 Dme::Dme(Context& ctx)
-    : model_(m::navaid::LoadDmeConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(m::navaid::LoadDmeConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
       state_(model_.InitialState()),
       truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
       out_(ctx.Out<msg::DmeRanges>(ctx.config().String("topic", ctx.name()))) {}
 
 void Dme::Step(const StepInfo& s) {
-  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
 
 Mls::Mls(Context& ctx)
-    : model_(m::navaid::LoadMlsConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(m::navaid::LoadMlsConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
       state_(model_.InitialState()),
       truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
       out_(ctx.Out<msg::MlsAngles>(ctx.config().String("topic", ctx.name()))) {}
 
 void Mls::Step(const StepInfo& s) {
-  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
 
 RangeDifference::RangeDifference(Context& ctx)
-    : model_(m::navaid::LoadRangeDifferenceConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(m::navaid::LoadRangeDifferenceConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
       state_(model_.InitialState()),
       truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
       out_(ctx.Out<msg::RangeDifference>(ctx.config().String("topic", ctx.name()))) {}
 
 void RangeDifference::Step(const StepInfo& s) {
-  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
 
 Navigator::Navigator(Context& ctx)

@@ -16,8 +16,6 @@ namespace avfed::fedkit {
 
 namespace {
 
-constexpr std::int64_t kSinkLagWindows = 64;
-
 using Clock = std::chrono::steady_clock;
 
 class MasterError : public std::runtime_error {
@@ -35,7 +33,7 @@ struct Member {
   clock::Instant completed = -1;
   clock::Instant waiting_for = -1;
   // Nobody reads its outputs (a recorder, a printer): it cannot hold anyone back, so grants do
-  // not wait for it (it may lag by kSinkLagWindows; see Grant()).
+  // not wait for it (it may lag by one second of logical time; see Grant()).
   bool sink = false;
   std::uint64_t digest = 0;
   std::uint64_t samples = 0;
@@ -369,13 +367,14 @@ class Master {
     summary.frames = CountFrames(periods, end);
     // Two windows in flight: federates never wait for the master's round trip in batch mode.
     constexpr int kWindowsInFlight = 2;
-    // Sinks (federates nobody reads: the recorder, the printer) may fall 64 windows or one second
-    // of logical time (whichever is more) behind the others: they then take and compute in batches, off the critical path. Their inputs are
-    // reliable KEEP_ALL, so what they read is the same; the bound caps the samples they queue.
+    // Sinks (federates nobody reads: the recorder, the printer) may fall one second of logical time
+    // (at least two windows) behind the others: they then take and compute in batches, off the critical path. Their inputs are
+    // reliable KEEP_ALL, so what they read is the same; the bound caps the samples they queue and,
+    // in real time, what a recorder can hold unwritten when the whole federation is killed.
     // The end of the run (their digests, the stop) still waits for them.
     const clock::Rational per_second = clock::Rational{1, 1} / schedule_.ticks().tick();
     const std::int64_t sink_lag_windows =
-        std::max<std::int64_t>(kSinkLagWindows, (per_second.num / per_second.den + window_ - 1) / window_);
+        std::max<std::int64_t>(kWindowsInFlight, (per_second.num / per_second.den + window_ - 1) / window_);
     bool any_sink = false;
     for (const auto& [n, m] : members_) any_sink = any_sink || m.sink;
     if (any_sink) summary.sink_lag_limit_windows = sink_lag_windows;

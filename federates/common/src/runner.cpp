@@ -1,6 +1,5 @@
 #include "avfed/fedkit/runner.hpp"
 
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -66,12 +65,6 @@ class FederateRunner {
   }
 
   int Run() {
-    // An observer (a sink) may lag, so it yields the CPU to the federates on the critical path: at
-    // nice 19 its receive thread no longer preempts them at every sample it is sent. Set before
-    // the participant exists, so every middleware thread inherits it (Linux nice is per thread).
-    // Measured on the memo example (120 s, Cyclone): recording cost 18 % of the frame rate at nice 0,
-    // 10 % at nice 19 (SCHED_IDLE: the same, and it could starve the heartbeats).
-    if (poll_inputs_) setpriority(PRIO_PROCESS, 0, 19);
     ParticipantConfig pc;
     pc.vendor = opt_.vendor;
     pc.domain = scenario_.domain;

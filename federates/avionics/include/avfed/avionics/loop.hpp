@@ -46,6 +46,9 @@ class Estimator : public fedkit::Core {
   fedkit::Input<msg::ImuBodyRate> rates_;
   fedkit::Input<msg::ImuSpecificForce> force_;
   fedkit::Input<msg::AirData> air_;
+  // Previous instant (guidance reads this estimator in the same instant): the nominal position
+  // the Kalman filter linearizes about with linearize = "nominal".
+  fedkit::Input<msg::GuidanceCommand> guidance_;
   std::vector<NavaidInput> navaids_;
   fedkit::Output<msg::EstimatorOutput> out_;
 };

@@ -7,6 +7,7 @@
 #include "avfed/fedkit/core.hpp"
 #include "avfed/helicopter.hpp"
 #include "avfed/imu.hpp"
+#include "avfed/loop.hpp"
 #include "avfed/models/imu.hpp"
 #include "avfed/models/navaid.hpp"
 #include "avfed/models/navigator.hpp"
@@ -50,10 +51,29 @@ class Imu : public fedkit::Core {
 AVFED_SENSOR_FEDERATE(AirData, models::sensors::AirDataSensor, models::sensors::AirDataState, AirData)
 AVFED_SENSOR_FEDERATE(Groundspeed, models::sensors::GroundspeedSensor, models::sensors::GroundspeedState, GroundVelocity)
 AVFED_SENSOR_FEDERATE(HeadingReference, models::sensors::HeadingReferenceSensor, models::sensors::HeadingState, HeadingReference)
-AVFED_SENSOR_FEDERATE(Dme, models::navaid::DmeModel, models::navaid::DmeState, DmeRanges)
-AVFED_SENSOR_FEDERATE(Mls, models::navaid::MlsModel, models::navaid::MlsState, MlsAngles)
-AVFED_SENSOR_FEDERATE(RangeDifference, models::navaid::RangeDifferenceModel, models::navaid::RangeDifferenceState, RangeDifference)
 #undef AVFED_SENSOR_FEDERATE
+
+// Navaids also read the guidance's nominal position (previous instant: guidance runs after the
+// estimator that reads the navaids) as the "desired" position of model-2 nominal measurements;
+// without a guidance sample (first instant, no guidance federate) the actual position stands in.
+#define AVFED_NAVAID_FEDERATE(Name, Model, State, Msg)              \
+  class Name : public fedkit::Core {                                \
+   public:                                                          \
+    explicit Name(fedkit::Context& ctx);                            \
+    void Step(const fedkit::StepInfo& s) override;                  \
+                                                                    \
+   private:                                                         \
+    Model model_;                                                   \
+    State state_;                                                   \
+    fedkit::Input<msg::HelicopterOutput> truth_;                    \
+    fedkit::Input<msg::GuidanceCommand> guidance_;                  \
+    fedkit::Output<msg::Msg> out_;                                  \
+  };
+
+AVFED_NAVAID_FEDERATE(Dme, models::navaid::DmeModel, models::navaid::DmeState, DmeRanges)
+AVFED_NAVAID_FEDERATE(Mls, models::navaid::MlsModel, models::navaid::MlsState, MlsAngles)
+AVFED_NAVAID_FEDERATE(RangeDifference, models::navaid::RangeDifferenceModel, models::navaid::RangeDifferenceState, RangeDifference)
+#undef AVFED_NAVAID_FEDERATE
 
 class AbsoluteAltitude : public fedkit::Core {
  public:

@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <regex>
+#include <set>
+#include <sstream>
 
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/tools.hpp"
@@ -275,6 +277,21 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
   }
   ASSERT_GT(victim, 0);
   sleep(4);  // about 3 s of logical time: at least two 1 s chunks are on disk
+  // An observer yields the CPU: its middleware threads (Cyclone's "recvUC" receives the samples)
+  // run at nice 19; its heartbeat thread keeps the original nice, so starving it never makes it
+  // look dead. Field 19 of /proc/<pid>/task/<tid>/stat (after the parenthesised name) is the nice.
+  std::map<std::string, std::set<std::string>> nice_by_thread;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(victim) + "/task")) {
+    const std::string stat = ReadFile(task.path().string() + "/stat");
+    const std::string name = stat.substr(stat.find('(') + 1, stat.rfind(')') - stat.find('(') - 1);
+    std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+    std::string field;
+    for (int k = 3; k <= 19 && rest >> field; ++k) {}
+    nice_by_thread[name].insert(field);
+  }
+  EXPECT_EQ(nice_by_thread["recvUC"], std::set<std::string>{"19"});
+  EXPECT_TRUE(nice_by_thread["avfed-recorder"].count("19")) << "the main thread";
+  EXPECT_TRUE(nice_by_thread["avfed-recorder"].count("0")) << "the heartbeat thread";
   kill(victim, SIGKILL);
   const auto r = run.Wait(30);
   EXPECT_NE(r.exit_code, 0) << r.output;
@@ -307,7 +324,18 @@ TEST(Crash, KillingTheWholeFederationLeavesAReadableFile) {
     if (!started) usleep(20000);
   }
   ASSERT_TRUE(started);
-  sleep(3);
+  // Kill once the recorder has a complete chunk on disk (read while it is being written), not
+  // after a fixed time: on a loaded host start-up and the recorder's permitted lag vary.
+  bool chunk_on_disk = false;
+  for (int i = 0; i < 300 && !chunk_on_disk; ++i) {
+    usleep(100000);
+    try {
+      chunk_on_disk = std::filesystem::exists(f) && mcap::InfoFile(f).message_count > 0;
+    } catch (const std::exception&) {
+    }
+  }
+  ASSERT_TRUE(chunk_on_disk) << "no complete chunk within 30 s";
+  usleep(500000);
   kill(run.pid(), SIGKILL);  // the launcher: its children get SIGTERM (PR_SET_PDEATHSIG)
   for (int i = 0; i < 500 && !ProcessesMatching(run_id).empty(); ++i) usleep(20000);
   for (int pid : ProcessesMatching(run_id)) kill(pid, SIGKILL);
@@ -318,7 +346,7 @@ TEST(Crash, KillingTheWholeFederationLeavesAReadableFile) {
   const mcap::InfoReport report = mcap::InfoFile(f);
   EXPECT_FALSE(report.corrupt) << report.error;
   EXPECT_GT(report.message_count, 0u);
-  std::printf("[ crash ] whole federation killed after ~3 s wall: %s, %llu messages, %llu chunk(s)\n",
+  std::printf("[ crash ] whole federation killed 0.5 s after its first chunk: %s, %llu messages, %llu chunk(s)\n",
               report.cut_short ? "cut short" : "complete", static_cast<unsigned long long>(report.message_count),
               static_cast<unsigned long long>(report.chunk_count));
 }

@@ -1,5 +1,6 @@
 #include "avfed/fedkit/runner.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -65,6 +66,17 @@ class FederateRunner {
   }
 
   int Run() {
+    // An observer (a sink: it may lag) yields the CPU to the federates on the critical path: its
+    // middleware threads run at nice 19, so its receive thread stops preempting them at every sample
+    // (recording cost of the memo example: 18 % of the frame rate at nice 0, 10 % at nice 19). Linux
+    // nice is per thread and inherited: the heartbeat thread is started first, at the original
+    // nice, so that starving the observer never makes it look dead; then this thread, which creates
+    // the participant and with it every middleware thread, drops to 19.
+    heartbeat_ = std::thread([this] {
+      while (!heartbeat_go_ && !stop_heartbeat_) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      HeartbeatLoop();
+    });
+    if (poll_inputs_) setpriority(PRIO_PROCESS, 0, kObserverNice);
     ParticipantConfig pc;
     pc.vendor = opt_.vendor;
     pc.domain = scenario_.domain;
@@ -126,7 +138,7 @@ class FederateRunner {
       std::lock_guard l(mu_);
       last_master_beat_ = Clock::now();
     }
-    heartbeat_ = std::thread([this] { HeartbeatLoop(); });
+    heartbeat_go_ = true;
     AwaitAccept();
     AwaitDataMatches();
     SendProgress(msg::ProgressKind::PROGRESS_DONE, -1, "ready");
@@ -345,8 +357,12 @@ class FederateRunner {
       }
       // Before the run starts the master's beat writer may still be discovering this reader
       // (asymmetric discovery, DDS-NOTES §3): the same lenient limit as the master's own check.
-      const double limit =
-          running_ ? scenario_.liveness_timeout_s : std::max(scenario_.liveness_timeout_s, scenario_.join_timeout_s);
+      // An observer's beats come through its nice-19 receive thread, which a busy host may starve
+      // for seconds: it judges the master by a longer limit (the master judges it by its beats,
+      // which this nice-0 thread sends).
+      const double running_limit = poll_inputs_ ? kObserverMasterLimitFactor * scenario_.liveness_timeout_s
+                                                : scenario_.liveness_timeout_s;
+      const double limit = running_ ? running_limit : std::max(running_limit, scenario_.join_timeout_s);
       if (age > limit) {
         master_lost_ = true;
         std::lock_guard l(mu_);
@@ -444,7 +460,8 @@ class FederateRunner {
     for (;;) {
       Drain();
       if (master_lost_)
-        throw FederateError("lost the master (no heartbeat for " + std::to_string(scenario_.liveness_timeout_s) +
+        throw FederateError("lost the master (no heartbeat for " +
+                            std::to_string(scenario_.liveness_timeout_s * (poll_inputs_ ? kObserverMasterLimitFactor : 1)) +
                             " s) while at instant " + std::to_string(next_));
       if (next_ > end_) {
         if (stop_received_) return Progress::kFinished;
@@ -584,6 +601,8 @@ class FederateRunner {
   bool step_in_callback_ = false;
   // Observer kinds (recorder, printer) take their inputs every kObserverPollMs instead of on callbacks.
   static constexpr int kObserverPollMs = 2;
+  static constexpr int kObserverNice = 19;
+  static constexpr double kObserverMasterLimitFactor = 10;
   bool poll_inputs_ = false;
   std::atomic<bool> control_dirty_{true}, sweep_{true}, aborted_by_master_{false};
   std::size_t missing_input_ = 0;
@@ -596,6 +615,7 @@ class FederateRunner {
   Clock::time_point last_master_beat_ = Clock::now();
   std::atomic<bool> master_lost_{false};
   std::atomic<bool> stop_heartbeat_{false};
+  std::atomic<bool> heartbeat_go_{false};
   std::thread heartbeat_;
   std::mutex send_mu_;
 };

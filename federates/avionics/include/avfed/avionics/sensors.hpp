@@ -35,7 +35,8 @@ class Imu : public fedkit::Core {
   std::optional<fedkit::Output<msg::ImuAngularAccel>> angular_;
 };
 
-#define AVFED_SENSOR_FEDERATE(Name, Model, State, Msg)              \
+// A sensor federate: the model, its state, the helicopter truth input, any extra members, the output.
+#define AVFED_SENSOR_FEDERATE(Name, Model, State, Msg, ...)         \
   class Name : public fedkit::Core {                                \
    public:                                                          \
     explicit Name(fedkit::Context& ctx);                            \
@@ -45,35 +46,23 @@ class Imu : public fedkit::Core {
     Model model_;                                                   \
     State state_;                                                   \
     fedkit::Input<msg::HelicopterOutput> truth_;                    \
+    __VA_ARGS__                                                     \
     fedkit::Output<msg::Msg> out_;                                  \
   };
 
 AVFED_SENSOR_FEDERATE(AirData, models::sensors::AirDataSensor, models::sensors::AirDataState, AirData)
 AVFED_SENSOR_FEDERATE(Groundspeed, models::sensors::GroundspeedSensor, models::sensors::GroundspeedState, GroundVelocity)
 AVFED_SENSOR_FEDERATE(HeadingReference, models::sensors::HeadingReferenceSensor, models::sensors::HeadingState, HeadingReference)
-#undef AVFED_SENSOR_FEDERATE
-
 // Navaids also read the guidance's nominal position (previous instant: guidance runs after the
 // estimator that reads the navaids) as the "desired" position of model-2 nominal measurements;
 // without a guidance sample (first instant, no guidance federate) the actual position stands in.
-#define AVFED_NAVAID_FEDERATE(Name, Model, State, Msg)              \
-  class Name : public fedkit::Core {                                \
-   public:                                                          \
-    explicit Name(fedkit::Context& ctx);                            \
-    void Step(const fedkit::StepInfo& s) override;                  \
-                                                                    \
-   private:                                                         \
-    Model model_;                                                   \
-    State state_;                                                   \
-    fedkit::Input<msg::HelicopterOutput> truth_;                    \
-    fedkit::Input<msg::GuidanceCommand> guidance_;                  \
-    fedkit::Output<msg::Msg> out_;                                  \
-  };
-
-AVFED_NAVAID_FEDERATE(Dme, models::navaid::DmeModel, models::navaid::DmeState, DmeRanges)
-AVFED_NAVAID_FEDERATE(Mls, models::navaid::MlsModel, models::navaid::MlsState, MlsAngles)
-AVFED_NAVAID_FEDERATE(RangeDifference, models::navaid::RangeDifferenceModel, models::navaid::RangeDifferenceState, RangeDifference)
-#undef AVFED_NAVAID_FEDERATE
+#define AVFED_GUIDANCE_INPUT fedkit::Input<msg::GuidanceCommand> guidance_;
+AVFED_SENSOR_FEDERATE(Dme, models::navaid::DmeModel, models::navaid::DmeState, DmeRanges, AVFED_GUIDANCE_INPUT)
+AVFED_SENSOR_FEDERATE(Mls, models::navaid::MlsModel, models::navaid::MlsState, MlsAngles, AVFED_GUIDANCE_INPUT)
+AVFED_SENSOR_FEDERATE(RangeDifference, models::navaid::RangeDifferenceModel, models::navaid::RangeDifferenceState,
+                      RangeDifference, AVFED_GUIDANCE_INPUT)
+#undef AVFED_GUIDANCE_INPUT
+#undef AVFED_SENSOR_FEDERATE
 
 class AbsoluteAltitude : public fedkit::Core {
  public:

@@ -338,10 +338,22 @@ class Master {
       Pump();
       bool all = true;
       for (auto& [n, m] : members_) all = all && m.ready;
-      if (all) return;
-      if (protocol::Since(start) > sc_.join_timeout_s)
-        throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
-                          std::to_string(sc_.join_timeout_s) + " s");
+      // The master's side of the protocol topics too (discovery is asymmetric, DDS-NOTES §3): a
+      // grant or beat written before a federate's reader is matched here would never reach it.
+      const int n = static_cast<int>(members_.size());
+      const bool protocol_matched =
+          control_w_->MatchedReaders() >= n && beat_w_->MatchedReaders() >= n && progress_r_->MatchedWriters() >= n;
+      if (all && protocol_matched) return;
+      if (protocol::Since(start) > sc_.join_timeout_s) {
+        if (!all)
+          throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
+                            std::to_string(sc_.join_timeout_s) + " s");
+        throw MasterError("the master's protocol endpoints did not match every federate within " +
+                          std::to_string(sc_.join_timeout_s) + " s (control readers " +
+                          std::to_string(control_w_->MatchedReaders()) + ", beat readers " +
+                          std::to_string(beat_w_->MatchedReaders()) + ", progress writers " +
+                          std::to_string(progress_r_->MatchedWriters()) + " of " + std::to_string(n) + ")");
+      }
       CheckLiveness(-1, false);
       CheckExternal();
       std::this_thread::sleep_for(std::chrono::milliseconds(2));

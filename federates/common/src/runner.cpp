@@ -342,7 +342,13 @@ class FederateRunner {
       if (protocol::Since(last_sent) >= period) {
         last_sent = Clock::now();
         try {
-          SendProgress(msg::ProgressKind::PROGRESS_HEARTBEAT, completed_.load(), "");
+          // Until the first grant, "ready" is repeated in place of a heartbeat: a sample written
+          // while the master's reader had not yet matched this writer (asymmetric discovery, DDS-NOTES
+          // §3) is lost on a volatile topic, and the master would wait for it until join_timeout.
+          if (running_ && !first_grant_seen_)
+            SendProgress(msg::ProgressKind::PROGRESS_DONE, -1, "ready");
+          else
+            SendProgress(msg::ProgressKind::PROGRESS_HEARTBEAT, completed_.load(), "");
         } catch (...) {
         }
       }
@@ -362,7 +368,7 @@ class FederateRunner {
       // which this nice-0 thread sends).
       const double running_limit = poll_inputs_ ? kObserverMasterLimitFactor * scenario_.liveness_timeout_s
                                                 : scenario_.liveness_timeout_s;
-      const double limit = running_ ? running_limit : std::max(running_limit, scenario_.join_timeout_s);
+      const double limit = first_grant_seen_ ? running_limit : std::max(running_limit, scenario_.join_timeout_s);
       if (age > limit) {
         master_lost_ = true;
         std::lock_guard l(mu_);
@@ -395,7 +401,10 @@ class FederateRunner {
       control_dirty_ = true;
       if (!ForMe(c)) continue;
       switch (c.kind) {
-        case msg::ControlKind::CONTROL_GRANT: granted_ = std::max(granted_, c.horizon); break;
+        case msg::ControlKind::CONTROL_GRANT:
+          granted_ = std::max(granted_, c.horizon);
+          first_grant_seen_ = true;
+          break;
         case msg::ControlKind::CONTROL_STOP:
           stop_received_ = true;
           if (c.message.view().starts_with("run_digest=")) instance_->SetRunDigest(c.message.str().substr(11));
@@ -616,6 +625,7 @@ class FederateRunner {
   std::atomic<bool> master_lost_{false};
   std::atomic<bool> stop_heartbeat_{false};
   std::atomic<bool> heartbeat_go_{false};
+  std::atomic<bool> first_grant_seen_{false};  // the run has started for this federate
   std::thread heartbeat_;
   std::mutex send_mu_;
 };

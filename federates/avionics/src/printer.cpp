@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fnmatch.h>
 #include <sstream>
 
 #include "avfed/helicopter.hpp"
@@ -45,9 +44,7 @@ Printer::Printer(fedkit::Context& ctx) : scenario_(ctx.scenario()), name_(ctx.na
   if (const char* env = std::getenv("AVFED_PRINT_UNITS")) units_ = env;  // avfed run --units
   if (units_ != "si" && units_ != "us") c.Fail("units", "must be \"si\" or \"us\" (feet, degrees)");
   for (const auto& t : ctx.Topics()) {
-    bool take = false;
-    for (const auto& p : wanted) take = take || fnmatch(p.c_str(), t.topic.c_str(), 0) == 0;
-    if (!take || !t.type) continue;
+    if (!fedkit::MatchesAny(wanted, t.topic) || !t.type) continue;
     Column col{t.topic, t.producer, ctx.InRaw(t.topic, *t.type), mcap::CdrSchema::Parse(t.type->idl, t.type->name)};
     columns_.push_back(std::move(col));
   }

@@ -1,5 +1,6 @@
 #include "avfed/fedkit/core.hpp"
 
+#include <fnmatch.h>
 #include <xxhash.h>
 
 #include <cstdio>
@@ -40,6 +41,12 @@ std::uint64_t RunDigest(const std::vector<std::pair<std::string, std::uint64_t>>
     d = XXH3_64bits_withSeed(le, 8, d);
   }
   return d;
+}
+
+bool MatchesAny(const std::vector<std::string>& patterns, const std::string& topic) {
+  for (const auto& p : patterns)
+    if (fnmatch(p.c_str(), topic.c_str(), 0) == 0) return true;
+  return false;
 }
 
 std::string Hex(std::uint64_t v) {

@@ -491,20 +491,16 @@ int AvfedMain(const Registry& registry, int argc, char** argv, const std::vector
       std::printf("%s", clock::Schedule::Derive(decls, sc.duration).Describe().c_str());
       return 0;
     }
-    if (*fed) {
-      std::vector<std::string> rest = fed->remaining();
-      std::vector<char*> args = {argv[0]};
-      for (auto& r : rest) args.push_back(r.data());
-      return FederateMain(registry, static_cast<int>(args.size()), args.data());
-    }
-    for (std::size_t i = 0; i < external.size(); ++i) {
-      if (!*external_apps[i]) continue;
-      std::vector<std::string> rest = external_apps[i]->remaining();
-      std::string self = "avfed " + external[i].name;
+    // A subcommand that parses its own arguments: argv[0] is `self`, then what CLI11 left.
+    auto forward = [](CLI::App& sub, std::string self, const std::function<int(int, char**)>& main) {
+      std::vector<std::string> rest = sub.remaining();
       std::vector<char*> args = {self.data()};
       for (auto& r : rest) args.push_back(r.data());
-      return external[i].main(static_cast<int>(args.size()), args.data());
-    }
+      return main(static_cast<int>(args.size()), args.data());
+    };
+    if (*fed) return forward(*fed, argv[0], [&](int n, char** a) { return FederateMain(registry, n, a); });
+    for (std::size_t i = 0; i < external.size(); ++i)
+      if (*external_apps[i]) return forward(*external_apps[i], "avfed " + external[i].name, external[i].main);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "avfed: error: %s\n", e.what());
     return 1;

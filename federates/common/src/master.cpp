@@ -380,10 +380,10 @@ class Master {
     // Two windows in flight: federates never wait for the master's round trip in batch mode.
     constexpr int kWindowsInFlight = 2;
     // Sinks (federates nobody reads: the recorder, the printer) may fall one second of logical time
-    // (at least two windows) behind the others: they then take and compute in batches, off the critical path. Their inputs are
-    // reliable KEEP_ALL, so what they read is the same; the bound caps the samples they queue and,
-    // in real time, what a recorder can hold unwritten when the whole federation is killed.
-    // The end of the run (their digests, the stop) still waits for them.
+    // (at least two windows) behind the others: they then take and compute in batches, off the
+    // critical path. Their inputs are reliable KEEP_ALL, so what they read is the same; the bound
+    // caps the samples they queue and, in real time, what a recorder can hold unwritten when the
+    // whole federation is killed. The end of the run (their digests, the stop) still waits for them.
     const clock::Rational per_second = clock::Rational{1, 1} / schedule_.ticks().tick();
     const std::int64_t sink_lag_windows =
         std::max<std::int64_t>(kWindowsInFlight, (per_second.num / per_second.den + window_ - 1) / window_);

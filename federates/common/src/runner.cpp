@@ -60,9 +60,9 @@ class FederateRunner {
     step_in_callback_ = scenario_.callback_stepping;
     spec_ = scenario_.Find(opt_.name);
     if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
-    poll_inputs_ = registry.IsObserver(spec_->kind);
+    observer_ = registry.IsObserver(spec_->kind);
     if (spec_->rate.IsZero()) throw FederateError("federate '" + opt_.name + "' has rate 0 (off) in " + scenario_.file);
-    if (!registry.IsObserver(spec_->kind)) instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);
+    if (!observer_) instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);
   }
 
   int Run() {
@@ -76,7 +76,7 @@ class FederateRunner {
       while (!heartbeat_go_ && !stop_heartbeat_) std::this_thread::sleep_for(std::chrono::milliseconds(5));
       HeartbeatLoop();
     });
-    if (poll_inputs_) setpriority(PRIO_PROCESS, 0, kObserverNice);
+    if (observer_) setpriority(PRIO_PROCESS, 0, kObserverNice);
     ParticipantConfig pc;
     pc.vendor = opt_.vendor;
     pc.domain = scenario_.domain;
@@ -118,7 +118,7 @@ class FederateRunner {
       // sample would cost more than the observer's own work; nobody waits for it (the master lets
       // sinks lag), so a poll's latency costs nothing.
       std::function<void()> on_data;
-      if (!poll_inputs_)
+      if (!observer_)
         on_data = [notify, flag = s.dirty] {
           flag->store(true);
           notify();
@@ -366,9 +366,7 @@ class FederateRunner {
       // An observer's beats come through its nice-19 receive thread, which a busy host may starve
       // for seconds: it judges the master by a longer limit (the master judges it by its beats,
       // which this nice-0 thread sends).
-      const double running_limit = poll_inputs_ ? kObserverMasterLimitFactor * scenario_.liveness_timeout_s
-                                                : scenario_.liveness_timeout_s;
-      const double limit = first_grant_seen_ ? running_limit : std::max(running_limit, scenario_.join_timeout_s);
+      const double limit = first_grant_seen_ ? MasterLimitS() : std::max(MasterLimitS(), scenario_.join_timeout_s);
       if (age > limit) {
         master_lost_ = true;
         std::lock_guard l(mu_);
@@ -376,6 +374,9 @@ class FederateRunner {
       }
     }
   }
+
+  // How long the master may be silent once the run has started.
+  double MasterLimitS() const { return scenario_.liveness_timeout_s * (observer_ ? kObserverMasterLimitFactor : 1); }
 
   void WaitForData(int ms) {
     std::unique_lock l(mu_);
@@ -469,9 +470,8 @@ class FederateRunner {
     for (;;) {
       Drain();
       if (master_lost_)
-        throw FederateError("lost the master (no heartbeat for " +
-                            std::to_string(scenario_.liveness_timeout_s * (poll_inputs_ ? kObserverMasterLimitFactor : 1)) +
-                            " s) while at instant " + std::to_string(next_));
+        throw FederateError("lost the master (no heartbeat for " + std::to_string(MasterLimitS()) + " s) while at instant " +
+                            std::to_string(next_));
       if (next_ > end_) {
         if (stop_received_) return Progress::kFinished;
         waiting_on_ = "the master's stop";
@@ -543,9 +543,9 @@ class FederateRunner {
     blocked_since_ = Clock::now();
     running_ = true;
     auto last_sweep = Clock::now();
-    const auto wait = std::chrono::milliseconds(poll_inputs_ ? kObserverPollMs : 20);
+    const auto wait = std::chrono::milliseconds(observer_ ? kObserverPollMs : 20);
     for (;;) {
-      if (poll_inputs_ || protocol::Since(last_sweep) > 0.02) {
+      if (observer_ || protocol::Since(last_sweep) > 0.02) {
         sweep_ = true;  // a periodic full sweep: no notification can be lost for long
         last_sweep = Clock::now();
       }
@@ -608,11 +608,12 @@ class FederateRunner {
   bool wake_ = false;  // guarded by mu_
   // [run] callback_stepping: compute on the middleware's receive thread (faster; see docs).
   bool step_in_callback_ = false;
-  // Observer kinds (recorder, printer) take their inputs every kObserverPollMs instead of on callbacks.
+  // Observer kinds (recorder, printer): inputs taken every kObserverPollMs instead of on callbacks,
+  // middleware threads at kObserverNice, the master judged by a longer limit (see Run, HeartbeatLoop).
   static constexpr int kObserverPollMs = 2;
   static constexpr int kObserverNice = 19;
   static constexpr double kObserverMasterLimitFactor = 10;
-  bool poll_inputs_ = false;
+  bool observer_ = false;  // a kind registered as an observer
   std::atomic<bool> control_dirty_{true}, sweep_{true}, aborted_by_master_{false};
   std::size_t missing_input_ = 0;
   Instant missing_instant_ = 0;

@@ -1,6 +1,5 @@
 #include "avfed/recorder/recorder.hpp"
 
-#include <fnmatch.h>
 #include <xxhash.h>
 
 #include <algorithm>
@@ -17,13 +16,8 @@ namespace avfed::recorder {
 
 using fedkit::Context;
 using fedkit::Core;
+using fedkit::MatchesAny;
 using fedkit::StepInfo;
-
-bool MatchesAny(const std::vector<std::string>& patterns, const std::string& topic) {
-  for (const auto& p : patterns)
-    if (fnmatch(p.c_str(), topic.c_str(), 0) == 0) return true;
-  return false;
-}
 
 namespace {
 

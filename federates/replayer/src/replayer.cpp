@@ -1,7 +1,5 @@
 #include "avfed/replayer/replayer.hpp"
 
-#include <fnmatch.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -16,12 +14,6 @@ using fedkit::Core;
 using fedkit::StepInfo;
 
 namespace {
-
-bool Matches(const std::vector<std::string>& patterns, const std::string& topic) {
-  for (const auto& p : patterns)
-    if (fnmatch(p.c_str(), topic.c_str(), 0) == 0) return true;
-  return false;
-}
 
 std::string MetaOf(const mcap::Channel& c, const std::string& key) {
   auto it = c.metadata.find(key);
@@ -46,7 +38,7 @@ class Replayer : public Core {
       const mcap::MappedFile mapped(file);
       report = mcap::ScanFile(mapped.bytes());
       for (const auto& [id, ch] : report.channels) {
-        if (MetaOf(ch, "producer") != producer || !Matches(topics, ch.topic)) continue;
+        if (MetaOf(ch, "producer") != producer || !fedkit::MatchesAny(topics, ch.topic)) continue;
         const std::string type_name = MetaOf(ch, "type");
         const TypeOps* live = FindType(type_name);
         if (!live)

@@ -238,6 +238,9 @@ std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>&
 // recorder) are left out, so observing a run never changes its digest.
 std::uint64_t RunDigest(const std::vector<std::pair<std::string, std::uint64_t>>& federate_digests);
 std::string Hex(std::uint64_t v);
+// fnmatch(3) over a list of topic patterns (recorder include/exclude, replayer and printer topics):
+// true if any pattern matches `topic`.
+bool MatchesAny(const std::vector<std::string>& patterns, const std::string& topic);
 
 // A core with its ports, its digest and its step counter: what both executives drive.
 class FederateInstance {

@@ -14,7 +14,4 @@ inline constexpr const char* kRecorderVersion = "avfed-recorder 0.1";
 
 void Register(fedkit::Registry& registry);
 
-// fnmatch(3) over a list: true if any pattern matches `topic`.
-bool MatchesAny(const std::vector<std::string>& patterns, const std::string& topic);
-
 }  // namespace avfed::recorder

@@ -8,16 +8,12 @@
 #include <map>
 
 #include "avfed/mcap/dds_channel.hpp"
+#include "avfed/replayer/channel_type.hpp"
 #include "avfed/mcap/reader.hpp"
 
 namespace avfed::replayer {
 
 namespace {
-
-std::string MetaOf(const mcap::Channel& c, const std::string& key) {
-  auto it = c.metadata.find(key);
-  return it == c.metadata.end() ? std::string() : it->second;
-}
 
 std::string Seconds(std::uint64_t ns) {
   char buf[40];
@@ -62,14 +58,7 @@ PlayPlan LoadPlayPlan(const std::filesystem::path& path, const PlanOptions& opti
       for (std::size_t p = 0; p < options.topics.size(); ++p)
         if (fnmatch(options.topics[p].c_str(), ch.topic.c_str(), 0) == 0) selected = pattern_used[p] = true;
       if (!selected) continue;
-      const std::string type_name = MetaOf(ch, "type");
-      if (type_name.empty())
-        throw PlayError(file + ": channel '" + ch.topic + "' has no avfed 'type' metadata (not recorded by avfed?)");
-      const TypeOps* live = FindType(type_name);
-      if (!live)
-        throw PlayError(file + ": channel '" + ch.topic + "' has type '" + type_name +
-                        "', which this program was not built with");
-      mcap::RequireChannelType(ch, live->name, live->hash);
+      const TypeOps* live = &LiveTypeOf(ch);  // errors get the file name below
       // Two channels of one topic (several producers) share one writer when their types agree.
       auto same = std::find_if(plan.topics.begin(), plan.topics.end(), [&](const PlayTopic& t) { return t.topic == ch.topic; });
       if (same != plan.topics.end() && same->type != live)

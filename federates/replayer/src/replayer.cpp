@@ -6,6 +6,7 @@
 
 #include "avfed/mcap/dds_channel.hpp"
 #include "avfed/mcap/reader.hpp"
+#include "avfed/replayer/channel_type.hpp"
 
 namespace avfed::replayer {
 
@@ -14,11 +15,6 @@ using fedkit::Core;
 using fedkit::StepInfo;
 
 namespace {
-
-std::string MetaOf(const mcap::Channel& c, const std::string& key) {
-  auto it = c.metadata.find(key);
-  return it == c.metadata.end() ? std::string() : it->second;
-}
 
 class Replayer : public Core {
  public:
@@ -38,14 +34,8 @@ class Replayer : public Core {
       const mcap::MappedFile mapped(file);
       report = mcap::ScanFile(mapped.bytes());
       for (const auto& [id, ch] : report.channels) {
-        if (MetaOf(ch, "producer") != producer || !fedkit::MatchesAny(topics, ch.topic)) continue;
-        const std::string type_name = MetaOf(ch, "type");
-        const TypeOps* live = FindType(type_name);
-        if (!live)
-          throw std::runtime_error("channel '" + ch.topic + "' has type '" + type_name +
-                                   "', which this program was not built with");
-        mcap::RequireChannelType(ch, live->name, live->hash);
-        tracks_.push_back(std::make_unique<Track>(Track{ctx.OutRaw(ch.topic, *live), {}}));
+        if (ChannelMeta(ch, "producer") != producer || !fedkit::MatchesAny(topics, ch.topic)) continue;
+        tracks_.push_back(std::make_unique<Track>(Track{ctx.OutRaw(ch.topic, LiveTypeOf(ch)), {}}));
         by_channel[id] = tracks_.back().get();
       }
       // Same-instant inputs the original read: declared (and ignored) only so that the schedule
@@ -53,7 +43,7 @@ class Replayer : public Core {
       for (const std::string& topic : cfg.Strings("inputs", std::vector<std::string>{})) {
         const TypeOps* type = nullptr;
         for (const auto& [id, ch] : report.channels)
-          if (ch.topic == topic) type = FindType(MetaOf(ch, "type"));
+          if (ch.topic == topic) type = FindType(ChannelMeta(ch, "type"));
         if (!type)
           throw std::runtime_error("key 'inputs': topic '" + topic + "' is not recorded with a type this program was built with");
         layer_inputs_.push_back(ctx.InRaw(topic, *type));

@@ -208,8 +208,7 @@ Pilot::Pilot(Context& ctx)
   std::shared_ptr<m::pilot::StickDevice> device;
   if (cfg.source == m::pilot::PilotSource::kJoystick) {
     // A device is read on the wall clock: only a paced run keeps it repeatable to the instant.
-    const char* rt = std::getenv("AVFED_REALTIME");
-    if (!rt || std::atof(rt) <= 0)
+    if (ctx.scenario().realtime_factor <= 0)
       ctx.config().Fail("source", "a joystick needs a real-time run (avfed run --realtime 1); batch runs use the script");
     device = std::make_shared<m::pilot::EvdevJoystick>(cfg.joystick);
   }

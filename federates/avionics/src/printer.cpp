@@ -41,7 +41,7 @@ Printer::Printer(fedkit::Context& ctx) : scenario_(ctx.scenario()), name_(ctx.na
   const auto& c = ctx.config();
   const std::vector<std::string> wanted = c.Strings("topics", std::vector<std::string>{"*"});
   units_ = c.String("units", "si");
-  if (const char* env = std::getenv("AVFED_PRINT_UNITS")) units_ = env;  // avfed run --units
+  if (!ctx.scenario().print_units.empty()) units_ = ctx.scenario().print_units;  // avfed run --units
   if (units_ != "si" && units_ != "us") c.Fail("units", "must be \"si\" or \"us\" (feet, degrees)");
   for (const auto& t : ctx.Topics()) {
     if (!fedkit::MatchesAny(wanted, t.topic) || !t.type) continue;

@@ -100,6 +100,7 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
   std::vector<std::int64_t> periods;
   for (const auto& f : schedule.federates()) periods.push_back(f.period);
 
+  for (auto* inst : by_index) inst->Start();
   const auto start = std::chrono::steady_clock::now();
   clock::Instant t = 0;
   const clock::Instant end = schedule.end_instant();

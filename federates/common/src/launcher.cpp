@@ -233,11 +233,8 @@ std::string DeriveReplayScenario(const Registry& registry, const std::string& re
 int RunCommand(const Registry& registry, RunOptions o) {
   if (!o.record.empty()) o.scenario = DeriveRecordingScenario(o.scenario, o.record);
   Scenario sc = LoadScenario(o.scenario);
-  // Printout units reach printer federates (in this process and its children) by environment:
-  // they change what is printed, never what is computed.
-  if (!o.units.empty()) setenv("AVFED_PRINT_UNITS", o.units.c_str(), 1);
-  // A pilot's joystick is only allowed in a paced run (federates/avionics/src/loop.cpp).
-  if (o.realtime > 0) setenv("AVFED_REALTIME", std::to_string(o.realtime).c_str(), 1);
+  sc.print_units = o.units;
+  sc.realtime_factor = o.realtime;
   if (o.seed) sc.seed = *o.seed;
   if (o.domain) sc.domain = *o.domain;
   if (o.executive == "inprocess") {
@@ -297,6 +294,8 @@ int RunCommand(const Registry& registry, RunOptions o) {
                                      "--dds", vendor_of(k), "--domain", std::to_string(sc.domain),
                                      "--seed", std::to_string(sc.seed)};
     if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
+    if (o.realtime > 0) args.insert(args.end(), {"--realtime", std::to_string(o.realtime)});
+    if (!o.units.empty()) args.insert(args.end(), {"--units", o.units});
     if (o.max_start_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(o.max_start_delay_s * perturb.Uniform(draw++)));
     children.push_back({f.name, Spawn(args)});

@@ -57,6 +57,8 @@ class FederateRunner {
       : registry_(registry), opt_(opt), scenario_(LoadScenario(opt.scenario_file)) {
     if (opt_.seed) scenario_.seed = *opt_.seed;
     if (opt_.domain) scenario_.domain = *opt_.domain;
+    scenario_.realtime_factor = opt_.realtime_factor;
+    scenario_.print_units = opt_.print_units;
     step_in_callback_ = scenario_.callback_stepping;
     spec_ = scenario_.Find(opt_.name);
     if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
@@ -141,6 +143,7 @@ class FederateRunner {
     heartbeat_go_ = true;
     AwaitAccept();
     AwaitDataMatches();
+    instance_->Start();
     SendProgress(msg::ProgressKind::PROGRESS_DONE, -1, "ready");
     Loop();
     return 0;
@@ -657,6 +660,9 @@ int FederateMain(const Registry& registry, int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (overrides the scenario)");
   app.add_option("--seed", seed, "run seed (overrides the scenario)");
   app.add_option("--interface", o.interface_address, "this host's address for DDS traffic (default: loopback)");
+  app.add_option("--realtime", o.realtime_factor, "the run's real-time factor (0 = batch), as given to avfed run");
+  app.add_option("--units", o.print_units, "printout units of printer federates (si, us), as given to avfed run")
+      ->check(CLI::IsMember({"si", "us"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

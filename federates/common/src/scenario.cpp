@@ -272,4 +272,19 @@ Scenario LoadScenario(const std::string& file) {
   return ParseScenario(ss.str(), file);
 }
 
+Config LoadConfigFile(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file + ": cannot open the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  toml::table parsed;
+  try {
+    parsed = toml::parse(ss.str(), file);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
+  }
+  auto root = std::make_shared<const toml::table>(std::move(parsed));
+  return Config(file, "", root, root.get());
+}
+
 }  // namespace avfed::fedkit

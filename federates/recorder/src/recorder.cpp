@@ -74,46 +74,51 @@ class Recorder : public Core {
       std::fprintf(stderr, "avfed-recorder: warning: federate '%s': include/exclude filter matches none of the %zu topic(s) of the run; %s will hold no messages\n",
                    ctx.name().c_str(), ctx.Topics().size(), file.string().c_str());
 
-    writer_ = std::make_unique<mcap::Writer>(file, wo);
     file_ = file.string();
+    writer_options_ = wo;
+    // The schedule orders federates by layer, then name. Reading every topic puts the recorder in
+    // a layer below every publisher, so it comes after all of them and renumbers none: a filtered
+    // recorder must not read fewer topics, only write fewer.
+    for (const auto& t : ctx.Topics()) {
+      if (!t.type) continue;
+      const bool recorded = std::find(chosen.begin(), chosen.end(), &t) != chosen.end();
+      channels_.push_back(Channel{ctx.InRaw(t.topic, *t.type), 0, t, recorded});
+      if (recorded) ++recorded_channels_;
+    }
+  }
+
+  // The file is created here, not in the constructor: `avfed schedule` and the other read-only
+  // commands construct cores, and must never truncate a recording.
+  void Start() override {
+    writer_ = std::make_unique<mcap::Writer>(file_, writer_options_);
     mcap::StringMap start;
-    start["scenario_file"] = ctx.scenario().file;
-    const std::string scenario_text = ReadWhole(ctx.scenario().file);
+    start["scenario_file"] = ctx_.scenario().file;
+    const std::string scenario_text = ReadWhole(ctx_.scenario().file);
     start["scenario_file_hash"] = fedkit::Hex(XXH3_64bits(scenario_text.data(), scenario_text.size()));
     start["scenario_text"] = scenario_text;  // `avfed replay FILE` rebuilds the run from it
-    start["scenario_hash"] = fedkit::Hex(ctx.scenario().hash);
-    start["scenario_name"] = ctx.scenario().name;
-    start["seed"] = std::to_string(ctx.seed());
-    start["duration_s"] = ctx.scenario().duration.ToString();
-    start["recorder"] = ctx.name();
-    start["recorder_rate"] = ctx.rate().ToString();
+    start["scenario_hash"] = fedkit::Hex(ctx_.scenario().hash);
+    start["scenario_name"] = ctx_.scenario().name;
+    start["seed"] = std::to_string(ctx_.seed());
+    start["duration_s"] = ctx_.scenario().duration.ToString();
+    start["recorder"] = ctx_.name();
+    start["recorder_rate"] = ctx_.rate().ToString();
     start["recorder_version"] = kRecorderVersion;
-    for (const auto* t : chosen) {
-      start["vendor." + t->producer] = t->vendor;
-      if (const auto* p = ctx.scenario().Find(t->producer)) start["rate." + t->producer] = p->rate.ToString();
-    }
     std::map<std::string, std::uint16_t> schema_of;
-    // The schedule orders federates by layer, then name. Reading every topic puts the recorder in
-    // a layer below every publisher, so it comes after all of them and renumbers none (the
-    // executive stamps each header with the producer's index): a filtered recorder must not
-    // read fewer topics, only write fewer.
-    for (const auto& t : ctx.Topics()) {
-      if (!t.type || std::find(chosen.begin(), chosen.end(), &t) != chosen.end()) continue;
-      channels_.push_back(Channel{ctx.InRaw(t.topic, *t.type), 0, t.producer, false});
-    }
-    for (const auto* t : chosen) {
-      auto [it, fresh] = schema_of.emplace(t->type->name, 0);
-      if (fresh) it->second = writer_->AddSchema(t->type->name, "omgidl", t->type->idl);
+    for (auto& c : channels_) {
+      if (!c.recorded) continue;
+      const fedkit::PublishedTopic& t = c.topic;
+      start["vendor." + t.producer] = t.vendor;
+      if (const auto* p = ctx_.scenario().Find(t.producer)) start["rate." + t.producer] = p->rate.ToString();
+      auto [it, fresh] = schema_of.emplace(t.type->name, 0);
+      if (fresh) it->second = writer_->AddSchema(t.type->name, "omgidl", t.type->idl);
       mcap::DdsChannelInfo info;
-      info.topic = t->topic;
-      info.type_name = t->type->name;
-      info.type_hash = t->type->hash;
+      info.topic = t.topic;
+      info.type_name = t.type->name;
+      info.type_hash = t.type->hash;
       info.qos = "reliable,keep_all,volatile";
-      info.producer = t->producer;
-      info.extra["vendor"] = t->vendor;
-      Channel c{ctx.InRaw(t->topic, *t->type), writer_->AddDdsChannel(it->second, info), t->producer, true};
-      channels_.push_back(std::move(c));
-      ++recorded_channels_;
+      info.producer = t.producer;
+      info.extra["vendor"] = t.vendor;
+      c.channel = writer_->AddDdsChannel(it->second, info);
     }
     writer_->WriteMetadata("avfed.run", start);
   }
@@ -135,6 +140,7 @@ class Recorder : public Core {
   }
 
   void Finish() override {
+    if (!writer_) return;
     mcap::StringMap end;
     end["run_digest"] = ctx_.run_digest();
     std::uint64_t total = 0;
@@ -155,13 +161,14 @@ class Recorder : public Core {
   struct Channel {
     fedkit::RawInput in;
     std::uint16_t channel;
-    std::string producer;
+    fedkit::PublishedTopic topic;
     bool recorded;  // false: read only to keep the recorder last in the schedule (see above)
     std::optional<clock::Instant> last_instant{};
     std::uint64_t count = 0;
   };
   Context ctx_;  // a copy: the one passed to the constructor is a temporary of the executive
-  std::unique_ptr<mcap::Writer> writer_;
+  std::unique_ptr<mcap::Writer> writer_;  // created by Start
+  mcap::WriterOptions writer_options_;
   std::string file_;
   std::vector<Channel> channels_;
   std::size_t recorded_channels_ = 0;

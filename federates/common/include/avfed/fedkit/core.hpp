@@ -184,11 +184,19 @@ class Context {
   const std::string* run_digest_;
 };
 
+// The lifecycle of a core, in the process that steps it:
+//   constructor  declare ports, read and check config: nothing else (no file, device or socket is
+//                opened: `avfed schedule` and other read-only commands construct cores too);
+//   Start()      once, before the first Step: open files, devices, sockets;
+//   Step()       once per instant of the federate's rate;
+//   Finish()     once after the last instant: close what Start opened, print summaries.
+// A core whose run fails before its end is destroyed without Finish: its destructor must leave
+// what Start opened usable (a recorder's file readable to its last complete chunk).
 class Core {
  public:
   virtual ~Core() = default;
+  virtual void Start() {}
   virtual void Step(const StepInfo& step) = 0;
-  // Called once after the last instant (print summaries, check invariants).
   virtual void Finish() {}
 };
 
@@ -259,6 +267,7 @@ class FederateInstance {
   // declaration order, and hands each to `publish`. Throws if an output was not written or a
   // published value is not finite... (NaN checks are the models' business; see docs).
   void Step(Instant t, const clock::TickBase& ticks, std::int64_t period, const Publish& publish);
+  void Start() { core_->Start(); }
   void Finish() { core_->Finish(); }
   std::uint64_t digest() const { return digest_; }
   std::uint64_t samples() const { return samples_; }

@@ -15,6 +15,8 @@ struct FederateOptions {
   std::optional<int> domain;
   std::optional<std::uint64_t> seed;
   std::string interface_address;  // overrides [network] interface (differs per host)
+  double realtime_factor = 0;     // Scenario::realtime_factor (avfed run --realtime)
+  std::string print_units;        // Scenario::print_units (avfed run --units)
 };
 
 // Joins the run, steps the core under the master's grants, and returns the process exit code.

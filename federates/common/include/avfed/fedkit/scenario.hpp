@@ -88,11 +88,20 @@ struct Scenario {
   std::vector<FederateSpec> federates;
   std::uint64_t hash = 0;            // of the file's bytes: every process must load the same file
   std::shared_ptr<const toml::table> root;
+  // Run-time settings given on the command line (`avfed run --realtime F --units us`), handed to
+  // every federate process by its own command line. They never change what is computed: the
+  // real-time factor paces the master and lets devices (a joystick) be read; the units change
+  // what printer federates print.
+  double realtime_factor = 0;        // 0: batch
+  std::string print_units;           // "" (each printer's own `units`), "si" or "us"
 
   const FederateSpec* Find(const std::string& name) const;
 };
 
 Scenario LoadScenario(const std::string& file);
+// A TOML data file (a model's parameters, a table) read as one key-checked Config: the same reader
+// and the same file:line:col errors as the scenario. The returned view owns the parsed document.
+Config LoadConfigFile(const std::string& file);
 Scenario ParseScenario(const std::string& text, const std::string& file_name);
 
 }  // namespace avfed::fedkit

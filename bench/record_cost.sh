@@ -13,7 +13,9 @@ BUILD=${1:-build}
 REPS=${2:-5}
 DDS=${3:-cyclone}
 BIN=$BUILD/bin
-[[ -x $BIN/avfed && -x $BIN/avfed-recorder ]] || { echo "build first: cmake --build $BUILD" >&2; exit 1; }
+# The test federates (alltoall, relay, oscillator, ...) are a test-only plugin.
+export AVFED_PLUGIN_PATH=$BUILD/lib/avfed/test-plugins
+[[ -x $BIN/avfed && -f $BUILD/lib/avfed/plugins/libavfed_recorder.so ]] || { echo "build first: cmake --build $BUILD" >&2; exit 1; }
 DOMAIN=78
 OUT=$(mktemp -d /tmp/avfed-record-cost.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT

@@ -9,6 +9,8 @@ cd "$(dirname "$0")/.."
 BUILD=${1:-build}
 REPS=${2:-3}
 BIN=$BUILD/bin
+# The test federates (alltoall, relay, oscillator, ...) are a test-only plugin.
+export AVFED_PLUGIN_PATH=$BUILD/lib/avfed/test-plugins
 [[ -x $BIN/avfed && -x $BIN/avfed-pingpong ]] || { echo "build first: cmake --build $BUILD" >&2; exit 1; }
 DOMAIN=77
 export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'

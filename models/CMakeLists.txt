@@ -1,6 +1,7 @@
 # Pure models: C++ and Eigen only. They must never link a DDS library or the federation kit.
 add_library(avfed_models_common STATIC common/src/random.cpp)
-target_include_directories(avfed_models_common PUBLIC common/include)
+target_include_directories(avfed_models_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(avfed_models_common PUBLIC Eigen3::Eigen)
 
 # Sensors, navaids and navigation computer (issue 4). Pure models: Eigen, toml++, no DDS.

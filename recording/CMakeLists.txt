@@ -14,8 +14,6 @@ add_library(avfed_mcap STATIC
 target_include_directories(avfed_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(avfed_mcap PUBLIC avfed_codec PRIVATE PkgConfig::ZSTD)
 
-add_executable(avfed-mcap src/avfed_mcap_main.cpp)
-target_link_libraries(avfed-mcap PRIVATE avfed_mcap CLI11::CLI11)
 
 # libFuzzer harness (clang only): cmake -DCMAKE_CXX_COMPILER=clang++ -DAVFED_MCAP_FUZZ=ON
 option(AVFED_MCAP_FUZZ "Build the libFuzzer harness for the MCAP reader" OFF)

@@ -1,9 +1,12 @@
-# Test-only federates (known answers) that prove the federation core.
-add_library(avfed_testfeds STATIC federates/src/testfeds.cpp)
-target_include_directories(avfed_testfeds PUBLIC federates/include)
-target_link_libraries(avfed_testfeds PUBLIC avfed_fedkit avfed_types_test avfed_types_test_cyclone)
-add_executable(avfed-test-federate federates/src/main.cpp)
-target_link_libraries(avfed-test-federate PRIVATE avfed_testfeds)
+# Test-only federates (known answers) that prove the federation core: a plugin that only tests
+# load (AVFED_PLUGIN_PATH), never installed; unit tests link the same objects directly.
+add_library(avfed_testfeds_objects OBJECT federates/src/testfeds.cpp)
+target_include_directories(avfed_testfeds_objects PUBLIC federates/include)
+target_link_libraries(avfed_testfeds_objects PUBLIC avfed_fedkit avfed_types_test avfed_types_test_cyclone)
+avfed_add_federate(NAME avfed_testfeds SOURCES $<TARGET_OBJECTS:avfed_testfeds_objects>
+  LIBS avfed_types_test_cyclone OUTPUT_DIRECTORY ${AVFED_TEST_PLUGIN_DIR})
+# Everything a federation test runs: the CLI, the tree's plugins and the test plugin.
+add_custom_target(avfed_test_programs DEPENDS avfed avfed_avionics avfed_recorder avfed_replayer avfed_testfeds)
 
 avfed_add_test(NAME clock_test SOURCES unit/clock/rational_test.cpp unit/clock/schedule_test.cpp
   LIBS avfed_clock LABELS core)
@@ -18,19 +21,19 @@ target_include_directories(avfed_test_support PUBLIC support)
 target_compile_definitions(avfed_test_support PRIVATE AVFED_SOURCE_DIR_DEFAULT="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME federation_digest_test SOURCES federation/digest_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
-add_dependencies(federation_digest_test avfed avfed-test-federate)
+add_dependencies(federation_digest_test avfed_test_programs)
 avfed_add_test(NAME federation_bad_input_test SOURCES federation/bad_input_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
-add_dependencies(federation_bad_input_test avfed avfed-test-federate)
+add_dependencies(federation_bad_input_test avfed_test_programs)
 avfed_add_test(NAME federation_fault_test SOURCES federation/fault_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
-add_dependencies(federation_fault_test avfed avfed-test-federate)
+add_dependencies(federation_fault_test avfed_test_programs)
 pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)
 add_executable(nfq_delay tools/nfq_delay.cpp)
 target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ)
 avfed_add_test(NAME federation_netns_test SOURCES federation/netns_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 900)
-add_dependencies(federation_netns_test avfed avfed-test-federate nfq_delay)
+add_dependencies(federation_netns_test avfed_test_programs nfq_delay)
 # Sensors, navaids and navigation computer (issue 4).
 avfed_add_test(NAME sensors_wire_test SOURCES unit/sensors/wire_sensors_test.cpp
   LIBS avfed_types_sensors avfed_types_sensors_cyclone avfed_types_sensors_fastdds LABELS sensors)
@@ -52,12 +55,14 @@ avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_
 avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp
   LIBS avfed_models_sensor_msgs LABELS sensors)
 avfed_add_test(NAME fedkit_test SOURCES unit/fedkit/scenario_test.cpp unit/fedkit/executive_test.cpp
-  LIBS avfed_testfeds LABELS core)
+  LIBS avfed_testfeds_objects LABELS core)
+add_dependencies(fedkit_test avfed_avionics)
 target_compile_definitions(fedkit_test PRIVATE AVFED_SOURCE="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
           unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp
   LIBS avfed_mcap avfed_types_core avfed_models_common LABELS record)
+add_dependencies(mcap_recording_test avfed)
 
 # Node check: the official TypeScript MCAP reader (@mcap/core) and @foxglove/omgidl-serialization
 # open a file written by avfed_mcap. Skipped (exit 77) when tests/node/node_modules is missing:
@@ -92,7 +97,7 @@ avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp
 # The avionics federates (issues 3 and 4) under the federation core.
 avfed_add_test(NAME federation_avionics_test SOURCES federation/avionics_test.cpp LIBS avfed_test_support
   LABELS "federation;helicopter;sensors" TIMEOUT 900)
-add_dependencies(federation_avionics_test avfed avfed-avionics)
+add_dependencies(federation_avionics_test avfed_test_programs)
 # Estimator, guidance, control computer, pilot and cockpit instruments (issue 5).
 avfed_add_test(NAME loop_wire_test SOURCES unit/loop/wire_loop_test.cpp
   LIBS avfed_types_loop avfed_types_loop_cyclone avfed_types_loop_fastdds LABELS loop)
@@ -109,18 +114,19 @@ avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
 # Record and replay federates (issue 6): real processes over both vendors.
 avfed_add_test(NAME record_federation_test SOURCES federation/record_test.cpp LIBS avfed_test_support avfed_mcap
   LABELS record TIMEOUT 300)
-add_dependencies(record_federation_test avfed avfed-test-federate avfed-recorder avfed-replayer)
+add_dependencies(record_federation_test avfed_test_programs)
 # `avfed play` / `avfed echo` (issue 6, item 2): the player logic without DDS, then real processes.
 avfed_add_test(NAME playback_test SOURCES unit/replayer/playback_test.cpp
-  LIBS avfed_playback avfed_mcap avfed_types_test LABELS record)
+  LIBS avfed_playback avfed_mcap avfed_types_test avfed_types_test_cyclone LABELS record)
 avfed_add_test(NAME play_federation_test SOURCES federation/play_test.cpp LIBS avfed_test_support avfed_mcap
   LABELS record TIMEOUT 120)
-add_dependencies(play_federation_test avfed)
+add_dependencies(play_federation_test avfed_test_programs)
 # The same Node check on a file the recorder federate wrote (multirate, in-process, --record).
 set(AVFED_RECORDED_NODE_DIR ${CMAKE_BINARY_DIR}/recorded_node_fixture)
 add_test(NAME record_node_fixture
   COMMAND sh -c "$<TARGET_FILE:avfed> run ${AVFED_SOURCE_DIR}/tests/data/multirate.toml --executive inprocess --record ${AVFED_RECORDED_NODE_DIR}/src/multirate.mcap && $<TARGET_FILE:mcap_node_fixture> ${AVFED_RECORDED_NODE_DIR} --from ${AVFED_RECORDED_NODE_DIR}/src/multirate.mcap")
-set_tests_properties(record_node_fixture PROPERTIES LABELS record FIXTURES_SETUP recorded_node_files TIMEOUT 60)
+set_tests_properties(record_node_fixture PROPERTIES LABELS record FIXTURES_SETUP recorded_node_files TIMEOUT 60
+  ENVIRONMENT AVFED_PLUGIN_PATH=${AVFED_TEST_PLUGIN_DIR})
 if(NODE_EXECUTABLE)
   add_test(NAME record_node_check
     COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/node/mcap_check.mjs ${AVFED_RECORDED_NODE_DIR})
@@ -135,4 +141,10 @@ avfed_add_test(NAME federation_loop_test SOURCES federation/loop_test.cpp
   LIBS avfed_test_support avfed_mcap avfed_types_loop avfed_types_sensors avfed_types_helicopter ${GeographicLib_LIBRARIES}
   LABELS "federation;loop" TIMEOUT 900)
 target_include_directories(federation_loop_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
-add_dependencies(federation_loop_test avfed avfed-avionics)
+add_dependencies(federation_loop_test avfed_test_programs)
+# The SDK: install to a temporary prefix, build examples/energy_monitor against it with
+# find_package(avfed), run it with the installed federates (in-process and federated, recorded).
+add_test(NAME sdk_install_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${AVFED_SOURCE_DIR}
+          $<TARGET_FILE:mcap_node_fixture> ${NODE_EXECUTABLE})
+set_tests_properties(sdk_install_test PROPERTIES LABELS "sdk;federation" TIMEOUT 600)

@@ -1,6 +1,7 @@
-# Recorder federate (issue 6): observer core writing the run's topics to MCAP.
-add_library(avfed_recorder STATIC src/recorder.cpp)
-target_include_directories(avfed_recorder PUBLIC include)
-target_link_libraries(avfed_recorder PUBLIC avfed_fedkit PRIVATE avfed_mcap PkgConfig::XXHASH)
-add_executable(avfed-recorder src/main.cpp)
-target_link_libraries(avfed-recorder PRIVATE avfed_recorder)
+# The recorder: an observer core writing the run's topics to MCAP (plugin), and the derivation of a
+# recording scenario for `avfed run --record` (library of the CLI).
+avfed_plugin(NAME avfed_recorder SOURCES src/recorder.cpp LIBS avfed_mcap PkgConfig::XXHASH)
+target_include_directories(avfed_recorder PRIVATE include)
+add_library(avfed_recording_scenario STATIC src/recording_scenario.cpp)
+target_include_directories(avfed_recording_scenario PUBLIC include)
+target_link_libraries(avfed_recording_scenario PUBLIC avfed_fedkit)

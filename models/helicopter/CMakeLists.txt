@@ -8,3 +8,10 @@ target_link_libraries(avfed_models_helicopter PUBLIC avfed_models_common Eigen3:
 add_library(avfed_models_helicopter_msg STATIC msg/src/messages.cpp)
 target_include_directories(avfed_models_helicopter_msg PUBLIC msg/include)
 target_link_libraries(avfed_models_helicopter_msg PUBLIC avfed_models_helicopter avfed_models_winds avfed_types_helicopter)
+
+# The CH-47B parameter file and the STABDER table are data of the installation (share/avfed), laid
+# out the same way in the build tree, where the programs find them relative to the federation kit.
+foreach(f ch47b.toml stabder_table.toml)
+  configure_file(data/${f} ${AVFED_DATA_BUILD_DIR}/helicopter/${f} COPYONLY)
+endforeach()
+install(FILES data/ch47b.toml data/stabder_table.toml DESTINATION ${CMAKE_INSTALL_DATADIR}/avfed/helicopter)

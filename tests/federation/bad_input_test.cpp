@@ -35,7 +35,7 @@ TEST(BadInput, DuplicateFederateIsRejected) {
   const auto s = Short("duplicate.toml");
   const std::string run_id = NextRunId();
   const std::string domain = std::to_string(NextDomain());
-  BackgroundProcess extra({Bin("avfed-test-federate"), "--scenario", s, "--name", "damper", "--run-id", run_id, "--domain", domain});
+  BackgroundProcess extra({Bin("avfed"), "federate", "--scenario", s, "--name", "damper", "--run-id", run_id, "--domain", domain});
   usleep(300000);
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", domain}, 60);
   ExpectFailure(r, {"joined twice", "'damper'"}, 20);
@@ -45,10 +45,10 @@ TEST(BadInput, DuplicateFederateIsRejected) {
 
 TEST(BadInput, UnknownFederateIsRejected) {
   const auto s = Short("unknown.toml");
-  const auto intruder = Short("intruder.toml", {{"\\[federates\\.stats\\]", "[federates.intruder]\nkind = \"stats\"\nprogram = \"avfed-test-federate\"\nrate = 1\nconfig = { output = \"x\" }\n\n[federates.stats]"}});
+  const auto intruder = Short("intruder.toml", {{"\\[federates\\.stats\\]", "[federates.intruder]\nkind = \"stats\"\nrate = 1\nconfig = { output = \"x\" }\n\n[federates.stats]"}});
   const std::string run_id = NextRunId();
   const std::string domain = std::to_string(NextDomain());
-  BackgroundProcess extra({Bin("avfed-test-federate"), "--scenario", intruder, "--name", "intruder", "--run-id", run_id, "--domain", domain});
+  BackgroundProcess extra({Bin("avfed"), "federate", "--scenario", intruder, "--name", "intruder", "--run-id", run_id, "--domain", domain});
   usleep(300000);
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", domain}, 60);
   ExpectFailure(r, {"unknown federate 'intruder'"}, 20);
@@ -70,13 +70,11 @@ TEST(BadInput, TypeHashMismatchNamesTopicTypeAndBothHashes) {
 TEST(BadInput, SameInstantCycleIsRejectedBeforeTheRun) {
   const auto s = Short("cycle.toml", {{"\\[federates\\.stats\\]", R"([federates.loop_a]
 kind = "stats"
-program = "avfed-test-federate"
 rate = 2
 config = { input = "loop_b_out", output = "loop_a_out" }
 
 [federates.loop_b]
 kind = "stats"
-program = "avfed-test-federate"
 rate = 2
 config = { input = "loop_a_out", output = "loop_b_out" }
 

@@ -101,7 +101,7 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
       "slow_sink.toml",
       {{"lookahead = 0\\.25", "lookahead = 0.025"},
        {"\\[federates\\.spare_noise\\]",
-        "[federates.slow_sink]\nkind = \"stats\"\nprogram = \"avfed-test-federate\"\nrate = 10\n"
+        "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
         "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
   const auto reference = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(reference.exit_code, 0) << reference.output;

@@ -110,7 +110,7 @@ class PlayTest : public ::testing::Test {
     const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess", "--record", file_,
                           "--run-id", NextRunId()});
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const auto e = Avfed({"export", file_, "--csv", TempDir() + "/csv"});
+    const auto e = Avfed({"mcap", "export", file_, "--csv", TempDir() + "/csv"});
     ASSERT_EQ(e.exit_code, 0) << e.output;
   }
 

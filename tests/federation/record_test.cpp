@@ -99,10 +99,10 @@ const std::string& Recording() {
 // (damper and mixer consume the replayed topics, damper -> oscillator is the feedback edge).
 std::string ReplayScenario(const std::string& name, const std::string& file) {
   return MultirateWith(
-      name, {{R"(kind = "oscillator"\nprogram = "avfed-test-federate"\nrate = 40\nconfig = \{[^}]*\})",
-              "kind = \"replay\"\nprogram = \"avfed-replayer\"\nrate = 40\nconfig = { file = \"" + file + "\" }"},
-             {R"(kind = "noise"\nprogram = "avfed-test-federate"\nrate = 8\nconfig = \{[^}]*\})",
-              "kind = \"replay\"\nprogram = \"avfed-replayer\"\nrate = 8\nconfig = { file = \"" + file + "\" }"}});
+      name, {{R"(kind = "oscillator"\nrate = 40\nconfig = \{[^}]*\})",
+              "kind = \"replay\"\nrate = 40\nconfig = { file = \"" + file + "\" }"},
+             {R"(kind = "noise"\nrate = 8\nconfig = \{[^}]*\})",
+              "kind = \"replay\"\nrate = 8\nconfig = { file = \"" + file + "\" }"}});
 }
 
 }  // namespace
@@ -244,7 +244,7 @@ TEST(BadInput, AFilterMatchingNothingIsAWarningAndALowRateIsAnError) {
 
 TEST(Tools, ExportAndReport) {
   const std::string dir = TempPath("csv");
-  const auto e = Avfed({"export", Recording(), "--csv", dir});
+  const auto e = Avfed({"mcap", "export", Recording(), "--csv", dir});
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const std::string osc = ReadFile(dir + "/oscillator.csv");
   std::uint64_t recorded = 0;
@@ -254,7 +254,7 @@ TEST(Tools, ExportAndReport) {
   EXPECT_EQ(recorded, 201u);  // 40 Hz over [0, 5] s
   EXPECT_EQ(osc.substr(0, osc.find('\n')).find("log_time_ns,publish_time_ns,sequence"), 0u);
   const std::string html = TempPath("report.html");
-  const auto r = Avfed({"report", Recording(), "-o", html});
+  const auto r = Avfed({"mcap", "report", Recording(), "-o", html});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string page = ReadFile(html);
   EXPECT_NE(page.find("<svg"), std::string::npos);
@@ -308,7 +308,7 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
               static_cast<std::uintmax_t>(std::filesystem::file_size(f)), static_cast<unsigned long long>(report.message_count),
               static_cast<unsigned long long>(report.chunk_count), static_cast<double>(report.message_end_time) * 1e-9);
   // Every message that is there is whole: the export reads it all and says it was cut short.
-  const auto e = Avfed({"export", f, "--csv", TempPath("killed-csv")});
+  const auto e = Avfed({"mcap", "export", f, "--csv", TempPath("killed-csv")});
   EXPECT_EQ(e.exit_code, 3) << e.output;
 }
 
@@ -356,8 +356,10 @@ TEST(Replay, ReplayCommandRebuildsTheRecordedScenario) {
   ASSERT_EQ(a.exit_code, 0) << a.output;
   EXPECT_EQ(RunDigestOf(a.output), Golden()) << a.output;
   const std::string derived = ReadFile(Recording() + ".replay.toml");
-  EXPECT_NE(derived.find("avfed-replayer"), std::string::npos) << derived;
-  EXPECT_EQ(derived.find("kind = \"recorder\""), std::string::npos) << derived;
+  // Two replayers (written by toml++: either quote style), and the recorder left out.
+  const std::regex replay_kind(R"(kind = ['"]replay['"])"), recorder_kind(R"(kind = ['"]recorder['"])");
+  EXPECT_EQ(std::distance(std::sregex_iterator(derived.begin(), derived.end(), replay_kind), std::sregex_iterator()), 2) << derived;
+  EXPECT_FALSE(std::regex_search(derived, recorder_kind)) << derived;
   const std::string run_id = NextRunId();
   const auto b = Avfed({"replay", Recording(), "--federates", "noise", "--dds", "fastdds", "--run-id", run_id, "--domain",
                         std::to_string(NextDomain())});

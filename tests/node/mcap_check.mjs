@@ -1,7 +1,7 @@
 // Opens avfed's MCAP files with the official TypeScript reader (@mcap/core), checks counts,
 // metadata and payload bytes, checks that a crash-cut copy yields its complete chunks through
 // McapStreamReader, and decodes every payload with @foxglove/omgidl-serialization from the
-// file's own omgidl schema, comparing each value with what `avfed-mcap export --csv` printed.
+// file's own omgidl schema, comparing each value with what `avfed mcap export --csv` printed.
 //
 // usage: node mcap_check.mjs FIXTURE_DIR      (written by mcap_node_fixture)
 // exit 0 pass, 1 fail, 77 skipped (node_modules not installed: run `npm ci` in tests/node)
@@ -174,7 +174,7 @@ for await (const msg of recovered.readMessages({ validateCrcs: true })) {
 }
 check(recoveredCount === expected.cutMessageCount, `recovered file yields ${recoveredCount}`);
 
-// ---- 3. omgidl-serialization values == avfed-mcap CSV export ----
+// ---- 3. omgidl-serialization values == avfed mcap export CSV ----
 function parseCsv(text) {
   const rows = [];
   let row = [];

@@ -1,8 +1,8 @@
 // Writes the files tests/node/mcap_check.mjs opens with the official TypeScript reader:
 //   OUT/run.mcap       a complete recording (generated avfed types + a hand-encoded float/bool type)
 //   OUT/run_cut.mcap   the same file cut inside its last chunks, as after a crash
-//   OUT/run_recovered.mcap   avfed-mcap recover of run_cut.mcap
-//   OUT/csv/*.csv      avfed-mcap's CSV export of run.mcap
+//   OUT/run_recovered.mcap   avfed mcap recover of run_cut.mcap
+//   OUT/csv/*.csv      avfed mcap export of run.mcap
 //   OUT/expected.json  every message (topic, sequence, times, payload hex) and the counts
 #include <fstream>
 #include <iostream>

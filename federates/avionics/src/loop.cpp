@@ -1,5 +1,6 @@
 // Estimator, guidance, control computer, pilot, ATC and cockpit federates (issue 5).
 #include "avfed/avionics/loop.hpp"
+#include "avfed/fedkit/plugins.hpp"
 
 #include <cstdlib>
 
@@ -182,7 +183,7 @@ Control::Control(Context& ctx)
       pilot_(ctx.In<msg::PilotStick>("pilot_sticks")),
       out_(ctx.Out<msg::StickCommand>(ctx.config().String("topic", "control_sticks"))) {
   toml::table t = ModelTable(ctx, {"topic"});
-  if (!t.contains("table")) t.insert("table", std::string(AVFED_HELICOPTER_DATA) + "/stabder_table.toml");
+  if (!t.contains("table")) t.insert("table", fedkit::DataFile("helicopter/stabder_table.toml"));
   auto cfg = m::control::LoadControlConfig(t, PathOf(ctx));
   cfg.rate_hz = ctx.rate().ToDouble();
   model_.emplace(cfg);
@@ -245,5 +246,12 @@ void Cockpit::Step(const StepInfo& s) {
   in.specific_force_body_mps2 = {h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]};
   out_.Write(m::msgs::ToMsg(model_->Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
+
+AVFED_REGISTER_FEDERATE(Estimator, "estimator");
+AVFED_REGISTER_FEDERATE(Guidance, "guidance");
+AVFED_REGISTER_FEDERATE(Control, "control");
+AVFED_REGISTER_FEDERATE(Pilot, "pilot");
+AVFED_REGISTER_FEDERATE(Atc, "atc");
+AVFED_REGISTER_FEDERATE(Cockpit, "cockpit");
 
 }  // namespace avfed::avionics

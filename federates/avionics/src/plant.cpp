@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include "avfed/avionics/plant.hpp"
+#include "avfed/fedkit/plugins.hpp"
 #include "avfed/models/helicopter/messages.hpp"
 #include "avfed/models/helicopter/params.hpp"
 
@@ -65,8 +66,9 @@ heli::InitialConditions ReadInitial(const Context& ctx) {
 
 heli::HelicopterModel LoadModel(const Context& ctx) {
   const auto& c = ctx.config();
-  const std::string params = c.Path("parameters", std::string(AVFED_HELICOPTER_DATA) + "/ch47b.toml");
-  const std::string table = c.Path("table", std::string(AVFED_HELICOPTER_DATA) + "/stabder_table.toml");
+  // Defaults: the installation's data files (share/avfed/helicopter).
+  const std::string params = c.Has("parameters") ? c.Path("parameters") : fedkit::DataFile("helicopter/ch47b.toml");
+  const std::string table = c.Has("table") ? c.Path("table") : fedkit::DataFile("helicopter/stabder_table.toml");
   auto cfg = heli::HelicopterConfig::FromParameters(heli::ParameterFile::Load(params));
   cfg.rate_hz = ctx.rate().ToDouble();
   cfg.coupled = c.Bool("coupled", false);
@@ -167,5 +169,8 @@ void Winds::Step(const StepInfo& s) {
   heli::ToMessage(w, model_id_, m);
   out_.Write(m);
 }
+
+AVFED_REGISTER_FEDERATE(Helicopter, "helicopter");
+AVFED_REGISTER_FEDERATE(Winds, "winds");
 
 }  // namespace avfed::avionics

@@ -112,4 +112,6 @@ void Printer::Step(const fedkit::StepInfo& s) {
   std::fflush(stdout);
 }
 
+AVFED_REGISTER_OBSERVER(Printer, "printer");
+
 }  // namespace avfed::avionics

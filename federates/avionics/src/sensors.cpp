@@ -200,4 +200,14 @@ void Navigator::Step(const StepInfo& s) {
   out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
 
+AVFED_REGISTER_FEDERATE(Imu, "imu");
+AVFED_REGISTER_FEDERATE(AirData, "air_data");
+AVFED_REGISTER_FEDERATE(Groundspeed, "groundspeed");
+AVFED_REGISTER_FEDERATE(HeadingReference, "heading_reference");
+AVFED_REGISTER_FEDERATE(AbsoluteAltitude, "absolute_altitude");
+AVFED_REGISTER_FEDERATE(Dme, "dme");
+AVFED_REGISTER_FEDERATE(Mls, "mls");
+AVFED_REGISTER_FEDERATE(RangeDifference, "range_difference");
+AVFED_REGISTER_FEDERATE(Navigator, "navigator");
+
 }  // namespace avfed::avionics

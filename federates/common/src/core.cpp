@@ -21,6 +21,24 @@ OutputSlot& PortSet::AddOutput(std::string topic, const TypeOps& type) {
   return *outputs_.back();
 }
 
+Registry& Registry::Global() {
+  static Registry r;  // constructed on first use: registrars run during static initialisation
+  return r;
+}
+
+void Registry::Add(const std::string& kind, CoreFactory factory, bool observer) {
+  if (factories_.count(kind)) duplicates_.insert(kind);
+  factories_[kind] = std::move(factory);
+  if (observer) observers_.insert(kind);
+}
+
+const CoreFactory* Registry::Find(const std::string& kind) const {
+  if (duplicates_.count(kind))
+    throw ScenarioError("federate kind '" + kind + "' is registered twice (two loaded plugins define it)");
+  auto it = factories_.find(kind);
+  return it == factories_.end() ? nullptr : &it->second;
+}
+
 std::vector<std::string> Registry::Kinds() const {
   std::vector<std::string> k;
   for (const auto& [n, f] : factories_) k.push_back(n);

@@ -67,15 +67,12 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::fflush(stdout);
 }
 
-RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
-  RunSummary summary;
+std::vector<std::unique_ptr<FederateInstance>> ConstructFederates(const Scenario& scenario, const Registry& registry) {
   std::vector<std::unique_ptr<FederateInstance>> instances;
-  std::vector<clock::FederateDecl> decls;
   std::vector<PublishedTopic> topics;
   for (const auto& spec : scenario.federates) {
     if (spec.rate.IsZero() || registry.IsObserver(spec.kind)) continue;
     instances.push_back(std::make_unique<FederateInstance>(scenario, spec, registry));
-    decls.push_back(instances.back()->Declaration());
     for (const auto& o : instances.back()->ports().outputs())
       topics.push_back({o->topic, o->type, o->type->name, o->type->hash, spec.name, "inprocess"});
   }
@@ -83,8 +80,15 @@ RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
   for (const auto& spec : scenario.federates) {
     if (spec.rate.IsZero() || !registry.IsObserver(spec.kind)) continue;
     instances.push_back(std::make_unique<FederateInstance>(scenario, spec, registry, topics));
-    decls.push_back(instances.back()->Declaration());
   }
+  return instances;
+}
+
+RunSummary RunInProcess(const Scenario& scenario, const Registry& registry) {
+  RunSummary summary;
+  std::vector<std::unique_ptr<FederateInstance>> instances = ConstructFederates(scenario, registry);
+  std::vector<clock::FederateDecl> decls;
+  for (const auto& inst : instances) decls.push_back(inst->Declaration());
   const auto schedule = clock::Schedule::Derive(decls, scenario.duration);
   summary.schedule = schedule.Describe();
   std::vector<FederateInstance*> by_index(schedule.federates().size());

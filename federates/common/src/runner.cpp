@@ -1,5 +1,6 @@
 #include "avfed/fedkit/runner.hpp"
 
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/plugins.hpp"
 #include "avfed/fedkit/protocol.hpp"
 
 namespace avfed::fedkit {
@@ -62,6 +64,9 @@ class FederateRunner {
     step_in_callback_ = scenario_.callback_stepping;
     spec_ = scenario_.Find(opt_.name);
     if (!spec_) throw FederateError(scenario_.file + ": no federate named '" + opt_.name + "' in [federates]");
+    LoadPlugins(scenario_.plugins);
+    // `top` and `ps` show which kind a process is (its threads inherit the name).
+    prctl(PR_SET_NAME, ("avfed-" + spec_->kind).substr(0, 15).c_str());
     observer_ = registry.IsObserver(spec_->kind);
     if (spec_->rate.IsZero()) throw FederateError("federate '" + opt_.name + "' has rate 0 (off) in " + scenario_.file);
     if (!observer_) instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry);

@@ -225,6 +225,11 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
     if (*value <= 0) run.Fail(key, "must be positive");
   }
   s.callback_stepping = run.Bool("callback_stepping", false);
+  for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
+    if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");
+    const auto slash = file.rfind('/');
+    s.plugins.push_back(plugin.front() == '/' || slash == std::string::npos ? plugin : file.substr(0, slash + 1) + plugin);
+  }
 
   const Config net = top.Table("network");
   net.Claim("peers");

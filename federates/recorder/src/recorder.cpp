@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "avfed/mcap/dds_channel.hpp"
 #include "avfed/mcap/writer.hpp"
 
 namespace avfed::recorder {
@@ -37,9 +38,8 @@ class Recorder : public Core {
  public:
   explicit Recorder(Context& ctx) : ctx_(ctx) {
     const auto& cfg = ctx.config();
-    std::filesystem::path file = cfg.String("file");
     // A relative path is relative to the scenario file, so every host resolves it the same way.
-    if (file.is_relative()) file = std::filesystem::path(ctx.scenario().file).parent_path() / file;
+    const std::filesystem::path file = cfg.Path("file");
     const auto include = cfg.Strings("include", std::vector<std::string>{"*"});
     const auto exclude = cfg.Strings("exclude", std::vector<std::string>{});
     const std::string compression = cfg.String("compression", "zstd");
@@ -120,7 +120,7 @@ class Recorder : public Core {
       info.extra["vendor"] = t.vendor;
       c.channel = writer_->AddDdsChannel(it->second, info);
     }
-    writer_->WriteMetadata("avfed.run", start);
+    writer_->WriteMetadata(mcap::kRunMetadata, start);
   }
 
   void Step(const StepInfo& s) override {
@@ -150,7 +150,7 @@ class Recorder : public Core {
       total += c.count;
     }
     end["messages"] = std::to_string(total);
-    writer_->WriteMetadata("avfed.run.end", end);
+    writer_->WriteMetadata(mcap::kRunEndMetadata, end);
     const mcap::WriterTotals t = writer_->Close();
     std::fprintf(stderr, "avfed-recorder: %s: %llu messages on %zu channel(s), %llu chunk(s), %llu bytes\n", file_.c_str(),
                  static_cast<unsigned long long>(t.message_count), recorded_channels_,
@@ -175,11 +175,8 @@ class Recorder : public Core {
   std::vector<std::uint8_t> bytes_;
 };
 
-}  // namespace
+AVFED_REGISTER_OBSERVER(Recorder, "recorder");
 
-void Register(fedkit::Registry& registry) {
-  registry.SetProgram("avfed-recorder");
-  registry.AddObserver<Recorder>("recorder");
-}
+}  // namespace
 
 }  // namespace avfed::recorder

@@ -415,12 +415,5 @@ int EchoMain(int argc, char** argv) {
   }
 }
 
-std::vector<fedkit::ExternalCommand> PlayCommands() {
-  return {
-      {"play", "publish a recording on DDS paced by the wall clock, for viewing (rate, start/end, loop, pause/step)",
-       PlayMain},
-      {"echo", "print a DDS topic's samples as CSV lines (type from --type or --from FILE.mcap)", EchoMain},
-  };
-}
 
 }  // namespace avfed::replayer

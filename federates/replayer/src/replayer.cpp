@@ -21,8 +21,7 @@ class Replayer : public Core {
   explicit Replayer(Context& ctx) : name_(ctx.name()) {
     const auto& cfg = ctx.config();
     cfg.Claim("original");  // the replaced federate's own config, kept for those who read it
-    std::filesystem::path file = cfg.String("file");
-    if (file.is_relative()) file = std::filesystem::path(ctx.scenario().file).parent_path() / file;
+    const std::filesystem::path file = cfg.Path("file");  // relative to the scenario file
     file_ = file.string();
     const std::string producer = cfg.String("producer", ctx.name());
     const auto topics = cfg.Strings("topics", std::vector<std::string>{"*"});
@@ -53,7 +52,7 @@ class Replayer : public Core {
                                  std::to_string(report.channels.size()) + ")");
       for (const auto& m : report.metadata) {
         auto it = m.entries.find("rate." + producer);
-        if (m.name == "avfed.run" && it != m.entries.end() && clock::Rational::Parse(it->second) != ctx.rate())
+        if (m.name == mcap::kRunMetadata && it != m.entries.end() && clock::Rational::Parse(it->second) != ctx.rate())
           throw fedkit::ScenarioError(ctx.scenario().file + ": federate '" + name_ + "': key 'rate' " +
                                       ctx.rate().ToString() + " differs from the recorded rate " + it->second + " of '" +
                                       producer + "' (" + file_ + ")");
@@ -99,11 +98,8 @@ class Replayer : public Core {
   std::vector<fedkit::RawInput> layer_inputs_;
 };
 
-}  // namespace
+AVFED_REGISTER_FEDERATE(Replayer, "replay");
 
-void Register(fedkit::Registry& registry) {
-  registry.SetProgram("avfed-replayer");
-  registry.Add<Replayer>("replay");
-}
+}  // namespace
 
 }  // namespace avfed::replayer

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <string_view>
 #include <vector>
 
@@ -40,10 +41,22 @@ const TypeOps& OpsOf() {
   return ops;
 }
 
-// Every generated message type of this build that carries a Stamp header (built from the IDL list
-// by CMake: federates/CMakeLists.txt). The recorder and replayer resolve recorded types here.
-const std::vector<const TypeOps*>& AllTypes();
+// Every sample type (a generated struct whose first member is the Stamp header) loaded into this
+// process, in registration order: each generated type library registers its types when it is
+// loaded, whether linked into an executable or loaded with a federate plugin. The recorder,
+// replayer and tools resolve recorded and announced types here.
+std::vector<const TypeOps*> AllTypes();
+// The type of that scoped name, or nullptr. Two libraries that register one name with different
+// hashes (built from different IDL) make this throw, naming both.
 const TypeOps* FindType(std::string_view name);
+void RegisterType(const TypeOps& type);
+
+// Registers types at static initialisation (generated code: one per generated type library).
+struct TypeRegistrar {
+  TypeRegistrar(std::initializer_list<const TypeOps*> types) {
+    for (const TypeOps* t : types) RegisterType(*t);
+  }
+};
 
 }  // namespace avfed
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <thread>
 
-#include "avfed/testfeds/register.hpp"
+#include "avfed/testfeds/oscillator_step.hpp"
 
 namespace avfed::testfeds {
 
@@ -203,17 +203,14 @@ class Relay : public Core {
 
 }  // namespace
 
-void RegisterAll(fedkit::Registry& r) {
-  r.SetProgram("avfed-test-federate");
-  r.Add<Oscillator>("oscillator");
-  r.Add<Damper>("damper");
-  r.Add<Sampler>("sampler");
-  r.Add<Noise>("noise");
-  r.Add<Mixer>("mixer");
-  r.Add<Stats>("stats");
-  r.Add<Energy>("energy");
-  r.Add<AllToAll>("alltoall");
-  r.Add<Relay>("relay");
-}
+AVFED_REGISTER_FEDERATE(Oscillator, "oscillator");
+AVFED_REGISTER_FEDERATE(Damper, "damper");
+AVFED_REGISTER_FEDERATE(Sampler, "sampler");
+AVFED_REGISTER_FEDERATE(Noise, "noise");
+AVFED_REGISTER_FEDERATE(Mixer, "mixer");
+AVFED_REGISTER_FEDERATE(Stats, "stats");
+AVFED_REGISTER_FEDERATE(Energy, "energy");
+AVFED_REGISTER_FEDERATE(AllToAll, "alltoall");
+AVFED_REGISTER_FEDERATE(Relay, "relay");
 
 }  // namespace avfed::testfeds

@@ -5,7 +5,8 @@
 #include <set>
 
 #include "avfed/fedkit/executive.hpp"
-#include "avfed/testfeds/register.hpp"
+#include "avfed/fedkit/plugins.hpp"
+#include "avfed/testfeds/oscillator_step.hpp"
 
 using namespace avfed;
 
@@ -28,9 +29,7 @@ TEST(OscillatorStep, MatchesTheClosedFormSolution) {
 
 TEST(InProcess, EveryFederatePublishesOncePerOwnInstant) {
   const auto sc = fedkit::LoadScenario(std::string(AVFED_SOURCE) + "/tests/data/multirate.toml");
-  fedkit::Registry r;
-  testfeds::RegisterAll(r);
-  const auto s = fedkit::RunInProcess(sc, r);
+  const auto s = fedkit::RunInProcess(sc, fedkit::Registry::Global());
   ASSERT_TRUE(s.ok);
   // 5 s at 40, 20, 10, 8, 5 and 1 per second, both ends included.
   std::map<std::string, std::uint64_t> expected{{"oscillator", 201}, {"damper", 101}, {"sampler", 51}, {"noise", 41},
@@ -56,6 +55,8 @@ TEST(CountFrames, CountsInstantsWhereAnythingRuns) {
 }
 
 TEST(TypeRegistry, EverySampleTypeOfTheBuildIsRegisteredOnce) {
+  // The avionics types come with the avionics plugin: loading it registers them.
+  fedkit::LoadDefaultPlugins();
   std::set<std::string> names;
   for (const TypeOps* t : AllTypes()) EXPECT_TRUE(names.insert(t->name).second) << t->name;
   for (const char* n : {"avfed::Join", "avfed::Control", "avfed::Progress", "avfed::test::Vector12", "avfed::ImuBodyRate"})
@@ -86,8 +87,7 @@ struct TickProbe : fedkit::Core {
 TEST(InProcess, StepInfoCarriesTheBaseTick) {
   const auto sc = fedkit::ParseScenario("[run]\nduration = 1\n[federates.a]\nkind = \"probe\"\nrate = 3\n"
                                         "[federates.b]\nkind = \"noise\"\nrate = 4\n", "tick.toml");
-  fedkit::Registry r;
-  testfeds::RegisterAll(r);
+  fedkit::Registry& r = fedkit::Registry::Global();  // the test kinds are linked into this test
   r.Add<TickProbe>("probe");
   ASSERT_TRUE(fedkit::RunInProcess(sc, r).ok);
   EXPECT_EQ(TickProbe::steps, 4);  // 0, 1/3, 2/3, 1 s

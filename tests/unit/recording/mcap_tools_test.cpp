@@ -1,4 +1,4 @@
-// info and CSV export on recordings of generated avfed types, and the avfed-mcap executable.
+// info and CSV export on recordings of generated avfed types, and `avfed mcap` on the command line.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -224,7 +224,7 @@ TEST(DdsChannel, TypeHashRoundTripsAndTheReplayerGuardNamesBothHashes) {
 TEST(Tools, CommandLineExitCodes) {
   const char* bin = std::getenv("AVFED_BIN_DIR");
   if (!bin) GTEST_SKIP() << "AVFED_BIN_DIR not set (run through ctest)";
-  const std::string exe = std::string(bin) + "/avfed-mcap";
+  const std::string exe = std::string(bin) + "/avfed mcap";
   const auto good = WriteTypedRun("cli.mcap", 50);
   const auto crashed = WriteTypedRun("cli_crashed.mcap", 50, false);
   const auto garbage = test::TempPath("cli_garbage.mcap");
@@ -234,6 +234,8 @@ TEST(Tools, CommandLineExitCodes) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
   EXPECT_EQ(run(exe + " info " + good.string()), 0);
+  EXPECT_EQ(run(exe + " info"), 2) << "a usage error";
+  EXPECT_EQ(run(exe + " info " + test::TempPath("cli_absent.mcap").string()), 1);
   EXPECT_EQ(run(exe + " check " + good.string()), 0);
   EXPECT_EQ(run(exe + " info " + crashed.string()), 3);
   EXPECT_EQ(run(exe + " check " + crashed.string()), 1);

@@ -1,4 +1,5 @@
-// How avfed labels DDS topics in MCAP (no registry convention exists for DDS; see ANCHORS §1.4):
+// How avfed labels DDS topics in MCAP (the MCAP well-known-encodings registry has no convention for
+// DDS; this one follows its "ros2idl" profile as closely as DDS allows):
 // channel message_encoding "cdr", schema encoding "omgidl" with name = scoped IDL type name and
 // data = TypeTraits<T>::kIdl, channel metadata keys
 //   topic      the DDS topic name
@@ -7,6 +8,12 @@
 //   qos        free text, e.g. "reliable,keep_last(1),volatile"
 //   producer   the producing federate(s)
 // plus any extra keys the recorder adds.
+//
+// The recorder's metadata records (what `avfed replay` rebuilds a run from):
+//   avfed.run      scenario_file, scenario_file_hash, scenario_text, scenario_hash, scenario_name,
+//                  seed, duration_s, recorder, recorder_rate, recorder_version, vendor.<federate>,
+//                  rate.<federate>
+//   avfed.run.end  run_digest, messages, messages.<topic>
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -16,6 +23,9 @@
 #include "avfed/mcap/format.hpp"
 
 namespace avfed::mcap {
+
+inline constexpr const char* kRunMetadata = "avfed.run";
+inline constexpr const char* kRunEndMetadata = "avfed.run.end";
 
 struct DdsChannelInfo {
   std::string topic;

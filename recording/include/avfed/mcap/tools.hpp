@@ -1,4 +1,4 @@
-// `avfed-mcap info` and `avfed-mcap export --csv` as library functions.
+// `avfed mcap info|check|recover|export|report` as library functions.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -10,6 +10,10 @@
 #include "avfed/mcap/writer.hpp"
 
 namespace avfed::mcap {
+
+// Exit status of the recording tools for a file that is usable but was cut short (data lost), as
+// `mcap recover` does; 1 is a damaged or unreadable file.
+inline constexpr int kExitCutShort = 3;
 
 struct ChannelInfo {
   std::uint16_t channel_id = 0;

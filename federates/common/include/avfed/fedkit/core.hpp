@@ -202,43 +202,51 @@ class Core {
 
 using CoreFactory = std::function<std::unique_ptr<Core>(Context&)>;
 
-// Kinds of core this binary can host (the in-process executive hosts every registered kind).
+// Kinds of core a process can host. `Registry::Global()` holds every kind registered by
+// AVFED_REGISTER_FEDERATE / AVFED_REGISTER_OBSERVER in the code linked into the process or loaded
+// with a federate plugin (fedkit/plugins.hpp): there is no central list of kinds.
 class Registry {
  public:
-  void Add(const std::string& kind, CoreFactory factory) {
-    factories_[kind] = std::move(factory);
-    if (!program_.empty()) programs_[kind] = program_;
-  }
-  // The executable that hosts the kinds added after this call (the launcher's default program).
-  void SetProgram(const std::string& program) { program_ = program; }
-  std::string ProgramFor(const std::string& kind) const {
-    auto it = programs_.find(kind);
-    return it == programs_.end() ? "avfed-" + kind : it->second;
-  }
+  static Registry& Global();
+
+  // Adding a kind twice is an error (two plugins that define one kind), reported by Find.
+  void Add(const std::string& kind, CoreFactory factory, bool observer = false);
   template <class C>
   void Add(const std::string& kind) {
     Add(kind, [](Context& ctx) { return std::make_unique<C>(ctx); });
   }
   // An observer is constructed after the run's other federates have declared their ports, and
-  // sees their topics through Context::Topics() (the recorder).
+  // sees their topics through Context::Topics() (the recorder, the printer). The federate says so
+  // in its Join; the master hands it the topic list.
   template <class C>
   void AddObserver(const std::string& kind) {
-    Add<C>(kind);
-    observers_.insert(kind);
+    Add(kind, [](Context& ctx) { return std::make_unique<C>(ctx); }, true);
   }
   bool IsObserver(const std::string& kind) const { return observers_.count(kind) > 0; }
-  const CoreFactory* Find(const std::string& kind) const {
-    auto it = factories_.find(kind);
-    return it == factories_.end() ? nullptr : &it->second;
-  }
+  const CoreFactory* Find(const std::string& kind) const;
   std::vector<std::string> Kinds() const;
 
  private:
   std::map<std::string, CoreFactory> factories_;
   std::set<std::string> observers_;
-  std::map<std::string, std::string> programs_;
-  std::string program_;
+  std::set<std::string> duplicates_;
 };
+
+// Registers a kind at static initialisation, next to the core that implements it:
+//   AVFED_REGISTER_FEDERATE(Damper, "damper");
+struct KindRegistrar {
+  KindRegistrar(const char* kind, CoreFactory factory, bool observer) {
+    Registry::Global().Add(kind, std::move(factory), observer);
+  }
+};
+
+#define AVFED_REGISTRAR_NAME2(a, b) a##b
+#define AVFED_REGISTRAR_NAME(a, b) AVFED_REGISTRAR_NAME2(a, b)
+#define AVFED_REGISTER_KIND_(CoreClass, kind, observer)                                                  \
+  static const ::avfed::fedkit::KindRegistrar AVFED_REGISTRAR_NAME(avfed_kind_registrar_, __COUNTER__)( \
+      kind, [](::avfed::fedkit::Context& ctx) { return std::make_unique<CoreClass>(ctx); }, observer)
+#define AVFED_REGISTER_FEDERATE(CoreClass, kind) AVFED_REGISTER_KIND_(CoreClass, kind, false)
+#define AVFED_REGISTER_OBSERVER(CoreClass, kind) AVFED_REGISTER_KIND_(CoreClass, kind, true)
 
 // Chained digest of everything a federate publishes (XXH3-64 over each sample's XCDR1 bytes).
 std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>& cdr);

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,11 @@ RunSummary RunMaster(const Scenario& scenario, const MasterOptions& options,
 
 // Runs every active federate of the scenario in this process, sequentially, in schedule order.
 RunSummary RunInProcess(const Scenario& scenario, const Registry& registry);
+
+// Every active federate of the scenario constructed (never started: nothing is opened or
+// written), in scenario order: observers after the others, seeing the topics they publish.
+// What the in-process executive runs and `avfed schedule` describes.
+std::vector<std::unique_ptr<FederateInstance>> ConstructFederates(const Scenario& scenario, const Registry& registry);
 
 // Number of instants in 0..end at which at least one of the periods is due.
 std::uint64_t CountFrames(const std::vector<std::int64_t>& periods, clock::Instant end);

@@ -83,6 +83,7 @@ struct Scenario {
   // the frame rate of an all-to-all lockstep, at the price of publishing from the receive thread
   // (docs/time-protocol.md, "Where a federate computes").
   bool callback_stepping = false;
+  std::vector<std::string> plugins;  // [run] plugins: federate plugin files, resolved against the file's directory
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
   std::vector<FederateSpec> federates;

@@ -1,5 +1,5 @@
-// The recorder federate (issue 6): an observer core that writes every matching topic of the run
-// to an MCAP file. Kind "recorder"; executable avfed-recorder; also hosted by bin/avfed.
+// The recorder federate: an observer core that writes every matching topic of the run to an MCAP
+// file. Kind "recorder", in the plugin libavfed_recorder.so.
 //
 //   [federates.recorder]
 //   kind = "recorder"
@@ -11,7 +11,5 @@
 namespace avfed::recorder {
 
 inline constexpr const char* kRecorderVersion = "avfed-recorder 0.1";
-
-void Register(fedkit::Registry& registry);
 
 }  // namespace avfed::recorder

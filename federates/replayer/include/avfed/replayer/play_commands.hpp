@@ -2,16 +2,10 @@
 // topic's samples as CSV), the thin DDS layer over playback.hpp / play_plan.hpp. Both parse their
 // own arguments (argv[0] = "avfed play" / "avfed echo") and return the exit status.
 #pragma once
-#include <vector>
-
-#include "avfed/fedkit/launcher.hpp"
 
 namespace avfed::replayer {
 
 int PlayMain(int argc, char** argv);
 int EchoMain(int argc, char** argv);
-
-// Both, for AvfedMain.
-std::vector<fedkit::ExternalCommand> PlayCommands();
 
 }  // namespace avfed::replayer

@@ -13,6 +13,4 @@ struct OscillatorStep {
   void Advance(double& x, double& v, double force, double h) const;
 };
 
-void RegisterAll(fedkit::Registry& registry);
-
 }  // namespace avfed::testfeds

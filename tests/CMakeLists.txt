@@ -54,6 +54,8 @@ avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp
 avfed_add_test(NAME fedkit_test SOURCES unit/fedkit/scenario_test.cpp unit/fedkit/executive_test.cpp
   LIBS avfed_testfeds LABELS core)
 target_compile_definitions(fedkit_test PRIVATE AVFED_SOURCE="${AVFED_SOURCE_DIR}")
+# The clock protocol over the in-memory transport: master and runners as threads of one process.
+avfed_add_test(NAME fedkit_protocol_test SOURCES unit/fedkit/protocol_test.cpp LIBS avfed_testfeds LABELS core)
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
           unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp

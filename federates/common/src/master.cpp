@@ -11,6 +11,7 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/protocol.hpp"
+#include "wire_checks.hpp"
 
 namespace avfed::fedkit {
 
@@ -26,7 +27,9 @@ class MasterError : public std::runtime_error {
 struct Member {
   const FederateSpec* spec = nullptr;
   msg::Join join{};
-  bool joined = false;
+  bool observer = false;          // its join says so: it gets the topic catalog before it declares ports
+  bool awaiting_topics = false;   // an observer that has asked for the catalog
+  bool joined = false;            // its ports are declared
   bool ready = false;
   bool stopped = false;
   const clock::ScheduledFederate* sched = nullptr;
@@ -60,6 +63,7 @@ class Master {
     join_r_.reset();
     progress_r_.reset();
     control_w_.reset();
+    topics_w_.reset();
     beat_w_.reset();
     transport_.reset();
   }
@@ -104,7 +108,7 @@ class Master {
     // already report in time.
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
-    transport_ = MakeTransport(pc);
+    transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
       {
@@ -114,6 +118,7 @@ class Master {
       wake_cv_.notify_one();
     });
     control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
+    topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable());
     beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
     beat_ = std::thread([this] {
       while (!beat_stop_) {
@@ -137,22 +142,26 @@ class Master {
     return s;
   }
 
-  // Validates one Join; returns true when it admitted a new member.
-  bool HandleJoin(const msg::Join& j) {
-    if (j.run_id.view() != opt_.run_id) return false;
-    const std::string name = j.federate.str();
+  // Validates one Join before using any of its fields, and records it. A join of another run is
+  // ignored; anything else that is wrong ends the run, naming the sender.
+  void HandleJoin(const msg::Join& j) {
+    if (!wire::Terminated(j.run_id) || j.run_id.view() != opt_.run_id) return;
+    const std::string name = wire::Printable(j.federate);
+    const std::string sender = "pid " + std::to_string(j.pid) + " on " + wire::Printable(j.host);
+    if (const std::string problem = wire::JoinProblem(j); !problem.empty())
+      Reject(name, j, "malformed Join from federate '" + name + "' (" + sender + "): " + problem);
     auto it = members_.find(name);
     if (it == members_.end()) {
       const FederateSpec* spec = sc_.Find(name);
       Reject(name, j, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
-                           : "unknown federate '" + name + "' (pid " + std::to_string(j.pid) + " on " + j.host.str() +
-                                 ") is not in " + sc_.file);
+                           : "unknown federate '" + name + "' (" + sender + ") is not in " + sc_.file);
     }
     Member& m = it->second;
-    if (m.joined) {
-      if (m.join.pid == j.pid && m.join.host == j.host) return false;  // the same join, delivered again
-      Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " + m.join.host.str() +
-                          " and pid " + std::to_string(j.pid) + " on " + j.host.str());
+    if (m.joined || m.awaiting_topics) {
+      if (m.join.pid != j.pid || m.join.host != j.host)
+        Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " +
+                            wire::Printable(m.join.host) + " and " + sender);
+      if (m.joined || j.awaiting_topics) return;  // the same join, delivered again
     }
     if (j.protocol_version != protocol::kVersion)
       Reject(name, j, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
@@ -163,14 +172,71 @@ class Master {
     if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
       Reject(name, j, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
                           std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
-    if (accepted_)
-      Reject(name, j, "federate '" + name + "' joined after the run was scheduled");
+    if (accepted_) Reject(name, j, "federate '" + name + "' joined after the run was scheduled");
+    if (m.awaiting_topics && !j.observer)
+      Reject(name, j, "federate '" + name + "' asked for the topic catalog as an observer, then joined as a non-observer");
+    if (m.awaiting_topics && !catalogs_sent_)
+      Reject(name, j, "observer '" + name + "' declared its ports before the master sent it the topic catalog");
     m.join = j;
-    m.joined = true;
+    m.observer = j.observer;
+    m.awaiting_topics = j.awaiting_topics;
+    m.joined = !j.awaiting_topics;
     m.last_seen = Clock::now();
     if (opt_.verbose)
-      std::fprintf(stderr, "avfed master: '%s' joined (%s, pid %d on %s)\n", name.c_str(), j.vendor.data, j.pid, j.host.data);
-    return true;
+      std::fprintf(stderr, "avfed master: '%s' %s (%s, %s)\n", name.c_str(),
+                   j.awaiting_topics ? "asks for the topic catalog" : "joined", wire::Printable(j.vendor).c_str(),
+                   sender.c_str());
+  }
+
+  // Every published topic of the run's non-observers, in a fixed order (federate name, then port).
+  std::vector<msg::CatalogEntry> Catalog() const {
+    std::vector<msg::CatalogEntry> entries;
+    for (const auto& [name, m] : members_) {
+      if (m.observer) continue;
+      for (int k = 0; k < m.join.port_count; ++k) {
+        const auto& p = m.join.ports[k];
+        if (p.direction != msg::PortDirection::PORT_OUTPUT) continue;
+        msg::CatalogEntry e{};
+        e.topic = p.topic;
+        e.type_name = p.type_name;
+        e.type_hash = p.type_hash;
+        e.producer.assign(name);
+        e.vendor = m.join.vendor;
+        entries.push_back(e);
+      }
+    }
+    return entries;
+  }
+
+  // Once every non-observer has declared its ports, each observer gets the catalog of their
+  // published topics, in parts of up to 32 entries.
+  void SendCatalogsWhenComplete() {
+    if (catalogs_sent_) return;
+    for (const auto& [n, m] : members_)
+      if (!m.joined && !m.awaiting_topics) return;
+    const std::vector<msg::CatalogEntry> entries = Catalog();
+    const int total = static_cast<int>(entries.size());
+    if (total > wire::kMaxCatalogTopics)
+      throw MasterError("the run publishes " + std::to_string(total) + " topics, more than an observer's catalog holds (" +
+                        std::to_string(wire::kMaxCatalogTopics) + ")");
+    for (const auto& [name, m] : members_) {
+      if (!m.awaiting_topics) continue;
+      int first = 0;
+      do {
+        msg::TopicCatalog c{};
+        c.run_id.assign(opt_.run_id);
+        c.target.assign(name);
+        c.target_pid = m.join.pid;
+        c.target_host = m.join.host;
+        c.total_count = total;
+        c.first = first;
+        c.entry_count = std::min(wire::kMaxCatalogEntries, total - first);
+        for (int k = 0; k < c.entry_count; ++k) c.entries[k] = entries[static_cast<std::size_t>(first + k)];
+        topics_w_->Write(&c);
+        first += c.entry_count;
+      } while (first < total);
+    }
+    catalogs_sent_ = true;
   }
 
   void CheckExternal() {
@@ -180,12 +246,17 @@ class Master {
 
   void Admit() {
     const auto start = Clock::now();
-    std::size_t joined = 0;
     msg::Join j{};
-    while (joined < members_.size()) {
+    auto all_joined = [&] {
+      for (const auto& [n, m] : members_)
+        if (!m.joined) return false;
+      return true;
+    };
+    while (!all_joined()) {
       CheckExternal();
-      while (join_r_->Take(&j))
-        if (HandleJoin(j)) ++joined;
+      while (join_r_->Take(&j)) HandleJoin(j);
+      SendCatalogsWhenComplete();
+      if (all_joined()) break;
       if (protocol::Since(start) > sc_.join_timeout_s)
         throw MasterError("federate(s) " + Missing(&Member::joined) + " did not join within " +
                           std::to_string(sc_.join_timeout_s) + " s (run '" + opt_.run_id + "', DDS domain " +
@@ -200,7 +271,7 @@ class Master {
     c.kind = msg::ControlKind::CONTROL_REJECT;
     c.target.assign(name.substr(0, 63));
     c.target_pid = j.pid;
-    c.target_host = j.host;
+    c.target_host.assign(j.host.view());
     c.message.assign(why.substr(0, 255));
     control_w_->Write(&c);
     throw MasterError(why);
@@ -291,16 +362,21 @@ class Master {
     while (join_r_->Take(&j)) HandleJoin(j);  // a duplicate or intruder ends the run at any time
     msg::Progress p{};
     while (progress_r_->Take(&p)) {
-      if (p.run_id.view() != opt_.run_id) continue;
+      if (!wire::Terminated(p.run_id) || p.run_id.view() != opt_.run_id) continue;
       auto it = members_.find(p.federate.str());
-      if (it == members_.end()) continue;
+      if (it == members_.end() || !wire::Terminated(p.federate)) continue;  // nobody of this run
       Member& m = it->second;
+      std::string problem = wire::ProgressProblem(p);
+      if (problem.empty() && p.completed > schedule_.end_instant())
+        problem = "completed instant " + std::to_string(p.completed) + " lies past the run's end " +
+                  std::to_string(schedule_.end_instant());
+      if (!problem.empty()) throw MasterError("malformed Progress from federate '" + m.spec->name + "': " + problem);
       m.last_seen = Clock::now();
       m.waiting_for = p.waiting_for;
       switch (p.kind) {
         case msg::ProgressKind::PROGRESS_FAILED:
           throw MasterError("federate '" + m.spec->name + "' failed after instant " + std::to_string(p.completed) + ": " +
-                            p.message.str());
+                            wire::Printable(p.message));
         case msg::ProgressKind::PROGRESS_DONE:
           if (p.completed < 0) {
             m.ready = true;
@@ -312,7 +388,7 @@ class Master {
           break;
         case msg::ProgressKind::PROGRESS_STOPPED:
           m.stopped = true;
-          std::sscanf(p.message.data, "vmhwm_kib=%ld", &m.peak_rss_kib);
+          m.peak_rss_kib = static_cast<long>(p.peak_rss_kib);
           break;
         case msg::ProgressKind::PROGRESS_HEARTBEAT: break;
       }
@@ -448,7 +524,7 @@ class Master {
     // Every federate's final digest is in: observers (the recorder) store the run digest.
     std::vector<std::pair<std::string, std::uint64_t>> digests;
     for (const auto& f : schedule_.federates()) digests.emplace_back(f.name, members_.at(f.name).digest);
-    c.message.assign("run_digest=" + Hex(RunDigest(digests)));
+    c.run_digest = RunDigest(digests);
     control_w_->Write(&c);
     const bool all = protocol::WaitUntil(
         [&] {
@@ -492,7 +568,8 @@ class Master {
   bool accepted_ = false;
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
-  std::unique_ptr<Writer> control_w_, beat_w_;
+  std::unique_ptr<Writer> control_w_, topics_w_, beat_w_;
+  bool catalogs_sent_ = false;
   std::thread beat_;
   std::mutex beat_mu_;
   std::condition_variable beat_cv_;

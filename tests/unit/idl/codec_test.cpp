@@ -22,6 +22,8 @@ TEST(WireConformance, EveryClockTypeMatchesBothVendors) {
   CheckType<avfed::msg::PortPlan, avfed::PortPlan, avfed::PortPlanPubSubType>();
   CheckType<avfed::msg::Control, avfed::Control, avfed::ControlPubSubType>();
   CheckType<avfed::msg::Progress, avfed::Progress, avfed::ProgressPubSubType>();
+  CheckType<avfed::msg::CatalogEntry, avfed::CatalogEntry, avfed::CatalogEntryPubSubType>();
+  CheckType<avfed::msg::TopicCatalog, avfed::TopicCatalog, avfed::TopicCatalogPubSubType>();
 }
 
 TEST(Codec, RejectsMalformedPayloadsWithAnOffset) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "avfed/fedkit/core.hpp"
+#include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit {
 
@@ -45,6 +46,8 @@ struct MasterOptions {
   // Polled while the master waits: a non-empty answer (a federate process that died before it
   // could say so, e.g. at construction) ends the run at once with that message.
   std::function<std::string()> external_failure;
+  // The participant: MakeTransport when empty (tests inject the in-memory transport).
+  TransportFactory make_transport;
 };
 
 // Runs the master of one federated run of `scenario` and returns its summary. `on_summary`, if

@@ -9,11 +9,12 @@
 
 namespace avfed::fedkit::protocol {
 
-inline constexpr int kVersion = 1;
+inline constexpr int kVersion = 2;
 inline constexpr const char* kJoinTopic = "avfed_join";
 inline constexpr const char* kControlTopic = "avfed_control";
 inline constexpr const char* kProgressTopic = "avfed_progress";
 inline constexpr const char* kMasterBeatTopic = "avfed_master_beat";
+inline constexpr const char* kTopicsTopic = "avfed_topics";  // TopicCatalog, master -> observers
 
 inline EndpointQos Durable() { return {true, true, 1}; }
 inline EndpointQos Stream() { return {false, true, 1}; }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "avfed/fedkit/core.hpp"
+#include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit {
 
@@ -17,6 +18,10 @@ struct FederateOptions {
   std::string interface_address;  // overrides [network] interface (differs per host)
   double realtime_factor = 0;     // Scenario::realtime_factor (avfed run --realtime)
   std::string print_units;        // Scenario::print_units (avfed run --units)
+  // The participant: MakeTransport when empty (tests inject the in-memory transport), then
+  // wrapped by `decorate_transport` when given (test federates inject faults with it).
+  TransportFactory make_transport;
+  TransportDecorator decorate_transport;
 };
 
 // Joins the run, steps the core under the master's grants, and returns the process exit code.
@@ -24,7 +29,8 @@ int RunFederate(const Registry& registry, const FederateOptions& options);
 
 // Parses the standard federate command line and runs it:
 //   PROGRAM --scenario FILE --name NAME --run-id ID [--dds cyclone|fastdds] [--domain N] [--seed N]
-int FederateMain(const Registry& registry, int argc, char** argv);
+// `decorate_transport` wraps the federate's participant (see FederateOptions).
+int FederateMain(const Registry& registry, int argc, char** argv, const TransportDecorator& decorate_transport = {});
 
 template <class C>
 int FederateMain(const std::string& kind, int argc, char** argv) {

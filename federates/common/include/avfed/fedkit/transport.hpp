@@ -62,6 +62,12 @@ class Transport {
   virtual std::string vendor() const = 0;
 };
 
+// How the master and federates make their participant: MakeTransport unless told otherwise (tests
+// run them over the in-memory transport), and an optional wrapper around it (test federates use one
+// to inject faults into what they send).
+using TransportFactory = std::function<std::unique_ptr<Transport>(const ParticipantConfig&)>;
+using TransportDecorator = std::function<std::unique_ptr<Transport>(std::unique_ptr<Transport>)>;
+
 std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config);
 std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config);
 std::unique_ptr<Transport> MakeTransport(const ParticipantConfig& config);

@@ -1,0 +1,68 @@
+// Advances a federate through its granted instants: who computes on which thread. Exactly one
+// thread advances at a time; middleware callbacks take samples and wake the federate's own thread
+// (or, with [run] callback_stepping, compute themselves); the federate's thread loops in Loop().
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "avfed/fedkit/core.hpp"
+#include "avfed/fedkit/transport.hpp"
+#include "input_cache.hpp"
+#include "protocol_client.hpp"
+
+namespace avfed::fedkit {
+
+struct OutputPort {
+  OutputSlot* slot;
+  std::unique_ptr<Writer> writer;
+  int peer_count = 0;  // from the master's accept
+};
+
+class Stepper {
+ public:
+  struct Settings {
+    std::string name;
+    double step_timeout_s;
+    bool observer;       // polls its inputs every kObserverPollMs instead of waiting for callbacks
+    bool step_in_callback;
+  };
+  Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client, InputCache& inputs,
+          std::vector<OutputPort>& outputs, Wake& wake);
+
+  bool running() const { return running_; }
+  // Advances as far as possible on the calling thread: the federate's own (may_step) or a
+  // middleware callback (may compute only with callback stepping).
+  void Pump(bool may_step);
+  // Steps until the master's stop has arrived after the last instant; throws the first error.
+  void Loop();
+  // No thread advances after this returns (or a warning on stderr says one still did).
+  void Close();
+
+  static constexpr int kObserverPollMs = 2;
+
+ private:
+  enum class Progress { kBlocked, kReady, kFinished };
+  Progress Advance(bool may_step);
+  void WaitNotBusy();
+
+  const Settings settings_;
+  const AcceptPlan& plan_;
+  FederateInstance& instance_;
+  ProtocolClient& client_;
+  InputCache& inputs_;
+  std::vector<OutputPort>& outputs_;
+  Wake& wake_;
+
+  Instant next_ = 0;
+  std::chrono::steady_clock::time_point blocked_since_ = std::chrono::steady_clock::now();
+  std::string waiting_on_;
+  std::atomic<bool> running_{false}, closing_{false}, busy_{false}, pending_{false}, finished_{false}, failed_{false};
+  std::atomic<bool> sweep_{true};
+  std::exception_ptr error_;  // guarded by wake_.mu
+};
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,610 @@
+// The clock protocol over the in-memory transport: the master and federate runners as threads of
+// this process, and raw protocol messages injected with this test's own endpoints on the bus.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "avfed/clock.hpp"
+#include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/memory_transport.hpp"
+#include "avfed/fedkit/protocol.hpp"
+#include "avfed/fedkit/runner.hpp"
+#include "avfed/testfed.hpp"
+#include "avfed/testfeds/register.hpp"
+
+using namespace avfed;
+using namespace avfed::fedkit;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// What the observer core below saw, for the test to inspect.
+struct TallyLog {
+  std::mutex mu;
+  std::vector<PublishedTopic> catalog;
+  std::uint64_t samples = 0;
+  std::string run_digest;
+};
+TallyLog& Log() {
+  static TallyLog log;
+  return log;
+}
+
+// An observer: reads up to `max_inputs` of the run's published topics and counts their samples.
+class Tally : public Core {
+ public:
+  explicit Tally(Context& ctx) : ctx_(ctx) {
+    const auto limit = static_cast<std::size_t>(ctx.config().Integer("max_inputs", 32));
+    for (const auto& t : ctx.Topics())
+      if (t.type && inputs_.size() < limit) inputs_.push_back(ctx.InRaw(t.topic, *t.type));
+    std::lock_guard l(Log().mu);
+    Log().catalog = ctx.Topics();
+  }
+  void Step(const StepInfo&) override {
+    std::lock_guard l(Log().mu);
+    for (const auto& in : inputs_) Log().samples += in.Get() != nullptr;
+  }
+  void Finish() override {
+    std::lock_guard l(Log().mu);
+    Log().run_digest = ctx_.run_digest();
+  }
+
+ private:
+  Context& ctx_;
+  std::vector<RawInput> inputs_;
+};
+
+Registry TestRegistry() {
+  Registry r;
+  testfeds::RegisterAll(r);
+  r.AddObserver<Tally>("tally");
+  return r;
+}
+
+std::string WriteScenario(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "protocol_" + name + "_" + std::to_string(getpid()) + ".toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string Header(const std::string& name, const std::string& timeouts = "join_timeout = 2\nliveness_timeout = 0.5\nstep_timeout = 2") {
+  return "[run]\nname = \"" + name + "\"\nduration = 1\nseed = 7\nlookahead = 0.25\n" + timeouts + "\n\n";
+}
+
+std::string Federate(const std::string& name, const std::string& kind, int rate, const std::string& config = "") {
+  return "[federates." + name + "]\nkind = \"" + kind + "\"\nrate = " + std::to_string(rate) + "\n" +
+         (config.empty() ? "" : "config = { " + config + " }\n") + "\n";
+}
+
+const std::string kRunId = "memtest";
+
+std::uint64_t JoinHash(const Scenario& sc) { return sc.hash ^ (sc.seed * 0x9E3779B97F4A7C15ull); }
+
+// One run on one bus: the master and any runners are threads; Raw() is a participant of the test's own.
+class Bus {
+ public:
+  Bus() : bus_(MakeMemoryBus()) {}
+  TransportFactory Factory() {
+    return [bus = bus_](const ParticipantConfig& pc) { return MakeMemoryTransport(bus, pc); };
+  }
+  std::unique_ptr<Transport> Raw() {
+    ParticipantConfig pc;
+    pc.partition = protocol::Partition(kRunId);
+    return MakeMemoryTransport(bus_, pc);
+  }
+  void StartMaster(const Scenario& sc) {
+    master_ = std::thread([this, sc] {
+      MasterOptions mo;
+      mo.run_id = kRunId;
+      mo.make_transport = Factory();
+      summary_ = RunMaster(sc, mo);
+    });
+  }
+  void StartFederate(const std::string& file, const std::string& name, const Registry& registry) {
+    auto slot = std::make_shared<int>(-1);
+    codes_[name] = slot;
+    runners_.emplace_back([this, file, name, &registry, slot] {
+      FederateOptions o;
+      o.scenario_file = file;
+      o.name = name;
+      o.run_id = kRunId;
+      o.make_transport = Factory();
+      *slot = RunFederate(registry, o);
+    });
+  }
+  RunSummary WaitMaster() {
+    if (master_.joinable()) master_.join();
+    return summary_;
+  }
+  void JoinAll() {
+    for (auto& t : runners_) t.join();
+    runners_.clear();
+    WaitMaster();
+  }
+  int Code(const std::string& name) const { return *codes_.at(name); }
+  ~Bus() { JoinAll(); }
+
+ private:
+  std::shared_ptr<MemoryBus> bus_;
+  std::thread master_;
+  RunSummary summary_;
+  std::vector<std::thread> runners_;
+  std::map<std::string, std::shared_ptr<int>> codes_;
+};
+
+template <class Pred>
+bool Eventually(Pred p, double timeout_s = 2) {
+  return protocol::WaitUntil(p, timeout_s, 1);
+}
+
+}  // namespace
+
+// --- Whole runs -------------------------------------------------------------------------------
+
+TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {
+  const std::string text = Header("digest") + Federate("oscillator", "oscillator", 40) + Federate("damper", "damper", 20) +
+                           Federate("sampler", "sampler", 10) + Federate("tally", "tally", 40);
+  const std::string file = WriteScenario("digest", text);
+  const Registry registry = TestRegistry();
+  const Scenario sc = LoadScenario(file);
+  const RunSummary reference = RunInProcess(sc, registry);
+  ASSERT_TRUE(reference.ok) << reference.error;
+  {
+    std::lock_guard l(Log().mu);
+    Log() = {};
+  }
+  Bus bus;
+  bus.StartMaster(sc);
+  for (const char* name : {"oscillator", "damper", "sampler", "tally"}) bus.StartFederate(file, name, registry);
+  const RunSummary s = bus.WaitMaster();
+  bus.JoinAll();
+  ASSERT_TRUE(s.ok) << s.error;
+  EXPECT_EQ(s.run_digest, reference.run_digest);
+  ASSERT_EQ(s.digests.size(), reference.digests.size());
+  for (std::size_t k = 0; k < s.digests.size(); ++k) EXPECT_EQ(s.digests[k], reference.digests[k]);
+  for (const char* name : {"oscillator", "damper", "sampler", "tally"}) EXPECT_EQ(bus.Code(name), 0) << name;
+  // The observer got its topics from the master (producer and vendor), read them all, and
+  // learned the run digest with the stop.
+  std::lock_guard l(Log().mu);
+  ASSERT_EQ(Log().catalog.size(), 3u);
+  EXPECT_EQ(Log().catalog[0].topic, "force");
+  EXPECT_EQ(Log().catalog[0].producer, "damper");
+  EXPECT_EQ(Log().catalog[0].vendor, "memory");
+  EXPECT_EQ(Log().catalog[0].type, &OpsOf<msg::test::Force>());
+  EXPECT_EQ(Log().catalog[1].producer, "oscillator");
+  EXPECT_EQ(Log().catalog[2].topic, "sample");
+  // Same-instant reads at 40/s of producers at 40, 20 and 10/s over 41 instants.
+  EXPECT_EQ(Log().samples, 41u * 3 - 1);  // force is read previous-instant: none at instant 0
+  EXPECT_EQ(Log().run_digest, Hex(s.run_digest));
+}
+
+TEST(MemoryRun, AnObserverGetsACatalogOfMoreThan32Topics) {
+  std::string text = Header("catalog");
+  for (int k = 0; k < 40; ++k) text += Federate("n" + std::to_string(k), "noise", 1, "topic = \"n" + std::to_string(k) + "\"");
+  text += Federate("tally", "tally", 1, "max_inputs = 2");
+  const std::string file = WriteScenario("catalog", text);
+  const Registry registry = TestRegistry();
+  const Scenario sc = LoadScenario(file);
+  {
+    std::lock_guard l(Log().mu);
+    Log() = {};
+  }
+  Bus bus;
+  bus.StartMaster(sc);
+  for (const auto& f : sc.federates) bus.StartFederate(file, f.name, registry);
+  const RunSummary s = bus.WaitMaster();
+  bus.JoinAll();
+  ASSERT_TRUE(s.ok) << s.error;
+  EXPECT_EQ(s.run_digest, RunInProcess(sc, registry).run_digest);
+  std::lock_guard l(Log().mu);
+  ASSERT_EQ(Log().catalog.size(), 40u);
+  std::set<std::string> topics;
+  for (const auto& t : Log().catalog) topics.insert(t.topic);
+  EXPECT_EQ(topics.size(), 40u);
+  EXPECT_TRUE(topics.count("n39"));
+  EXPECT_EQ(Log().samples, 2u * 2);  // two inputs, instants 0 and 1
+}
+
+// --- A scripted master: the runner under grants, late and malformed control messages ----------
+
+namespace {
+
+// The master's side of the protocol, written by hand.
+class ScriptedMaster {
+ public:
+  explicit ScriptedMaster(Bus& bus) : t_(bus.Raw()) {
+    join_r_ = t_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
+    progress_r_ = t_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), nullptr);
+    control_w_ = t_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
+    beat_w_ = t_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
+    beats_ = std::thread([this] {
+      while (!stop_) {
+        if (beating_) {
+          msg::Control c{};
+          c.run_id.assign(kRunId);
+          c.kind = msg::ControlKind::CONTROL_HEARTBEAT;
+          beat_w_->Write(&c);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+  }
+  ~ScriptedMaster() {
+    stop_ = true;
+    beats_.join();
+  }
+  msg::Join AwaitJoin() {
+    msg::Join j{};
+    EXPECT_TRUE(Eventually([&] { return join_r_->Take(&j); }));
+    return j;
+  }
+  msg::Control Addressed(const msg::Join& j, msg::ControlKind kind) {
+    msg::Control c{};
+    c.run_id.assign(kRunId);
+    c.kind = kind;
+    c.target = j.federate;
+    c.target_pid = j.pid;
+    c.target_host = j.host;
+    return c;
+  }
+  // The accept of a federate with one output and no inputs: tick = its period.
+  msg::Control Accept(const msg::Join& j, Instant end) {
+    msg::Control c = Addressed(j, msg::ControlKind::CONTROL_ACCEPT);
+    c.end_instant = end;
+    c.tick_numerator = j.rate_denominator;
+    c.tick_denominator = j.rate_numerator;
+    c.period = 1;
+    c.report_every = 1;
+    c.port_count = 1;
+    c.ports[0].topic = j.ports[0].topic;
+    c.ports[0].direction = msg::PortDirection::PORT_OUTPUT;
+    return c;
+  }
+  msg::Control Grant(Instant horizon) {
+    msg::Control c{};
+    c.run_id.assign(kRunId);
+    c.kind = msg::ControlKind::CONTROL_GRANT;
+    c.horizon = horizon;
+    return c;
+  }
+  void Send(const msg::Control& c) { control_w_->Write(&c); }
+  // Takes progress reports until one satisfies `p`; false on timeout.
+  template <class Pred>
+  bool AwaitProgress(Pred p, double timeout_s = 2) {
+    msg::Progress r{};
+    return Eventually(
+        [&] {
+          while (progress_r_->Take(&r)) {
+            if (r.kind == msg::ProgressKind::PROGRESS_DONE) max_completed = std::max(max_completed, r.completed);
+            if (r.kind == msg::ProgressKind::PROGRESS_FAILED) failure = r.message.str();
+            if (p(r)) return true;
+          }
+          return false;
+        },
+        timeout_s);
+  }
+  void StopBeating() { beating_ = false; }
+  Transport& transport() { return *t_; }
+
+  Instant max_completed = -1;
+  std::string failure;
+
+ private:
+  std::unique_ptr<Transport> t_;
+  std::unique_ptr<Reader> join_r_, progress_r_;
+  std::unique_ptr<Writer> control_w_, beat_w_;
+  std::atomic<bool> stop_{false}, beating_{true};
+  std::thread beats_;
+};
+
+bool Ready(const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed == -1; }
+auto Done(Instant t) {
+  return [t](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed == t; };
+}
+bool Failed(const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_FAILED; }
+
+// One noise federate at 8/s: one output, no inputs (instants 0..8 over the 1 s run).
+struct OneFederate {
+  Registry registry = TestRegistry();
+  std::string file = WriteScenario("one", Header("one", "join_timeout = 1\nliveness_timeout = 0.2\nstep_timeout = 1") +
+                                              Federate("noise", "noise", 8));
+};
+
+}  // namespace
+
+TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
+  OneFederate f;
+  Bus bus;
+  ScriptedMaster m(bus);
+  auto data = m.transport().CreateReader("noise", OpsOf<msg::test::Scalar>(), protocol::Stream(), nullptr);
+  bus.StartFederate(f.file, "noise", f.registry);
+  const msg::Join j = m.AwaitJoin();
+  EXPECT_FALSE(j.observer);
+  ASSERT_EQ(j.port_count, 1);
+  EXPECT_EQ(j.ports[0].topic.view(), "noise");
+  EXPECT_EQ(j.protocol_version, 2);
+  // A grant that overtakes the accept is kept, not lost.
+  m.Send(m.Grant(1));
+  m.Send(m.Accept(j, 8));
+  ASSERT_TRUE(m.AwaitProgress(Ready));
+  ASSERT_TRUE(m.AwaitProgress(Done(1)));
+  m.Send(m.Grant(3));
+  m.Send(m.Grant(3));  // duplicate
+  m.Send(m.Grant(2));  // late: an older horizon changes nothing
+  ASSERT_TRUE(m.AwaitProgress(Done(3)));
+  // Another run's abort and an abort for another process of the same name are not for it.
+  msg::Control other_run = m.Addressed(j, msg::ControlKind::CONTROL_ABORT);
+  other_run.run_id.assign("otherrun");
+  m.Send(other_run);
+  msg::Control other_pid = m.Addressed(j, msg::ControlKind::CONTROL_ABORT);
+  other_pid.target_pid = j.pid + 1;
+  m.Send(other_pid);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_FALSE(m.AwaitProgress([](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed > 3; },
+                               0.02));
+  EXPECT_EQ(m.max_completed, 3);
+  msg::test::Scalar s{};
+  Instant last = -1;
+  while (data->Take(&s)) {
+    EXPECT_EQ(s.header.instant, last + 1);
+    last = s.header.instant;
+  }
+  EXPECT_EQ(last, 3) << "published past its grant";
+  m.Send(m.Grant(8));
+  ASSERT_TRUE(m.AwaitProgress(Done(8)));
+  msg::Control stop = m.Addressed(j, msg::ControlKind::CONTROL_STOP);
+  stop.target.assign("");
+  stop.target_pid = 0;
+  stop.run_digest = 0x1234;
+  m.Send(stop);
+  msg::Progress stopped{};
+  ASSERT_TRUE(m.AwaitProgress([&](const msg::Progress& p) {
+    stopped = p;
+    return p.kind == msg::ProgressKind::PROGRESS_STOPPED;
+  }));
+  EXPECT_GT(stopped.peak_rss_kib, 0);
+  EXPECT_EQ(stopped.completed, 8);
+  bus.JoinAll();
+  EXPECT_EQ(bus.Code("noise"), 0);
+}
+
+TEST(ScriptedMaster, ADeadMasterIsNoticed) {
+  OneFederate f;
+  Bus bus;
+  ScriptedMaster m(bus);
+  bus.StartFederate(f.file, "noise", f.registry);
+  const msg::Join j = m.AwaitJoin();
+  m.Send(m.Accept(j, 8));
+  ASSERT_TRUE(m.AwaitProgress(Ready));
+  m.Send(m.Grant(2));
+  ASSERT_TRUE(m.AwaitProgress(Done(2)));
+  ::testing::internal::CaptureStderr();
+  const auto silent = Clock::now();
+  m.StopBeating();
+  bus.JoinAll();
+  const double after = std::chrono::duration<double>(Clock::now() - silent).count();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(bus.Code("noise"), 1);
+  EXPECT_NE(err.find("lost the master"), std::string::npos) << err;
+  EXPECT_NE(err.find("'noise'"), std::string::npos) << err;
+  EXPECT_GT(after, 0.15);
+  EXPECT_LT(after, 0.6);
+}
+
+namespace {
+
+// Sends `bad` (built from the accept the federate would get) and returns what the federate
+// reported as its failure.
+template <class Spoil>
+std::string FailureAfterAccept(Spoil spoil) {
+  OneFederate f;
+  Bus bus;
+  ScriptedMaster m(bus);
+  bus.StartFederate(f.file, "noise", f.registry);
+  const msg::Join j = m.AwaitJoin();
+  msg::Control c = m.Accept(j, 8);
+  spoil(c);
+  m.Send(c);
+  EXPECT_TRUE(m.AwaitProgress(Failed));
+  bus.JoinAll();
+  EXPECT_EQ(bus.Code("noise"), 1);
+  return m.failure;
+}
+
+}  // namespace
+
+TEST(ScriptedMaster, MalformedControlMessagesAreClearErrors) {
+  std::string e = FailureAfterAccept([](msg::Control& c) { c.port_count = 1000; });
+  EXPECT_NE(e.find("malformed control message from the master: port_count 1000 is outside 0..32"), std::string::npos) << e;
+  e = FailureAfterAccept([](msg::Control& c) { c.port_count = -3; });
+  EXPECT_NE(e.find("port_count -3"), std::string::npos) << e;
+  e = FailureAfterAccept([](msg::Control& c) { c.kind = static_cast<msg::ControlKind>(7); });
+  EXPECT_NE(e.find("'kind' holds 7"), std::string::npos) << e;
+  e = FailureAfterAccept([](msg::Control& c) { c.ports[0].direction = static_cast<msg::PortDirection>(7); });
+  EXPECT_NE(e.find("'ports[0].direction' holds 7"), std::string::npos) << e;
+  e = FailureAfterAccept([](msg::Control& c) { std::memset(c.message.data, 'x', sizeof c.message.data); });
+  EXPECT_NE(e.find("string 'message' is not terminated"), std::string::npos) << e;
+  e = FailureAfterAccept([](msg::Control& c) { c.tick_denominator = 0; });
+  EXPECT_NE(e.find("tick 1/0"), std::string::npos) << e;
+}
+
+// --- The master against raw joins and a federate that goes silent -------------------------------
+
+namespace {
+
+struct TwoFederates {
+  std::string file = WriteScenario("two", Header("two", "join_timeout = 0.4\nliveness_timeout = 0.2\nstep_timeout = 1") +
+                                              Federate("a", "noise", 8, "topic = \"a\"") +
+                                              Federate("b", "stats", 8, "input = \"a\", output = \"b\", step_delay_ms = 10"));
+  Scenario sc = LoadScenario(file);
+  // A well-formed join of `name` as the runner would send it.
+  msg::Join Join(const std::string& name, std::int32_t pid = 4242) const {
+    msg::Join j{};
+    j.header.instant = -1;
+    j.run_id.assign(kRunId);
+    j.federate.assign(name);
+    j.role.assign("noise");
+    j.vendor.assign("memory");
+    j.host.assign("testhost");
+    j.pid = pid;
+    j.protocol_version = protocol::kVersion;
+    j.rate_numerator = 8;
+    j.rate_denominator = 1;
+    j.scenario_hash = JoinHash(sc);
+    j.port_count = 1;
+    j.ports[0].topic.assign(name);
+    j.ports[0].type_name.assign(OpsOf<msg::test::Scalar>().name);
+    j.ports[0].type_hash = OpsOf<msg::test::Scalar>().hash;
+    j.ports[0].direction = msg::PortDirection::PORT_OUTPUT;
+    return j;
+  }
+};
+
+// The master's verdict after `joins` are written on the bus.
+std::string MasterErrorAfter(const TwoFederates& two, const std::vector<msg::Join>& joins) {
+  Bus bus;
+  auto raw = bus.Raw();
+  auto w = raw->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
+  for (const auto& j : joins) w->Write(&j);
+  bus.StartMaster(two.sc);
+  const RunSummary s = bus.WaitMaster();
+  EXPECT_FALSE(s.ok);
+  return s.error;
+}
+
+}  // namespace
+
+TEST(MasterAdmission, MalformedJoinsAreClearErrorsNamingTheSender) {
+  const TwoFederates two;
+  auto bad = two.Join("a");
+  bad.port_count = 1000;
+  std::string e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("malformed Join from federate 'a' (pid 4242 on testhost): port_count 1000 is outside 0..32"), std::string::npos) << e;
+  bad = two.Join("a");
+  bad.port_count = -1;
+  e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("'a'"), std::string::npos) << e;
+  EXPECT_NE(e.find("port_count -1"), std::string::npos) << e;
+  bad = two.Join("a");
+  bad.ports[0].direction = static_cast<msg::PortDirection>(7);
+  e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("'ports[0].direction' holds 7, not a value of its enum"), std::string::npos) << e;
+  bad = two.Join("a");
+  std::memset(bad.ports[0].topic.data, 'q', sizeof bad.ports[0].topic.data);
+  e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("federate 'a'"), std::string::npos) << e;
+  EXPECT_NE(e.find("string 'ports[0].topic' is not terminated within its bound of 63"), std::string::npos) << e;
+  bad = two.Join("a");
+  std::memset(bad.federate.data, 'z', sizeof bad.federate.data);
+  e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("(pid 4242 on testhost): string 'federate' is not terminated"), std::string::npos) << e;
+  bad = two.Join("a");
+  bad.rate_denominator = 0;
+  e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("rate 8/0 is not a positive fraction"), std::string::npos) << e;
+}
+
+TEST(MasterAdmission, AnotherRunsJoinIsIgnored) {
+  const TwoFederates two;
+  auto other = two.Join("a");
+  other.run_id.assign("otherrun");
+  auto unterminated = two.Join("a");
+  std::memset(unterminated.run_id.data, 'r', sizeof unterminated.run_id.data);
+  const std::string e = MasterErrorAfter(two, {other, unterminated, two.Join("b")});
+  EXPECT_NE(e.find("federate(s) 'a' did not join"), std::string::npos) << e;
+}
+
+TEST(MasterAdmission, ASecondProcessOfTheSameNameIsRejected) {
+  const TwoFederates two;
+  const std::string e = MasterErrorAfter(two, {two.Join("a", 100), two.Join("a", 100), two.Join("a", 101)});
+  EXPECT_NE(e.find("federate 'a' joined twice: pid 100 on testhost and pid 101 on testhost"), std::string::npos) << e;
+}
+
+TEST(MasterAdmission, AJoinDeliveredTwiceIsHarmless) {
+  const TwoFederates two;
+  const Registry registry = TestRegistry();
+  Bus bus;
+  auto raw = bus.Raw();
+  auto joins = raw->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
+  auto w = raw->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
+  bus.StartMaster(two.sc);
+  bus.StartFederate(two.file, "a", registry);
+  msg::Join j{};
+  ASSERT_TRUE(Eventually([&] { return joins->Take(&j); }));
+  w->Write(&j);  // the runner's own join again, from the same process
+  bus.StartFederate(two.file, "b", registry);
+  const RunSummary s = bus.WaitMaster();
+  bus.JoinAll();
+  EXPECT_TRUE(s.ok) << s.error;
+  EXPECT_EQ(bus.Code("a"), 0);
+}
+
+TEST(MasterLiveness, AFederateThatStopsBeatingIsDeclaredDead) {
+  const TwoFederates two;
+  const Registry registry = TestRegistry();
+  Bus bus;
+  // 'b' is scripted: it joins, says ready, beats for a while, then falls silent.
+  auto raw = bus.Raw();
+  auto join_w = raw->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
+  auto progress_w = raw->CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
+  auto control_r = raw->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), nullptr);
+  auto beat_r = raw->CreateReader(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest(), nullptr);
+  auto out_w = raw->CreateWriter("b", OpsOf<msg::test::Scalar>(), protocol::Stream());
+  bus.StartMaster(two.sc);
+  bus.StartFederate(two.file, "a", registry);
+  const msg::Join j = two.Join("b");
+  join_w->Write(&j);
+  msg::Progress p{};
+  p.run_id.assign(kRunId);
+  p.federate.assign("b");
+  p.kind = msg::ProgressKind::PROGRESS_DONE;
+  p.completed = -1;
+  p.waiting_for = -1;
+  for (int k = 0; k < 10; ++k) {
+    progress_w->Write(&p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const auto silent = Clock::now();
+  const RunSummary s = bus.WaitMaster();
+  const double after = std::chrono::duration<double>(Clock::now() - silent).count();
+  bus.JoinAll();
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.error.find("federate 'b' stopped responding"), std::string::npos) << s.error;
+  EXPECT_LT(after, 0.6);
+  EXPECT_EQ(bus.Code("a"), 1);  // aborted by the master
+}
+
+TEST(MasterProgress, AMalformedProgressReportEndsTheRunNamingTheFederate) {
+  const TwoFederates two;
+  const Registry registry = TestRegistry();
+  Bus bus;
+  auto raw = bus.Raw();
+  auto progress_w = raw->CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
+  auto control_r = raw->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), nullptr);
+  bus.StartMaster(two.sc);
+  bus.StartFederate(two.file, "a", registry);
+  bus.StartFederate(two.file, "b", registry);
+  // Once the run is scheduled (b steps slowly: it lasts about 90 ms), a report in a's name claims
+  // an instant past the end.
+  msg::Control c{};
+  ASSERT_TRUE(Eventually([&] { return control_r->Take(&c) && c.kind == msg::ControlKind::CONTROL_GRANT; }));
+  msg::Progress p{};
+  p.run_id.assign(kRunId);
+  p.federate.assign("a");
+  p.kind = msg::ProgressKind::PROGRESS_DONE;
+  p.completed = 1000;
+  progress_w->Write(&p);
+  const RunSummary s = bus.WaitMaster();
+  bus.JoinAll();
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.error.find("malformed Progress from federate 'a': completed instant 1000 lies past the run's end 8"),
+            std::string::npos)
+      << s.error;
+}

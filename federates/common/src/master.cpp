@@ -545,7 +545,7 @@ class Master {
       c.kind = msg::ControlKind::CONTROL_ABORT;
       c.message.assign(why.substr(0, 255));
       control_w_->Write(&c);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let the abort leave
+      control_w_->WaitForAcknowledgments(0.05);  // let the abort leave
     } catch (...) {
     }
   }

@@ -260,13 +260,15 @@ void ProtocolClient::SendDone(Instant completed) { SendProgress(msg::ProgressKin
 
 void ProtocolClient::SendStopped(Instant completed, long long peak_rss_kib) {
   SendProgress(msg::ProgressKind::PROGRESS_STOPPED, completed, "", peak_rss_kib);
+  // Reliable delivery of the last report before the participant goes away.
+  progress_w_->WaitForAcknowledgments(0.05);
 }
 
 void ProtocolClient::ReportFailure(const std::string& what) {
   try {
     if (!progress_w_ || master_lost_ || aborted_by_master_) return;  // nobody to tell, or it knows
     SendProgress(msg::ProgressKind::PROGRESS_FAILED, completed_, what);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let the report leave
+    progress_w_->WaitForAcknowledgments(0.1);  // let the report leave
   } catch (...) {
   }
 }

@@ -82,8 +82,6 @@ class FederateRunner {
     instance_->SetRunDigest(Hex(client_->run_digest()));
     instance_->Finish();
     client_->SendStopped(client_->completed(), PeakRssKib());
-    // Reliable delivery of the last report before the participant goes away.
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     return 0;
   }
 

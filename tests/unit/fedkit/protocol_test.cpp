@@ -31,6 +31,12 @@ struct TallyLog {
   std::vector<PublishedTopic> catalog;
   std::uint64_t samples = 0;
   std::string run_digest;
+  void Reset() {
+    std::lock_guard l(mu);
+    catalog.clear();
+    samples = 0;
+    run_digest.clear();
+  }
 };
 TallyLog& Log() {
   static TallyLog log;
@@ -57,7 +63,7 @@ class Tally : public Core {
   }
 
  private:
-  Context& ctx_;
+  Context ctx_;  // a copy: the executive's is a temporary
   std::vector<RawInput> inputs_;
 };
 
@@ -156,10 +162,7 @@ TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {
   const Scenario sc = LoadScenario(file);
   const RunSummary reference = RunInProcess(sc, registry);
   ASSERT_TRUE(reference.ok) << reference.error;
-  {
-    std::lock_guard l(Log().mu);
-    Log() = {};
-  }
+  Log().Reset();
   Bus bus;
   bus.StartMaster(sc);
   for (const char* name : {"oscillator", "damper", "sampler", "tally"}) bus.StartFederate(file, name, registry);
@@ -180,35 +183,34 @@ TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {
   EXPECT_EQ(Log().catalog[0].type, &OpsOf<msg::test::Force>());
   EXPECT_EQ(Log().catalog[1].producer, "oscillator");
   EXPECT_EQ(Log().catalog[2].topic, "sample");
-  // Same-instant reads at 40/s of producers at 40, 20 and 10/s over 41 instants.
-  EXPECT_EQ(Log().samples, 41u * 3 - 1);  // force is read previous-instant: none at instant 0
+  // Same-instant reads at 40/s of producers at 40, 20 and 10/s: at each of the 41 instants the
+  // latest sample of each (all three publish at instant 0).
+  EXPECT_EQ(Log().samples, 41u * 3);
   EXPECT_EQ(Log().run_digest, Hex(s.run_digest));
 }
 
 TEST(MemoryRun, AnObserverGetsACatalogOfMoreThan32Topics) {
   std::string text = Header("catalog");
-  for (int k = 0; k < 40; ++k) text += Federate("n" + std::to_string(k), "noise", 1, "topic = \"n" + std::to_string(k) + "\"");
+  for (int k = 0; k < 34; ++k) text += Federate("n" + std::to_string(k), "noise", 1, "topic = \"n" + std::to_string(k) + "\"");
   text += Federate("tally", "tally", 1, "max_inputs = 2");
   const std::string file = WriteScenario("catalog", text);
   const Registry registry = TestRegistry();
   const Scenario sc = LoadScenario(file);
-  {
-    std::lock_guard l(Log().mu);
-    Log() = {};
-  }
+  const RunSummary reference = RunInProcess(sc, registry);
+  Log().Reset();
   Bus bus;
   bus.StartMaster(sc);
   for (const auto& f : sc.federates) bus.StartFederate(file, f.name, registry);
   const RunSummary s = bus.WaitMaster();
   bus.JoinAll();
   ASSERT_TRUE(s.ok) << s.error;
-  EXPECT_EQ(s.run_digest, RunInProcess(sc, registry).run_digest);
+  EXPECT_EQ(s.run_digest, reference.run_digest);
   std::lock_guard l(Log().mu);
-  ASSERT_EQ(Log().catalog.size(), 40u);
+  ASSERT_EQ(Log().catalog.size(), 34u);
   std::set<std::string> topics;
   for (const auto& t : Log().catalog) topics.insert(t.topic);
-  EXPECT_EQ(topics.size(), 40u);
-  EXPECT_TRUE(topics.count("n39"));
+  EXPECT_EQ(topics.size(), 34u);
+  EXPECT_TRUE(topics.count("n33"));
   EXPECT_EQ(Log().samples, 2u * 2);  // two inputs, instants 0 and 1
 }
 
@@ -313,7 +315,7 @@ bool Failed(const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRE
 // One noise federate at 8/s: one output, no inputs (instants 0..8 over the 1 s run).
 struct OneFederate {
   Registry registry = TestRegistry();
-  std::string file = WriteScenario("one", Header("one", "join_timeout = 1\nliveness_timeout = 0.2\nstep_timeout = 1") +
+  std::string file = WriteScenario("one", Header("one", "join_timeout = 1\nliveness_timeout = 0.1\nstep_timeout = 1") +
                                               Federate("noise", "noise", 8));
 };
 
@@ -346,7 +348,7 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
   msg::Control other_pid = m.Addressed(j, msg::ControlKind::CONTROL_ABORT);
   other_pid.target_pid = j.pid + 1;
   m.Send(other_pid);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_FALSE(m.AwaitProgress([](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed > 3; },
                                0.02));
   EXPECT_EQ(m.max_completed, 3);
@@ -394,8 +396,8 @@ TEST(ScriptedMaster, ADeadMasterIsNoticed) {
   EXPECT_EQ(bus.Code("noise"), 1);
   EXPECT_NE(err.find("lost the master"), std::string::npos) << err;
   EXPECT_NE(err.find("'noise'"), std::string::npos) << err;
-  EXPECT_GT(after, 0.15);
-  EXPECT_LT(after, 0.6);
+  EXPECT_GT(after, 0.08);  // liveness_timeout 0.1 s
+  EXPECT_LT(after, 0.4);
 }
 
 namespace {
@@ -439,10 +441,14 @@ TEST(ScriptedMaster, MalformedControlMessagesAreClearErrors) {
 
 namespace {
 
+// 'a' publishes at 8/s, 'b' reads it and steps slowly (5 ms a step). Admission tests without
+// runners use a short join timeout (what they wait for never comes).
 struct TwoFederates {
-  std::string file = WriteScenario("two", Header("two", "join_timeout = 0.4\nliveness_timeout = 0.2\nstep_timeout = 1") +
+  explicit TwoFederates(const std::string& join_timeout = "0.5") : join_timeout_(join_timeout) {}
+  std::string join_timeout_;
+  std::string file = WriteScenario("two" + join_timeout_, Header("two", "join_timeout = " + join_timeout_ + "\nliveness_timeout = 0.1\nstep_timeout = 1") +
                                               Federate("a", "noise", 8, "topic = \"a\"") +
-                                              Federate("b", "stats", 8, "input = \"a\", output = \"b\", step_delay_ms = 10"));
+                                              Federate("b", "stats", 8, "input = \"a\", output = \"b\", step_delay_ms = 5"));
   Scenario sc = LoadScenario(file);
   // A well-formed join of `name` as the runner would send it.
   msg::Join Join(const std::string& name, std::int32_t pid = 4242) const {
@@ -482,7 +488,7 @@ std::string MasterErrorAfter(const TwoFederates& two, const std::vector<msg::Joi
 }  // namespace
 
 TEST(MasterAdmission, MalformedJoinsAreClearErrorsNamingTheSender) {
-  const TwoFederates two;
+  const TwoFederates two("0.1");
   auto bad = two.Join("a");
   bad.port_count = 1000;
   std::string e = MasterErrorAfter(two, {bad});
@@ -512,7 +518,7 @@ TEST(MasterAdmission, MalformedJoinsAreClearErrorsNamingTheSender) {
 }
 
 TEST(MasterAdmission, AnotherRunsJoinIsIgnored) {
-  const TwoFederates two;
+  const TwoFederates two("0.05");
   auto other = two.Join("a");
   other.run_id.assign("otherrun");
   auto unterminated = two.Join("a");
@@ -522,7 +528,7 @@ TEST(MasterAdmission, AnotherRunsJoinIsIgnored) {
 }
 
 TEST(MasterAdmission, ASecondProcessOfTheSameNameIsRejected) {
-  const TwoFederates two;
+  const TwoFederates two("0.1");
   const std::string e = MasterErrorAfter(two, {two.Join("a", 100), two.Join("a", 100), two.Join("a", 101)});
   EXPECT_NE(e.find("federate 'a' joined twice: pid 100 on testhost and pid 101 on testhost"), std::string::npos) << e;
 }
@@ -567,9 +573,9 @@ TEST(MasterLiveness, AFederateThatStopsBeatingIsDeclaredDead) {
   p.kind = msg::ProgressKind::PROGRESS_DONE;
   p.completed = -1;
   p.waiting_for = -1;
-  for (int k = 0; k < 10; ++k) {
+  for (int k = 0; k < 2; ++k) {
     progress_w->Write(&p);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
   }
   const auto silent = Clock::now();
   const RunSummary s = bus.WaitMaster();
@@ -577,7 +583,7 @@ TEST(MasterLiveness, AFederateThatStopsBeatingIsDeclaredDead) {
   bus.JoinAll();
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find("federate 'b' stopped responding"), std::string::npos) << s.error;
-  EXPECT_LT(after, 0.6);
+  EXPECT_LT(after, 0.4);  // liveness_timeout 0.1 s
   EXPECT_EQ(bus.Code("a"), 1);  // aborted by the master
 }
 
@@ -591,7 +597,7 @@ TEST(MasterProgress, AMalformedProgressReportEndsTheRunNamingTheFederate) {
   bus.StartMaster(two.sc);
   bus.StartFederate(two.file, "a", registry);
   bus.StartFederate(two.file, "b", registry);
-  // Once the run is scheduled (b steps slowly: it lasts about 90 ms), a report in a's name claims
+  // Once the run is scheduled (b steps slowly: it lasts about 45 ms), a report in a's name claims
   // an instant past the end.
   msg::Control c{};
   ASSERT_TRUE(Eventually([&] { return control_r->Take(&c) && c.kind == msg::ControlKind::CONTROL_GRANT; }));

@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <map>
 
 #include "avfed/fedkit/protocol.hpp"
 #include "wire_checks.hpp"

@@ -4,6 +4,7 @@
 // VisitFields, so no field list is kept here), counts must fit their arrays and instants their
 // ranges. Each check returns what is wrong ("" when the message is well formed).
 #pragma once
+#include <array>
 #include <cstring>
 #include <string>
 #include <string_view>
@@ -39,9 +40,9 @@ class FieldCheck {
   template <class T>
   void operator()(const char* name, const T& x) {
     if (!problem_.empty()) return;
-    path_.push_back({name, -1});
+    Push({name, -1});
     Field(x);
-    path_.pop_back();
+    --depth_;
   }
   const std::string& problem() const { return problem_; }
 
@@ -50,9 +51,16 @@ class FieldCheck {
     const char* name;
     int index;
   };
+  // A fixed stack (generated messages nest a few levels): checking a message allocates nothing
+  // unless it is malformed.
+  void Push(Step s) {
+    if (depth_ < kMaxDepth) path_[depth_] = s;
+    ++depth_;
+  }
   std::string Path() const {
     std::string s;
-    for (const auto& p : path_) {
+    for (int k = 0; k < depth_ && k < kMaxDepth; ++k) {
+      const Step& p = path_[static_cast<std::size_t>(k)];
       if (p.name) s += (s.empty() ? "" : ".") + std::string(p.name);
       if (p.index >= 0) s += "[" + std::to_string(p.index) + "]";
     }
@@ -66,9 +74,9 @@ class FieldCheck {
   template <class T, std::size_t N>
   void Field(const T (&a)[N]) {
     for (std::size_t k = 0; k < N && problem_.empty(); ++k) {
-      path_.push_back({nullptr, static_cast<int>(k)});
+      Push({nullptr, static_cast<int>(k)});
       Field(a[k]);
-      path_.pop_back();
+      --depth_;
     }
   }
   void Field(const bool& b) {
@@ -91,7 +99,9 @@ class FieldCheck {
     VisitFields(*this, x);
   }
 
-  std::vector<Step> path_;
+  static constexpr int kMaxDepth = 8;
+  std::array<Step, kMaxDepth> path_{};
+  int depth_ = 0;
   std::string problem_;
 };
 

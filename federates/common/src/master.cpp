@@ -11,6 +11,7 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/protocol.hpp"
+#include "master_admission.hpp"
 #include "wire_checks.hpp"
 
 namespace avfed::fedkit {
@@ -19,38 +20,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-class MasterError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct Member {
-  const FederateSpec* spec = nullptr;
-  msg::Join join{};
-  bool observer = false;          // its join says so: it gets the topic catalog before it declares ports
-  bool awaiting_topics = false;   // an observer that has asked for the catalog
-  bool joined = false;            // its ports are declared
-  bool ready = false;
-  bool stopped = false;
-  const clock::ScheduledFederate* sched = nullptr;
-  clock::Instant completed = -1;
-  clock::Instant waiting_for = -1;
-  // Nobody reads its outputs (a recorder, a printer): it cannot hold anyone back, so grants do
-  // not wait for it (it may lag by one second of logical time; see Grant()).
-  bool sink = false;
-  std::uint64_t digest = 0;
-  std::uint64_t samples = 0;
-  long peak_rss_kib = 0;
-  Clock::time_point last_seen = Clock::now();
-};
-
 class Master {
  public:
   Master(const Scenario& scenario, const MasterOptions& options) : sc_(scenario), opt_(options) {
     if (opt_.seed) sc_.seed = *opt_.seed;
     if (opt_.domain) sc_.domain = *opt_.domain;
-    for (const auto& f : sc_.federates)
-      if (!f.rate.IsZero()) members_[f.name].spec = &f;
   }
 
   ~Master() {
@@ -120,6 +94,7 @@ class Master {
     control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
     topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable());
     beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
+    admission_.SetWriters(*control_w_, *topics_w_);
     beat_ = std::thread([this] {
       while (!beat_stop_) {
         msg::Control c{};
@@ -135,110 +110,6 @@ class Master {
     });
   }
 
-  std::string Missing(bool Member::*flag) const {
-    std::string s;
-    for (const auto& [n, m] : members_)
-      if (!(m.*flag)) s += (s.empty() ? "'" : ", '") + n + "'";
-    return s;
-  }
-
-  // Validates one Join before using any of its fields, and records it. A join of another run is
-  // ignored; anything else that is wrong ends the run, naming the sender.
-  void HandleJoin(const msg::Join& j) {
-    if (!wire::Terminated(j.run_id) || j.run_id.view() != opt_.run_id) return;
-    const std::string name = wire::Printable(j.federate);
-    const std::string sender = "pid " + std::to_string(j.pid) + " on " + wire::Printable(j.host);
-    if (const std::string problem = wire::JoinProblem(j); !problem.empty())
-      Reject(name, j, "malformed Join from federate '" + name + "' (" + sender + "): " + problem);
-    auto it = members_.find(name);
-    if (it == members_.end()) {
-      const FederateSpec* spec = sc_.Find(name);
-      Reject(name, j, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
-                           : "unknown federate '" + name + "' (" + sender + ") is not in " + sc_.file);
-    }
-    Member& m = it->second;
-    if (m.joined || m.awaiting_topics) {
-      if (m.join.pid != j.pid || m.join.host != j.host)
-        Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " +
-                            wire::Printable(m.join.host) + " and " + sender);
-      if (m.joined || j.awaiting_topics) return;  // the same join, delivered again
-    }
-    if (j.protocol_version != protocol::kVersion)
-      Reject(name, j, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
-                          std::to_string(protocol::kVersion));
-    const std::uint64_t expected_hash = sc_.hash ^ (sc_.seed * 0x9E3779B97F4A7C15ull);
-    if (j.scenario_hash != expected_hash)
-      Reject(name, j, "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
-    if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
-      Reject(name, j, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
-                          std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
-    if (accepted_) Reject(name, j, "federate '" + name + "' joined after the run was scheduled");
-    if (m.awaiting_topics && !j.observer)
-      Reject(name, j, "federate '" + name + "' asked for the topic catalog as an observer, then joined as a non-observer");
-    if (m.awaiting_topics && !catalogs_sent_)
-      Reject(name, j, "observer '" + name + "' declared its ports before the master sent it the topic catalog");
-    m.join = j;
-    m.observer = j.observer;
-    m.awaiting_topics = j.awaiting_topics;
-    m.joined = !j.awaiting_topics;
-    m.last_seen = Clock::now();
-    if (opt_.verbose)
-      std::fprintf(stderr, "avfed master: '%s' %s (%s, %s)\n", name.c_str(),
-                   j.awaiting_topics ? "asks for the topic catalog" : "joined", wire::Printable(j.vendor).c_str(),
-                   sender.c_str());
-  }
-
-  // Every published topic of the run's non-observers, in a fixed order (federate name, then port).
-  std::vector<msg::CatalogEntry> Catalog() const {
-    std::vector<msg::CatalogEntry> entries;
-    for (const auto& [name, m] : members_) {
-      if (m.observer) continue;
-      for (int k = 0; k < m.join.port_count; ++k) {
-        const auto& p = m.join.ports[k];
-        if (p.direction != msg::PortDirection::PORT_OUTPUT) continue;
-        msg::CatalogEntry e{};
-        e.topic = p.topic;
-        e.type_name = p.type_name;
-        e.type_hash = p.type_hash;
-        e.producer.assign(name);
-        e.vendor = m.join.vendor;
-        entries.push_back(e);
-      }
-    }
-    return entries;
-  }
-
-  // Once every non-observer has declared its ports, each observer gets the catalog of their
-  // published topics, in parts of up to 32 entries.
-  void SendCatalogsWhenComplete() {
-    if (catalogs_sent_) return;
-    for (const auto& [n, m] : members_)
-      if (!m.joined && !m.awaiting_topics) return;
-    const std::vector<msg::CatalogEntry> entries = Catalog();
-    const int total = static_cast<int>(entries.size());
-    if (total > wire::kMaxCatalogTopics)
-      throw MasterError("the run publishes " + std::to_string(total) + " topics, more than an observer's catalog holds (" +
-                        std::to_string(wire::kMaxCatalogTopics) + ")");
-    for (const auto& [name, m] : members_) {
-      if (!m.awaiting_topics) continue;
-      int first = 0;
-      do {
-        msg::TopicCatalog c{};
-        c.run_id.assign(opt_.run_id);
-        c.target.assign(name);
-        c.target_pid = m.join.pid;
-        c.target_host = m.join.host;
-        c.total_count = total;
-        c.first = first;
-        c.entry_count = std::min(wire::kMaxCatalogEntries, total - first);
-        for (int k = 0; k < c.entry_count; ++k) c.entries[k] = entries[static_cast<std::size_t>(first + k)];
-        topics_w_->Write(&c);
-        first += c.entry_count;
-      } while (first < total);
-    }
-    catalogs_sent_ = true;
-  }
-
   void CheckExternal() {
     if (!opt_.external_failure) return;
     if (const std::string why = opt_.external_failure(); !why.empty()) throw MasterError(why);
@@ -247,34 +118,17 @@ class Master {
   void Admit() {
     const auto start = Clock::now();
     msg::Join j{};
-    auto all_joined = [&] {
-      for (const auto& [n, m] : members_)
-        if (!m.joined) return false;
-      return true;
-    };
-    while (!all_joined()) {
+    while (!admission_.AllJoined()) {
       CheckExternal();
-      while (join_r_->Take(&j)) HandleJoin(j);
-      SendCatalogsWhenComplete();
-      if (all_joined()) break;
+      while (join_r_->Take(&j)) admission_.HandleJoin(j);
+      admission_.SendCatalogsWhenComplete();
+      if (admission_.AllJoined()) break;
       if (protocol::Since(start) > sc_.join_timeout_s)
-        throw MasterError("federate(s) " + Missing(&Member::joined) + " did not join within " +
+        throw MasterError("federate(s) " + admission_.Missing(&Member::joined) + " did not join within " +
                           std::to_string(sc_.join_timeout_s) + " s (run '" + opt_.run_id + "', DDS domain " +
                           std::to_string(sc_.domain) + ")");
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
-  }
-
-  [[noreturn]] void Reject(const std::string& name, const msg::Join& j, const std::string& why) {
-    msg::Control c{};
-    c.run_id.assign(opt_.run_id);
-    c.kind = msg::ControlKind::CONTROL_REJECT;
-    c.target.assign(name.substr(0, 63));
-    c.target_pid = j.pid;
-    c.target_host.assign(j.host.view());
-    c.message.assign(why.substr(0, 255));
-    control_w_->Write(&c);
-    throw MasterError(why);
   }
 
   void Accept(RunSummary& summary) {
@@ -354,12 +208,12 @@ class Master {
       c.port_count = n;
       control_w_->Write(&c);
     }
-    accepted_ = true;
+    admission_.Scheduled();
   }
 
   void Pump() {
     msg::Join j{};
-    while (join_r_->Take(&j)) HandleJoin(j);  // a duplicate or intruder ends the run at any time
+    while (join_r_->Take(&j)) admission_.HandleJoin(j);  // a duplicate or intruder ends the run at any time
     msg::Progress p{};
     while (progress_r_->Take(&p)) {
       if (!wire::Terminated(p.run_id) || p.run_id.view() != opt_.run_id) continue;
@@ -396,7 +250,7 @@ class Master {
   }
 
   // While endpoints are still being discovered a peer may be silent for a while (mixed-vendor
-  // discovery takes up to about 1.4 s, DDS-NOTES §3); once running, silence means it is gone.
+  // discovery takes up to about 1.4 s); once running, silence means it is gone.
   void CheckLiveness(clock::Instant frontier, bool running = true) {
     const double limit = running ? sc_.liveness_timeout_s : std::max(sc_.liveness_timeout_s, sc_.join_timeout_s);
     for (auto& [name, m] : members_) {
@@ -414,15 +268,16 @@ class Master {
       Pump();
       bool all = true;
       for (auto& [n, m] : members_) all = all && m.ready;
-      // The master's side of the protocol topics too (discovery is asymmetric, DDS-NOTES §3): a
-      // grant or beat written before a federate's reader is matched here would never reach it.
+      // The master's side of the protocol topics too (discovery is asymmetric: each side matches on
+      // its own): a grant or beat written before a federate's reader is matched here would never
+      // reach it.
       const int n = static_cast<int>(members_.size());
       const bool protocol_matched =
           control_w_->MatchedReaders() >= n && beat_w_->MatchedReaders() >= n && progress_r_->MatchedWriters() >= n;
       if (all && protocol_matched) return;
       if (protocol::Since(start) > sc_.join_timeout_s) {
         if (!all)
-          throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
+          throw MasterError("federate(s) " + admission_.Missing(&Member::ready) + " did not match their data topics within " +
                             std::to_string(sc_.join_timeout_s) + " s");
         throw MasterError("the master's protocol endpoints did not match every federate within " +
                           std::to_string(sc_.join_timeout_s) + " s (control readers " +
@@ -534,7 +389,7 @@ class Master {
           return true;
         },
         5.0);
-    if (!all) std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n", Missing(&Member::stopped).c_str());
+    if (!all) std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n", admission_.Missing(&Member::stopped).c_str());
   }
 
   void Abort(const std::string& why) {
@@ -562,14 +417,13 @@ class Master {
   bool wake_ = false;
   Scenario sc_;
   MasterOptions opt_;
-  std::map<std::string, Member> members_;
+  Admission admission_{sc_, opt_};
+  std::map<std::string, Member>& members_ = admission_.members();
   clock::Schedule schedule_;
   std::int64_t window_ = 1;
-  bool accepted_ = false;
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
   std::unique_ptr<Writer> control_w_, topics_w_, beat_w_;
-  bool catalogs_sent_ = false;
   std::thread beat_;
   std::mutex beat_mu_;
   std::condition_variable beat_cv_;

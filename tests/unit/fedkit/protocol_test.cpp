@@ -152,6 +152,56 @@ bool Eventually(Pred p, double timeout_s = 2) {
 
 }  // namespace
 
+// --- The in-memory transport itself -----------------------------------------------------------
+
+TEST(MemoryTransport, DurableHistoryReachesLateReadersAndKeepLastKeepsTheNewest) {
+  auto bus = MakeMemoryBus();
+  ParticipantConfig pc;
+  pc.partition = "p";
+  auto a = MakeMemoryTransport(bus, pc);
+  auto b = MakeMemoryTransport(bus, pc);
+  auto durable = a->CreateWriter("t", OpsOf<msg::test::Scalar>(), protocol::Durable());
+  auto latest = a->CreateWriter("u", OpsOf<msg::test::Scalar>(), {true, false, 2});
+  for (int k = 0; k < 5; ++k) {
+    msg::test::Scalar s{};
+    s.header.instant = k;
+    durable->Write(&s);
+    latest->Write(&s);
+  }
+  std::atomic<int> calls{0};
+  auto late = b->CreateReader("t", OpsOf<msg::test::Scalar>(), protocol::Durable(), [&] { ++calls; });
+  auto late_volatile = b->CreateReader("t", OpsOf<msg::test::Scalar>(), protocol::Stream(), nullptr);
+  auto late_last = b->CreateReader("u", OpsOf<msg::test::Scalar>(), protocol::Durable(), nullptr);
+  EXPECT_EQ(durable->MatchedReaders(), 2);
+  EXPECT_EQ(late->MatchedWriters(), 1);
+  msg::test::Scalar s{};
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_TRUE(late->Take(&s));
+    EXPECT_EQ(s.header.instant, k);
+  }
+  EXPECT_FALSE(late->Take(&s));
+  EXPECT_FALSE(late_volatile->Take(&s));  // volatile: no history
+  for (int k = 3; k < 5; ++k) {
+    ASSERT_TRUE(late_last->Take(&s));
+    EXPECT_EQ(s.header.instant, k);
+  }
+  EXPECT_FALSE(late_last->Take(&s));
+  EXPECT_TRUE(Eventually([&] { return calls > 0; }));
+  // A durable reader does not match a volatile writer; another type or partition never matches.
+  auto volatile_w = a->CreateWriter("v", OpsOf<msg::test::Scalar>(), protocol::Stream());
+  auto durable_r = b->CreateReader("v", OpsOf<msg::test::Scalar>(), protocol::Durable(), nullptr);
+  EXPECT_EQ(durable_r->MatchedWriters(), 0);
+  auto other_type = b->CreateReader("t", OpsOf<msg::test::Force>(), protocol::Stream(), nullptr);
+  EXPECT_EQ(other_type->MatchedWriters(), 0);
+  pc.partition = "q";
+  auto c = MakeMemoryTransport(bus, pc);
+  auto other_partition = c->CreateReader("t", OpsOf<msg::test::Scalar>(), protocol::Stream(), nullptr);
+  EXPECT_EQ(other_partition->MatchedWriters(), 0);
+  EXPECT_EQ(durable->MatchedReaders(), 2);
+  late.reset();
+  EXPECT_EQ(durable->MatchedReaders(), 1);
+}
+
 // --- Whole runs -------------------------------------------------------------------------------
 
 TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {

@@ -21,7 +21,7 @@ struct ParticipantConfig {
   int domain = 42;
   std::string partition;           // one per run: two runs on one network never mix
   std::string name;                // participant name, for diagnostics
-  // Network: with no peers everything stays on loopback (DDS-NOTES §4). With peers, unicast
+  // Network: with no peers everything stays on loopback (no multicast). With peers, unicast
   // discovery to exactly those addresses on the given interface address; never multicast.
   std::vector<std::string> peers;
   std::string interface_address;

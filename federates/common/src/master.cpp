@@ -224,6 +224,9 @@ class Master {
       if (problem.empty() && p.completed > schedule_.end_instant())
         problem = "completed instant " + std::to_string(p.completed) + " lies past the run's end " +
                   std::to_string(schedule_.end_instant());
+      if (problem.empty() && m.sched && p.completed >= 0 && p.completed % m.sched->period != 0)
+        problem = "completed instant " + std::to_string(p.completed) + " is not one of its instants (period " +
+                  std::to_string(m.sched->period) + ")";
       if (!problem.empty()) throw MasterError("malformed Progress from federate '" + m.spec->name + "': " + problem);
       m.last_seen = Clock::now();
       m.waiting_for = p.waiting_for;

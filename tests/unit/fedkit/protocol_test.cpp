@@ -664,3 +664,33 @@ TEST(MasterProgress, AMalformedProgressReportEndsTheRunNamingTheFederate) {
             std::string::npos)
       << s.error;
 }
+
+TEST(MasterProgress, AReportOfAnInstantThatIsNotTheFederatesEndsTheRun) {
+  // 'a' runs at 8/s; 'c' at 2/s makes the tick 1/8 s, so a's period is 1 and c's 4.
+  const std::string file = WriteScenario("periods", Header("periods", "join_timeout = 0.5\nliveness_timeout = 0.1\nstep_timeout = 1") +
+                                                        Federate("a", "noise", 8, "topic = \"a\"") +
+                                                        Federate("c", "stats", 2, "input = \"a\", output = \"c\", step_delay_ms = 15"));
+  const Scenario sc = LoadScenario(file);
+  const Registry registry = TestRegistry();
+  Bus bus;
+  auto raw = bus.Raw();
+  auto progress_w = raw->CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
+  auto control_r = raw->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), nullptr);
+  bus.StartMaster(sc);
+  bus.StartFederate(file, "a", registry);
+  bus.StartFederate(file, "c", registry);
+  msg::Control c{};
+  ASSERT_TRUE(Eventually([&] { return control_r->Take(&c) && c.kind == msg::ControlKind::CONTROL_GRANT; }));
+  msg::Progress p{};
+  p.run_id.assign(kRunId);
+  p.federate.assign("c");
+  p.kind = msg::ProgressKind::PROGRESS_DONE;
+  p.completed = 6;
+  progress_w->Write(&p);
+  const RunSummary s = bus.WaitMaster();
+  bus.JoinAll();
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.error.find("malformed Progress from federate 'c': completed instant 6 is not one of its instants (period 4)"),
+            std::string::npos)
+      << s.error;
+}

@@ -134,7 +134,10 @@ void ProtocolClient::HandlePreRunControl(const msg::Control& c) {
       return;
     }
     // A grant or stop that overtook the accept (another writer's history, a replay) is kept.
-    case msg::ControlKind::CONTROL_GRANT: granted_ = std::max(granted_, c.horizon); return;
+    case msg::ControlKind::CONTROL_GRANT:
+      granted_ = std::max(granted_, c.horizon);
+      first_grant_seen_ = true;
+      return;
     case msg::ControlKind::CONTROL_STOP:
       stop_received_ = true;
       run_digest_ = c.run_digest;

@@ -100,7 +100,7 @@ class FederateRunner {
   // Before the run, data callbacks only wake the main thread; during it they step the core.
   void Notify() {
     if (stepper_ready_ && stepper_->running()) {
-      stepper_->Pump(scenario_.callback_stepping);
+      stepper_->OnData();
       return;
     }
     {

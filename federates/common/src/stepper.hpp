@@ -28,7 +28,7 @@ class Stepper {
     std::string name;
     double step_timeout_s;
     bool observer;       // polls its inputs every kObserverPollMs instead of waiting for callbacks
-    bool step_in_callback;
+    bool step_in_callback;  // [run] callback_stepping: callbacks compute and publish themselves
   };
   Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client, InputCache& inputs,
           std::vector<OutputPort>& outputs, Wake& wake);
@@ -37,6 +37,8 @@ class Stepper {
   // Advances as far as possible on the calling thread: the federate's own (may_step) or a
   // middleware callback (may compute only with callback stepping).
   void Pump(bool may_step);
+  // A middleware data or control callback: takes samples, and computes only with callback stepping.
+  void OnData() { Pump(settings_.step_in_callback); }
   // Steps until the master's stop has arrived after the last instant; throws the first error.
   void Loop();
   // No thread advances after this returns (or a warning on stderr says one still did).

@@ -363,10 +363,14 @@ auto Done(Instant t) {
 bool Failed(const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_FAILED; }
 
 // One noise federate at 8/s: one output, no inputs (instants 0..8 over the 1 s run).
+// Only the liveness tests use a short liveness timeout: elsewhere a busy host must not make
+// anyone look dead.
 struct OneFederate {
+  explicit OneFederate(const std::string& liveness = "0.5") : liveness_(liveness) {}
+  std::string liveness_;
   Registry registry = TestRegistry();
-  std::string file = WriteScenario("one", Header("one", "join_timeout = 1\nliveness_timeout = 0.1\nstep_timeout = 1") +
-                                              Federate("noise", "noise", 8));
+  std::string file = WriteScenario("one" + liveness_, Header("one", "join_timeout = 1\nliveness_timeout = " + liveness_ + "\nstep_timeout = 1") +
+                                                          Federate("noise", "noise", 8));
 };
 
 }  // namespace
@@ -428,7 +432,7 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
 }
 
 TEST(ScriptedMaster, ADeadMasterIsNoticed) {
-  OneFederate f;
+  OneFederate f("0.1");
   Bus bus;
   ScriptedMaster m(bus);
   bus.StartFederate(f.file, "noise", f.registry);
@@ -494,9 +498,11 @@ namespace {
 // 'a' publishes at 8/s, 'b' reads it and steps slowly (5 ms a step). Admission tests without
 // runners use a short join timeout (what they wait for never comes).
 struct TwoFederates {
-  explicit TwoFederates(const std::string& join_timeout = "0.5") : join_timeout_(join_timeout) {}
-  std::string join_timeout_;
-  std::string file = WriteScenario("two" + join_timeout_, Header("two", "join_timeout = " + join_timeout_ + "\nliveness_timeout = 0.1\nstep_timeout = 1") +
+  explicit TwoFederates(const std::string& join_timeout = "0.5", const std::string& liveness = "0.5")
+      : join_timeout_(join_timeout), liveness_(liveness) {}
+  std::string join_timeout_, liveness_;
+  std::string file = WriteScenario("two" + join_timeout_ + "_" + liveness_,
+                                   Header("two", "join_timeout = " + join_timeout_ + "\nliveness_timeout = " + liveness_ + "\nstep_timeout = 1") +
                                               Federate("a", "noise", 8, "topic = \"a\"") +
                                               Federate("b", "stats", 8, "input = \"a\", output = \"b\", step_delay_ms = 5"));
   Scenario sc = LoadScenario(file);
@@ -603,7 +609,7 @@ TEST(MasterAdmission, AJoinDeliveredTwiceIsHarmless) {
 }
 
 TEST(MasterLiveness, AFederateThatStopsBeatingIsDeclaredDead) {
-  const TwoFederates two;
+  const TwoFederates two("0.5", "0.1");
   const Registry registry = TestRegistry();
   Bus bus;
   // 'b' is scripted: it joins, says ready, beats for a while, then falls silent.

@@ -128,7 +128,7 @@ class MemoryReader : public Reader {
             replayed = true;
           }
     }
-    if (replayed) NotifyLocked();
+    if (replayed) ScheduleCallback();
   }
   ~MemoryReader() override {
     {
@@ -151,17 +151,17 @@ class MemoryReader : public Reader {
     return n;
   }
   const EndpointQos& qos() const { return qos_; }
-  // Called with the bus locked.
+  // Called with the bus locked (the dispatcher has its own lock, taken after the bus's).
   void Deliver(const Bytes& sample) {
     Append(queue_, qos_, sample);
-    NotifyLocked();
+    ScheduleCallback();
   }
   void Call() {
     if (on_data_) on_data_();
   }
 
  private:
-  void NotifyLocked() {
+  void ScheduleCallback() {
     if (on_data_) dispatcher_.Notify(this);
   }
   std::shared_ptr<MemoryBus> bus_;

@@ -142,8 +142,7 @@ class Master {
     std::vector<clock::FederateDecl> decls;
     for (auto& [name, m] : members_) {
       clock::FederateDecl d{name, m.spec->rate, {}, {}};
-      for (int k = 0; k < m.join.port_count; ++k) {
-        const auto& p = m.join.ports[k];
+      for (const auto& p : m.ports) {
         const std::string topic = p.topic.str();
         auto [it, fresh] = topics.emplace(topic, TopicUse{p.type_name.str(), p.type_hash, name});
         if (!fresh && (it->second.type != p.type_name.view() || it->second.hash != p.type_hash))
@@ -189,24 +188,34 @@ class Master {
       c.federate_index = f.index;
       c.period = f.period;
       c.report_every = window_;
-      int n = 0;
+      std::vector<msg::PortPlan> plans;
       for (const auto& in : f.inputs) {
-        auto& p = c.ports[n++];
+        msg::PortPlan p{};
         p.topic.assign(in.topic);
         p.direction = msg::PortDirection::PORT_INPUT;
         p.producer_period = in.producer_period;
         p.producer_index = in.producer;
         p.peer_count = in.producer >= 0 ? 1 : 0;
+        plans.push_back(p);
       }
       for (const auto& out : f.outputs) {
-        auto& p = c.ports[n++];
+        msg::PortPlan p{};
         p.topic.assign(out);
         p.direction = msg::PortDirection::PORT_OUTPUT;
         p.producer_index = f.index;
         p.peer_count = consumers[out];
+        plans.push_back(p);
       }
-      c.port_count = n;
-      control_w_->Write(&c);
+      // Up to 32 port plans a message, as the federate declared them; always one message at least.
+      const int total = static_cast<int>(plans.size());
+      c.port_total = total;
+      for (int first = 0; first == 0 || first < total; first += wire::kMaxPorts) {
+        c.first_port = first;
+        c.port_count = std::min(wire::kMaxPorts, total - first);
+        for (int k = 0; k < wire::kMaxPorts; ++k)
+          c.ports[k] = k < c.port_count ? plans[static_cast<std::size_t>(first + k)] : msg::PortPlan{};
+        control_w_->Write(&c);
+      }
     }
     admission_.Scheduled();
   }

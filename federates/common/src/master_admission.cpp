@@ -38,7 +38,7 @@ void Admission::HandleJoin(const msg::Join& j) {
                          : "unknown federate '" + name + "' (" + sender + ") is not in " + sc_.file);
   }
   Member& m = it->second;
-  if (m.joined || m.awaiting_topics) {
+  if (m.joined || m.awaiting_topics || m.declaring) {
     if (m.join.pid != j.pid || m.join.host != j.host)
       Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " +
                           wire::Printable(m.join.host) + " and " + sender);
@@ -58,11 +58,33 @@ void Admission::HandleJoin(const msg::Join& j) {
     Reject(name, j, "federate '" + name + "' asked for the topic catalog as an observer, then joined as a non-observer");
   if (m.awaiting_topics && !catalogs_sent_)
     Reject(name, j, "observer '" + name + "' declared its ports before the master sent it the topic catalog");
-  m.join = j;
-  m.observer = j.observer;
-  m.awaiting_topics = j.awaiting_topics;
-  m.joined = !j.awaiting_topics;
+  if (m.declaring && (j.port_total != static_cast<std::int32_t>(m.ports.size()) || j.observer != m.observer))
+    Reject(name, j, "federate '" + name + "' changed its declaration between joins (" + std::to_string(m.ports.size()) +
+                        " ports, then " + std::to_string(j.port_total) + ")");
   m.last_seen = std::chrono::steady_clock::now();
+  if (j.awaiting_topics) {
+    m.join = j;
+    m.observer = true;
+    m.awaiting_topics = true;
+  } else {
+    if (!m.declaring) {
+      m.join = j;
+      m.observer = j.observer;
+      m.awaiting_topics = false;
+      m.declaring = true;
+      m.ports.assign(static_cast<std::size_t>(j.port_total), msg::PortDecl{});
+      m.declared.assign(m.ports.size(), false);
+    }
+    for (int k = 0; k < j.port_count; ++k) {
+      const auto at = static_cast<std::size_t>(j.first_port + k);
+      if (m.declared[at]) continue;  // a part delivered again
+      m.ports[at] = j.ports[k];
+      m.declared[at] = true;
+      ++m.declared_count;
+    }
+    m.joined = m.declared_count == m.ports.size();
+    if (!m.joined) return;
+  }
   if (opt_.verbose)
     std::fprintf(stderr, "avfed master: '%s' %s (%s, %s)\n", name.c_str(),
                  j.awaiting_topics ? "asks for the topic catalog" : "joined", wire::Printable(j.vendor).c_str(),
@@ -73,8 +95,7 @@ std::vector<msg::CatalogEntry> Admission::Catalog() const {
   std::vector<msg::CatalogEntry> entries;
   for (const auto& [name, m] : members_) {
     if (m.observer) continue;
-    for (int k = 0; k < m.join.port_count; ++k) {
-      const auto& p = m.join.ports[k];
+    for (const auto& p : m.ports) {
       if (p.direction != msg::PortDirection::PORT_OUTPUT) continue;
       msg::CatalogEntry e{};
       e.topic = p.topic;

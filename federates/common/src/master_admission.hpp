@@ -24,7 +24,11 @@ struct Member {
   msg::Join join{};
   bool observer = false;          // its join says so: it gets the topic catalog before it declares ports
   bool awaiting_topics = false;   // an observer that has asked for the catalog
-  bool joined = false;            // its ports are declared
+  bool declaring = false;         // some of its ports are declared (they may come in several joins)
+  bool joined = false;            // all of its ports are declared
+  std::vector<msg::PortDecl> ports;  // port_total of them once joined
+  std::vector<bool> declared;        // per port: received
+  std::size_t declared_count = 0;
   bool ready = false;
   bool stopped = false;
   const clock::ScheduledFederate* sched = nullptr;

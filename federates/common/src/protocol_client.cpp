@@ -74,9 +74,9 @@ void ProtocolClient::CheckControl(const msg::Control& c) const {
 }
 
 void ProtocolClient::SendJoin(const std::vector<DeclaredPort>& ports, bool awaiting_topics) {
-  if (ports.size() > static_cast<std::size_t>(wire::kMaxPorts))
+  if (ports.size() > static_cast<std::size_t>(wire::kMaxDeclaredPorts))
     throw FederateError("federate '" + opt_.name + "' has " + std::to_string(ports.size()) + " ports, more than " +
-                        std::to_string(wire::kMaxPorts));
+                        std::to_string(wire::kMaxDeclaredPorts));
   msg::Join j{};
   j.header.instant = -1;
   j.run_id.assign(opt_.run_id);
@@ -91,17 +91,24 @@ void ProtocolClient::SendJoin(const std::vector<DeclaredPort>& ports, bool await
   j.scenario_hash = scenario_.hash ^ (scenario_.seed * 0x9E3779B97F4A7C15ull);
   j.observer = observer_;
   j.awaiting_topics = awaiting_topics;
-  int n = 0;
-  for (const auto& port : ports) {
-    auto& p = j.ports[n++];
-    p.topic.assign(port.topic);
-    p.type_name.assign(port.type->name);
-    p.type_hash = port.type->hash;
-    p.direction = port.direction;
-    p.timing = port.timing == Timing::kSameInstant ? msg::InputTiming::INPUT_SAME_INSTANT : msg::InputTiming::INPUT_PREVIOUS_INSTANT;
+  const int total = static_cast<int>(ports.size());
+  j.port_total = total;
+  // Up to 32 ports a message; always at least one message.
+  for (int first = 0; first == 0 || first < total; first += wire::kMaxPorts) {
+    j.first_port = first;
+    j.port_count = std::min(wire::kMaxPorts, total - first);
+    for (int k = 0; k < wire::kMaxPorts; ++k) j.ports[k] = msg::PortDecl{};
+    for (int k = 0; k < j.port_count; ++k) {
+      const auto& port = ports[static_cast<std::size_t>(first + k)];
+      auto& p = j.ports[k];
+      p.topic.assign(port.topic);
+      p.type_name.assign(port.type->name);
+      p.type_hash = port.type->hash;
+      p.direction = port.direction;
+      p.timing = port.timing == Timing::kSameInstant ? msg::InputTiming::INPUT_SAME_INSTANT : msg::InputTiming::INPUT_PREVIOUS_INSTANT;
+    }
+    join_w_->Write(&j);
   }
-  j.port_count = n;
-  join_w_->Write(&j);
   {
     std::lock_guard l(beat_mu_);
     last_master_beat_ = Clock::now();
@@ -121,15 +128,24 @@ void ProtocolClient::HandlePreRunControl(const msg::Control& c) {
       throw FederateError("the master refused '" + opt_.name + "': " + wire::Printable(c.message));
     case msg::ControlKind::CONTROL_ACCEPT: {
       if (accept_) return;  // the same accept delivered again
+      // The plan may come in parts (more than 32 ports): complete once every port has one.
+      if (accept_parts_.empty()) accept_parts_.resize(static_cast<std::size_t>(c.port_total));
+      if (accept_parts_.size() != static_cast<std::size_t>(c.port_total))
+        throw FederateError("federate '" + opt_.name + "': the master's accept changed its port count from " +
+                            std::to_string(accept_parts_.size()) + " to " + std::to_string(c.port_total));
+      for (int k = 0; k < c.port_count; ++k) {
+        const auto& p = c.ports[k];
+        auto& slot = accept_parts_[static_cast<std::size_t>(c.first_port + k)];
+        if (!slot) slot = AcceptPlan::Port{p.topic.str(), p.direction, p.producer_period, p.peer_count};
+      }
+      for (const auto& part : accept_parts_)
+        if (!part) return;
       AcceptPlan plan;
       plan.ticks = clock::TickBase::FromTick(clock::Rational::Make(c.tick_numerator, c.tick_denominator));
       plan.period = c.period;
       plan.end = c.end_instant;
       plan.report_every = std::max<std::int64_t>(1, c.report_every);
-      for (int k = 0; k < c.port_count; ++k) {
-        const auto& p = c.ports[k];
-        plan.ports.push_back({p.topic.str(), p.direction, p.producer_period, p.peer_count});
-      }
+      for (auto& part : accept_parts_) plan.ports.push_back(std::move(*part));
       accept_ = std::move(plan);
       return;
     }

@@ -128,6 +128,7 @@ class ProtocolClient {
   std::unique_ptr<Reader> control_r_, beat_r_, topics_r_;
   std::atomic<const FederateInstance*> instance_{nullptr};
   std::optional<AcceptPlan> accept_;
+  std::vector<std::optional<AcceptPlan::Port>> accept_parts_;  // an accept in several messages
 
   Instant granted_ = -1;
   bool stop_received_ = false;

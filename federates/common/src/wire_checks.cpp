@@ -9,15 +9,25 @@ std::string CountProblem(const char* field, std::int64_t n, std::int64_t max) {
   return std::string(field) + " " + std::to_string(n) + " is outside 0.." + std::to_string(max);
 }
 
+// first .. first + count - 1 of total (count already checked against the array bound).
+std::string PartProblem(std::int64_t total, std::int64_t first, std::int64_t count) {
+  if (auto p = CountProblem("port_total", total, kMaxDeclaredPorts); !p.empty()) return p;
+  if (first < 0 || first + count > total)
+    return "ports " + std::to_string(first) + ".." + std::to_string(first + count - 1) + " lie outside the " +
+           std::to_string(total) + " ports of the declaration";
+  return "";
+}
+
 }  // namespace
 
 std::string JoinProblem(const msg::Join& j) {
   if (auto p = FieldProblem(j); !p.empty()) return p;
   if (auto p = CountProblem("port_count", j.port_count, kMaxPorts); !p.empty()) return p;
+  if (auto p = PartProblem(j.port_total, j.first_port, j.port_count); !p.empty()) return p;
   if (j.rate_numerator <= 0 || j.rate_denominator <= 0)
     return "rate " + std::to_string(j.rate_numerator) + "/" + std::to_string(j.rate_denominator) + " is not a positive fraction";
   if (j.federate.view().empty()) return "empty federate name";
-  if (j.awaiting_topics && (!j.observer || j.port_count != 0)) return "awaiting_topics is set on a join that is not an observer's first";
+  if (j.awaiting_topics && (!j.observer || j.port_total != 0)) return "awaiting_topics is set on a join that is not an observer's first";
   for (int k = 0; k < j.port_count; ++k)
     if (j.ports[k].topic.view().empty() || j.ports[k].type_name.view().empty())
       return "ports[" + std::to_string(k) + "] has an empty topic or type name";
@@ -27,6 +37,7 @@ std::string JoinProblem(const msg::Join& j) {
 std::string ControlProblem(const msg::Control& c) {
   if (auto p = FieldProblem(c); !p.empty()) return p;
   if (auto p = CountProblem("port_count", c.port_count, kMaxPorts); !p.empty()) return p;
+  if (auto p = PartProblem(c.port_total, c.first_port, c.port_count); !p.empty()) return p;
   switch (c.kind) {
     case msg::ControlKind::CONTROL_ACCEPT:
       if (c.tick_numerator <= 0 || c.tick_denominator <= 0)

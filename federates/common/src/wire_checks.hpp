@@ -15,7 +15,8 @@
 
 namespace avfed::fedkit::wire {
 
-inline constexpr int kMaxPorts = 32;            // PortDecl ports[32], PortPlan ports[32]
+inline constexpr int kMaxPorts = 32;            // PortDecl ports[32], PortPlan ports[32]: per message
+inline constexpr int kMaxDeclaredPorts = 1024;  // a federate's ports in all (port_total)
 inline constexpr int kMaxCatalogEntries = 32;   // CatalogEntry entries[32]
 inline constexpr int kMaxCatalogTopics = 4096;  // a catalog's total_count
 

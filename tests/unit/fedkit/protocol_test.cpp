@@ -239,10 +239,11 @@ TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {
   EXPECT_EQ(Log().run_digest, Hex(s.run_digest));
 }
 
-TEST(MemoryRun, AnObserverGetsACatalogOfMoreThan32Topics) {
+// More than 32 topics: the catalog, the observer's join and its accept each take two messages.
+TEST(MemoryRun, AnObserverOfMoreThan32Topics) {
   std::string text = Header("catalog");
   for (int k = 0; k < 34; ++k) text += Federate("n" + std::to_string(k), "noise", 1, "topic = \"n" + std::to_string(k) + "\"");
-  text += Federate("tally", "tally", 1, "max_inputs = 2");
+  text += Federate("tally", "tally", 1, "max_inputs = 40");
   const std::string file = WriteScenario("catalog", text);
   const Registry registry = TestRegistry();
   const Scenario sc = LoadScenario(file);
@@ -261,7 +262,7 @@ TEST(MemoryRun, AnObserverGetsACatalogOfMoreThan32Topics) {
   for (const auto& t : Log().catalog) topics.insert(t.topic);
   EXPECT_EQ(topics.size(), 34u);
   EXPECT_TRUE(topics.count("n33"));
-  EXPECT_EQ(Log().samples, 2u * 2);  // two inputs, instants 0 and 1
+  EXPECT_EQ(Log().samples, 34u * 2);  // every topic read at instants 0 and 1
 }
 
 // --- A scripted master: the runner under grants, late and malformed control messages ----------
@@ -314,6 +315,7 @@ class ScriptedMaster {
     c.tick_denominator = j.rate_numerator;
     c.period = 1;
     c.report_every = 1;
+    c.port_total = 1;
     c.port_count = 1;
     c.ports[0].topic = j.ports[0].topic;
     c.ports[0].direction = msg::PortDirection::PORT_OUTPUT;
@@ -520,6 +522,7 @@ struct TwoFederates {
     j.rate_numerator = 8;
     j.rate_denominator = 1;
     j.scenario_hash = JoinHash(sc);
+    j.port_total = 1;
     j.port_count = 1;
     j.ports[0].topic.assign(name);
     j.ports[0].type_name.assign(OpsOf<msg::test::Scalar>().name);
@@ -567,6 +570,10 @@ TEST(MasterAdmission, MalformedJoinsAreClearErrorsNamingTheSender) {
   std::memset(bad.federate.data, 'z', sizeof bad.federate.data);
   e = MasterErrorAfter(two, {bad});
   EXPECT_NE(e.find("(pid 4242 on testhost): string 'federate' is not terminated"), std::string::npos) << e;
+  bad = two.Join("a");
+  bad.port_total = 0;
+  e = MasterErrorAfter(two, {bad});
+  EXPECT_NE(e.find("ports 0..0 lie outside the 0 ports of the declaration"), std::string::npos) << e;
   bad = two.Join("a");
   bad.rate_denominator = 0;
   e = MasterErrorAfter(two, {bad});

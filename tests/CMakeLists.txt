@@ -5,8 +5,13 @@ target_include_directories(avfed_testfeds_objects PUBLIC federates/include)
 target_link_libraries(avfed_testfeds_objects PUBLIC avfed_fedkit avfed_types_test avfed_types_test_cyclone)
 avfed_add_federate(NAME avfed_testfeds SOURCES $<TARGET_OBJECTS:avfed_testfeds_objects>
   LIBS avfed_types_test_cyclone OUTPUT_DIRECTORY ${AVFED_TEST_PLUGIN_DIR})
+# A federate program of its own (a scenario's `program` key) with a test-only transport wrapper
+# that injects faults (federates/src/main.cpp).
+add_executable(avfed-test-federate federates/src/main.cpp)
+target_link_libraries(avfed-test-federate PRIVATE avfed_testfeds_objects)
 # Everything a federation test runs: the CLI, the tree's plugins and the test plugin.
-add_custom_target(avfed_test_programs DEPENDS avfed avfed_avionics avfed_recorder avfed_replayer avfed_testfeds)
+add_custom_target(avfed_test_programs DEPENDS avfed avfed_avionics avfed_recorder avfed_replayer avfed_testfeds
+  avfed-test-federate)
 
 avfed_add_test(NAME clock_test SOURCES unit/clock/rational_test.cpp unit/clock/schedule_test.cpp
   LIBS avfed_clock LABELS core)
@@ -58,6 +63,8 @@ avfed_add_test(NAME fedkit_test SOURCES unit/fedkit/scenario_test.cpp unit/fedki
   LIBS avfed_testfeds_objects LABELS core)
 add_dependencies(fedkit_test avfed_avionics)
 target_compile_definitions(fedkit_test PRIVATE AVFED_SOURCE="${AVFED_SOURCE_DIR}")
+# The clock protocol over the in-memory transport: master and runners as threads of one process.
+avfed_add_test(NAME fedkit_protocol_test SOURCES unit/fedkit/protocol_test.cpp LIBS avfed_testfeds_objects LABELS core)
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
           unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp

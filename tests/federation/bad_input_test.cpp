@@ -59,7 +59,9 @@ TEST(BadInput, UnknownFederateIsRejected) {
 }
 
 TEST(BadInput, TypeHashMismatchNamesTopicTypeAndBothHashes) {
-  const auto s = Short("typehash.toml");
+  // The damper runs in the test-only program avfed-test-federate, whose transport wrapper makes its
+  // Join claim another hash for that port (as if built from another version of the IDL).
+  const auto s = Short("typehash.toml", {{"kind = \"damper\"", "kind = \"damper\"\nprogram = \"avfed-test-federate\""}});
   const std::string run_id = NextRunId();
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60,
                        {{"AVFED_FAULT_TYPE_HASH", "damper:force"}});

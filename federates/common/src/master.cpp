@@ -11,6 +11,8 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/protocol.hpp"
+#include "master_admission.hpp"
+#include "wire_checks.hpp"
 
 namespace avfed::fedkit {
 
@@ -18,36 +20,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-class MasterError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct Member {
-  const FederateSpec* spec = nullptr;
-  msg::Join join{};
-  bool joined = false;
-  bool ready = false;
-  bool stopped = false;
-  const clock::ScheduledFederate* sched = nullptr;
-  clock::Instant completed = -1;
-  clock::Instant waiting_for = -1;
-  // Nobody reads its outputs (a recorder, a printer): it cannot hold anyone back, so grants do
-  // not wait for it (it may lag by one second of logical time; see Grant()).
-  bool sink = false;
-  std::uint64_t digest = 0;
-  std::uint64_t samples = 0;
-  long peak_rss_kib = 0;
-  Clock::time_point last_seen = Clock::now();
-};
-
 class Master {
  public:
   Master(const Scenario& scenario, const MasterOptions& options) : sc_(scenario), opt_(options) {
     if (opt_.seed) sc_.seed = *opt_.seed;
     if (opt_.domain) sc_.domain = *opt_.domain;
-    for (const auto& f : sc_.federates)
-      if (!f.rate.IsZero()) members_[f.name].spec = &f;
   }
 
   ~Master() {
@@ -60,6 +37,7 @@ class Master {
     join_r_.reset();
     progress_r_.reset();
     control_w_.reset();
+    topics_w_.reset();
     beat_w_.reset();
     transport_.reset();
   }
@@ -104,7 +82,7 @@ class Master {
     // already report in time.
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
-    transport_ = MakeTransport(pc);
+    transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
       {
@@ -114,7 +92,9 @@ class Master {
       wake_cv_.notify_one();
     });
     control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
+    topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable());
     beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
+    admission_.SetWriters(*control_w_, *topics_w_);
     beat_ = std::thread([this] {
       while (!beat_stop_) {
         msg::Control c{};
@@ -130,49 +110,6 @@ class Master {
     });
   }
 
-  std::string Missing(bool Member::*flag) const {
-    std::string s;
-    for (const auto& [n, m] : members_)
-      if (!(m.*flag)) s += (s.empty() ? "'" : ", '") + n + "'";
-    return s;
-  }
-
-  // Validates one Join; returns true when it admitted a new member.
-  bool HandleJoin(const msg::Join& j) {
-    if (j.run_id.view() != opt_.run_id) return false;
-    const std::string name = j.federate.str();
-    auto it = members_.find(name);
-    if (it == members_.end()) {
-      const FederateSpec* spec = sc_.Find(name);
-      Reject(name, j, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
-                           : "unknown federate '" + name + "' (pid " + std::to_string(j.pid) + " on " + j.host.str() +
-                                 ") is not in " + sc_.file);
-    }
-    Member& m = it->second;
-    if (m.joined) {
-      if (m.join.pid == j.pid && m.join.host == j.host) return false;  // the same join, delivered again
-      Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " + m.join.host.str() +
-                          " and pid " + std::to_string(j.pid) + " on " + j.host.str());
-    }
-    if (j.protocol_version != protocol::kVersion)
-      Reject(name, j, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
-                          std::to_string(protocol::kVersion));
-    const std::uint64_t expected_hash = sc_.hash ^ (sc_.seed * 0x9E3779B97F4A7C15ull);
-    if (j.scenario_hash != expected_hash)
-      Reject(name, j, "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
-    if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
-      Reject(name, j, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
-                          std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
-    if (accepted_)
-      Reject(name, j, "federate '" + name + "' joined after the run was scheduled");
-    m.join = j;
-    m.joined = true;
-    m.last_seen = Clock::now();
-    if (opt_.verbose)
-      std::fprintf(stderr, "avfed master: '%s' joined (%s, pid %d on %s)\n", name.c_str(), j.vendor.data, j.pid, j.host.data);
-    return true;
-  }
-
   void CheckExternal() {
     if (!opt_.external_failure) return;
     if (const std::string why = opt_.external_failure(); !why.empty()) throw MasterError(why);
@@ -180,30 +117,18 @@ class Master {
 
   void Admit() {
     const auto start = Clock::now();
-    std::size_t joined = 0;
     msg::Join j{};
-    while (joined < members_.size()) {
+    while (!admission_.AllJoined()) {
       CheckExternal();
-      while (join_r_->Take(&j))
-        if (HandleJoin(j)) ++joined;
+      while (join_r_->Take(&j)) admission_.HandleJoin(j);
+      admission_.SendCatalogsWhenComplete();
+      if (admission_.AllJoined()) break;
       if (protocol::Since(start) > sc_.join_timeout_s)
-        throw MasterError("federate(s) " + Missing(&Member::joined) + " did not join within " +
+        throw MasterError("federate(s) " + admission_.Missing(&Member::joined) + " did not join within " +
                           std::to_string(sc_.join_timeout_s) + " s (run '" + opt_.run_id + "', DDS domain " +
                           std::to_string(sc_.domain) + ")");
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
-  }
-
-  [[noreturn]] void Reject(const std::string& name, const msg::Join& j, const std::string& why) {
-    msg::Control c{};
-    c.run_id.assign(opt_.run_id);
-    c.kind = msg::ControlKind::CONTROL_REJECT;
-    c.target.assign(name.substr(0, 63));
-    c.target_pid = j.pid;
-    c.target_host = j.host;
-    c.message.assign(why.substr(0, 255));
-    control_w_->Write(&c);
-    throw MasterError(why);
   }
 
   void Accept(RunSummary& summary) {
@@ -217,8 +142,7 @@ class Master {
     std::vector<clock::FederateDecl> decls;
     for (auto& [name, m] : members_) {
       clock::FederateDecl d{name, m.spec->rate, {}, {}};
-      for (int k = 0; k < m.join.port_count; ++k) {
-        const auto& p = m.join.ports[k];
+      for (const auto& p : m.ports) {
         const std::string topic = p.topic.str();
         auto [it, fresh] = topics.emplace(topic, TopicUse{p.type_name.str(), p.type_hash, name});
         if (!fresh && (it->second.type != p.type_name.view() || it->second.hash != p.type_hash))
@@ -264,43 +188,61 @@ class Master {
       c.federate_index = f.index;
       c.period = f.period;
       c.report_every = window_;
-      int n = 0;
+      std::vector<msg::PortPlan> plans;
       for (const auto& in : f.inputs) {
-        auto& p = c.ports[n++];
+        msg::PortPlan p{};
         p.topic.assign(in.topic);
         p.direction = msg::PortDirection::PORT_INPUT;
         p.producer_period = in.producer_period;
         p.producer_index = in.producer;
         p.peer_count = in.producer >= 0 ? 1 : 0;
+        plans.push_back(p);
       }
       for (const auto& out : f.outputs) {
-        auto& p = c.ports[n++];
+        msg::PortPlan p{};
         p.topic.assign(out);
         p.direction = msg::PortDirection::PORT_OUTPUT;
         p.producer_index = f.index;
         p.peer_count = consumers[out];
+        plans.push_back(p);
       }
-      c.port_count = n;
-      control_w_->Write(&c);
+      // Up to 32 port plans a message, as the federate declared them; always one message at least.
+      const int total = static_cast<int>(plans.size());
+      c.port_total = total;
+      for (int first = 0; first == 0 || first < total; first += wire::kMaxPorts) {
+        c.first_port = first;
+        c.port_count = std::min(wire::kMaxPorts, total - first);
+        for (int k = 0; k < wire::kMaxPorts; ++k)
+          c.ports[k] = k < c.port_count ? plans[static_cast<std::size_t>(first + k)] : msg::PortPlan{};
+        control_w_->Write(&c);
+      }
     }
-    accepted_ = true;
+    admission_.Scheduled();
   }
 
   void Pump() {
     msg::Join j{};
-    while (join_r_->Take(&j)) HandleJoin(j);  // a duplicate or intruder ends the run at any time
+    while (join_r_->Take(&j)) admission_.HandleJoin(j);  // a duplicate or intruder ends the run at any time
     msg::Progress p{};
     while (progress_r_->Take(&p)) {
-      if (p.run_id.view() != opt_.run_id) continue;
+      if (!wire::Terminated(p.run_id) || p.run_id.view() != opt_.run_id) continue;
       auto it = members_.find(p.federate.str());
-      if (it == members_.end()) continue;
+      if (it == members_.end() || !wire::Terminated(p.federate)) continue;  // nobody of this run
       Member& m = it->second;
+      std::string problem = wire::ProgressProblem(p);
+      if (problem.empty() && p.completed > schedule_.end_instant())
+        problem = "completed instant " + std::to_string(p.completed) + " lies past the run's end " +
+                  std::to_string(schedule_.end_instant());
+      if (problem.empty() && m.sched && p.completed >= 0 && p.completed % m.sched->period != 0)
+        problem = "completed instant " + std::to_string(p.completed) + " is not one of its instants (period " +
+                  std::to_string(m.sched->period) + ")";
+      if (!problem.empty()) throw MasterError("malformed Progress from federate '" + m.spec->name + "': " + problem);
       m.last_seen = Clock::now();
       m.waiting_for = p.waiting_for;
       switch (p.kind) {
         case msg::ProgressKind::PROGRESS_FAILED:
           throw MasterError("federate '" + m.spec->name + "' failed after instant " + std::to_string(p.completed) + ": " +
-                            p.message.str());
+                            wire::Printable(p.message));
         case msg::ProgressKind::PROGRESS_DONE:
           if (p.completed < 0) {
             m.ready = true;
@@ -312,7 +254,7 @@ class Master {
           break;
         case msg::ProgressKind::PROGRESS_STOPPED:
           m.stopped = true;
-          std::sscanf(p.message.data, "vmhwm_kib=%ld", &m.peak_rss_kib);
+          m.peak_rss_kib = static_cast<long>(p.peak_rss_kib);
           break;
         case msg::ProgressKind::PROGRESS_HEARTBEAT: break;
       }
@@ -320,7 +262,7 @@ class Master {
   }
 
   // While endpoints are still being discovered a peer may be silent for a while (mixed-vendor
-  // discovery takes up to about 1.4 s, DDS-NOTES §3); once running, silence means it is gone.
+  // discovery takes up to about 1.4 s); once running, silence means it is gone.
   void CheckLiveness(clock::Instant frontier, bool running = true) {
     const double limit = running ? sc_.liveness_timeout_s : std::max(sc_.liveness_timeout_s, sc_.join_timeout_s);
     for (auto& [name, m] : members_) {
@@ -338,15 +280,16 @@ class Master {
       Pump();
       bool all = true;
       for (auto& [n, m] : members_) all = all && m.ready;
-      // The master's side of the protocol topics too (discovery is asymmetric, DDS-NOTES §3): a
-      // grant or beat written before a federate's reader is matched here would never reach it.
+      // The master's side of the protocol topics too (discovery is asymmetric: each side matches on
+      // its own): a grant or beat written before a federate's reader is matched here would never
+      // reach it.
       const int n = static_cast<int>(members_.size());
       const bool protocol_matched =
           control_w_->MatchedReaders() >= n && beat_w_->MatchedReaders() >= n && progress_r_->MatchedWriters() >= n;
       if (all && protocol_matched) return;
       if (protocol::Since(start) > sc_.join_timeout_s) {
         if (!all)
-          throw MasterError("federate(s) " + Missing(&Member::ready) + " did not match their data topics within " +
+          throw MasterError("federate(s) " + admission_.Missing(&Member::ready) + " did not match their data topics within " +
                             std::to_string(sc_.join_timeout_s) + " s");
         throw MasterError("the master's protocol endpoints did not match every federate within " +
                           std::to_string(sc_.join_timeout_s) + " s (control readers " +
@@ -448,7 +391,7 @@ class Master {
     // Every federate's final digest is in: observers (the recorder) store the run digest.
     std::vector<std::pair<std::string, std::uint64_t>> digests;
     for (const auto& f : schedule_.federates()) digests.emplace_back(f.name, members_.at(f.name).digest);
-    c.message.assign("run_digest=" + Hex(RunDigest(digests)));
+    c.run_digest = RunDigest(digests);
     control_w_->Write(&c);
     const bool all = protocol::WaitUntil(
         [&] {
@@ -458,7 +401,7 @@ class Master {
           return true;
         },
         5.0);
-    if (!all) std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n", Missing(&Member::stopped).c_str());
+    if (!all) std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n", admission_.Missing(&Member::stopped).c_str());
   }
 
   void Abort(const std::string& why) {
@@ -469,7 +412,7 @@ class Master {
       c.kind = msg::ControlKind::CONTROL_ABORT;
       c.message.assign(why.substr(0, 255));
       control_w_->Write(&c);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let the abort leave
+      control_w_->WaitForAcknowledgments(0.05);  // let the abort leave
     } catch (...) {
     }
   }
@@ -486,13 +429,13 @@ class Master {
   bool wake_ = false;
   Scenario sc_;
   MasterOptions opt_;
-  std::map<std::string, Member> members_;
+  Admission admission_{sc_, opt_};
+  std::map<std::string, Member>& members_ = admission_.members();
   clock::Schedule schedule_;
   std::int64_t window_ = 1;
-  bool accepted_ = false;
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
-  std::unique_ptr<Writer> control_w_, beat_w_;
+  std::unique_ptr<Writer> control_w_, topics_w_, beat_w_;
   std::thread beat_;
   std::mutex beat_mu_;
   std::condition_variable beat_cv_;

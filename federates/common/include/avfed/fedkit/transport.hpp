@@ -21,7 +21,7 @@ struct ParticipantConfig {
   int domain = 42;
   std::string partition;           // one per run: two runs on one network never mix
   std::string name;                // participant name, for diagnostics
-  // Network: with no peers everything stays on loopback (DDS-NOTES §4). With peers, unicast
+  // Network: with no peers everything stays on loopback (no multicast). With peers, unicast
   // discovery to exactly those addresses on the given interface address; never multicast.
   std::vector<std::string> peers;
   std::string interface_address;
@@ -61,6 +61,12 @@ class Transport {
                                                std::function<void()> on_data) = 0;
   virtual std::string vendor() const = 0;
 };
+
+// How the master and federates make their participant: MakeTransport unless told otherwise (tests
+// run them over the in-memory transport), and an optional wrapper around it (test federates use one
+// to inject faults into what they send).
+using TransportFactory = std::function<std::unique_ptr<Transport>(const ParticipantConfig&)>;
+using TransportDecorator = std::function<std::unique_ptr<Transport>(std::unique_ptr<Transport>)>;
 
 std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config);
 std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config);

@@ -32,6 +32,8 @@ target_link_libraries(avfed_models_sensor_msgs PUBLIC avfed_models_imu avfed_mod
 # Helicopter and winds (issue 3).
 add_subdirectory(helicopter)
 add_subdirectory(winds)
+# Fixed-wing airplane after Whirlwind Report R-64 (issue 15).
+add_subdirectory(fixedwing)
 
 # Estimator, guidance, control computer, pilot and cockpit instruments (issue 5). Pure models.
 add_library(avfed_models_guidance STATIC guidance/src/guidance.cpp)

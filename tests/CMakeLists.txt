@@ -136,3 +136,7 @@ avfed_add_test(NAME federation_loop_test SOURCES federation/loop_test.cpp
   LABELS "federation;loop" TIMEOUT 900)
 target_include_directories(federation_loop_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
 add_dependencies(federation_loop_test avfed avfed-avionics)
+# Fixed-wing airplane (issue 15): tables, data reader and physics against independent truths.
+avfed_add_test(NAME fixedwing_test SOURCES unit/fixedwing/table_test.cpp unit/fixedwing/physics_test.cpp
+  LIBS avfed_fixedwing_data avfed_models_fixedwing LABELS fixedwing)
+target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")

@@ -1,0 +1,336 @@
+// Physics of the R-64 airplane against independent truths, for both data sets: trim balance,
+// short-period and phugoid modes against the classical approximations, the coordinated turn, the
+// take-off ground roll, the stall, and energy in a glide.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "avfed/fixedwing_data/reader.hpp"
+#include "avfed/models/fixedwing/airplane.hpp"
+
+namespace fw = avfed::models::fixedwing;
+namespace fd = avfed::fixedwing_data;
+
+namespace {
+
+const std::string kData = std::string(AVFED_TEST_SOURCE_DIR) + "/models/fixedwing/data/";
+constexpr double kDeg = M_PI / 180;
+
+struct Case {
+  const char* file;
+  std::vector<double> trim_speeds;  // m/s
+  double turn_speed, rotate_speed;
+};
+
+const Case kCases[] = {
+    {"c172_class.toml", {33, 45, 60}, 50, 24},
+    {"dc3_class.toml", {45, 65, 85}, 70, 32},
+};
+
+class FixedwingPhysics : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override { model_ = std::make_unique<fw::AirplaneModel>(fd::LoadAirplane(kData + GetParam().file)); }
+  const fw::AirplaneModel& model() const { return *model_; }
+  double g() const { return model().config().gravity_mps2; }
+  double weight() const { return model().config().mass_kg * g(); }
+  std::unique_ptr<fw::AirplaneModel> model_;
+};
+
+// Numerical Jacobian of the 12 state derivatives.
+Eigen::Matrix<double, 12, 12> Linearize(const fw::AirplaneModel& m, const fw::State& s0, const fw::Inputs& in) {
+  Eigen::Matrix<double, 12, 12> A;
+  const fw::StateVector x0 = fw::AirplaneModel::Pack(s0);
+  for (int j = 0; j < 12; ++j) {
+    const double h = j < 3 ? 1e-3 : 1e-5;
+    fw::State sp = s0, sm = s0;
+    fw::StateVector xp = x0, xm = x0;
+    xp(j) += h;
+    xm(j) -= h;
+    fw::AirplaneModel::Unpack(xp, sp);
+    fw::AirplaneModel::Unpack(xm, sm);
+    A.col(j) = (m.Derivative(sp, in) - m.Derivative(sm, in)) / (2 * h);
+  }
+  return A;
+}
+
+struct Mode {
+  double frequency = 0, damping = 0;  // undamped natural frequency (rad/s), damping ratio
+};
+Mode FromRoot(std::complex<double> l) { return {std::abs(l), -l.real() / std::abs(l)}; }
+
+}  // namespace
+
+TEST_P(FixedwingPhysics, TrimBalancesForcesAndMomentsAtSeveralSpeeds) {
+  for (double V : GetParam().trim_speeds) {
+    SCOPED_TRACE("V = " + std::to_string(V));
+    const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
+    const fw::Outputs y = model().Observe(t.state, t.inputs);
+    // Independent of the solver: wind-axis lift and drag with the thrust along OX (eqs. 13-18) must
+    // hold the weight and cancel, and the moment coefficients vanish about the c.g.
+    const double qS = y.dynamic_pressure * model().config().wing_area_m2;
+    const double a = y.alpha;
+    EXPECT_NEAR(y.lift_coefficient * qS + y.thrust_total_n * std::sin(a), weight(), 1e-6 * weight());
+    EXPECT_NEAR(y.thrust_total_n * std::cos(a), y.drag_coefficient * qS, 1e-6 * weight());
+    const double rotary_free = y.pitching_moment_coefficient;  // q = 0, alpha-dot = 0 in steady level flight
+    EXPECT_NEAR(rotary_free, 0, 1e-7);
+    EXPECT_NEAR(y.rolling_moment_coefficient, 0, 1e-8);
+    EXPECT_NEAR(y.yawing_moment_coefficient, 0, 1e-7);
+    // Lift coefficient falls with speed as 1/V^2 (same weight).
+    EXPECT_NEAR(y.lift_coefficient * V * V, weight() * 2 / (y.density * model().config().wing_area_m2) -
+                                                y.thrust_total_n * std::sin(a) * 2 / (y.density * model().config().wing_area_m2),
+                1e-6 * V * V);
+    EXPECT_GT(t.inputs.throttle[0], 0);
+    EXPECT_LT(t.inputs.throttle[0], 1);
+    // Held for 20 s, the trimmed airplane stays trimmed (integration and trim agree).
+    fw::State s = t.state;
+    fw::Outputs last;
+    for (int k = 0; k < 1000; ++k) last = model().Step(t.inputs, 0.02, s);
+    EXPECT_NEAR(last.true_airspeed, V, 0.05);
+    EXPECT_NEAR(last.altitude_m, 1000, 0.5);
+    EXPECT_EQ(last.clamped_lookups, 0);
+  }
+}
+
+TEST_P(FixedwingPhysics, ShortPeriodAndPhugoidMatchTheClassicalApproximations) {
+  const double V = GetParam().trim_speeds[1];
+  const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
+  const fw::Outputs y = model().Observe(t.state, t.inputs);
+  const auto A = Linearize(model(), t.state, t.inputs);
+  // Longitudinal block: u, w, q, theta.
+  const int idx[4] = {0, 2, 4, 7};
+  Eigen::Matrix4d Alon;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) Alon(i, j) = A(idx[i], idx[j]);
+  const Eigen::Vector4cd roots = Alon.eigenvalues();
+  std::vector<std::complex<double>> upper;
+  for (int i = 0; i < 4; ++i)
+    if (roots(i).imag() > 0) upper.push_back(roots(i));
+  ASSERT_EQ(upper.size(), 2u) << "expected two oscillatory longitudinal modes: " << roots.transpose();
+  if (std::abs(upper[0]) < std::abs(upper[1])) std::swap(upper[0], upper[1]);
+  const Mode sp = FromRoot(upper[0]), ph = FromRoot(upper[1]);
+
+  // Classical approximations from the airplane's coefficients at the trim (Etkin & Reid; Nelson):
+  const fw::Config& c = model().config();
+  const double qbar = y.dynamic_pressure, S = c.wing_area_m2, cbar = c.chord_m, m = c.mass_kg, Iy = c.iyy;
+  // Lift-curve and moment slopes: central differences of the data tables along alpha.
+  auto with_alpha = [&](double da) {
+    fw::State s = t.state;
+    const double al = y.alpha + da;
+    s.velocity_body = Eigen::Vector3d(V * std::cos(al), 0, V * std::sin(al));
+    return model().Observe(s, t.inputs);
+  };
+  const double h = 1e-4;
+  const auto yp = with_alpha(h), ym = with_alpha(-h);
+  const double CLa = (yp.lift_coefficient - ym.lift_coefficient) / (2 * h);
+  const double Cma = (yp.pitching_moment_coefficient - ym.pitching_moment_coefficient) / (2 * h);
+  // Rotary derivatives straight from the tables (R-64 convention: per qc/V).
+  bool clamped = false;
+  const double tc = y.thrust_coefficient;
+  const double Cmq = c.aero.pitch_damping.Lookup({tc}, clamped);
+  const double Cmad = c.aero.pitch_alpha_rate.Lookup({tc}, clamped);
+  const double Za = -(CLa + y.drag_coefficient) * qbar * S / m;  // m/s^2 per rad
+  const double Ma = Cma * qbar * S * cbar / Iy;
+  const double Mq = Cmq * qbar * S * cbar * cbar / (Iy * V);
+  const double Mad = Cmad * qbar * S * cbar * cbar / (Iy * V);
+  const double w_sp = std::sqrt(Za * Mq / V - Ma);
+  const double z_sp = -(Mq + Mad + Za / V) / (2 * w_sp);
+  // Phugoid: the classical two-state approximation with the short period quasi-static (McRuer,
+  // Ashkenas & Graham 1973, ch. 5). In wind axes, with X = (T cos a - D)/m, Z = (L + T sin a)/m and
+  // the static pitching moment M as functions of airspeed V and alpha, and pitch damping M_q:
+  //   0 = M_V V' + M_a a' + M_q gamma',  V gamma' = Z_V V' + Z_a a',  V' = X_V V' + X_a a' - g gamma
+  // give s^2 - X'' s + g Z'_V / U = 0 with U = V + Z_a M_q / M_a, Z'_V = Z_V - Z_a M_V / M_a,
+  // X'' = X_V - X_a M_V / M_a - X_a M_q Z'_V / (M_a U). It keeps the power effects on the
+  // coefficients (T'c ~ 1/V^3 at constant power). With Z_V = 2 g / V, X_V = -2 D / (m V) and
+  // M_V = M_q = 0 it is Lanchester's omega = sqrt(2) g / V, zeta = 1 / (sqrt(2) L/D).
+  auto wind_forces = [&](double dV, double da, double& X, double& Z, double& Mst) {
+    fw::State s = t.state;
+    const double al = y.alpha + da, Vp = V + dV;
+    s.velocity_body = Eigen::Vector3d(Vp * std::cos(al), 0, Vp * std::sin(al));
+    const fw::Outputs o = model().Observe(s, t.inputs);
+    const double qS = o.dynamic_pressure * S;
+    X = (o.thrust_total_n * std::cos(al) - o.drag_coefficient * qS) / m;
+    Z = (o.lift_coefficient * qS + o.thrust_total_n * std::sin(al)) / m;
+    Mst = o.pitching_moment_coefficient * qS * cbar / Iy;
+  };
+  double Xp, Zp, Mp, Xm, Zm, Mm, Xap, Zap, Map, Xam, Zam, Mam;
+  const double dV = 1e-3 * V;
+  wind_forces(dV, 0, Xp, Zp, Mp);
+  wind_forces(-dV, 0, Xm, Zm, Mm);
+  wind_forces(0, h, Xap, Zap, Map);
+  wind_forces(0, -h, Xam, Zam, Mam);
+  const double XV = (Xp - Xm) / (2 * dV), ZV = (Zp - Zm) / (2 * dV), MV = (Mp - Mm) / (2 * dV);
+  const double Xa = (Xap - Xam) / (2 * h), Za2 = (Zap - Zam) / (2 * h), Ma2 = (Map - Mam) / (2 * h);
+  const double U = V + Za2 * Mq / Ma2;
+  const double ZVe = ZV - Za2 * MV / Ma2;
+  const double XVe = XV - Xa * MV / Ma2 - Xa * Mq * ZVe / (Ma2 * U);
+  const double w_ph = std::sqrt(g() * ZVe / U);
+  const double z_ph = -XVe / (2 * w_ph);
+  const double w_lanchester = std::sqrt(2.0) * g() / V;
+  (void)clamped;
+  // Phugoid damping: the classical approximate factorization of the longitudinal quartic
+  // s^4 + a3 s^3 + a2 s^2 + a1 s + a0 (Etkin & Reid; Nelson sec. 4.4): s^2 + (a1 a2 - a0 a3) / a2^2 s + a0 / a2.
+  // (The quasi-static two-state damping above misses the short period's share; it is printed only.)
+  // The quartic's coefficients by Faddeev-LeVerrier from the linearized matrix.
+  double a[5];
+  a[4] = 1;
+  Eigen::Matrix4d Mk = Eigen::Matrix4d::Identity();
+  for (int k = 1; k <= 4; ++k) {
+    const Eigen::Matrix4d AM = Alon * Mk;
+    a[4 - k] = -AM.trace() / k;
+    Mk = AM + a[4 - k] * Eigen::Matrix4d::Identity();
+  }
+  const double w_factor = std::sqrt(a[0] / a[2]);
+  const double z_factor = (a[1] * a[2] - a[0] * a[3]) / (a[2] * a[2]) / (2 * w_factor);
+  std::printf("%s at %.0f m/s: short period %.3f rad/s zeta %.3f (classical %.3f, %.3f); phugoid %.4f rad/s zeta %.4f (quasi-static %.4f, %.4f; factorized %.4f, %.4f; Lanchester %.4f)\n",
+              GetParam().file, V, sp.frequency, sp.damping, w_sp, z_sp, ph.frequency, ph.damping, w_ph, z_ph, w_factor, z_factor,
+              w_lanchester);
+  EXPECT_NEAR(sp.frequency, w_sp, 0.10 * w_sp);
+  EXPECT_NEAR(sp.damping, z_sp, 0.10 * z_sp);
+  EXPECT_NEAR(ph.frequency, w_ph, 0.10 * w_ph);
+  EXPECT_NEAR(ph.frequency, w_factor, 0.10 * w_factor);
+  EXPECT_NEAR(ph.damping, z_factor, 0.10 * z_factor);
+  // The two modes are well separated, as the approximations assume.
+  EXPECT_GT(sp.frequency, 8 * ph.frequency);
+}
+
+TEST_P(FixedwingPhysics, CoordinatedTurnHasLoadFactorOneOverCosBankAndTheBallCentred) {
+  const double V = GetParam().turn_speed, bank = 30 * kDeg;
+  const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000, .bank_rad = bank});
+  fw::State s = t.state;
+  fw::Outputs y;
+  double heading_change = 0, prev_yaw = s.yaw;
+  const double dt = 0.02, T = 10;
+  for (int k = 0; k < static_cast<int>(T / dt); ++k) {
+    y = model().Step(t.inputs, dt, s);
+    heading_change += std::remainder(s.yaw - prev_yaw, 2 * M_PI);
+    prev_yaw = s.yaw;
+  }
+  // Steady level turn: net acceleration horizontal and centripetal, so |specific force| = g / cos(bank)
+  // and the turn rate is g tan(bank) / V (coordinated, no sideslip acceleration).
+  EXPECT_NEAR(y.load_factor, 1 / std::cos(bank), 0.01);
+  EXPECT_NEAR(heading_change / T, g() * std::tan(bank) / V, 0.02 * g() * std::tan(bank) / V);
+  EXPECT_NEAR(y.ball_angle, 0, 0.5 * kDeg);  // eq. 55
+  EXPECT_NEAR(y.roll, bank, 1 * kDeg);
+  EXPECT_NEAR(y.altitude_m, 1000, 3);
+}
+
+TEST_P(FixedwingPhysics, TakeOffGroundRollMatchesTheClosedFormEstimate) {
+  fw::Inputs in;
+  in.SetThrottle(1);
+  in.gear = 1;
+  fw::State s = model().OnGround(0, in);
+  const double VR = GetParam().rotate_speed, dt = 0.01;
+  fw::Outputs y = model().Observe(s, in);
+  // At rest the main wheels carry the weight less the thrust's vertical component (4.312 e).
+  EXPECT_NEAR(y.normal_force_n, weight() - y.thrust_total_n * std::sin(s.pitch), 1e-6 * weight());
+  fw::State at_07;
+  bool have_07 = false;
+  int steps = 0;
+  while (y.true_airspeed < VR) {
+    y = model().Step(in, dt, s);
+    ASSERT_TRUE(s.on_ground) << "lifted off at " << y.true_airspeed << " m/s";
+    if (!have_07 && y.true_airspeed >= 0.7 * VR) { at_07 = s; have_07 = true; }
+    ASSERT_LT(++steps, 10000);
+  }
+  const double distance = s.position_ned.x();
+  // Closed form (Raymer 17.8; Anderson 6.7): S = W V^2 / (2 g F) with the accelerating force
+  // F = T - D - mu (W - L) taken at 0.7 V_R, for the same thrust, drag and friction.
+  // The state at 0.7 V_R gives exactly that speed's thrust and coefficients.
+  at_07.velocity_body *= 0.7 * VR / model().Observe(at_07, in).true_airspeed;
+  const fw::Outputs f = model().Observe(at_07, in);
+  const double qS = f.dynamic_pressure * model().config().wing_area_m2;
+  const double L = f.lift_coefficient * qS, D = f.drag_coefficient * qS;
+  const double ca = std::cos(f.alpha), sa = std::sin(f.alpha);
+  const double mu = model().config().gear.rolling_friction;
+  const double T = f.thrust_total_n;
+  const double F = T * ca - D - mu * (weight() - L - T * sa);
+  const double estimate = weight() * VR * VR / (2 * g() * F);
+  std::printf("%s: ground roll to %.0f m/s: %.1f m (closed form %.1f m)\n", GetParam().file, VR, distance, estimate);
+  EXPECT_NEAR(distance, estimate, 0.05 * estimate);
+  EXPECT_NEAR(s.position_ned.y(), 0, 0.01);  // no side force, no sideslip (4.312 c, d)
+  EXPECT_EQ(s.roll, 0);
+
+  // Brakes: full brakes from V_R stop the airplane; the stopping distance bounds the decelerating force.
+  fw::Inputs stop = in;
+  stop.SetThrottle(0);
+  stop.brake_left = stop.brake_right = 1;
+  const double x0 = s.position_ned.x();
+  for (int k = 0; k < 20000 && y.true_airspeed > 0.05; ++k) y = model().Step(stop, dt, s);
+  const double mu_full = mu + model().config().gear.brake_friction;
+  EXPECT_LT(y.true_airspeed, 0.1);
+  EXPECT_LT(s.position_ned.x() - x0, VR * VR / (2 * g() * mu_full * 0.5));  // at least half the weight on the wheels on average
+  EXPECT_GT(s.position_ned.x() - x0, VR * VR / (2 * g() * (mu_full + 0.2)));
+}
+
+TEST_P(FixedwingPhysics, StallWarningComesBeforeMaximumLiftAndTheStallIsRecovered) {
+  const double Vs = std::sqrt(2 * weight() / (1.225 * model().config().wing_area_m2 * 1.5));
+  fw::TrimResult t = model().Trim({.airspeed_mps = 1.4 * Vs, .altitude_m = 1500});
+  fw::State s = t.state;
+  fw::Inputs in = t.inputs;
+  const double dt = 0.02;
+  double warning_alpha = NAN, warning_cl = NAN, max_cl_before_stall = 0, stall_alpha = NAN;
+  bool stalled = false, recovered = false;
+  double max_rate = 0, min_speed = 1e9;
+  for (int k = 0; k < 6000; ++k) {
+    const double time = k * dt;
+    if (!stalled) in.elevator = t.inputs.elevator - 0.5 * kDeg * time;  // a slow pull
+    else if (s.stalled) in.elevator = t.inputs.elevator + 3 * kDeg;      // stick forward
+    const fw::Outputs y = model().Step(in, dt, s);
+    for (int i = 0; i < 12; ++i) ASSERT_TRUE(std::isfinite(fw::AirplaneModel::Pack(s)(i)));
+    max_rate = std::max(max_rate, y.rates_body.cwiseAbs().maxCoeff());
+    min_speed = std::min(min_speed, y.true_airspeed);
+    if (std::getenv("FWDEBUG") && k % 50 == 0)
+      std::printf("t %.1f V %.1f a %.2f de %.2f CL %.3f st %d warn %d q %.3f h %.0f\n", time, y.true_airspeed, y.alpha / kDeg,
+                  in.elevator / kDeg, y.lift_coefficient, y.stalled, y.stall_warning, y.rates_body.y(), y.altitude_m);
+    if (!stalled && y.stall_warning && std::isnan(warning_alpha)) { warning_alpha = y.alpha; warning_cl = y.lift_coefficient; }
+    if (!stalled && !y.stalled) max_cl_before_stall = std::max(max_cl_before_stall, y.lift_coefficient);
+    if (!stalled && y.stalled) { stalled = true; stall_alpha = y.alpha; EXPECT_EQ(y.buffet, 1.0); }
+    if (stalled && !y.stalled) { recovered = true; EXPECT_LT(y.lift_coefficient, max_cl_before_stall); break; }
+  }
+  ASSERT_FALSE(std::isnan(warning_alpha)) << "no stall warning";
+  ASSERT_TRUE(stalled);
+  EXPECT_TRUE(recovered);
+  EXPECT_LT(warning_alpha, stall_alpha - 1 * kDeg);
+  EXPECT_LT(warning_cl, max_cl_before_stall - 0.02);
+  EXPECT_EQ(s.stalls, 1);
+  EXPECT_LT(max_rate, 2.0);        // no blow-up
+  EXPECT_GT(min_speed, 0.5 * Vs);
+  // After the recovery the airplane flies normally again: 30 s more with the trim controls.
+  for (int k = 0; k < 1500; ++k) model().Step(t.inputs, dt, s);
+  EXPECT_FALSE(s.stalled);
+  EXPECT_GT(s.position_ned.z(), -3000);
+}
+
+TEST_P(FixedwingPhysics, GlideTurnsPotentialIntoKineticEnergyLessTheDragWork) {
+  const fw::TrimResult t = model().Trim(
+      {.airspeed_mps = GetParam().trim_speeds[1], .altitude_m = 2000, .solve_throttle = false, .throttle = 0});
+  EXPECT_LT(t.flight_path_rad, 0);
+  fw::State s = t.state;
+  s.pitch -= 5 * kDeg;  // nose down: a phugoid exchanges height and speed
+  s.velocity_body = Eigen::AngleAxisd(-5 * kDeg, Eigen::Vector3d::UnitY()) * s.velocity_body;
+  const double m = model().config().mass_kg, dt = 0.01;
+  auto energy = [&](const fw::Outputs& o) { return 0.5 * m * o.velocity_body.squaredNorm() + m * g() * o.altitude_m; };
+  fw::Outputs y = model().Observe(s, t.inputs);
+  const double e0 = energy(y), h0 = y.altitude_m, v0 = y.true_airspeed;
+  double work = 0, power_prev = y.specific_force_body.dot(y.velocity_body) * m, vmax = v0;
+  for (int k = 0; k < 3000; ++k) {
+    y = model().Step(t.inputs, dt, s);
+    const double power = y.specific_force_body.dot(y.velocity_body) * m;  // aerodynamic force . velocity
+    work += 0.5 * (power + power_prev) * dt;
+    power_prev = power;
+    vmax = std::max(vmax, y.true_airspeed);
+  }
+  EXPECT_GT(vmax, v0 + 1);             // height was traded for speed
+  EXPECT_LT(y.altitude_m, h0 - 50);    // and lost to drag
+  EXPECT_LT(work, 0);
+  EXPECT_NEAR(energy(y) - e0, work, 2e-3 * std::abs(work));
+}
+
+INSTANTIATE_TEST_SUITE_P(BothAirplanes, FixedwingPhysics, ::testing::ValuesIn(kCases),
+                         [](const auto& info) { return std::string(info.param.file).substr(0, 3); });

@@ -23,3 +23,7 @@ add_executable(loop_bench loop_bench.cpp)
 target_compile_definitions(loop_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 target_link_libraries(loop_bench PRIVATE avfed_models_estimator avfed_models_guidance avfed_models_control
   avfed_models_cockpit benchmark::benchmark)
+# Fixed-wing airplane (issue 15): step cost per frame for both data sets, trim time.
+add_executable(fixedwing_bench fixedwing_bench.cpp)
+target_compile_definitions(fixedwing_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+target_link_libraries(fixedwing_bench PRIVATE avfed_fixedwing_data avfed_models_fixedwing benchmark::benchmark)

@@ -389,8 +389,8 @@ void AirplaneModel::ApplyEvents(const Inputs& in, State& s) const {
     const double wheel_height = -s.position_ned.z() - CgHeightOverWheels(cfg_.gear, s.pitch);
     if (wheel_height <= 0) {
       // Touchdown: the gear's own dynamics are not represented; the vertical motion stops.
-      s.last_touchdown_sink_rate = (BodyToNed(s.roll, s.pitch, s.yaw) * s.velocity_body).z();
       const Vector3d v_ned = BodyToNed(s.roll, s.pitch, s.yaw) * s.velocity_body;
+      s.last_touchdown_sink_rate = v_ned.z();
       s.on_ground = true;
       s.rates_body.x() = 0;
       const double ground_speed = v_ned.x() * std::cos(s.yaw) + v_ned.y() * std::sin(s.yaw);
@@ -399,19 +399,25 @@ void AirplaneModel::ApplyEvents(const Inputs& in, State& s) const {
       ProjectGround(s);
     }
   }
+}
+
+bool AirplaneModel::UpdateStall(const Evaluation& e, State& s) const {
   // Stall (4.4): entry at the stall angle, C_L dropped and held; recovery once alpha has come
   // back down far enough that the normal lift curve is at or below the held value.
-  Evaluate(s, in, false, e, nullptr);
   if (!s.stalled && e.alpha >= e.stall_angle && !s.on_ground) {
     s.stalled = true;
     s.stall_lift_coefficient = e.lift_curve - cfg_.stall.lift_drop;
     s.stall_increment_left_s = cfg_.stall.increment_duration_s;
     s.stall_yaw_sign = e.beta >= 0 ? 1 : -1;
     ++s.stalls;
-  } else if (s.stalled && e.alpha < e.stall_angle && e.lift_curve <= s.stall_lift_coefficient) {
+    return true;
+  }
+  if (s.stalled && (s.on_ground || (e.alpha < e.stall_angle && e.lift_curve <= s.stall_lift_coefficient))) {
     s.stalled = false;
     s.stall_increment_left_s = 0;
+    return true;
   }
+  return false;
 }
 
 Outputs AirplaneModel::Step(const Inputs& in, double dt, State& s) const {
@@ -428,21 +434,23 @@ Outputs AirplaneModel::Step(const Inputs& in, double dt, State& s) const {
   const StateVector x1 = x0 + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   Unpack(x1, s);
   s.yaw = std::remainder(s.yaw, 2 * M_PI);
-  const double before_events = s.stall_increment_left_s;
+  // The stall's C_m and C_n increments last a fixed time (4.4 item 4); a new stall restarts them.
+  if (s.stall_increment_left_s > 0) s.stall_increment_left_s = std::max(0.0, s.stall_increment_left_s - dt);
   ApplyEvents(in, s);
-  if (s.stalled && before_events > 0 && s.stall_increment_left_s == before_events)
-    s.stall_increment_left_s = std::max(0.0, s.stall_increment_left_s - dt);
   s.time_s += dt;
   ++s.steps;
   static const char* names[12] = {"u", "v", "w", "p", "q", "r", "roll", "pitch", "yaw", "north", "east", "down"};
   const StateVector xs = Pack(s);
   for (int i = 0; i < 12; ++i)
     if (!std::isfinite(xs(i))) throw NonFiniteStateError(names[i], s.time_s);
-  Outputs o = Observe(s, in);
+  // Out-of-range lookups are counted once per step, at the instant the outputs describe. The
+  // lift curve and stall angle do not depend on the stall state, so one evaluation decides the
+  // stall; a change of state is evaluated again for the outputs.
+  const ClampCounts before = s.clamped;
   Evaluation e;
-  ClampCounts before = s.clamped;
-  Evaluate(s, in, false, e, &s.clamped);
-  o.clamped_lookups = 0;
+  Evaluate(s, in, true, e, &s.clamped);
+  if (UpdateStall(e, s)) Evaluate(s, in, true, e, nullptr);
+  Outputs o = MakeOutputs(s, in, e);
   for (std::size_t i = 0; i < s.clamped.size(); ++i) o.clamped_lookups += s.clamped[i] - before[i];
   return o;
 }
@@ -450,6 +458,10 @@ Outputs AirplaneModel::Step(const Inputs& in, double dt, State& s) const {
 Outputs AirplaneModel::Observe(const State& s, const Inputs& in) const {
   Evaluation e;
   Evaluate(s, in, true, e, nullptr);
+  return MakeOutputs(s, in, e);
+}
+
+Outputs AirplaneModel::MakeOutputs(const State& s, const Inputs&, const Evaluation& e) const {
   Outputs o;
   const double g = cfg_.gravity_mps2;
   o.time_s = s.time_s;

@@ -332,5 +332,129 @@ TEST_P(FixedwingPhysics, GlideTurnsPotentialIntoKineticEnergyLessTheDragWork) {
   EXPECT_NEAR(energy(y) - e0, work, 2e-3 * std::abs(work));
 }
 
+TEST_P(FixedwingPhysics, RollSubsidenceMatchesTheOneDegreeOfFreedomApproximation) {
+  const double V = GetParam().trim_speeds[1];
+  const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
+  const fw::Outputs y = model().Observe(t.state, t.inputs);
+  const auto A = Linearize(model(), t.state, t.inputs);
+  const int idx[4] = {1, 3, 5, 6};  // v, p, r, phi
+  Eigen::Matrix4d Alat;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) Alat(i, j) = A(idx[i], idx[j]);
+  const Eigen::Vector4cd roots = Alat.eigenvalues();
+  double roll_root = 0;
+  for (int i = 0; i < 4; ++i)
+    if (std::abs(roots(i).imag()) < 1e-9 && roots(i).real() < roll_root) roll_root = roots(i).real();
+  // Roll subsidence ~ L_p = C_lp (b / V) qbar S b / I_x (eq. 36 convention, per pb/V).
+  bool clamped = false;
+  const fw::Config& c = model().config();
+  const double Clp = c.aero.roll_damping.Lookup({y.alpha, t.inputs.flap}, clamped);
+  const double Lp = Clp * c.span_m / V * y.dynamic_pressure * c.wing_area_m2 * c.span_m / c.ixx;
+  std::printf("%s: roll mode %.3f 1/s (L_p %.3f)\n", GetParam().file, roll_root, Lp);
+  EXPECT_NEAR(roll_root, Lp, 0.10 * std::abs(Lp));
+}
+
+TEST_P(FixedwingPhysics, HingeMomentsScaleWithDynamicPressureAndResistDeflection) {
+  const fw::TrimResult t = model().Trim({.airspeed_mps = GetParam().trim_speeds[1], .altitude_m = 1000});
+  fw::Inputs in = t.inputs;
+  in.SetThrottle(0);  // no slipstream term: the hinge coefficients depend on alpha and deflections only
+  in.rudder = 5 * kDeg;
+  in.SetAileron(5 * kDeg);
+  fw::State s = t.state;
+  const fw::Outputs y1 = model().Observe(s, in);
+  s.velocity_body *= std::sqrt(2.0);  // same alpha and beta, twice the dynamic pressure
+  const fw::Outputs y2 = model().Observe(s, in);
+  // Eqs. 22-25: H = K_H rho V^2 / 2 at the same coefficients (rates are zero in straight flight).
+  EXPECT_NEAR(y2.elevator_hinge_moment, 2 * y1.elevator_hinge_moment, 1e-9 * std::abs(y1.elevator_hinge_moment) + 1e-9);
+  EXPECT_NEAR(y2.rudder_hinge_moment, 2 * y1.rudder_hinge_moment, 1e-9 * std::abs(y1.rudder_hinge_moment));
+  EXPECT_NEAR(y2.wheel_force_n, 2 * y1.wheel_force_n, 1e-9 * std::abs(y1.wheel_force_n));
+  // Restoring surfaces: holding a deflection takes a force toward it.
+  EXPECT_GT(y1.pedal_force_n, 0);
+  EXPECT_GT(y1.wheel_force_n, 0);
+  fw::Inputs more = in;
+  more.elevator += 2 * kDeg;
+  EXPECT_GT(model().Observe(t.state, more).column_force_n, model().Observe(t.state, in).column_force_n);
+  // A roll rate adds aileron-hinge damping only through K43/K44 (zero in these data): no change.
+  fw::State rolling = t.state;
+  rolling.rates_body.x() = 0.2;
+  EXPECT_NEAR(model().Observe(rolling, in).wheel_force_n, y1.wheel_force_n, 1e-9 * std::abs(y1.wheel_force_n));
+}
+
+TEST_P(FixedwingPhysics, EngineFailureYawsTowardTheDeadEngine) {
+  if (model().config().engines.size() < 2) GTEST_SKIP() << "single engine";
+  const fw::TrimResult t = model().Trim({.airspeed_mps = GetParam().trim_speeds[1], .altitude_m = 1000});
+  fw::Inputs failed = t.inputs;
+  failed.throttle[0] = 0;  // left engine (y < 0)
+  const fw::Outputs before = model().Observe(t.state, t.inputs);
+  const fw::Outputs after = model().Observe(t.state, failed);
+  const double y_right = model().config().engines[1].lateral_position_m;
+  ASSERT_GT(y_right, 0);
+  // Eq. 20 unsymmetrical thrust: the live right engine's thrust times its arm yaws the nose left;
+  // the slipstream terms (f19.1) add about a tenth in these data.
+  const double dN = (after.angular_accel_body.z() - before.angular_accel_body.z()) * model().config().izz;
+  EXPECT_LT(dN, -0.9 * y_right * after.thrust_n[1]);
+  EXPECT_GT(dN, -1.3 * y_right * after.thrust_n[1]);
+  fw::State s = t.state;
+  for (int k = 0; k < 100; ++k) model().Step(failed, 0.02, s);
+  EXPECT_LT(s.rates_body.z(), 0);
+  EXPECT_LT(std::remainder(s.yaw - t.state.yaw, 2 * M_PI), 0);
+}
+
+TEST_P(FixedwingPhysics, LandingTouchesDownAndBrakesToAStop) {
+  const fw::Config& c = model().config();
+  const double flap = c.aero.lift_basic.axes[1].back();
+  const double Vs = std::sqrt(2 * weight() / (1.225 * c.wing_area_m2 * 1.9));
+  const fw::TrimResult t =
+      model().Trim({.airspeed_mps = 1.3 * Vs, .altitude_m = 30, .flight_path_rad = -3 * kDeg, .flap = flap, .gear = 1});
+  fw::State s = t.state;
+  fw::Inputs in = t.inputs;
+  fw::Outputs y;
+  const double dt = 0.01;
+  int k = 0;
+  double last_airborne_pitch = s.pitch;
+  for (; k < 20000 && !s.on_ground; ++k) {
+    last_airborne_pitch = s.pitch;
+    y = model().Step(in, dt, s);
+  }
+  ASSERT_TRUE(s.on_ground) << "no touchdown";
+  // Hands off, no flare: eq. 29's ground effect (more stability near the ground, f17(h) alpha)
+  // pitches the nose down as the wheels near the runway, so the airplane arrives at the approach's
+  // sink rate or a little above it, nose lower than on the approach.
+  const double approach_sink = 1.3 * Vs * std::sin(3 * kDeg);
+  EXPECT_GT(s.last_touchdown_sink_rate, 0.8 * approach_sink);
+  EXPECT_LT(s.last_touchdown_sink_rate, 1.5 * approach_sink);
+  EXPECT_LT(last_airborne_pitch, t.state.pitch - 0.5 * kDeg);
+  EXPECT_EQ(s.roll, 0);
+  in.SetThrottle(0);
+  in.brake_left = in.brake_right = 1;
+  in.elevator = 0;
+  for (; k < 40000 && y.true_airspeed > 0.05; ++k) {
+    y = model().Step(in, dt, s);
+    ASSERT_TRUE(s.on_ground) << "bounced at " << y.true_airspeed << " m/s";
+  }
+  EXPECT_LT(y.true_airspeed, 0.1);
+  EXPECT_GE(s.pitch, c.gear.pitch_min_rad);
+  EXPECT_LE(s.pitch, c.gear.pitch_max_rad);
+  EXPECT_FALSE(y.stall_warning);  // no buffet on the ground
+}
+
+TEST_P(FixedwingPhysics, RunsAreBitForBitRepeatable) {
+  const fw::TrimResult t = model().Trim({.airspeed_mps = GetParam().trim_speeds[0], .altitude_m = 500, .bank_rad = 20 * kDeg});
+  auto run = [&] {
+    fw::State s = t.state;
+    fw::Inputs in = t.inputs;
+    for (int k = 0; k < 2000; ++k) {
+      in.elevator = t.inputs.elevator - 0.002 * (k % 400);
+      model().Step(in, 1.0 / 32, s);
+    }
+    return fw::AirplaneModel::Pack(s);
+  };
+  const fw::StateVector a = run(), b = run();
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(a(i), b(i));
+}
+
 INSTANTIATE_TEST_SUITE_P(BothAirplanes, FixedwingPhysics, ::testing::ValuesIn(kCases),
-                         [](const auto& info) { return std::string(info.param.file).substr(0, 3); });
+                         [](const auto& info) {
+                           const std::string f = info.param.file;
+                           return f.substr(0, f.find('_'));
+                         });

@@ -105,7 +105,9 @@ struct Inputs {
   double brake_left = 0, brake_right = 0;        // fraction of full pressure (BP_L, BP_R)
   Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();  // air-mass velocity, m/s
 
-  void SetAileron(double roll_command) { aileron_left = aileron_right = roll_command / 2; }
+  // Roll command = the mean aileron deflection da (the usual derivative convention, C_l = C_lda da);
+  // the report's total aileron angle dA = dA_L + dA_R is then 2 da.
+  void SetAileron(double roll_command) { aileron_left = aileron_right = roll_command; }
   void SetThrottle(double fraction) { throttle.fill(fraction); }
 };
 
@@ -201,6 +203,7 @@ class AirplaneModel {
 
   // Advances s by dt (fourth-order Runge-Kutta, inputs held), then applies the discrete events
   // at t + dt (ground contact and lift-off, stall entry and recovery); returns the outputs there.
+  // Throws NonFiniteStateError if a state turns NaN or infinite.
   Outputs Step(const Inputs& in, double dt, State& s) const;
   Outputs Observe(const State& s, const Inputs& in) const;
   // Time derivative of the 12 continuous states (air or ground equations by s.on_ground).
@@ -222,7 +225,9 @@ class AirplaneModel {
  private:
   struct Evaluation;
   void Evaluate(const State& s, const Inputs& in, bool with_hinges, Evaluation& e, ClampCounts* counts) const;
-  void ApplyEvents(const Inputs& in, State& s) const;
+  Outputs MakeOutputs(const State& s, const Inputs& in, const Evaluation& e) const;
+  void ApplyEvents(const Inputs& in, State& s) const;  // ground contact and lift-off
+  bool UpdateStall(const Evaluation& e, State& s) const;  // true if the stall state changed
   void ProjectGround(State& s) const;
   Config cfg_;
 };

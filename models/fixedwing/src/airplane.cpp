@@ -303,9 +303,11 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
     e.accel_body = Vector3d(e.ground_accel * ct - ground_speed * st * q, 0, e.ground_accel * st + ground_speed * ct * q);
   }
 
-  // Rate of change of angle of attack (for C_m alpha-dot, eq. 33), from the translational accelerations.
+  // Rate of change of angle of attack (for C_m alpha-dot, eq. 33) from the rate of change of the
+  // air-relative velocity: a steady wind, fixed in earth axes, turns in body axes as the body rotates.
+  const Vector3d air_accel = e.accel_body + w.cross(Cbn * in.wind_ned);
   const double uw2 = e.air_body.x() * e.air_body.x() + e.air_body.z() * e.air_body.z();
-  e.alpha_rate = uw2 > 1e-6 ? (e.air_body.x() * e.accel_body.z() - e.air_body.z() * e.accel_body.x()) / uw2 : 0.0;
+  e.alpha_rate = uw2 > 1e-6 ? (e.air_body.x() * air_accel.z() - e.air_body.z() * air_accel.x()) / uw2 : 0.0;
 
   // Eqs. 19-21: rotary terms.
   Vector3d moment = moment_static;

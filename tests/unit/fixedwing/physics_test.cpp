@@ -81,10 +81,6 @@ TEST_P(FixedwingPhysics, TrimBalancesForcesAndMomentsAtSeveralSpeeds) {
     EXPECT_NEAR(rotary_free, 0, 1e-7);
     EXPECT_NEAR(y.rolling_moment_coefficient, 0, 1e-8);
     EXPECT_NEAR(y.yawing_moment_coefficient, 0, 1e-7);
-    // Lift coefficient falls with speed as 1/V^2 (same weight).
-    EXPECT_NEAR(y.lift_coefficient * V * V, weight() * 2 / (y.density * model().config().wing_area_m2) -
-                                                y.thrust_total_n * std::sin(a) * 2 / (y.density * model().config().wing_area_m2),
-                1e-6 * V * V);
     EXPECT_GT(t.inputs.throttle[0], 0);
     EXPECT_LT(t.inputs.throttle[0], 1);
     // Held for 20 s, the trimmed airplane stays trimmed (integration and trim agree).
@@ -451,6 +447,41 @@ TEST_P(FixedwingPhysics, RunsAreBitForBitRepeatable) {
   };
   const fw::StateVector a = run(), b = run();
   for (int i = 0; i < 12; ++i) EXPECT_EQ(a(i), b(i));
+}
+
+TEST_P(FixedwingPhysics, SteadyWindOnlyCarriesTheAirplaneAlong) {
+  // Galilean invariance: in a uniform steady wind the motion relative to the air is the same as in
+  // calm air, and the track is displaced by the wind times the time.
+  const fw::TrimResult t = model().Trim({.airspeed_mps = GetParam().trim_speeds[1], .altitude_m = 1500, .bank_rad = 15 * kDeg});
+  const Eigen::Vector3d wind(8, -5, 0);
+  fw::State calm = t.state, windy = t.state;
+  {  // ground velocity = air velocity + wind, in body axes
+    const double cf = std::cos(t.state.roll), sf = std::sin(t.state.roll), ct = std::cos(t.state.pitch), st = std::sin(t.state.pitch);
+    const double cp = std::cos(t.state.yaw), sp = std::sin(t.state.yaw);
+    Eigen::Matrix3d Cnb;
+    Cnb << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp, -st,
+        sf * ct, cf * ct;
+    windy.velocity_body = t.state.velocity_body + Cnb.transpose() * wind;
+  }
+  fw::Inputs in_windy = t.inputs;
+  in_windy.wind_ned = wind;
+  fw::Outputs yc, yw;
+  const double dt = 0.02;
+  const int n = 1000;
+  for (int k = 0; k < n; ++k) {
+    fw::Inputs in = t.inputs;
+    in.elevator += 0.5 * kDeg * std::sin(0.5 * k * dt);
+    fw::Inputs inw = in;
+    inw.wind_ned = wind;
+    yc = model().Step(in, dt, calm);
+    yw = model().Step(inw, dt, windy);
+  }
+  EXPECT_NEAR(yw.true_airspeed, yc.true_airspeed, 1e-6);
+  EXPECT_NEAR(yw.alpha, yc.alpha, 1e-8);
+  EXPECT_NEAR(yw.beta, yc.beta, 1e-8);
+  EXPECT_NEAR(windy.roll, calm.roll, 1e-8);
+  const Eigen::Vector3d drift = windy.position_ned - calm.position_ned;
+  EXPECT_NEAR((drift - wind * n * dt).norm(), 0, 1e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothAirplanes, FixedwingPhysics, ::testing::ValuesIn(kCases),

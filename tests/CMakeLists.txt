@@ -140,3 +140,6 @@ add_dependencies(federation_loop_test avfed avfed-avionics)
 avfed_add_test(NAME fixedwing_test SOURCES unit/fixedwing/table_test.cpp unit/fixedwing/physics_test.cpp
   LIBS avfed_fixedwing_data avfed_models_fixedwing LABELS fixedwing)
 target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+# The data files are the output of their generator (where each number's source is written).
+add_test(NAME fixedwing_data_generated COMMAND ${Python3_EXECUTABLE} ${AVFED_SOURCE_DIR}/models/fixedwing/data/generate.py --check)
+set_tests_properties(fixedwing_data_generated PROPERTIES LABELS fixedwing TIMEOUT 60)

@@ -3,12 +3,14 @@
 
 The TOML files are the model's input (models/fixedwing/data_reader reads them); this script is
 where their numbers come from: each set names its sources and the confidence of each group.
-Run: python3 models/fixedwing/data/generate.py  (rewrites dc3_class.toml and c172_class.toml).
+Run: python3 models/fixedwing/data/generate.py  (rewrites dc3_class.toml and c172_class.toml);
+     --check: exit 1 if a file differs from what the script writes (CTest fixedwing_data_generated).
 Rotary derivatives are written in R-64's convention (per qc/V, pb/V, rb/V): half of the usual
 per-(qc/2V) values quoted by Roskam and Nelson.
 """
 import math
 import os
+import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RAD = math.pi / 180
@@ -56,9 +58,17 @@ def lift_curve(cl0, cla, clmax, a_stall, a_lin):
     return f
 
 
-def write(path, header, body):
+def write(path, header, body, check):
+    text = "\n".join(header + body) + "\n"
+    if check:
+        with open(path) as fh:
+            if fh.read() != text:
+                print(f"{path} differs from the output of generate.py: rerun it (or edit the script, not the file)")
+                return False
+        return True
     with open(path, "w") as fh:
-        fh.write("\n".join(header + body) + "\n")
+        fh.write(text)
+    return True
 
 
 # ---------------------------------------------------------------------------------------------
@@ -380,7 +390,7 @@ def dc3():
 
 
 if __name__ == "__main__":
-    h, b = c172()
-    write(os.path.join(HERE, "c172_class.toml"), h, b)
-    h, b = dc3()
-    write(os.path.join(HERE, "dc3_class.toml"), h, b)
+    check = "--check" in sys.argv[1:]
+    ok = write(os.path.join(HERE, "c172_class.toml"), *c172(), check)
+    ok = write(os.path.join(HERE, "dc3_class.toml"), *dc3(), check) and ok
+    sys.exit(0 if ok else 1)

@@ -64,6 +64,8 @@ struct Mode {
 };
 Mode FromRoot(std::complex<double> l) { return {std::abs(l), -l.real() / std::abs(l)}; }
 
+double CgHeightOverWheelsAtRest(const fw::State& parked) { return -parked.position_ned.z(); }
+
 }  // namespace
 
 TEST_P(FixedwingPhysics, TrimBalancesForcesAndMomentsAtSeveralSpeeds) {
@@ -252,6 +254,17 @@ TEST_P(FixedwingPhysics, TakeOffGroundRollMatchesTheClosedFormEstimate) {
   EXPECT_NEAR(s.position_ned.y(), 0, 0.01);  // no side force, no sideslip (4.312 c, d)
   EXPECT_EQ(s.roll, 0);
 
+  // Differential braking (eq. 20 ground braking): the right brake yaws the nose right.
+  {
+    fw::State turning = s;
+    fw::Inputs right = in;
+    right.SetThrottle(0);
+    right.brake_right = 1;
+    for (int k = 0; k < 50; ++k) model().Step(right, dt, turning);
+    EXPECT_GT(turning.rates_body.z(), 0);
+    EXPECT_GT(turning.yaw, 0);
+    EXPECT_TRUE(turning.on_ground);
+  }
   // Brakes: full brakes from V_R stop the airplane; the stopping distance bounds the decelerating force.
   fw::Inputs stop = in;
   stop.SetThrottle(0);
@@ -482,6 +495,78 @@ TEST_P(FixedwingPhysics, SteadyWindOnlyCarriesTheAirplaneAlong) {
   EXPECT_NEAR(windy.roll, calm.roll, 1e-8);
   const Eigen::Vector3d drift = windy.position_ned - calm.position_ned;
   EXPECT_NEAR((drift - wind * n * dt).norm(), 0, 1e-4);
+}
+
+TEST_P(FixedwingPhysics, TakesOffAndClimbsOutWithTheClimbElevator) {
+  const fw::Config& c = model().config();
+  const double Vs = std::sqrt(2 * weight() / (1.225 * c.wing_area_m2 * 1.5));
+  // The steady full-power climb at 1.3 V_s: its elevator is what the pilot holds after rotation.
+  const fw::TrimResult climb =
+      model().Trim({.airspeed_mps = 1.3 * Vs, .altitude_m = 100, .gear = 1, .solve_throttle = false, .throttle = 1});
+  ASSERT_GT(climb.flight_path_rad, 0);
+  fw::Inputs in;
+  in.SetThrottle(1);
+  fw::State s = model().OnGround(0, in);
+  fw::Outputs y = model().Observe(s, in);
+  const double dt = 0.01;
+  double liftoff_distance = -1, max_alpha = 0;
+  const double obstacle = 15 + CgHeightOverWheelsAtRest(s);  // 50 ft under the wheels
+  for (int k = 0; k < 12000 && y.altitude_m < obstacle; ++k) {
+    // Rotate at 1.1 V_s with 5 deg more up-elevator than the climb needs, then hold the climb's.
+    if (s.on_ground && y.true_airspeed > 1.1 * Vs) in.elevator = climb.inputs.elevator - 5 * kDeg;
+    if (!s.on_ground) in.elevator = climb.inputs.elevator;
+    y = model().Step(in, dt, s);
+    if (!s.on_ground && liftoff_distance < 0) liftoff_distance = s.position_ned.x();
+    if (!s.on_ground) max_alpha = std::max(max_alpha, y.alpha);
+    ASSERT_FALSE(s.stalled);
+  }
+  ASSERT_GT(liftoff_distance, 0) << "no lift-off";
+  EXPECT_GE(y.altitude_m, obstacle);
+  std::printf("%s: lift-off after %.0f m, 15 m at %.0f m\n", GetParam().file, liftoff_distance, s.position_ned.x());
+  EXPECT_LT(s.position_ned.x(), 3 * liftoff_distance);
+  EXPECT_GT(y.rate_of_climb, 0);
+  EXPECT_LT(max_alpha, y.stall_angle);
+}
+
+TEST_P(FixedwingPhysics, DutchRollMatchesTheClassicalApproximation) {
+  const double V = GetParam().trim_speeds[1];
+  const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
+  const fw::Outputs y = model().Observe(t.state, t.inputs);
+  const auto A = Linearize(model(), t.state, t.inputs);
+  const int idx[4] = {1, 3, 5, 6};  // v, p, r, phi
+  Eigen::Matrix4d Alat;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) Alat(i, j) = A(idx[i], idx[j]);
+  const Eigen::Vector4cd roots = Alat.eigenvalues();
+  std::complex<double> dr = 0;
+  for (int i = 0; i < 4; ++i)
+    if (roots(i).imag() > 1e-6) dr = roots(i);
+  ASSERT_NE(dr.imag(), 0) << roots.transpose();
+  const Mode mode = FromRoot(dr);
+  // Sideslip and yaw-rate derivatives from the tables (slopes along beta, R-64 rb/V convention);
+  // Nelson's three-degree-of-freedom (v, r) approximation:
+  //   omega^2 = N_beta + (Y_beta N_r - N_beta Y_r) / V, Y_r = 0 here (R-64 has no side force due to r).
+  const fw::Config& c = model().config();
+  auto with_beta = [&](double b) {
+    fw::State s = t.state;
+    s.velocity_body = Eigen::Vector3d(V * std::cos(y.alpha) * std::cos(b), V * std::sin(b), V * std::sin(y.alpha) * std::cos(b));
+    return model().Observe(s, t.inputs);
+  };
+  const double h = 1e-4;
+  const auto yp = with_beta(h), ym = with_beta(-h);
+  const double qS = y.dynamic_pressure * c.wing_area_m2;
+  const double Cnb = (yp.yawing_moment_coefficient - ym.yawing_moment_coefficient) / (2 * h);
+  const double CYb = (yp.side_force_coefficient - ym.side_force_coefficient) / (2 * h);
+  bool clamped = false;
+  const double Cnr = c.aero.yaw_damping.Lookup({y.alpha, t.inputs.flap}, clamped);
+  const double Nb = Cnb * qS * c.span_m / c.izz, Yb = CYb * qS / c.mass_kg;
+  const double Nr = Cnr * qS * c.span_m * c.span_m / (c.izz * V);
+  const double w_dr = std::sqrt(Nb + Yb * Nr / V);
+  const double z_dr = -(Yb + V * Nr) / (2 * w_dr * V);
+  std::printf("%s: Dutch roll %.3f rad/s zeta %.3f (approximation %.3f, %.3f)\n", GetParam().file, mode.frequency, mode.damping, w_dr, z_dr);
+  // The approximation leaves out the roll coupling (8-9 % on the frequency with these data).
+  EXPECT_NEAR(mode.frequency, w_dr, 0.10 * w_dr);
+  EXPECT_NEAR(mode.damping, z_dr, 0.10 * z_dr);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothAirplanes, FixedwingPhysics, ::testing::ValuesIn(kCases),

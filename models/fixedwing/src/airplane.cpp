@@ -12,6 +12,7 @@ namespace {
 
 constexpr double kRho0 = 1.225;           // ISA sea-level density (eq. 82a rho_0)
 constexpr double kMinAirspeed = 1.0;      // m/s: nondimensional rates are taken at least at this speed
+constexpr double kNoStall = 1e9;          // stall angle without a stall_angle table: never reached
 
 const std::array<TableInfo, kTableCount>& TableInfos() {
   static const std::array<TableInfo, kTableCount> infos = [] {
@@ -55,7 +56,7 @@ struct AirplaneModel::Evaluation {
   std::array<double, kVariableCount> x{};
   double lift_curve = 0;  // C_L of the normal lift curve (before the stall term)
   double CL = 0, CD = 0, CY = 0, Cl = 0, Cm = 0, Cn = 0;
-  double stall_angle = 1e9;
+  double stall_angle = kNoStall;
   Vector3d force_body = Vector3d::Zero();   // aerodynamic + thrust + ground, without gravity
   Vector3d moment_body = Vector3d::Zero();  // about the c.g.
   Vector3d accel_body = Vector3d::Zero(), angular_accel = Vector3d::Zero();
@@ -214,7 +215,7 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
   // Eq. 26 lift, and the stall term (4.4): while stalled C_L is held at the dropped value.
   e.lift_curve = LOOK(lift_basic) * LOOK(lift_sideslip_factor, 1.0) + LOOK(lift_elevator) * (1 + k.lift_elevator_thrust * e.tc_sum) +
                  LOOK(lift_mach) + M[1];
-  e.stall_angle = a.stall_angle.Present() ? LOOK(stall_angle) : 1e9;
+  e.stall_angle = a.stall_angle.Present() ? LOOK(stall_angle) : kNoStall;
   e.CL = s.stalled ? std::min(e.lift_curve, s.stall_lift_coefficient) : e.lift_curve;
   const bool stall_increments = s.stalled && s.stall_increment_left_s > 0;
   // Eq. 27 drag (+ gear).

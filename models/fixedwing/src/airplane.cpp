@@ -103,6 +103,16 @@ std::string AirplaneModel::ClampCounterName(int index) {
   return "engine" + std::to_string(index - kTableCount + 1) + ".thrust_per_power";
 }
 
+std::string AirplaneModel::ClampSummary(const ClampCounts& counts) {
+  std::string out;
+  for (int i = 0; i < static_cast<int>(counts.size()); ++i) {
+    if (counts[i] == 0) continue;
+    if (!out.empty()) out += ", ";
+    out += ClampCounterName(i) + " " + std::to_string(counts[i]);
+  }
+  return out;
+}
+
 StateVector AirplaneModel::Pack(const State& s) {
   StateVector x;
   x << s.velocity_body, s.rates_body, s.roll, s.pitch, s.yaw, s.position_ned;

@@ -118,8 +118,8 @@ std::string ErrorAfter(const std::string& from, const std::string& to) {
 TEST(FixedwingData, ErrorsNameTheFileAndTheKey) {
   // Missing axis.
   EXPECT_EQ(ErrorAfter("flap = [0, 10, 20, 30]\nthrust_coefficient = [0, 1]\nvalues = [[[-0.46",
-                       "thrust_coefficient = [0, 1]\nvalues = [[[-0.46").substr(0, 60),
-            std::string("edited.toml: tables.lift_basic.flap: missing axis").substr(0, 60));
+                       "thrust_coefficient = [0, 1]\nvalues = [[[-0.46"),
+            "edited.toml: tables.lift_basic.flap: missing axis");
   // Non-monotonic axis.
   EXPECT_NE(ErrorAfter("advance_ratio = [0, 0.2, 0.4,", "advance_ratio = [0, 0.4, 0.2,")
                 .find("edited.toml: engines[0].thrust_per_power.advance_ratio: axis is not strictly increasing at point 3"),
@@ -160,5 +160,37 @@ TEST(FixedwingData, OutOfRangeLookupsAreCountedPerTable) {
   const int side = static_cast<int>(fw::TableIndex::side_sideslip);
   EXPECT_EQ(s.clamped[side], 1);
   EXPECT_EQ(fw::AirplaneModel::ClampCounterName(side), "side_sideslip");
+  EXPECT_NE(fw::AirplaneModel::ClampSummary(s.clamped).find("side_sideslip 1"), std::string::npos);
+  EXPECT_EQ(fw::AirplaneModel::ClampSummary(fw::ClampCounts{}), "");
   EXPECT_EQ(s.clamped[static_cast<int>(fw::TableIndex::lift_basic)], 0);
+}
+
+TEST(FixedwingModel, ANonFiniteStateIsAnErrorNamingTheStateAndTime) {
+  fw::AirplaneModel model(fd::LoadAirplane(kData + "dc3_class.toml"));
+  auto trim = model.Trim({.airspeed_mps = 60, .altitude_m = 1000});
+  fw::State s = trim.state;
+  fw::Inputs bad = trim.inputs;
+  bad.elevator = std::nan("");
+  model.Step(trim.inputs, 0.02, s);
+  try {
+    model.Step(bad, 0.02, s);
+    FAIL() << "no error";
+  } catch (const fw::NonFiniteStateError& e) {
+    EXPECT_NEAR(e.time_s, 0.04, 1e-12);
+    EXPECT_NE(std::string(e.what()).find("airplane state '"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FixedwingModel, ConfigurationErrorsNameTheField) {
+  fw::Config c = fd::LoadAirplane(kData + "c172_class.toml");
+  c.mass_kg = 0;
+  try {
+    fw::AirplaneModel m(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mass_kg must be positive"), std::string::npos) << e.what();
+  }
+  c = fd::LoadAirplane(kData + "c172_class.toml");
+  c.engines.resize(5, c.engines[0]);
+  EXPECT_THROW(fw::AirplaneModel{c}, std::invalid_argument);
 }

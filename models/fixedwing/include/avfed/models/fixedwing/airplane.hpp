@@ -221,6 +221,9 @@ class AirplaneModel {
   const Config& config() const { return cfg_; }
   // Names of the clamp counters (table names, then "engine<i>.thrust_per_power").
   static std::string ClampCounterName(int index);
+  // "lift_basic 12, side_sideslip 3" for the non-zero counters ("" if none): the text of the
+  // counted warning a wrapper prints.
+  static std::string ClampSummary(const ClampCounts& counts);
 
  private:
   struct Evaluation;

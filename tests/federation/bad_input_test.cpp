@@ -26,7 +26,8 @@ TEST(BadInput, MissingFederateTimesOutNamingIt) {
   // Only the oscillator is started here; the others would run on another host and never come.
   const auto r = Avfed({"run", s, "--only", "oscillator", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
   ExpectFailure(r, {"did not join", "'damper'", "'stats'"}, 20);
-  const auto line = r.output.substr(r.output.find("run failed:"));
+  const auto from = r.output.find("run failed:");
+  const auto line = r.output.substr(from, r.output.find('\n', from) - from);  // the master's line only
   EXPECT_EQ(line.find("'oscillator'"), std::string::npos) << "the oscillator did join:\n" << r.output;
   ExpectNothingLeft(run_id);
 }

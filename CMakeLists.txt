@@ -33,9 +33,11 @@ set(AVFED_IDL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/idl)
 include(cmake/avfed.cmake)
 enable_testing()
 
-# Layer order: types and time first, pure models, then the federation kit and federates.
+# Layer order: types, time and the base library first, pure models, then the federation kit and
+# federates.
 add_subdirectory(idl)
 add_subdirectory(clock)
+add_subdirectory(base)
 add_subdirectory(models)
 add_subdirectory(federates)
 add_subdirectory(tests)

@@ -1,26 +1,24 @@
-# Pure models: C++ and Eigen only. They must never link a DDS library or the federation kit.
-add_library(avfed_models_common STATIC common/src/random.cpp)
-target_include_directories(avfed_models_common PUBLIC common/include)
-target_link_libraries(avfed_models_common PUBLIC Eigen3::Eigen)
+# Pure models: C++ and Eigen only. They must never link a DDS library, the federation kit or a
+# config reader: they take plain config structs (read by federates/avionics/config).
 
-# Sensors, navaids and navigation computer (issue 4). Pure models: Eigen, toml++, no DDS.
-add_library(avfed_models_sensor_errors STATIC sensor_errors/src/toml_config.cpp)
-target_include_directories(avfed_models_sensor_errors PUBLIC sensor_errors/include)
-target_link_libraries(avfed_models_sensor_errors PUBLIC avfed_models_common tomlplusplus::tomlplusplus)
+# Sensors, navaids and navigation computer (issue 4).
+add_library(avfed_models_sensor_errors INTERFACE)
+target_include_directories(avfed_models_sensor_errors INTERFACE sensor_errors/include)
+target_link_libraries(avfed_models_sensor_errors INTERFACE avfed_base)
 
-add_library(avfed_models_imu STATIC imu/src/imu.cpp imu/src/imu_toml.cpp)
+add_library(avfed_models_imu STATIC imu/src/imu.cpp)
 target_include_directories(avfed_models_imu PUBLIC imu/include)
 target_link_libraries(avfed_models_imu PUBLIC avfed_models_sensor_errors)
 
-add_library(avfed_models_sensors STATIC sensors/src/onboard_sensors.cpp sensors/src/onboard_sensors_toml.cpp)
+add_library(avfed_models_sensors STATIC sensors/src/onboard_sensors.cpp)
 target_include_directories(avfed_models_sensors PUBLIC sensors/include)
 target_link_libraries(avfed_models_sensors PUBLIC avfed_models_sensor_errors)
 
-add_library(avfed_models_navaid STATIC navaid/src/navaid_geometry.cpp navaid/src/navaid.cpp navaid/src/navaid_toml.cpp)
+add_library(avfed_models_navaid STATIC navaid/src/navaid_geometry.cpp navaid/src/navaid.cpp)
 target_include_directories(avfed_models_navaid PUBLIC navaid/include)
-target_link_libraries(avfed_models_navaid PUBLIC avfed_models_sensor_errors)
+target_link_libraries(avfed_models_navaid PUBLIC avfed_models_sensor_errors Eigen3::Eigen)
 
-add_library(avfed_models_navigator STATIC navigator/src/navigator.cpp navigator/src/navigator_toml.cpp)
+add_library(avfed_models_navigator STATIC navigator/src/navigator.cpp)
 target_include_directories(avfed_models_navigator PUBLIC navigator/include)
 target_link_libraries(avfed_models_navigator PUBLIC avfed_models_sensor_errors Eigen3::Eigen)
 
@@ -36,25 +34,24 @@ add_subdirectory(winds)
 # Estimator, guidance, control computer, pilot and cockpit instruments (issue 5). Pure models.
 add_library(avfed_models_guidance STATIC guidance/src/guidance.cpp)
 target_include_directories(avfed_models_guidance PUBLIC guidance/include)
-target_link_libraries(avfed_models_guidance PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+target_link_libraries(avfed_models_guidance PUBLIC avfed_models_sensor_errors)
 
 add_library(avfed_models_cockpit STATIC cockpit/src/cockpit.cpp)
 target_include_directories(avfed_models_cockpit PUBLIC cockpit/include)
-target_link_libraries(avfed_models_cockpit PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+target_link_libraries(avfed_models_cockpit PUBLIC avfed_models_sensor_errors)
 
 add_library(avfed_models_control STATIC control/src/control.cpp)
 target_include_directories(avfed_models_control PUBLIC control/include)
-target_link_libraries(avfed_models_control PUBLIC avfed_models_helicopter avfed_models_sensor_errors
-  tomlplusplus::tomlplusplus Eigen3::Eigen)
+target_link_libraries(avfed_models_control PUBLIC avfed_models_helicopter avfed_models_sensor_errors Eigen3::Eigen)
 
 add_library(avfed_models_estimator STATIC estimator/src/estimator.cpp)
 target_include_directories(avfed_models_estimator PUBLIC estimator/include)
 target_link_libraries(avfed_models_estimator PUBLIC avfed_models_navigator avfed_models_navaid
-  avfed_models_sensor_errors tomlplusplus::tomlplusplus Eigen3::Eigen)
+  avfed_models_sensor_errors Eigen3::Eigen)
 
 add_library(avfed_models_pilot STATIC pilot/src/pilot.cpp)
 target_include_directories(avfed_models_pilot PUBLIC pilot/include)
-target_link_libraries(avfed_models_pilot PUBLIC avfed_models_sensor_errors tomlplusplus::tomlplusplus)
+target_link_libraries(avfed_models_pilot PUBLIC avfed_models_sensor_errors)
 
 # Loop model outputs <-> IDL samples for the federate wrappers (plain generated structs, no DDS).
 add_library(avfed_models_loop_msgs STATIC loop_msgs/src/loop_msgs.cpp loop_msgs/src/loop_print.cpp)

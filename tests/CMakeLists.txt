@@ -7,7 +7,7 @@ target_link_libraries(avfed-test-federate PRIVATE avfed_testfeds)
 
 avfed_add_test(NAME clock_test SOURCES unit/clock/rational_test.cpp unit/clock/schedule_test.cpp
   LIBS avfed_clock LABELS core)
-avfed_add_test(NAME random_test SOURCES unit/models/random_test.cpp LIBS avfed_models_common LABELS core)
+avfed_add_test(NAME random_test SOURCES unit/base/random_test.cpp LIBS avfed_base LABELS core)
 avfed_add_test(NAME idl_codec_test SOURCES unit/idl/codec_test.cpp
   LIBS avfed_types_core avfed_types_core_cyclone avfed_types_core_fastdds LABELS core)
 target_include_directories(idl_codec_test PRIVATE support)
@@ -57,7 +57,7 @@ target_compile_definitions(fedkit_test PRIVATE AVFED_SOURCE="${AVFED_SOURCE_DIR}
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
           unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp
-  LIBS avfed_mcap avfed_types_core avfed_models_common LABELS record)
+  LIBS avfed_mcap avfed_types_core avfed_base LABELS record)
 
 # Node check: the official TypeScript MCAP reader (@mcap/core) and @foxglove/omgidl-serialization
 # open a file written by avfed_mcap. Skipped (exit 77) when tests/node/node_modules is missing:

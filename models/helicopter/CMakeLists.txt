@@ -1,8 +1,8 @@
 # CH-47B helicopter model (NASA TM X-3491): pure C++ and Eigen, no DDS.
-add_library(avfed_models_helicopter STATIC src/params.cpp src/stabder_table.cpp src/actuators.cpp src/kinematics.cpp
+add_library(avfed_models_helicopter STATIC src/stabder_table.cpp src/actuators.cpp src/kinematics.cpp
   src/helicopter.cpp)
 target_include_directories(avfed_models_helicopter PUBLIC include)
-target_link_libraries(avfed_models_helicopter PUBLIC avfed_models_common Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(avfed_models_helicopter PUBLIC avfed_base Eigen3::Eigen)
 
 # Model <-> IDL message mapping for the federate wrappers (plain generated structs, no DDS).
 add_library(avfed_models_helicopter_msg STATIC msg/src/messages.cpp)

@@ -1,35 +1,27 @@
 // Estimator, guidance, control computer, pilot, ATC and cockpit federates (issue 5).
 #include "avfed/avionics/loop.hpp"
 
-#include <cstdlib>
-
+#include "avfed/avionics/topics.hpp"
+#include "avfed/model_config/cockpit_config.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/control_config.hpp"
+#include "avfed/model_config/estimator_config.hpp"
+#include "avfed/model_config/guidance_config.hpp"
+#include "avfed/model_config/navaid_config.hpp"
+#include "avfed/model_config/navigator_config.hpp"
+#include "avfed/model_config/pilot_config.hpp"
 #include "avfed/models/cockpit.hpp"
 #include "avfed/models/loop_msgs.hpp"
-#include "avfed/models/navaid_toml.hpp"
-#include "avfed/models/navigator_toml.hpp"
-
-#include "wrapper_config.hpp"
 
 namespace avfed::avionics {
 
 namespace m = avfed::models;
+namespace mc = avfed::model_config;
 using fedkit::Context;
 using fedkit::StepInfo;
 using fedkit::Timing;
 
 namespace {
-
-
-// Another federate's settings; for a replayer standing in for it, the original's (kept by
-// `avfed replay` under `original`).
-const toml::table& ConfigOf(const Context& ctx, const std::string& federate, const char* key) {
-  const fedkit::FederateSpec* f = ctx.scenario().Find(federate);
-  if (!f) ctx.config().Fail(key, "names '" + federate + "', which is not a federate of " + ctx.scenario().file);
-  const toml::table& t = f->config->Raw();
-  if (f->kind == "replay")
-    if (const toml::table* o = t.get_as<toml::table>("original")) return *o;
-  return t;
-}
 
 bool HasActiveKind(const Context& ctx, const std::string& kind) {
   for (const auto& f : ctx.scenario().federates)
@@ -73,47 +65,43 @@ m::navaid::RangeDifferenceOutput FromMsg(const msg::RangeDifference& r) {
 }  // namespace
 
 Estimator::Estimator(Context& ctx)
-    : truth_(ctx.In<msg::HelicopterOutput>("helicopter")),
-      wind_(ctx.In<msg::WindOutput>("wind")),
-      nav_(ctx.In<msg::NavigatorSolution>(ctx.config().String("navigator_topic", "navigator"))),
-      attitude_(ctx.In<msg::ImuAttitude>("imu_attitude")),
-      rates_(ctx.In<msg::ImuBodyRate>("imu_rate_gyro")),
-      force_(ctx.In<msg::ImuSpecificForce>("imu_linear_accelerometer")),
-      air_(ctx.In<msg::AirData>("air_data")),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
-      out_(ctx.Out<msg::EstimatorOutput>(ctx.config().String("topic", "estimator"))) {
-  const std::string nav_name = ctx.config().String("navigator", "navigator");
+    : truth_(ctx.In<msg::HelicopterOutput>(topics::kHelicopter)),
+      wind_(ctx.In<msg::WindOutput>(topics::kWind)),
+      nav_(ctx.In<msg::NavigatorSolution>(ctx.config().String("navigator_topic", topics::kNavigator))),
+      attitude_(ctx.In<msg::ImuAttitude>(topics::kImuAttitude)),
+      rates_(ctx.In<msg::ImuBodyRate>(topics::kImuRateGyro)),
+      force_(ctx.In<msg::ImuSpecificForce>(topics::kImuLinearAccelerometer)),
+      air_(ctx.In<msg::AirData>(topics::kAirData)),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", topics::kGuidance), Timing::kPreviousInstant)),
+      out_(ctx.Out<msg::EstimatorOutput>(ctx.config().String("topic", topics::kEstimator))) {
+  const fedkit::Config& c = ctx.config();
+  // The navigator's and the navaids' settings are read from their own federates' tables.
+  const std::string nav_name = c.String("navigator", "navigator");
   m::navigator::NavigatorConfig nav_cfg;
   if (ctx.scenario().Find(nav_name))
-    nav_cfg = m::navigator::LoadNavigatorConfig(ConfigOf(ctx, nav_name, "navigator"), "federates." + nav_name + ".config");
+    nav_cfg = mc::ReadNavigatorConfig(mc::ConfigOfFederate(c, ctx.scenario(), nav_name, "navigator"));
   std::vector<m::navaid::NavaidModuleConfig> modules;
-  for (const auto& n : ctx.config().Strings("navaids", std::vector<std::string>{})) {
-    const fedkit::FederateSpec* f = ctx.scenario().Find(n);
-    if (!f) ctx.config().Fail("navaids", "names '" + n + "', which is not a federate of " + ctx.scenario().file);
-    const std::string path = "federates." + n + ".config";
-    std::string kind = f->kind;
-    if (kind == "replay") {  // a replayed navaid: its original kind, from the recorded scenario
-      const toml::table& o = ConfigOf(ctx, n, "navaids");
-      kind = o.contains("station") ? "mls" : o.contains("master") ? "range_difference" : "dme";
-    }
-    const toml::table& raw = ConfigOf(ctx, n, "navaids");
+  for (const auto& n : c.Strings("navaids", std::vector<std::string>{})) {
+    const fedkit::Config navaid = mc::ConfigOfFederate(c, ctx.scenario(), n, "navaids");
+    std::string kind = ctx.scenario().Find(n)->kind;
+    if (kind == "replay")  // a replayed navaid: its original kind, from the recorded scenario
+      kind = navaid.Has("station") ? "mls" : navaid.Has("master") ? "range_difference" : "dme";
     NavaidInput in{kind, {}, {}, {}};
     if (kind == "dme") {
-      modules.push_back({n, m::navaid::LoadDmeConfig(raw, path)});
+      modules.push_back({n, mc::ReadDmeConfig(navaid)});
       in.dme.emplace(ctx.In<msg::DmeRanges>(n));
     } else if (kind == "mls") {
-      modules.push_back({n, m::navaid::LoadMlsConfig(raw, path)});
+      modules.push_back({n, mc::ReadMlsConfig(navaid)});
       in.mls.emplace(ctx.In<msg::MlsAngles>(n));
     } else if (kind == "range_difference") {
-      modules.push_back({n, m::navaid::LoadRangeDifferenceConfig(raw, path)});
+      modules.push_back({n, mc::ReadRangeDifferenceConfig(navaid)});
       in.rd.emplace(ctx.In<msg::RangeDifference>(n));
     } else {
-      ctx.config().Fail("navaids", "'" + n + "' is a " + kind + ", not a dme, mls or range_difference federate");
+      c.Fail("navaids", "'" + n + "' is a " + kind + ", not a dme, mls or range_difference federate");
     }
     navaids_.push_back(std::move(in));
   }
-  model_.emplace(m::estimator::LoadEstimatorConfig(ModelTable(ctx, {"navigator", "navaids", "topic", "navigator_topic", "guidance_topic"}),
-                                                   nav_cfg, modules, PathOf(ctx)));
+  model_.emplace(mc::ReadEstimatorConfig(c, nav_cfg, modules));
   state_ = model_->InitialState();
 }
 
@@ -153,14 +141,16 @@ void Estimator::Step(const StepInfo& s) {
 }
 
 Guidance::Guidance(Context& ctx)
-    : estimate_(ctx.In<msg::EstimatorOutput>("estimator")),
-      attitude_(ctx.In<msg::ImuAttitude>("imu_attitude")),
-      truth_(ctx.In<msg::HelicopterOutput>("helicopter")),
-      atc_(ctx.In<msg::GuidanceOverride>("atc_override")),
-      pilot_(ctx.In<msg::GuidanceOverride>("pilot_override")),
-      out_(ctx.Out<msg::GuidanceCommand>(ctx.config().String("topic", "guidance"))) {
-  const auto cfg = m::guidance::LoadGuidanceConfig(ModelTable(ctx, {"topic"}), PathOf(ctx));
-  m::guidance::ValidateOverrideSources(cfg, HasActiveKind(ctx, "atc"), HasActiveKind(ctx, "pilot"), PathOf(ctx));
+    : estimate_(ctx.In<msg::EstimatorOutput>(topics::kEstimator)),
+      attitude_(ctx.In<msg::ImuAttitude>(topics::kImuAttitude)),
+      truth_(ctx.In<msg::HelicopterOutput>(topics::kHelicopter)),
+      atc_(ctx.In<msg::GuidanceOverride>(topics::kAtcOverride)),
+      pilot_(ctx.In<msg::GuidanceOverride>(topics::kPilotOverride)),
+      out_(ctx.Out<msg::GuidanceCommand>(ctx.config().String("topic", topics::kGuidance))) {
+  const auto cfg = mc::ReadGuidanceConfig(ctx.config());
+  mc::CheckedBy(ctx.config(), [&] {
+    m::guidance::ValidateOverrideSources(cfg, HasActiveKind(ctx, "atc"), HasActiveKind(ctx, "pilot"), ctx.config().path());
+  });
   model_.emplace(cfg);
   state_ = model_->InitialState();
 }
@@ -175,15 +165,13 @@ void Guidance::Step(const StepInfo& s) {
 }
 
 Control::Control(Context& ctx)
-    : guidance_(ctx.In<msg::GuidanceCommand>("guidance")),
-      attitude_(ctx.In<msg::ImuAttitude>("imu_attitude")),
-      rates_(ctx.In<msg::ImuBodyRate>("imu_rate_gyro")),
-      truth_(ctx.In<msg::HelicopterOutput>("helicopter")),
-      pilot_(ctx.In<msg::PilotStick>("pilot_sticks")),
-      out_(ctx.Out<msg::StickCommand>(ctx.config().String("topic", "control_sticks"))) {
-  toml::table t = ModelTable(ctx, {"topic"});
-  if (!t.contains("table")) t.insert("table", std::string(AVFED_HELICOPTER_DATA) + "/stabder_table.toml");
-  auto cfg = m::control::LoadControlConfig(t, PathOf(ctx));
+    : guidance_(ctx.In<msg::GuidanceCommand>(topics::kGuidance)),
+      attitude_(ctx.In<msg::ImuAttitude>(topics::kImuAttitude)),
+      rates_(ctx.In<msg::ImuBodyRate>(topics::kImuRateGyro)),
+      truth_(ctx.In<msg::HelicopterOutput>(topics::kHelicopter)),
+      pilot_(ctx.In<msg::PilotStick>(topics::kPilotSticks)),
+      out_(ctx.Out<msg::StickCommand>(ctx.config().String("topic", topics::kControlSticks))) {
+  auto cfg = mc::ReadControlConfig(ctx.config(), std::string(AVFED_HELICOPTER_DATA) + "/stabder_table.toml");
   cfg.rate_hz = ctx.rate().ToDouble();
   model_.emplace(cfg);
   state_ = model_->InitialState();
@@ -202,35 +190,38 @@ void Control::Step(const StepInfo& s) {
 }
 
 Pilot::Pilot(Context& ctx)
-    : sticks_(ctx.Out<msg::PilotStick>("pilot_sticks")), override_(ctx.Out<msg::GuidanceOverride>("pilot_override")) {
-  toml::table t = ModelTable(ctx, {"guidance"});
-  const auto cfg = m::pilot::LoadPilotConfig(t, PathOf(ctx));
-  std::shared_ptr<m::pilot::StickDevice> device;
-  if (cfg.source == m::pilot::PilotSource::kJoystick) {
-    // A device is read on the wall clock: only a paced run keeps it repeatable to the instant.
-    if (ctx.scenario().realtime_factor <= 0)
-      ctx.config().Fail("source", "a joystick needs a real-time run (avfed run --realtime 1); batch runs use the script");
-    device = std::make_shared<m::pilot::EvdevJoystick>(cfg.joystick);
-  }
-  model_.emplace(cfg, device);
-  state_ = model_->InitialState();
-  overrides_ = m::guidance::LoadOverrideScript(ctx.config().Raw(), PathOf(ctx), "guidance");
+    : model_(mc::ReadPilotConfig(ctx.config())),
+      state_(model_.InitialState()),
+      overrides_(mc::ReadOverrideScript(ctx.config(), "guidance")),
+      sticks_(ctx.Out<msg::PilotStick>(topics::kPilotSticks)),
+      override_(ctx.Out<msg::GuidanceOverride>(topics::kPilotOverride)),
+      joystick_key_(ctx.config().path() + ".joystick.device") {
+  // A device is read on the wall clock: only a paced run keeps it repeatable to the instant.
+  if (model_.RealTimeOnly() && ctx.scenario().realtime_factor <= 0)
+    ctx.config().Fail("source", "a joystick needs a real-time run (avfed run --realtime 1); batch runs use the script");
+}
+
+Pilot::~Pilot() = default;
+
+void Pilot::Start() {
+  if (model_.RealTimeOnly()) joystick_ = std::make_unique<EvdevJoystick>(model_.config().joystick, joystick_key_);
 }
 
 void Pilot::Step(const StepInfo& s) {
-  sticks_.Write(m::msgs::ToMsg(model_->Step(s.time_s, s.dt_s, state_), msg::Stamp{}));
+  const m::pilot::StickSample stick = joystick_ ? joystick_->Read() : m::pilot::StickSample{};
+  sticks_.Write(m::msgs::ToMsg(model_.Step(s.time_s, s.dt_s, state_, joystick_ ? &stick : nullptr), msg::Stamp{}));
   override_.Write(m::msgs::ToMsg(overrides_.At(s.time_s), 2, msg::Stamp{}));
 }
 
 Atc::Atc(Context& ctx)
-    : commands_(m::guidance::LoadOverrideScript(ctx.config().Raw(), PathOf(ctx), "commands")),
-      out_(ctx.Out<msg::GuidanceOverride>("atc_override")) {}
+    : commands_(mc::ReadOverrideScript(ctx.config(), "commands")),
+      out_(ctx.Out<msg::GuidanceOverride>(topics::kAtcOverride)) {}
 
 void Atc::Step(const StepInfo& s) { out_.Write(m::msgs::ToMsg(commands_.At(s.time_s), 1, msg::Stamp{})); }
 
 Cockpit::Cockpit(Context& ctx)
-    : truth_(ctx.In<msg::HelicopterOutput>("helicopter")), out_(ctx.Out<msg::CockpitInstruments>("cockpit")) {
-  model_.emplace(m::cockpit::LoadCockpitConfig(ctx.config().Raw(), PathOf(ctx)));
+    : truth_(ctx.In<msg::HelicopterOutput>(topics::kHelicopter)), out_(ctx.Out<msg::CockpitInstruments>(topics::kCockpit)) {
+  model_.emplace(mc::ReadCockpitConfig(ctx.config()));
   state_ = model_->InitialState();
 }
 

@@ -1,83 +1,38 @@
 // Helicopter (TM X-3491 "Aircraft simulation model") and winds federates.
-#include <cmath>
-#include <limits>
-
-#include <toml++/toml.h>
-
 #include "avfed/avionics/plant.hpp"
+#include "avfed/avionics/topics.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
+#include "avfed/model_config/winds_config.hpp"
 #include "avfed/models/helicopter/messages.hpp"
-#include "avfed/models/helicopter/params.hpp"
 
 namespace avfed::avionics {
 
 namespace heli = avfed::models::helicopter;
 namespace winds = avfed::models::winds;
+namespace mc = avfed::model_config;
 using fedkit::Context;
 using fedkit::StepInfo;
 using fedkit::Timing;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-// Memo "Helicopter initialization": the first waypoint and its desired velocity, taken from the
-// guidance federate's waypoints (track: the initial great-circle course to the second waypoint)
-// unless [initial] gives the position itself; then the three sets of initial errors.
-heli::InitialConditions ReadInitial(const Context& ctx) {
-  const fedkit::Config c = ctx.config().Table("initial");
-  heli::InitialConditions ic;
-  const std::string guidance = ctx.config().String("guidance", "guidance");
-  const fedkit::FederateSpec* g = ctx.scenario().Find(guidance);
-  const toml::array* wps = g ? g->config->Raw().get_as<toml::array>("waypoints") : nullptr;
-  if (!c.Has("latitude_deg") && wps && !wps->empty()) {
-    auto num = [&](const toml::table* t, const char* k, double d) { return t ? t->get(k) ? t->get(k)->value_or(d) : d : d; };
-    const toml::table* w1 = (*wps)[0].as_table();
-    const toml::table* w2 = wps->size() > 1 ? (*wps)[1].as_table() : nullptr;
-    ic.latitude = num(w1, "latitude_deg", 0) * kDeg;
-    ic.longitude = num(w1, "longitude_deg", 0) * kDeg;
-    ic.altitude_down = num(w1, "altitude_m", 0);
-    ic.groundspeed = num(w1, "velocity_mps", 0);
-    ic.altitude_rate_up = -num(w1, "descent_rate_mps", 0);
-    if (w2) {
-      const double l2 = num(w2, "latitude_deg", 0) * kDeg, dl = num(w2, "longitude_deg", 0) * kDeg - ic.longitude;
-      ic.ground_track = std::atan2(std::sin(dl) * std::cos(l2),
-                                   std::cos(ic.latitude) * std::sin(l2) - std::sin(ic.latitude) * std::cos(l2) * std::cos(dl));
-    }
-  } else {
-    ic.latitude = c.Number("latitude_deg", 0.0) * kDeg;
-    ic.longitude = c.Number("longitude_deg", 0.0) * kDeg;
-    ic.altitude_down = c.Number("altitude_down_m", 0.0);
-    ic.groundspeed = c.Number("groundspeed_mps", 0.0);
-    ic.ground_track = c.Number("ground_track_deg", 0.0) * kDeg;
-    ic.altitude_rate_up = c.Number("altitude_rate_up_mps", 0.0);
-  }
-  ic.along_track_error = c.Number("along_track_error_m", 0.0);
-  ic.cross_track_error = c.Number("cross_track_error_m", 0.0);
-  ic.altitude_error = c.Number("altitude_error_m", 0.0);
-  ic.groundspeed_error = c.Number("groundspeed_error_mps", 0.0);
-  ic.ground_track_error = c.Number("ground_track_error_deg", 0.0) * kDeg;
-  ic.altitude_rate_error = c.Number("altitude_rate_error_mps", 0.0);
-  ic.pitch_error = c.Number("pitch_error_deg", 0.0) * kDeg;
-  ic.bank_error = c.Number("bank_error_deg", 0.0) * kDeg;
-  ic.heading_error = c.Number("heading_error_deg", 0.0) * kDeg;
-  return ic;
-}
-
 heli::HelicopterModel LoadModel(const Context& ctx) {
   const auto& c = ctx.config();
   const std::string params = c.Path("parameters", std::string(AVFED_HELICOPTER_DATA) + "/ch47b.toml");
   const std::string table = c.Path("table", std::string(AVFED_HELICOPTER_DATA) + "/stabder_table.toml");
-  auto cfg = heli::HelicopterConfig::FromParameters(heli::ParameterFile::Load(params));
+  auto cfg = mc::ReadHelicopterParameterFile(params);
   cfg.rate_hz = ctx.rate().ToDouble();
-  cfg.coupled = c.Bool("coupled", false);
-  const std::string method = c.String("table_method", "cubic_fit");
-  if (method == "cubic_fit")
-    cfg.table_method = heli::TableMethod::kCubicFit;
-  else if (method == "raw_linear")
-    cfg.table_method = heli::TableMethod::kRawLinear;
-  else
-    c.Fail("table_method", "must be \"cubic_fit\" (the memo's) or \"raw_linear\"");
-  return heli::HelicopterModel(cfg, heli::StabderTable::Load(table));
+  mc::ReadHelicopterOptions(c, cfg);
+  return heli::HelicopterModel(cfg, mc::ReadStabderTable(table));
+}
+
+// Memo "Helicopter initialization": [initial], or the guidance federate's first waypoints.
+heli::InitialConditions ReadInitial(const Context& ctx) {
+  const std::string guidance = ctx.config().String("guidance", "guidance");
+  if (!ctx.scenario().Find(guidance)) return mc::ReadInitialConditions(ctx.config().Table("initial"));
+  const fedkit::Config g = mc::ConfigOfFederate(ctx.config(), ctx.scenario(), guidance, "guidance");
+  return mc::ReadInitialConditions(ctx.config().Table("initial"), &g);
 }
 
 }  // namespace
@@ -86,10 +41,10 @@ Helicopter::Helicopter(Context& ctx)
     : name_(ctx.name()),
       model_(LoadModel(ctx)),
       initial_(ReadInitial(ctx)),
-      sticks_(ctx.In<msg::StickCommand>(ctx.config().String("stick_topic", "control_sticks"), Timing::kPreviousInstant)),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
-      wind_(ctx.In<msg::WindOutput>(ctx.config().String("wind_topic", "wind"))),
-      out_(ctx.Out<msg::HelicopterOutput>(ctx.config().String("topic", "helicopter"))) {}
+      sticks_(ctx.In<msg::StickCommand>(ctx.config().String("stick_topic", topics::kControlSticks), Timing::kPreviousInstant)),
+      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", topics::kGuidance), Timing::kPreviousInstant)),
+      wind_(ctx.In<msg::WindOutput>(ctx.config().String("wind_topic", topics::kWind))),
+      out_(ctx.Out<msg::HelicopterOutput>(ctx.config().String("topic", topics::kHelicopter))) {}
 
 void Helicopter::Step(const StepInfo& s) {
   heli::HelicopterInputs in;
@@ -118,32 +73,11 @@ void Helicopter::Step(const StepInfo& s) {
 }
 
 Winds::Winds(Context& ctx)
-    : heli_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"), Timing::kPreviousInstant)),
-      out_(ctx.Out<msg::WindOutput>(ctx.config().String("topic", "wind"))),
+    : heli_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", topics::kHelicopter), Timing::kPreviousInstant)),
+      out_(ctx.Out<msg::WindOutput>(ctx.config().String("topic", topics::kWind))),
       initial_altitude_down_m_(ctx.config().Number("initial_altitude_down_m", 0.0)) {
   const auto& c = ctx.config();
-  winds::WindConfig w;
-  w.model = static_cast<int>(c.Integer("model", 1));
-  if (w.model < 1 || w.model > 3) c.Fail("model", "must be 1 (zero), 2 (constant or shear) or 3 (with correlated winds and gusts)");
-  const auto heights = c.Numbers("shear_heights_m", std::vector<double>{});
-  const auto speeds = c.Numbers("shear_speeds_mps", std::vector<double>{});
-  const auto dirs = c.Numbers("shear_directions_deg", std::vector<double>{});
-  if (heights.size() != speeds.size() || heights.size() != dirs.size())
-    c.Fail("shear_heights_m", "shear_heights_m, shear_speeds_mps and shear_directions_deg need the same length");
-  if (heights.size() > 4) c.Fail("shear_heights_m", "at most 4 shear points (memo)");
-  for (std::size_t i = 0; i < heights.size(); ++i) w.shear.push_back({heights[i], speeds[i], dirs[i] * kDeg});
-  w.horizontal_speed = {c.Number("sigma_speed_mps", 0.0), c.Number("correlation_distance_speed_m", 533.4)};
-  w.horizontal_direction = {c.Number("sigma_direction_deg", 0.0) * kDeg, c.Number("correlation_distance_direction_m", 533.4)};
-  w.vertical_speed = {c.Number("sigma_vertical_mps", 0.0), c.Number("correlation_distance_vertical_m", 152.4)};
-  w.gust_sigma_horizontal = c.Number("gust_sigma_horizontal_mps", 0.0);
-  w.gust_sigma_vertical = c.Number("gust_sigma_vertical_mps", 0.0);
-  w.seed = ctx.seed();
-  w.federate_name = ctx.name();
-  try {
-    w.Validate();
-  } catch (const std::exception& e) {
-    c.Fail("", e.what());
-  }
+  const winds::WindConfig w = mc::ReadWindConfig(c, ctx.seed(), ctx.name());
   model_ = winds::WindModel(w);
   model_id_ = w.model;
   // The memo runs the winds at the helicopter's rate, not adjustable.

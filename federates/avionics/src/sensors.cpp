@@ -2,17 +2,17 @@
 // helicopter's truth of this instant and publishes its model's measurement.
 #include "avfed/avionics/sensors.hpp"
 
-#include "avfed/models/imu_toml.hpp"
-#include "avfed/models/navaid_toml.hpp"
-#include "avfed/models/navigator_toml.hpp"
-#include "avfed/models/onboard_sensors_toml.hpp"
+#include "avfed/avionics/topics.hpp"
+#include "avfed/model_config/imu_config.hpp"
+#include "avfed/model_config/navaid_config.hpp"
+#include "avfed/model_config/navigator_config.hpp"
+#include "avfed/model_config/onboard_sensors_config.hpp"
 #include "avfed/models/sensor_msgs.hpp"
-
-#include "wrapper_config.hpp"
 
 namespace avfed::avionics {
 
 namespace m = avfed::models;
+namespace mc = avfed::model_config;
 using fedkit::Context;
 using fedkit::StepInfo;
 using fedkit::Timing;
@@ -32,12 +32,17 @@ m::imu::Kind ImuKind(const Context& ctx) {
 
 const char* DefaultImuTopic(m::imu::Kind k) {
   switch (k) {
-    case m::imu::Kind::kAttitude: return "imu_attitude";
-    case m::imu::Kind::kRateGyro: return "imu_rate_gyro";
-    case m::imu::Kind::kLinearAccel: return "imu_linear_accelerometer";
-    case m::imu::Kind::kAngularAccel: return "imu_angular_accelerometer";
+    case m::imu::Kind::kAttitude: return topics::kImuAttitude;
+    case m::imu::Kind::kRateGyro: return topics::kImuRateGyro;
+    case m::imu::Kind::kLinearAccel: return topics::kImuLinearAccelerometer;
+    case m::imu::Kind::kAngularAccel: return topics::kImuAngularAccelerometer;
   }
   return "imu";
+}
+
+// The helicopter truth every sensor reads (same instant).
+fedkit::Input<msg::HelicopterOutput> TruthInput(Context& ctx) {
+  return ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", topics::kHelicopter));
 }
 
 m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
@@ -53,9 +58,9 @@ m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
 
 Imu::Imu(Context& ctx)
     : kind_(ImuKind(ctx)),
-      model_(m::imu::LoadImuConfig(ModelTable(ctx, {"module", "topic", "helicopter_topic"}), kind_, PathOf(ctx)), Rc(ctx)),
+      model_(mc::ReadImuConfig(ctx.config(), kind_), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))) {
+      truth_(TruthInput(ctx)) {
   const std::string topic = ctx.config().String("topic", DefaultImuTopic(kind_));
   switch (kind_) {
     case m::imu::Kind::kAttitude: attitude_.emplace(ctx.Out<msg::ImuAttitude>(topic)); break;
@@ -75,10 +80,10 @@ void Imu::Step(const StepInfo& s) {
 }
 
 AirData::AirData(Context& ctx)
-    : model_(m::sensors::LoadAirDataConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadAirDataConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::AirData>(ctx.config().String("topic", "air_data"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::AirData>(ctx.config().String("topic", topics::kAirData))) {}
 
 void AirData::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
@@ -88,10 +93,10 @@ void AirData::Step(const StepInfo& s) {
 }
 
 Groundspeed::Groundspeed(Context& ctx)
-    : model_(m::sensors::LoadGroundspeedConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadGroundspeedConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::GroundVelocity>(ctx.config().String("topic", "groundspeed"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::GroundVelocity>(ctx.config().String("topic", topics::kGroundspeed))) {}
 
 void Groundspeed::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
@@ -100,10 +105,10 @@ void Groundspeed::Step(const StepInfo& s) {
 }
 
 HeadingReference::HeadingReference(Context& ctx)
-    : model_(m::sensors::LoadHeadingConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadHeadingConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::HeadingReference>(ctx.config().String("topic", "heading_reference"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::HeadingReference>(ctx.config().String("topic", topics::kHeadingReference))) {}
 
 void HeadingReference::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
@@ -113,12 +118,10 @@ void HeadingReference::Step(const StepInfo& s) {
 
 AbsoluteAltitude::AbsoluteAltitude(Context& ctx)
     : terrain_height_m_(ctx.config().Number("terrain_height_m", 0.0)),
-      model_(m::sensors::LoadAbsoluteAltitudeConfig(ModelTable(ctx, {"topic", "helicopter_topic", "terrain_height_m"}),
-                                                    PathOf(ctx)),
-             Rc(ctx)),
+      model_(mc::ReadAbsoluteAltitudeConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::AbsoluteAltitude>(ctx.config().String("topic", "absolute_altitude"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::AbsoluteAltitude>(ctx.config().String("topic", topics::kAbsoluteAltitude))) {}
 
 void AbsoluteAltitude::Step(const StepInfo& s) {
   m::sensors::AbsoluteAltitudeInputs in{truth_.Value().altitude_down_m, terrain_height_m_};
@@ -133,14 +136,17 @@ m::navaid::NavaidInputs NavaidInputsOf(const msg::HelicopterOutput& h, const msg
   return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, g->nominal_latitude_rad, g->nominal_longitude_rad,
           g->nominal_altitude_down_m};
 }
-constexpr std::initializer_list<const char*> kNavaidWiringKeys = {"topic", "helicopter_topic", "guidance_topic"};
+// Guidance's nominal position of the previous instant (guidance runs after the estimator).
+fedkit::Input<msg::GuidanceCommand> GuidanceInput(Context& ctx) {
+  return ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", topics::kGuidance), Timing::kPreviousInstant);
+}
 }  // namespace
 
 Dme::Dme(Context& ctx)
-    : model_(m::navaid::LoadDmeConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadDmeConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
+      truth_(TruthInput(ctx)),
+      guidance_(GuidanceInput(ctx)),
       out_(ctx.Out<msg::DmeRanges>(ctx.config().String("topic", ctx.name()))) {}
 
 void Dme::Step(const StepInfo& s) {
@@ -148,10 +154,10 @@ void Dme::Step(const StepInfo& s) {
 }
 
 Mls::Mls(Context& ctx)
-    : model_(m::navaid::LoadMlsConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadMlsConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
+      truth_(TruthInput(ctx)),
+      guidance_(GuidanceInput(ctx)),
       out_(ctx.Out<msg::MlsAngles>(ctx.config().String("topic", ctx.name()))) {}
 
 void Mls::Step(const StepInfo& s) {
@@ -159,10 +165,10 @@ void Mls::Step(const StepInfo& s) {
 }
 
 RangeDifference::RangeDifference(Context& ctx)
-    : model_(m::navaid::LoadRangeDifferenceConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadRangeDifferenceConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
+      truth_(TruthInput(ctx)),
+      guidance_(GuidanceInput(ctx)),
       out_(ctx.Out<msg::RangeDifference>(ctx.config().String("topic", ctx.name()))) {}
 
 void RangeDifference::Step(const StepInfo& s) {
@@ -170,13 +176,12 @@ void RangeDifference::Step(const StepInfo& s) {
 }
 
 Navigator::Navigator(Context& ctx)
-    : model_(m::navigator::LoadNavigatorConfig(
-          ModelTable(ctx, {"topic", "helicopter_topic", "rate_gyro_topic", "accelerometer_topic"}), PathOf(ctx))),
+    : model_(mc::ReadNavigatorConfig(ctx.config())),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      gyro_(ctx.In<msg::ImuBodyRate>(ctx.config().String("rate_gyro_topic", "imu_rate_gyro"))),
-      accel_(ctx.In<msg::ImuSpecificForce>(ctx.config().String("accelerometer_topic", "imu_linear_accelerometer"))),
-      out_(ctx.Out<msg::NavigatorSolution>(ctx.config().String("topic", "navigator"))) {}
+      truth_(TruthInput(ctx)),
+      gyro_(ctx.In<msg::ImuBodyRate>(ctx.config().String("rate_gyro_topic", topics::kImuRateGyro))),
+      accel_(ctx.In<msg::ImuSpecificForce>(ctx.config().String("accelerometer_topic", topics::kImuLinearAccelerometer))),
+      out_(ctx.Out<msg::NavigatorSolution>(ctx.config().String("topic", topics::kNavigator))) {}
 
 void Navigator::Step(const StepInfo& s) {
   const auto& h = truth_.Value();

@@ -23,7 +23,7 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/runner.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/report.hpp"
 #include "avfed/mcap/tools.hpp"
@@ -275,7 +275,7 @@ int RunCommand(const Registry& registry, RunOptions o) {
   std::vector<std::size_t> order(to_start.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   // Test-only start-order and start-delay perturbation, from the project's counter-based streams.
-  const models::RandomStream perturb(o.shuffle_seed, "launcher", "start_order");
+  const base::RandomStream perturb(o.shuffle_seed, "launcher", "start_order");
   std::uint64_t draw = 0;
   if (o.shuffle)
     for (std::size_t k = order.size(); k > 1; --k)  // Fisher-Yates

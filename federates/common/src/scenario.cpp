@@ -25,11 +25,14 @@ Config::Config(std::string file, std::string path, std::shared_ptr<const toml::t
       used_(std::make_shared<std::set<std::string>>()),
       children_(std::make_shared<std::vector<Config>>()) {}
 
-std::string Config::Where(const std::string& key) const {
+std::string Config::Location(const std::string& key) const {
   const toml::node* n = key.empty() ? table_ : Find(key);
+  return n ? Loc(file_, n->source()) : (table_ ? Loc(file_, table_->source()) : file_);
+}
+
+std::string Config::Where(const std::string& key) const {
   const std::string full = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
-  const std::string loc = n ? Loc(file_, n->source()) : (table_ ? Loc(file_, table_->source()) : file_);
-  return loc + ": key '" + full + "'";
+  return Location(key) + ": key '" + full + "'";
 }
 
 void Config::Fail(const std::string& key, const std::string& what) const { throw ScenarioError(Where(key) + ": " + what); }
@@ -40,6 +43,23 @@ const toml::node* Config::Find(const std::string& key) const {
 }
 
 bool Config::Has(const std::string& key) const { return Find(key) != nullptr; }
+
+bool Config::IsArray(const std::string& key) const {
+  const toml::node* n = Find(key);
+  return n && n->is_array();
+}
+
+bool Config::IsTable(const std::string& key) const {
+  const toml::node* n = Find(key);
+  return n && n->is_table();
+}
+
+std::vector<std::string> Config::Keys() const {
+  std::vector<std::string> out;
+  if (table_)
+    for (const auto& [k, v] : *table_) out.emplace_back(k.str());
+  return out;
+}
 
 double Config::Number(const std::string& key, std::optional<double> fallback) const {
   used_->insert(key);
@@ -119,6 +139,43 @@ std::vector<std::string> Config::Strings(const std::string& key, std::optional<s
     out.push_back(*v);
   }
   return out;
+}
+
+std::vector<bool> Config::Bools(const std::string& key, std::optional<std::vector<bool>> fallback) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    Fail(key, "is required (an array of true or false)");
+  }
+  const toml::array* a = n->as_array();
+  if (!a) Fail(key, "must be an array of true or false");
+  std::vector<bool> out;
+  for (const auto& e : *a) {
+    if (!e.is_boolean()) Fail(key, "must contain only true or false");
+    out.push_back(*e.value<bool>());
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> Config::NumberRows(const std::string& key) const {
+  used_->insert(key);
+  const toml::node* n = Find(key);
+  if (!n) Fail(key, "is required (an array of arrays of numbers)");
+  const toml::array* a = n->as_array();
+  if (!a) Fail(key, "must be an array of arrays of numbers");
+  std::vector<std::vector<double>> rows;
+  for (const auto& r : *a) {
+    const toml::array* ra = r.as_array();
+    if (!ra) Fail(key, "must be an array of arrays of numbers");
+    std::vector<double> row;
+    for (const auto& e : *ra) {
+      if (!(e.is_floating_point() || e.is_integer())) Fail(key, "must contain only numbers");
+      row.push_back(*e.value<double>());
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 clock::Rational Config::Exact(const std::string& key, std::optional<clock::Rational> fallback) const {
@@ -277,9 +334,13 @@ Config LoadConfigFile(const std::string& file) {
   if (!in) throw ScenarioError(file + ": cannot open the file");
   std::ostringstream ss;
   ss << in.rdbuf();
+  return ParseConfigText(ss.str(), file);
+}
+
+Config ParseConfigText(const std::string& text, const std::string& file) {
   toml::table parsed;
   try {
-    parsed = toml::parse(ss.str(), file);
+    parsed = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
   }

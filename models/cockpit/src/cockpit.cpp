@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "avfed/models/toml_config.hpp"
+#include "avfed/models/sensor_errors.hpp"
 
 namespace avfed::models::cockpit {
 
@@ -17,8 +17,8 @@ double StandardDensity(double height_m, double rho0) {
 }
 
 Cockpit::Cockpit(const CockpitConfig& c) : c_(c) {
-  if (!(c.sea_level_density_kgpm3 > 0.0)) cfg::Fail("cockpit", "sea_level_density_kgpm3", "must be > 0");
-  if (!(c.rate_hz >= 0.0)) cfg::Fail("cockpit", "rate_hz", "must be >= 0");
+  if (!(c.sea_level_density_kgpm3 > 0.0)) ConfigFail("cockpit", "sea_level_density_kgpm3", "must be > 0");
+  if (!(c.rate_hz >= 0.0)) ConfigFail("cockpit", "rate_hz", "must be >= 0");
 }
 
 CockpitOutput Cockpit::Step(const CockpitInputs& in, double /*time_s*/, double dt_s, CockpitState& s) const {
@@ -47,20 +47,6 @@ CockpitOutput Cockpit::Step(const CockpitInputs& in, double /*time_s*/, double d
   if (h < 0.0) h += two_pi;
   o.compass_heading_rad = h;
   return o;
-}
-
-CockpitConfig LoadCockpitConfig(const toml::table& t, std::string_view path) {
-  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "sea_level_density_kgpm3", "standard_atmosphere",
-                                   "altimeter_offset_m", "compass_variation_deg"});
-  CockpitConfig c;
-  c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
-  c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
-  c.sea_level_density_kgpm3 = cfg::GetDouble(t, path, "sea_level_density_kgpm3", c.sea_level_density_kgpm3);
-  if (!(c.sea_level_density_kgpm3 > 0.0)) cfg::Fail(path, "sea_level_density_kgpm3", "must be > 0");
-  c.standard_atmosphere = cfg::GetBool(t, path, "standard_atmosphere", c.standard_atmosphere);
-  c.altimeter_offset_m = cfg::GetDouble(t, path, "altimeter_offset_m", 0.0);
-  c.compass_variation_rad = cfg::GetDouble(t, path, "compass_variation_deg", 0.0) * std::numbers::pi / 180.0;
-  return c;
 }
 
 }  // namespace avfed::models::cockpit

@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "avfed/models/sensor_errors.hpp"
-#include "avfed/models/toml_config.hpp"
 
 namespace avfed::models::control {
 namespace {
@@ -126,13 +125,8 @@ Gain DesignGain(const ControlConfig& c, const helicopter::StabderPoint& p) {
   return DiscreteLqr(ad, bd, MatrixZ(qd.asDiagonal()) * dt, Eigen::Matrix4d(rd.asDiagonal()) * dt);
 }
 
-ControlComputer::ControlComputer(const ControlConfig& c) : c_(c) {
-  if (c_.table_path.empty()) cfg::Fail("control", "table", "the STABDER table path is required");
-  try {
-    table_ = std::make_shared<helicopter::StabderTable>(helicopter::StabderTable::Load(c_.table_path));
-  } catch (const std::exception& e) {
-    cfg::Fail("control", "table", std::string("cannot load ") + c_.table_path + ": " + e.what());
-  }
+ControlComputer::ControlComputer(const ControlConfig& c) : c_(c), table_(c.table) {
+  if (!table_) ConfigFail("control", "table", "the STABDER table is required");
   Design();
 }
 
@@ -142,15 +136,15 @@ ControlComputer::ControlComputer(const ControlConfig& c, std::shared_ptr<const h
 }
 
 void ControlComputer::Design() {
-  if (!(c_.rate_hz > 0.0)) cfg::Fail("control", "rate_hz", "must be > 0 (the gains are designed at this rate)");
+  if (!(c_.rate_hz > 0.0)) ConfigFail("control", "rate_hz", "must be > 0 (the gains are designed at this rate)");
   for (int i = 0; i < 4; ++i) {
-    if (!(c_.max_stick_m[i] > 0.0)) cfg::Fail("control", "max_stick_m", "must be > 0");
-    if (!(c_.stick_limit_m[i] > 0.0)) cfg::Fail("control", "stick_limit_m", "must be > 0");
+    if (!(c_.max_stick_m[i] > 0.0)) ConfigFail("control", "max_stick_m", "must be > 0");
+    if (!(c_.stick_limit_m[i] > 0.0)) ConfigFail("control", "stick_limit_m", "must be > 0");
   }
   for (int i = 0; i < 3; ++i)
     if (!(c_.max_velocity_error_mps[i] > 0.0 && c_.max_rate_radps[i] > 0.0 && c_.max_attitude_rad[i] > 0.0 &&
           c_.max_integral_m[i] > 0.0))
-      cfg::Fail("control", "max_velocity_error_mps", "every Bryson weight must be > 0");
+      ConfigFail("control", "max_velocity_error_mps", "every Bryson weight must be > 0");
   constexpr double kKt = 1852.0 / 3600.0;
   for (double v : table_->AirspeedsKt()) schedule_.airspeeds_mps.push_back(v * kKt);
   schedule_.descent_rates_mps = table_->DescentRates();
@@ -215,31 +209,6 @@ ControlOutput ControlComputer::Step(const ControlInputs& in, double /*time_s*/, 
       s.integral_m[i] = std::clamp(s.integral_m[i] + z(i) * dt_s, -c_.max_integral_abs_m, c_.max_integral_abs_m);
   }
   return o;
-}
-
-ControlConfig LoadControlConfig(const toml::table& t, std::string_view path) {
-  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "table", "coupled", "max_velocity_error_mps",
-                                   "max_rate_radps", "max_attitude_rad", "max_integral_m", "max_stick_m",
-                                   "stick_limit_m", "inertia_kgm2"});
-  ControlConfig c;
-  c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
-  c.rate_hz = cfg::GetDouble(t, path, "rate_hz", c.rate_hz);
-  if (!(c.rate_hz > 0.0)) cfg::Fail(path, "rate_hz", "must be > 0 (the gains are designed at this rate)");
-  const std::string model = cfg::GetString(t, path, "model", "velocity");
-  if (model != "velocity") cfg::Fail(path, "model", "unknown model \"" + model + "\" (velocity)");
-  c.table_path = cfg::GetString(t, path, "table", "");
-  if (c.table_path.empty()) cfg::Fail(path, "table", "the STABDER table path is required");
-  c.coupled = cfg::GetBool(t, path, "coupled", c.coupled);
-  c.max_velocity_error_mps = cfg::GetVector<3>(t, path, "max_velocity_error_mps", c.max_velocity_error_mps, true);
-  c.max_rate_radps = cfg::GetVector<3>(t, path, "max_rate_radps", c.max_rate_radps, true);
-  c.max_attitude_rad = cfg::GetVector<3>(t, path, "max_attitude_rad", c.max_attitude_rad, true);
-  c.max_integral_m = cfg::GetVector<3>(t, path, "max_integral_m", c.max_integral_m, true);
-  c.max_stick_m = cfg::GetVector<4>(t, path, "max_stick_m", c.max_stick_m, true);
-  c.stick_limit_m = cfg::GetVector<4>(t, path, "stick_limit_m", c.stick_limit_m, true);
-  std::array<double, 4> inertia{c.inertia.ixx, c.inertia.iyy, c.inertia.izz, c.inertia.ixz};
-  inertia = cfg::GetVector<4>(t, path, "inertia_kgm2", inertia, false);
-  c.inertia = {inertia[0], inertia[1], inertia[2], inertia[3]};
-  return c;
 }
 
 }  // namespace avfed::models::control

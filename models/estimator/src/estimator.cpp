@@ -8,7 +8,6 @@
 #include <string>
 
 #include "avfed/models/navaid_geometry.hpp"
-#include "avfed/models/toml_config.hpp"
 
 namespace avfed::models::estimator {
 namespace {
@@ -68,15 +67,15 @@ void Correct(const navigator::NavigatorConfig& nav, const navigator::NavigatorOu
 void Validate(const EstimatorConfig& c, std::string_view path) {
   const KalmanConfig& k = c.kalman;
   const std::string kp = std::string(path) + ".kalman";
-  if (!(c.rate_hz >= 0.0)) cfg::Fail(path, "rate_hz", "must be >= 0");
+  if (!(c.rate_hz >= 0.0)) ConfigFail(path, "rate_hz", "must be >= 0");
   if (c.model != EstimatorModel::kKalman) return;
   if (k.navigator.model == navigator::NavModel::kPerfect && k.dme.empty() && k.mls.empty() &&
       k.range_difference.empty())
-    cfg::Fail(kp, "navaids", "the Kalman filter needs a navigator error model or at least one navaid");
+    ConfigFail(kp, "navaids", "the Kalman filter needs a navigator error model or at least one navaid");
   for (double v : {k.position_sigma_m, k.velocity_sigma_mps, k.accel_noise_psd, k.gyro_noise_psd,
                    k.accel_bias_walk_psd, k.gyro_scale_walk_psd})
-    if (!(v >= 0.0)) cfg::Fail(kp, "position_sigma_m", "sigmas and PSDs must be >= 0");
-  if (!(k.gate_nis > 0.0)) cfg::Fail(kp, "gate_nis", "must be > 0");
+    if (!(v >= 0.0)) ConfigFail(kp, "position_sigma_m", "sigmas and PSDs must be >= 0");
+  if (!(k.gate_nis > 0.0)) ConfigFail(kp, "gate_nis", "must be > 0");
 }
 
 Estimator::Estimator(const EstimatorConfig& c) : c_(c) {
@@ -307,75 +306,6 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
   for (int i = 0; i < 9; ++i) o.covariance_diagonal[static_cast<std::size_t>(i)] = pm(i, i);
   for (int i = 9; i < kNx; ++i) o.covariance_diagonal[static_cast<std::size_t>(i)] = s.p(i, i);
   return o;
-}
-
-EstimatorConfig LoadEstimatorConfig(const toml::table& t, const navigator::NavigatorConfig& nav,
-                                    const std::vector<navaid::NavaidModuleConfig>& navaids, std::string_view path) {
-  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "wind", "kalman"});
-  EstimatorConfig c;
-  c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
-  c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
-  const std::string model = cfg::GetString(t, path, "model", "perfect");
-  if (model == "perfect") {
-    c.model = EstimatorModel::kPerfect;
-  } else if (model == "pass_through") {
-    c.model = EstimatorModel::kPassThrough;
-  } else if (model == "kalman") {
-    c.model = EstimatorModel::kKalman;
-  } else {
-    cfg::Fail(path, "model", "unknown model \"" + model + "\" (perfect, pass_through, kalman)");
-  }
-  const std::string wind = cfg::GetString(t, path, "wind", "input");
-  if (wind == "input") {
-    c.wind = WindSource::kInput;
-  } else if (wind == "air_data") {
-    c.wind = WindSource::kAirData;
-  } else {
-    cfg::Fail(path, "wind", "unknown wind source \"" + wind + "\" (input, air_data)");
-  }
-  KalmanConfig& k = c.kalman;
-  k.navigator = nav;
-  for (const auto& m : navaids) {
-    if (const auto* d = std::get_if<navaid::DmeConfig>(&m.config)) {
-      if (d->enabled) k.dme.push_back(*d);
-    } else if (const auto* ml = std::get_if<navaid::MlsConfig>(&m.config)) {
-      if (ml->enabled) k.mls.push_back(*ml);
-    } else if (const auto* r = std::get_if<navaid::RangeDifferenceConfig>(&m.config)) {
-      if (r->enabled) k.range_difference.push_back(*r);
-    }
-  }
-  if (const auto* kt = t["kalman"].as_table()) {
-    const std::string p = cfg::Join(path, "kalman");
-    cfg::RejectUnknownKeys(*kt, p, {"tilt_sigma_rad", "position_sigma_m", "velocity_sigma_mps",
-                                    "accel_bias_sigma_mps2", "gyro_scale_sigma", "accel_noise_psd", "gyro_noise_psd",
-                                    "accel_bias_walk_psd", "gyro_scale_walk_psd", "dme_sigma_m",
-                                    "mls_azimuth_sigma_rad", "mls_elevation_sigma_rad", "rd_sigma_m", "gate_nis",
-                                    "linearize"});
-    k.tilt_sigma_rad = cfg::GetVector<3>(*kt, p, "tilt_sigma_rad", k.tilt_sigma_rad, true);
-    k.position_sigma_m = cfg::GetNonNegative(*kt, p, "position_sigma_m", k.position_sigma_m);
-    k.velocity_sigma_mps = cfg::GetNonNegative(*kt, p, "velocity_sigma_mps", k.velocity_sigma_mps);
-    k.accel_bias_sigma_mps2 = cfg::GetVector<3>(*kt, p, "accel_bias_sigma_mps2", k.accel_bias_sigma_mps2, true);
-    k.gyro_scale_sigma = cfg::GetVector<3>(*kt, p, "gyro_scale_sigma", k.gyro_scale_sigma, true);
-    k.accel_noise_psd = cfg::GetNonNegative(*kt, p, "accel_noise_psd", k.accel_noise_psd);
-    k.gyro_noise_psd = cfg::GetNonNegative(*kt, p, "gyro_noise_psd", k.gyro_noise_psd);
-    k.accel_bias_walk_psd = cfg::GetNonNegative(*kt, p, "accel_bias_walk_psd", k.accel_bias_walk_psd);
-    k.gyro_scale_walk_psd = cfg::GetNonNegative(*kt, p, "gyro_scale_walk_psd", k.gyro_scale_walk_psd);
-    k.dme_sigma_m = cfg::GetDouble(*kt, p, "dme_sigma_m", k.dme_sigma_m);
-    k.mls_azimuth_sigma_rad = cfg::GetDouble(*kt, p, "mls_azimuth_sigma_rad", k.mls_azimuth_sigma_rad);
-    k.mls_elevation_sigma_rad = cfg::GetDouble(*kt, p, "mls_elevation_sigma_rad", k.mls_elevation_sigma_rad);
-    k.rd_sigma_m = cfg::GetDouble(*kt, p, "rd_sigma_m", k.rd_sigma_m);
-    k.gate_nis = cfg::GetDouble(*kt, p, "gate_nis", k.gate_nis);
-    const std::string lin = cfg::GetString(*kt, p, "linearize", "estimate");
-    if (lin == "estimate") {
-      k.linearize = Linearization::kEstimate;
-    } else if (lin == "nominal") {
-      k.linearize = Linearization::kNominal;
-    } else {
-      cfg::Fail(p, "linearize", "unknown linearization \"" + lin + "\" (estimate, nominal)");
-    }
-  }
-  Validate(c, path);
-  return c;
 }
 
 }  // namespace avfed::models::estimator

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "avfed/models/toml_config.hpp"
+#include "avfed/models/sensor_errors.hpp"
+
 
 namespace avfed::models::guidance {
 namespace {
@@ -81,23 +82,23 @@ double TurnLead(const GuidanceConfig& c, std::size_t at) {
 
 void Validate(const GuidanceConfig& c, std::string_view path) {
   const std::size_t n = c.waypoints.size();
-  if (n == 0) cfg::Fail(path, "waypoints", "at least one waypoint is required");
-  if (n > kMaxWaypoints) cfg::Fail(path, "waypoints", "at most 10 waypoints (got " + std::to_string(n) + ")");
+  if (n == 0) ConfigFail(path, "waypoints", "at least one waypoint is required");
+  if (n > kMaxWaypoints) ConfigFail(path, "waypoints", "at most 10 waypoints (got " + std::to_string(n) + ")");
   if (c.model == GuidanceModel::kEnroute && n < 2)
-    cfg::Fail(path, "waypoints", "the enroute model needs at least two waypoints (one waypoint: spiral_descent)");
-  if (!(c.max_bank_rad > 0.0 && c.max_bank_rad < 1.2)) cfg::Fail(path, "max_bank_deg", "must be in (0, 68.75) deg");
-  if (!(c.acceleration_limit_mps2 > 0.0)) cfg::Fail(path, "acceleration_limit_mps2", "must be > 0");
-  if (!(c.climb_rate_limit_mps > 0.0)) cfg::Fail(path, "climb_rate_limit_mps", "must be > 0");
-  if (!(c.altitude_gain_per_s >= 0.0)) cfg::Fail(path, "altitude_gain_per_s", "must be >= 0");
-  if (!(c.lookahead_m > 0.0)) cfg::Fail(path, "lookahead_m", "must be > 0");
-  if (!(c.roll_rate_limit_rad_s > 0.0)) cfg::Fail(path, "roll_rate_limit_deg_s", "must be > 0");
-  if (!(c.track_gain_per_s > 0.0)) cfg::Fail(path, "track_gain_per_s", "must be > 0");
-  if (!(c.heading_rate_limit_rad_s > 0.0)) cfg::Fail(path, "heading_rate_limit_deg_s", "must be > 0");
+    ConfigFail(path, "waypoints", "the enroute model needs at least two waypoints (one waypoint: spiral_descent)");
+  if (!(c.max_bank_rad > 0.0 && c.max_bank_rad < 1.2)) ConfigFail(path, "max_bank_deg", "must be in (0, 68.75) deg");
+  if (!(c.acceleration_limit_mps2 > 0.0)) ConfigFail(path, "acceleration_limit_mps2", "must be > 0");
+  if (!(c.climb_rate_limit_mps > 0.0)) ConfigFail(path, "climb_rate_limit_mps", "must be > 0");
+  if (!(c.altitude_gain_per_s >= 0.0)) ConfigFail(path, "altitude_gain_per_s", "must be >= 0");
+  if (!(c.lookahead_m > 0.0)) ConfigFail(path, "lookahead_m", "must be > 0");
+  if (!(c.roll_rate_limit_rad_s > 0.0)) ConfigFail(path, "roll_rate_limit_deg_s", "must be > 0");
+  if (!(c.track_gain_per_s > 0.0)) ConfigFail(path, "track_gain_per_s", "must be > 0");
+  if (!(c.heading_rate_limit_rad_s > 0.0)) ConfigFail(path, "heading_rate_limit_deg_s", "must be > 0");
   for (std::size_t k = 0; k < n; ++k) {
     const std::string key = "waypoints[" + std::to_string(k) + "]";
     const Waypoint& w = c.waypoints[k];
-    if (!(w.velocity_mps > 0.0)) cfg::Fail(path, key + ".velocity_mps", "must be > 0");
-    if (!(std::fabs(w.lat_rad) < 1.4)) cfg::Fail(path, key + ".latitude_deg", "must be within +-80 deg");
+    if (!(w.velocity_mps > 0.0)) ConfigFail(path, key + ".velocity_mps", "must be > 0");
+    if (!(std::fabs(w.lat_rad) < 1.4)) ConfigFail(path, key + ".latitude_deg", "must be within +-80 deg");
   }
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double len = LegLength(c, k);
@@ -105,21 +106,21 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
     const double radius = TurnRadius(c, std::max(c.waypoints[k].velocity_mps, c.waypoints[k + 1].velocity_mps));
     const double need = std::max(need_lead, radius);
     if (!(len >= need) || !std::isfinite(need_lead))
-      cfg::Fail(path, "waypoints[" + std::to_string(k + 1) + "]",
+      ConfigFail(path, "waypoints[" + std::to_string(k + 1) + "]",
                 "waypoint closer than the turn radius allows: leg " + std::to_string(k) + " is " +
                     std::to_string(len) + " m, the turns need " + std::to_string(need) + " m");
   }
   if (c.model == GuidanceModel::kSpiralDescent) {
     const SpiralConfig& s = c.spiral;
     const std::string sp = std::string(path) + ".spiral";
-    if (!(s.airspeed_mps > 0.0)) cfg::Fail(sp, "airspeed_mps", "must be > 0");
+    if (!(s.airspeed_mps > 0.0)) ConfigFail(sp, "airspeed_mps", "must be > 0");
     const double rmin = TurnRadius(c, s.airspeed_mps);
     if (!(s.radius_m >= rmin))
-      cfg::Fail(sp, "radius_m", "below the minimum turn radius " + std::to_string(rmin) + " m at the spiral airspeed");
-    if (s.direction != 1 && s.direction != -1) cfg::Fail(sp, "direction", "must be \"right\" or \"left\"");
+      ConfigFail(sp, "radius_m", "below the minimum turn radius " + std::to_string(rmin) + " m at the spiral airspeed");
+    if (s.direction != 1 && s.direction != -1) ConfigFail(sp, "direction", "must be \"right\" or \"left\"");
     if (!(s.descent_rate_mps > 0.0 && s.descent_rate_mps <= c.climb_rate_limit_mps))
-      cfg::Fail(sp, "descent_rate_mps", "must be in (0, climb_rate_limit_mps]");
-    if (!(s.final_height_m >= 0.0)) cfg::Fail(sp, "final_height_m", "must be >= 0");
+      ConfigFail(sp, "descent_rate_mps", "must be in (0, climb_rate_limit_mps]");
+    if (!(s.final_height_m >= 0.0)) ConfigFail(sp, "final_height_m", "must be >= 0");
   }
 }
 
@@ -334,87 +335,6 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   return o;
 }
 
-GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path) {
-  constexpr double d2r = kPi / 180.0;
-  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "max_bank_deg", "acceleration_limit_mps2",
-                                   "climb_rate_limit_mps", "altitude_gain_per_s", "lookahead_m", "max_intercept_deg",
-                                   "roll_rate_limit_deg_s", "track_gain_per_s", "heading_rate_limit_deg_s", "accept_atc_overrides",
-                                   "accept_pilot_overrides", "waypoints", "spiral"});
-  GuidanceConfig c;
-  c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
-  c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
-  const std::string model = cfg::GetString(t, path, "model", "enroute");
-  if (model == "enroute") {
-    c.model = GuidanceModel::kEnroute;
-  } else if (model == "spiral_descent") {
-    c.model = GuidanceModel::kSpiralDescent;
-  } else {
-    cfg::Fail(path, "model", "unknown model \"" + model + "\" (enroute, spiral_descent)");
-  }
-  c.max_bank_rad = cfg::GetDouble(t, path, "max_bank_deg", 20.0) * d2r;
-  c.acceleration_limit_mps2 = cfg::GetDouble(t, path, "acceleration_limit_mps2", c.acceleration_limit_mps2);
-  c.climb_rate_limit_mps = cfg::GetDouble(t, path, "climb_rate_limit_mps", c.climb_rate_limit_mps);
-  c.altitude_gain_per_s = cfg::GetDouble(t, path, "altitude_gain_per_s", c.altitude_gain_per_s);
-  c.lookahead_m = cfg::GetDouble(t, path, "lookahead_m", c.lookahead_m);
-  c.max_intercept_rad = cfg::GetDouble(t, path, "max_intercept_deg", 30.0) * d2r;
-  c.roll_rate_limit_rad_s = cfg::GetDouble(t, path, "roll_rate_limit_deg_s", 5.0) * d2r;
-  c.track_gain_per_s = cfg::GetDouble(t, path, "track_gain_per_s", c.track_gain_per_s);
-  c.heading_rate_limit_rad_s = cfg::GetDouble(t, path, "heading_rate_limit_deg_s", 10.0) * d2r;
-  c.accept_atc_overrides = cfg::GetBool(t, path, "accept_atc_overrides", false);
-  c.accept_pilot_overrides = cfg::GetBool(t, path, "accept_pilot_overrides", false);
-  const std::string wkey = cfg::Join(path, "waypoints");
-  if (const auto* arr = t["waypoints"].as_array()) {
-    std::size_t k = 0;
-    for (const auto& node : *arr) {
-      const std::string p = wkey + "[" + std::to_string(k++) + "]";
-      const auto* w = node.as_table();
-      if (!w) throw ConfigError(p + ": must be a table");
-      cfg::RejectUnknownKeys(*w, p, {"latitude_deg", "longitude_deg", "altitude_m", "velocity_mps",
-                                     "descent_rate_mps", "time_s"});
-      for (const char* req : {"latitude_deg", "longitude_deg", "altitude_m", "velocity_mps"})
-        if (!w->contains(req)) cfg::Fail(p, req, "required");
-      Waypoint wp;
-      wp.lat_rad = cfg::GetDouble(*w, p, "latitude_deg", 0) * d2r;
-      wp.lon_rad = cfg::GetDouble(*w, p, "longitude_deg", 0) * d2r;
-      wp.altitude_down_m = cfg::GetDouble(*w, p, "altitude_m", 0);
-      wp.velocity_mps = cfg::GetDouble(*w, p, "velocity_mps", 0);
-      wp.descent_rate_mps = cfg::GetDouble(*w, p, "descent_rate_mps", kNaN);
-      wp.time_s = cfg::GetDouble(*w, p, "time_s", kNaN);
-      c.waypoints.push_back(wp);
-    }
-  } else if (t.contains("waypoints")) {
-    throw ConfigError(wkey + ": must be an array of tables");
-  }
-  if (const auto* s = t["spiral"].as_table()) {
-    const std::string p = cfg::Join(path, "spiral");
-    cfg::RejectUnknownKeys(*s, p, {"pad_latitude_deg", "pad_longitude_deg", "pad_altitude_m", "centre_latitude_deg",
-                                   "centre_longitude_deg", "airspeed_mps", "radius_m", "direction",
-                                   "descent_rate_mps", "final_height_m"});
-    SpiralConfig& sc = c.spiral;
-    sc.pad_lat_rad = cfg::GetDouble(*s, p, "pad_latitude_deg", 0) * d2r;
-    sc.pad_lon_rad = cfg::GetDouble(*s, p, "pad_longitude_deg", 0) * d2r;
-    sc.pad_altitude_down_m = cfg::GetDouble(*s, p, "pad_altitude_m", 0);
-    sc.centre_lat_rad = cfg::GetDouble(*s, p, "centre_latitude_deg", kNaN) * d2r;
-    sc.centre_lon_rad = cfg::GetDouble(*s, p, "centre_longitude_deg", kNaN) * d2r;
-    sc.airspeed_mps = cfg::GetDouble(*s, p, "airspeed_mps", sc.airspeed_mps);
-    sc.radius_m = cfg::GetDouble(*s, p, "radius_m", sc.radius_m);
-    const std::string dir = cfg::GetString(*s, p, "direction", "right");
-    if (dir == "right") {
-      sc.direction = 1;
-    } else if (dir == "left") {
-      sc.direction = -1;
-    } else {
-      cfg::Fail(p, "direction", "unknown direction \"" + dir + "\" (right, left)");
-    }
-    sc.descent_rate_mps = cfg::GetDouble(*s, p, "descent_rate_mps", sc.descent_rate_mps);
-    sc.final_height_m = cfg::GetDouble(*s, p, "final_height_m", sc.final_height_m);
-  } else if (c.model == GuidanceModel::kSpiralDescent) {
-    cfg::Fail(path, "spiral", "the spiral_descent model needs a [spiral] table (landing pad)");
-  }
-  Validate(c, path);
-  return c;
-}
-
 Override OverrideScript::At(double time_s) const {
   Override o;
   for (const OverrideSegment& seg : segments) {
@@ -440,50 +360,12 @@ Override OverrideScript::At(double time_s) const {
   return o;
 }
 
-OverrideScript LoadOverrideScript(const toml::table& t, std::string_view path, std::string_view key) {
-  OverrideScript script;
-  const auto node = t[key];
-  if (!node) return script;
-  const auto* arr = node.as_array();
-  if (!arr) cfg::Fail(path, key, "must be an array of tables");
-  std::size_t k = 0;
-  for (const auto& item : *arr) {
-    const std::string p = cfg::Join(path, std::string(key) + "[" + std::to_string(k++) + "]");
-    const auto* seg = item.as_table();
-    if (!seg) throw ConfigError(p + ": must be a table");
-    cfg::RejectUnknownKeys(*seg, p, {"start_s", "end_s", "groundspeed_mps", "track_deg", "altitude_m", "climb_rate_mps"});
-    OverrideSegment s;
-    s.start_s = cfg::GetDouble(*seg, p, "start_s", 0.0);
-    s.end_s = cfg::GetDouble(*seg, p, "end_s", 0.0);
-    if (!(s.start_s >= 0.0 && s.end_s > s.start_s)) cfg::Fail(p, "end_s", "needs 0 <= start_s < end_s");
-    Override& c = s.command;
-    if (seg->contains("groundspeed_mps")) {
-      c.groundspeed_set = true;
-      c.groundspeed_mps = cfg::GetNonNegative(*seg, p, "groundspeed_mps", 0.0);
-    }
-    if (seg->contains("track_deg")) {
-      c.track_set = true;
-      c.track_rad = cfg::GetDouble(*seg, p, "track_deg", 0.0) * kPi / 180.0;
-    }
-    if (seg->contains("altitude_m")) {
-      c.altitude_set = true;
-      c.altitude_down_m = cfg::GetDouble(*seg, p, "altitude_m", 0.0);
-    }
-    if (seg->contains("climb_rate_mps")) {
-      c.climb_rate_set = true;
-      c.climb_rate_mps = cfg::GetDouble(*seg, p, "climb_rate_mps", 0.0);
-    }
-    script.segments.push_back(s);
-  }
-  return script;
-}
-
 void ValidateOverrideSources(const GuidanceConfig& c, bool atc_federate_present, bool pilot_federate_present,
                              std::string_view path) {
   if (c.accept_pilot_overrides && !pilot_federate_present)
-    cfg::Fail(path, "accept_pilot_overrides", "pilot overrides need a pilot federate in the run");
+    ConfigFail(path, "accept_pilot_overrides", "pilot overrides need a pilot federate in the run");
   if (c.accept_atc_overrides && !atc_federate_present)
-    cfg::Fail(path, "accept_atc_overrides", "ATC overrides need an ATC federate in the run");
+    ConfigFail(path, "accept_atc_overrides", "ATC overrides need an ATC federate in the run");
 }
 
 }  // namespace avfed::models::guidance

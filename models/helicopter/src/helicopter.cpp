@@ -3,73 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "avfed/models/helicopter/params.hpp"
 
 namespace avfed::models::helicopter {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-HelicopterConfig HelicopterConfig::FromParameters(const ParameterFile& f) {
-  HelicopterConfig c;
-  c.ixx = f.Number("vehicle.ixx");
-  c.iyy = f.Number("vehicle.iyy");
-  c.izz = f.Number("vehicle.izz");
-  c.ixz = f.Number("vehicle.ixz");
-  c.earth.gravity_mps2 = f.Number("vehicle.gravity");
-  c.earth.radius_m = f.Number("earth.radius");
-  auto& a = c.actuators;
-  a.position_limit_m = f.Number("actuators.position_limit");
-  a.rate_limit_mps = f.Number("actuators.rate_limit");
-  a.boost_damping = f.Number("actuators.boost_damping");
-  a.boost_natural_frequency = f.Number("actuators.boost_natural_frequency");
-  a.flapping_damping = f.Number("actuators.flapping_damping");
-  a.flapping_natural_frequency = f.Number("actuators.flapping_natural_frequency");
-  // The gains map full actuator travel to full stick throw (memo, actuator and rotor section).
-  const char* throws[4] = {"controls.stick_throw_longitudinal", "controls.stick_throw_collective",
-                           "controls.stick_throw_lateral", "controls.stick_throw_directional"};
-  for (int k = 0; k < 4; ++k) a.gain[k] = a.position_limit_m / f.Number(throws[k]);
-  c.airspeed_window_mps = f.Number("stabder.airspeed_window");
-  c.descent_window_mps = f.Number("stabder.descent_window");
-  c.operating_point_period_s = f.Number("stabder.update_period");
-  return c;
-}
-
-void HelicopterConfig::ApplyScenario(const ParameterFile& f, const std::string& sec) {
-  if (f.Has(sec + ".rate_hz")) rate_hz = f.Number(sec + ".rate_hz");
-  if (!(rate_hz > 0)) throw ParameterError(f.Name() + ": " + sec + ".rate_hz must be positive");
-  if (f.Has(sec + ".coupled")) coupled = f.Flag(sec + ".coupled");
-  if (f.Has(sec + ".table_method")) {
-    const std::string m = f.Text(sec + ".table_method");
-    if (m == "cubic_fit") table_method = TableMethod::kCubicFit;
-    else if (m == "raw_linear") table_method = TableMethod::kRawLinear;
-    else throw ParameterError(f.Name() + ": " + sec + ".table_method must be \"cubic_fit\" or \"raw_linear\", not \"" + m + "\"");
-  }
-}
-
-InitialConditions InitialConditions::FromParameters(const ParameterFile& f, const std::string& sec) {
-  InitialConditions ic;
-  const double deg = M_PI / 180;
-  auto opt = [&](const char* key, double& v, double scale) {
-    if (f.Has(sec + "." + key)) v = f.Number(sec + "." + key) * scale;
-  };
-  opt("latitude_deg", ic.latitude, deg);
-  opt("longitude_deg", ic.longitude, deg);
-  opt("altitude_down_m", ic.altitude_down, 1);
-  opt("groundspeed_mps", ic.groundspeed, 1);
-  opt("ground_track_deg", ic.ground_track, deg);
-  opt("altitude_rate_up_mps", ic.altitude_rate_up, 1);
-  opt("along_track_error_m", ic.along_track_error, 1);
-  opt("cross_track_error_m", ic.cross_track_error, 1);
-  opt("altitude_error_m", ic.altitude_error, 1);
-  opt("groundspeed_error_mps", ic.groundspeed_error, 1);
-  opt("ground_track_error_deg", ic.ground_track_error, deg);
-  opt("altitude_rate_error_mps", ic.altitude_rate_error, 1);
-  opt("pitch_error_deg", ic.pitch_error, deg);
-  opt("bank_error_deg", ic.bank_error, deg);
-  opt("heading_error_deg", ic.heading_error, deg);
-  return ic;
-}
 
 HelicopterModel::HelicopterModel(HelicopterConfig config, StabderTable table) : cfg_(std::move(config)), table_(std::move(table)) {
   if (!(cfg_.rate_hz > 0)) throw std::invalid_argument("helicopter rate_hz must be positive");
@@ -78,11 +16,6 @@ HelicopterModel::HelicopterModel(HelicopterConfig config, StabderTable table) : 
   i1_ = cfg_.ixx * cfg_.izz / (cfg_.ixx * cfg_.izz - cfg_.ixz * cfg_.ixz);
   i2_ = i1_ * cfg_.ixz / cfg_.izz;
   i3_ = i1_ * cfg_.ixz / cfg_.ixx;
-}
-
-HelicopterModel HelicopterModel::Load(const std::string& parameter_path, const std::string& table_path) {
-  const ParameterFile f = ParameterFile::Load(parameter_path);
-  return HelicopterModel(HelicopterConfig::FromParameters(f), StabderTable::Load(table_path));
 }
 
 void HelicopterModel::ActualAirData(const KinematicState& k, const Vector3d& wind, double& airspeed, double& descent) {

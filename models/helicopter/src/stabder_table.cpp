@@ -2,11 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
-#include <toml++/toml.h>
-
-#include "avfed/models/helicopter/params.hpp"
+#include <stdexcept>
 
 namespace avfed::models::helicopter {
 
@@ -57,74 +53,17 @@ Eigen::Vector3d ZeroSideslipAirVelocity(double V, double hd, double th, double p
   return Cnb.transpose() * Eigen::Vector3d(V, 0, hd);
 }
 
-StabderTable StabderTable::Load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ParameterError("cannot open STABDER table " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return Parse(ss.str(), path);
-}
-
-namespace {
-std::vector<double> Array(const toml::table& t, const std::string& key, const std::string& file) {
-  const auto* a = t.at_path(key).as_array();
-  if (!a) throw ParameterError(file + ": missing array '" + key + "'");
-  std::vector<double> v;
-  for (const auto& e : *a) {
-    auto d = e.value<double>();
-    if (!d) throw ParameterError(file + ": non-numeric element in '" + key + "'");
-    v.push_back(*d);
-  }
-  return v;
-}
-std::vector<std::vector<double>> Matrix(const toml::table& t, const std::string& key, const std::string& file) {
-  const auto* a = t.at_path(key).as_array();
-  if (!a) throw ParameterError(file + ": missing table item '" + key + "'");
-  std::vector<std::vector<double>> rows;
-  for (const auto& r : *a) {
-    const auto* ra = r.as_array();
-    if (!ra) throw ParameterError(file + ": '" + key + "' must be an array of arrays");
-    std::vector<double> row;
-    for (const auto& e : *ra) {
-      auto d = e.value<double>();
-      if (!d) throw ParameterError(file + ": non-numeric element in '" + key + "'");
-      row.push_back(*d);
-    }
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-}  // namespace
-
-StabderTable StabderTable::Parse(const std::string& text, const std::string& name) {
-  toml::table t;
-  try {
-    t = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << name << ": " << e.description() << " at line " << e.source().begin.line;
-    throw ParameterError(os.str());
-  }
-  StabderTable s;
-  s.airspeeds_kt_ = Array(t, "header.airspeeds_kt", name);
-  s.descent_rates_ = Array(t, "header.descent_rates_mps", name);
-  s.parameter_hash_ = t.at_path("header.parameter_hash").value_or(std::string());
-  const std::size_t nv = s.airspeeds_kt_.size(), nd = s.descent_rates_.size();
-  if (nv < 4 || nd < 2) throw ParameterError(name + ": grid too small for a cubic fit");
-  s.raw_.assign(kItemCount * nd * nv, 0);
-  s.fit_.assign(kItemCount * nd * 4, 0);
-  for (int item = 0; item < kItemCount; ++item) {
-    const auto raw = Matrix(t, "raw." + ItemName(item), name);
-    const auto fit = Matrix(t, "fit." + ItemName(item), name);
-    if (raw.size() != nd || fit.size() != nd) throw ParameterError(name + ": item '" + ItemName(item) + "' has the wrong number of descent rows");
-    for (std::size_t d = 0; d < nd; ++d) {
-      if (raw[d].size() != nv || fit[d].size() != 4)
-        throw ParameterError(name + ": item '" + ItemName(item) + "' row " + std::to_string(d) + " has the wrong length");
-      for (std::size_t v = 0; v < nv; ++v) s.raw_[(item * nd + d) * nv + v] = raw[d][v];
-      for (int k = 0; k < 4; ++k) s.fit_[(item * nd + d) * 4 + k] = fit[d][k];
-    }
-  }
-  return s;
+StabderTable::StabderTable(std::vector<double> airspeeds_kt, std::vector<double> descent_rates, std::vector<double> raw,
+                           std::vector<double> fit, std::string parameter_hash)
+    : airspeeds_kt_(std::move(airspeeds_kt)),
+      descent_rates_(std::move(descent_rates)),
+      raw_(std::move(raw)),
+      fit_(std::move(fit)),
+      parameter_hash_(std::move(parameter_hash)) {
+  const std::size_t nv = airspeeds_kt_.size(), nd = descent_rates_.size();
+  if (nv < 4 || nd < 2) throw std::invalid_argument("STABDER table: grid too small for a cubic fit");
+  if (raw_.size() != kItemCount * nd * nv || fit_.size() != kItemCount * nd * 4)
+    throw std::invalid_argument("STABDER table: raw or fit values do not match the grid");
 }
 
 double StabderTable::Raw(int item, std::size_t d, std::size_t v) const {

@@ -195,10 +195,10 @@ void Validate(const RangeDifferenceConfig& c, std::string_view path) {
 
 RangeDifferenceModel::RangeDifferenceModel(const RangeDifferenceConfig& c, const RandomContext& rc)
     : c_(c),
-      noise_{RandomStream(rc.seed, rc.federate, "range_difference.noise.0"),
-             RandomStream(rc.seed, rc.federate, "range_difference.noise.1")},
-      corr_{RandomStream(rc.seed, rc.federate, "range_difference.correlated.0"),
-            RandomStream(rc.seed, rc.federate, "range_difference.correlated.1")} {
+      noise_{base::RandomStream(rc.seed, rc.federate, "range_difference.noise.0"),
+             base::RandomStream(rc.seed, rc.federate, "range_difference.noise.1")},
+      corr_{base::RandomStream(rc.seed, rc.federate, "range_difference.correlated.0"),
+            base::RandomStream(rc.seed, rc.federate, "range_difference.correlated.1")} {
   Validate(c_, "navaid.range_difference");
 }
 

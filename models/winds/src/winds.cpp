@@ -4,48 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "avfed/models/helicopter/params.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
 namespace avfed::models::winds {
-
-namespace {
-constexpr double kDeg = M_PI / 180;
-}
-
-WindConfig WindConfig::FromParameters(const avfed::models::helicopter::ParameterFile& f, const std::string& sec) {
-  WindConfig c;
-  auto opt = [&](const std::string& key, double& v, double scale = 1) {
-    if (f.Has(sec + "." + key)) v = f.Number(sec + "." + key) * scale;
-  };
-  double model = 1, seed = 0;
-  opt("model", model);
-  opt("seed", seed);
-  c.model = static_cast<int>(model);
-  c.seed = static_cast<std::uint64_t>(seed);
-  if (f.Has(sec + ".shear_heights_m")) {
-    const auto h = f.Numbers(sec + ".shear_heights_m");
-    const auto s = f.Numbers(sec + ".shear_speeds_mps");
-    const auto d = f.Numbers(sec + ".shear_directions_deg");
-    if (h.size() != s.size() || h.size() != d.size())
-      throw avfed::models::helicopter::ParameterError(f.Name() + ": " + sec + ".shear_* arrays differ in length");
-    for (std::size_t i = 0; i < h.size(); ++i) c.shear.push_back({h[i], s[i], d[i] * kDeg});
-  }
-  opt("sigma_speed_mps", c.horizontal_speed.sigma);
-  opt("sigma_direction_deg", c.horizontal_direction.sigma, kDeg);
-  opt("sigma_vertical_mps", c.vertical_speed.sigma);
-  opt("correlation_distance_speed_m", c.horizontal_speed.correlation_distance_m);
-  opt("correlation_distance_direction_m", c.horizontal_direction.correlation_distance_m);
-  opt("correlation_distance_vertical_m", c.vertical_speed.correlation_distance_m);
-  opt("gust_sigma_horizontal_mps", c.gust_sigma_horizontal);
-  opt("gust_sigma_vertical_mps", c.gust_sigma_vertical);
-  try {
-    c.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw avfed::models::helicopter::ParameterError(f.Name() + ": " + sec + ": " + e.what());
-  }
-  return c;
-}
 
 void WindConfig::Validate() const {
   if (model < 1 || model > 3) throw std::invalid_argument("model must be 1, 2 or 3");
@@ -103,7 +64,7 @@ WindSample WindModel::Step(const WindInputs& in, std::int64_t k, double dt, Wind
   if (c_.model == 3) {
     const auto idx = static_cast<std::uint64_t>(k);
     const std::string& fed = c_.federate_name;
-    using avfed::models::RandomStream;
+    using avfed::base::RandomStream;
     if (c_.horizontal_speed.sigma > 0)
       Correlated(s.speed_correlated, c_.horizontal_speed, in.groundspeed_mps, dt, RandomStream(c_.seed, fed, "speed").Gaussian(idx));
     if (c_.horizontal_direction.sigma > 0)

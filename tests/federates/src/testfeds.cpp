@@ -86,7 +86,7 @@ class Noise : public Core {
 
  private:
   fedkit::Output<t::Scalar> out_;
-  models::RandomStream stream_;
+  base::RandomStream stream_;
   double sigma_;
 };
 

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <type_traits>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/clock.hpp"
 #include "avfed/mcap/cdr_idl.hpp"
 #include "avfed/stamp.hpp"
@@ -90,7 +90,7 @@ struct LeafCounter {
 };
 
 TEST(CdrIdl, GeneratedTypesDecodeToTheirOwnValues) {
-  const avfed::models::RandomStream stream(7, "cdr_idl", "mutations");
+  const avfed::base::RandomStream stream(7, "cdr_idl", "mutations");
   std::uint64_t draw = 0;
   auto rng = [&] { return stream.Bits(draw++); };
   msg::Stamp stamp{-123456789012345ll, 7, 42};
@@ -209,7 +209,7 @@ TEST(CdrIdl, RefusalsNameTheLine) {
   EXPECT_EQ(line_of("module a { union U switch (long) { case 1: long x; }; };", "a::U"), 1);
   EXPECT_EQ(line_of("struct S { long v[65536]; long w[2]; };", "S"), 0);  // too many columns
   // Fuzz-style garbage never escapes as anything but IdlError.
-  const avfed::models::RandomStream stream(3, "cdr_idl", "mutations");
+  const avfed::base::RandomStream stream(3, "cdr_idl", "mutations");
   std::uint64_t draw = 0;
   auto rng = [&] { return stream.Bits(draw++); };
   const std::string alphabet = "module struct enum {}[]<>;:,@()0123 abc long string typedef const = \n";

@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/tools.hpp"
 #include "avfed/mcap/writer.hpp"
@@ -287,7 +287,7 @@ TEST(Damage, CorruptionReportModeKeepsWhatCameBefore) {
 TEST(Damage, RandomMutationsGiveResultsOrMcapErrors) {
   const std::vector<std::uint8_t> base = MakeFile(Compression::kZstd, 1024, 120, "mutate.mcap");
   const std::vector<std::uint8_t> plain = MakeFile(Compression::kNone, 1024, 120, "mutate_plain.mcap");
-  const avfed::models::RandomStream stream(20261212, "mcap_damage", "mutations");
+  const avfed::base::RandomStream stream(20261212, "mcap_damage", "mutations");
   std::uint64_t draw = 0;
   auto rng = [&] { return stream.Bits(draw++); };
   int errors = 0, successes = 0;

@@ -7,13 +7,16 @@
 #include <iostream>
 #include <sstream>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/helicopter/stabder_table.hpp"
 #include "avfed/stabder/report.hpp"
 #include "avfed/stabder/trim.hpp"
 
 namespace mh = avfed::models::helicopter;
 namespace st = avfed::stabder;
+namespace mc = avfed::model_config;
 
 int main(int argc, char** argv) {
   CLI::App app{"avfed-stabder: CH-47B trim-and-linearize tool for the STABDER table (NASA TM X-3491)"};
@@ -32,7 +35,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   trim_only = trim_opt->count() > 0;
   try {
-    const auto pf = mh::ParameterFile::Load(params);
+    const auto pf = avfed::fedkit::LoadConfigFile(params);
     const st::TandemModel model(st::TandemParameters::FromFile(pf));
     if (trim_only) {
       const auto r = st::Trim(model, {trim_kt * st::kKnot, trim_descent});
@@ -53,9 +56,10 @@ int main(int argc, char** argv) {
     }
     // The h/2 step check (A2) only feeds the diagnostics section, which --check does not compare.
     const bool step_check = write || summary || !check;
-    st::Table t = st::BuildTable(model, pf.Numbers("stabder.airspeeds_kt"), pf.Numbers("stabder.descent_rates"), step_check);
+    st::Table t = st::BuildTable(model, mc::ParameterNumbers(pf, "stabder.airspeeds_kt"),
+                                   mc::ParameterNumbers(pf, "stabder.descent_rates"), step_check);
     t.parameter_file = "models/helicopter/data/ch47b.toml";
-    t.parameter_hash = pf.Hash();
+    t.parameter_hash = mc::FileHash(params);
     const std::string text = st::WriteTable(t);
     if (summary || (!check && !write)) std::cout << st::Summarize(model, t);
     if (write) {
@@ -65,8 +69,8 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << table << "\n";
     }
     if (check) {
-      const auto fresh = mh::StabderTable::Parse(text, "regenerated");
-      const auto committed = mh::StabderTable::Load(table);
+      const auto fresh = mc::ReadStabderTable(avfed::fedkit::ParseConfigText(text, "regenerated"));
+      const auto committed = mc::ReadStabderTable(table);
       int bad = 0;
       if (fresh.ParameterHash() != committed.ParameterHash()) {
         std::cerr << "parameter hash differs: committed " << committed.ParameterHash() << ", parameter file "

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "avfed/model_config/common.hpp"
+
 namespace avfed::stabder {
 namespace {
 
@@ -45,69 +47,71 @@ double LeishmanDescentRatio(double eta) {
 
 }  // namespace
 
-TandemParameters TandemParameters::FromFile(const avfed::models::helicopter::ParameterFile& f) {
+TandemParameters TandemParameters::FromFile(const avfed::fedkit::Config& f) {
+  using avfed::model_config::ParameterNumber;
+  using avfed::model_config::ParameterNumbers;
   TandemParameters p;
-  p.mass_kg = f.Number("vehicle.gross_mass");
-  p.ixx = f.Number("vehicle.ixx");
-  p.iyy = f.Number("vehicle.iyy");
-  p.izz = f.Number("vehicle.izz");
-  p.ixz = f.Number("vehicle.ixz");
-  p.gravity = f.Number("vehicle.gravity");
-  p.air_density = f.Number("vehicle.air_density");
-  p.speed_of_sound = f.Number("vehicle.speed_of_sound");
-  p.radius = f.Number("rotor.radius");
-  p.blades = f.Number("rotor.blades");
-  p.chord = f.Number("rotor.chord");
-  p.omega = f.Number("rotor.rotor_speed");
-  p.lift_slope = f.Number("rotor.lift_curve_slope");
-  p.zero_lift_angle = f.Number("rotor.zero_lift_angle");
-  p.cd0 = f.Number("rotor.profile_drag_cd0");
-  p.cd2 = f.Number("rotor.profile_drag_cd2");
-  p.drag_divergence_mach = f.Number("rotor.drag_divergence_mach");
-  p.drag_rise_factor = f.Number("rotor.drag_rise_factor");
-  p.twist = f.Number("rotor.twist");
-  p.root_cutout = f.Number("rotor.root_cutout");
-  p.tip_loss = f.Number("rotor.tip_loss");
-  p.hinge_offset = f.Number("rotor.hinge_offset");
-  p.blade_mass = f.Number("rotor.blade_mass");
-  p.induced_power_factor = f.Number("rotor.induced_power_factor");
-  p.azimuth_stations = static_cast<int>(f.Number("rotor.azimuth_stations"));
+  p.mass_kg = ParameterNumber(f, "vehicle.gross_mass");
+  p.ixx = ParameterNumber(f, "vehicle.ixx");
+  p.iyy = ParameterNumber(f, "vehicle.iyy");
+  p.izz = ParameterNumber(f, "vehicle.izz");
+  p.ixz = ParameterNumber(f, "vehicle.ixz");
+  p.gravity = ParameterNumber(f, "vehicle.gravity");
+  p.air_density = ParameterNumber(f, "vehicle.air_density");
+  p.speed_of_sound = ParameterNumber(f, "vehicle.speed_of_sound");
+  p.radius = ParameterNumber(f, "rotor.radius");
+  p.blades = ParameterNumber(f, "rotor.blades");
+  p.chord = ParameterNumber(f, "rotor.chord");
+  p.omega = ParameterNumber(f, "rotor.rotor_speed");
+  p.lift_slope = ParameterNumber(f, "rotor.lift_curve_slope");
+  p.zero_lift_angle = ParameterNumber(f, "rotor.zero_lift_angle");
+  p.cd0 = ParameterNumber(f, "rotor.profile_drag_cd0");
+  p.cd2 = ParameterNumber(f, "rotor.profile_drag_cd2");
+  p.drag_divergence_mach = ParameterNumber(f, "rotor.drag_divergence_mach");
+  p.drag_rise_factor = ParameterNumber(f, "rotor.drag_rise_factor");
+  p.twist = ParameterNumber(f, "rotor.twist");
+  p.root_cutout = ParameterNumber(f, "rotor.root_cutout");
+  p.tip_loss = ParameterNumber(f, "rotor.tip_loss");
+  p.hinge_offset = ParameterNumber(f, "rotor.hinge_offset");
+  p.blade_mass = ParameterNumber(f, "rotor.blade_mass");
+  p.induced_power_factor = ParameterNumber(f, "rotor.induced_power_factor");
+  p.azimuth_stations = static_cast<int>(ParameterNumber(f, "rotor.azimuth_stations"));
   const char* names[2] = {"forward_rotor", "aft_rotor"};
   for (int j = 0; j < 2; ++j) {
     const std::string s = names[j];
-    p.rotors[j].hub_body_m = {f.Number(s + ".hub_x"), f.Number(s + ".hub_y"), f.Number(s + ".hub_z")};
-    p.rotors[j].shaft_tilt_forward_rad = f.Number(s + ".shaft_tilt_forward");
-    p.rotors[j].rotation_sense = f.Number(s + ".rotation_sense");
+    p.rotors[j].hub_body_m = {ParameterNumber(f, s + ".hub_x"), ParameterNumber(f, s + ".hub_y"), ParameterNumber(f, s + ".hub_z")};
+    p.rotors[j].shaft_tilt_forward_rad = ParameterNumber(f, s + ".shaft_tilt_forward");
+    p.rotors[j].rotation_sense = ParameterNumber(f, s + ".rotation_sense");
     if (std::abs(std::abs(p.rotors[j].rotation_sense) - 1) > 0)
-      throw avfed::models::helicopter::ParameterError(f.Name() + ": " + s + ".rotation_sense must be +1 or -1");
+      f.Table(s).Fail("rotation_sense", "must be +1 or -1");
   }
-  p.hover_mutual_factor = f.Number("interference.hover_mutual_factor");
-  p.wake_full_factor = f.Number("interference.wake_full_factor");
-  p.wake_width = f.Number("interference.wake_width");
-  p.drag_area_x = f.Number("fuselage.drag_area_x");
-  p.drag_area_y = f.Number("fuselage.drag_area_y");
-  p.drag_area_z = f.Number("fuselage.drag_area_z");
-  p.pitch_munk_volume = f.Number("fuselage.pitch_munk_volume");
-  p.pitch_moment_volume = f.Number("fuselage.pitch_moment_volume");
-  p.yaw_munk_volume = f.Number("fuselage.yaw_munk_volume");
-  p.fin_area = f.Number("fuselage.fin_area");
-  p.fin_lift_slope = f.Number("fuselage.fin_lift_slope");
-  p.fin_x = f.Number("fuselage.fin_x");
-  p.fin_z = f.Number("fuselage.fin_z");
-  p.collective_pitch_at_mid = f.Number("controls.collective_pitch_at_mid");
-  p.collective_gearing = f.Number("controls.collective_gearing");
-  p.dcp_gearing = f.Number("controls.dcp_gearing");
-  p.lateral_gearing = f.Number("controls.lateral_gearing");
-  p.directional_gearing = f.Number("controls.directional_gearing");
-  for (double kt : f.Numbers("controls.lct_schedule_airspeeds")) p.lct_airspeeds_mps.push_back(kt * 1852.0 / 3600.0);
-  p.lct_tilt[0] = f.Numbers("controls.lct_forward_rotor");
-  p.lct_tilt[1] = f.Numbers("controls.lct_aft_rotor");
+  p.hover_mutual_factor = ParameterNumber(f, "interference.hover_mutual_factor");
+  p.wake_full_factor = ParameterNumber(f, "interference.wake_full_factor");
+  p.wake_width = ParameterNumber(f, "interference.wake_width");
+  p.drag_area_x = ParameterNumber(f, "fuselage.drag_area_x");
+  p.drag_area_y = ParameterNumber(f, "fuselage.drag_area_y");
+  p.drag_area_z = ParameterNumber(f, "fuselage.drag_area_z");
+  p.pitch_munk_volume = ParameterNumber(f, "fuselage.pitch_munk_volume");
+  p.pitch_moment_volume = ParameterNumber(f, "fuselage.pitch_moment_volume");
+  p.yaw_munk_volume = ParameterNumber(f, "fuselage.yaw_munk_volume");
+  p.fin_area = ParameterNumber(f, "fuselage.fin_area");
+  p.fin_lift_slope = ParameterNumber(f, "fuselage.fin_lift_slope");
+  p.fin_x = ParameterNumber(f, "fuselage.fin_x");
+  p.fin_z = ParameterNumber(f, "fuselage.fin_z");
+  p.collective_pitch_at_mid = ParameterNumber(f, "controls.collective_pitch_at_mid");
+  p.collective_gearing = ParameterNumber(f, "controls.collective_gearing");
+  p.dcp_gearing = ParameterNumber(f, "controls.dcp_gearing");
+  p.lateral_gearing = ParameterNumber(f, "controls.lateral_gearing");
+  p.directional_gearing = ParameterNumber(f, "controls.directional_gearing");
+  for (double kt : ParameterNumbers(f, "controls.lct_schedule_airspeeds")) p.lct_airspeeds_mps.push_back(kt * 1852.0 / 3600.0);
+  p.lct_tilt[0] = ParameterNumbers(f, "controls.lct_forward_rotor");
+  p.lct_tilt[1] = ParameterNumbers(f, "controls.lct_aft_rotor");
   for (const auto& t : p.lct_tilt)
     if (t.size() != p.lct_airspeeds_mps.size() || t.empty())
-      throw avfed::models::helicopter::ParameterError(f.Name() + ": controls.lct_* arrays must be non-empty and of equal length");
+      f.Table("controls").Fail("lct_schedule_airspeeds", "the lct_* arrays must be non-empty and of equal length");
   for (std::size_t i = 1; i < p.lct_airspeeds_mps.size(); ++i)
     if (!(p.lct_airspeeds_mps[i] > p.lct_airspeeds_mps[i - 1]))
-      throw avfed::models::helicopter::ParameterError(f.Name() + ": controls.lct_schedule_airspeeds must increase");
+      f.Table("controls").Fail("lct_schedule_airspeeds", "must increase");
   return p;
 }
 

@@ -1,6 +1,7 @@
 #include "avfed/stabder/trim.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -181,6 +182,11 @@ Table BuildTable(const TandemModel& m, const std::vector<double>& vkt, const std
 }
 
 namespace {
+std::string HashHex(std::uint64_t h) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 void Num(std::ostringstream& os, double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -231,7 +237,7 @@ std::string WriteTable(const Table& t) {
         "# fit.<item>: 9 rows of cubic coefficients c0..c3 in x = airspeed_kt / 100 (least squares).\n\n";
   os << "[header]\nformat = \"avfed-stabder-table-1\"\n";
   os << "parameter_file = \"" << t.parameter_file << "\"\n";
-  os << "parameter_hash = \"fnv1a64:" << mh::HashHex(t.parameter_hash) << "\"\n";
+  os << "parameter_hash = \"fnv1a64:" << HashHex(t.parameter_hash) << "\"\n";
   os << "airspeeds_kt = ";
   Row(os, t.airspeeds_kt);
   os << "\ndescent_rates_mps = ";

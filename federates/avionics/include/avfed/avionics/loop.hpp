@@ -3,6 +3,7 @@
 #pragma once
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "avfed/fedkit/core.hpp"
@@ -13,6 +14,7 @@
 #include "avfed/models/control.hpp"
 #include "avfed/models/estimator.hpp"
 #include "avfed/models/guidance.hpp"
+#include "avfed/avionics/joystick.hpp"
 #include "avfed/models/pilot.hpp"
 #include "avfed/navaid.hpp"
 #include "avfed/navigator.hpp"
@@ -89,19 +91,24 @@ class Control : public fedkit::Core {
 };
 
 // Config: the model's [pilot] keys (source = "script" | "joystick", [[script]], [joystick]) and
-// [[guidance]] override segments. A joystick makes the run real-time only. Outputs:
-// pilot_sticks, pilot_override.
+// [[guidance]] override segments. A joystick makes the run real-time only; its device is opened
+// in Start (a path that cannot be opened is an error naming it then). Outputs: pilot_sticks,
+// pilot_override.
 class Pilot : public fedkit::Core {
  public:
   explicit Pilot(fedkit::Context& ctx);
+  ~Pilot() override;
+  void Start() override;
   void Step(const fedkit::StepInfo& s) override;
 
  private:
-  std::optional<models::pilot::Pilot> model_;
+  models::pilot::Pilot model_;
   models::pilot::PilotState state_;
   models::guidance::OverrideScript overrides_;
   fedkit::Output<msg::PilotStick> sticks_;
   fedkit::Output<msg::GuidanceOverride> override_;
+  std::string joystick_key_;                // "federates.<name>.config.joystick.device", for errors
+  std::unique_ptr<EvdevJoystick> joystick_;  // opened in Start for the joystick source
 };
 
 // ATC: [[commands]] override segments. Output: atc_override.

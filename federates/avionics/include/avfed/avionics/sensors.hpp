@@ -1,6 +1,6 @@
 // IMU, onboard sensors, navaids and navigation computer federates (issue 4). Each reads the
 // helicopter output of the same instant (topic "helicopter"); config keys are the models'
-// (see the models' *_toml.hpp), plus `topic` and `helicopter_topic`.
+// (see federates/avionics/config), plus `topic` and `helicopter_topic`.
 #pragma once
 #include <optional>
 

@@ -22,7 +22,7 @@
 #include "avfed/clock/schedule.hpp"
 #include "avfed/fedkit/scenario.hpp"
 #include "avfed/type_ops.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
 namespace avfed::fedkit {
 
@@ -153,7 +153,7 @@ class Context {
   const clock::Rational& rate() const { return spec_.rate; }
   double period_s() const { return 1.0 / spec_.rate.ToDouble(); }
   // An independent random stream for one error source of this federate.
-  models::RandomStream Random(std::string_view stream) const { return {scenario_.seed, spec_.name, stream}; }
+  base::RandomStream Random(std::string_view stream) const { return {scenario_.seed, spec_.name, stream}; }
 
   template <class T>
   Input<T> In(std::string topic, Timing timing = Timing::kSameInstant) {

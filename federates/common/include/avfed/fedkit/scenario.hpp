@@ -33,8 +33,14 @@ class Config {
   std::vector<double> Numbers(const std::string& key, std::optional<std::vector<double>> fallback = std::nullopt) const;
   std::vector<std::string> Strings(const std::string& key,
                                    std::optional<std::vector<std::string>> fallback = std::nullopt) const;
+  std::vector<bool> Bools(const std::string& key, std::optional<std::vector<bool>> fallback = std::nullopt) const;
+  // An array of arrays of numbers (a table's rows); rows may differ in length.
+  std::vector<std::vector<double>> NumberRows(const std::string& key) const;
   clock::Rational Exact(const std::string& key, std::optional<clock::Rational> fallback = std::nullopt) const;
   bool Has(const std::string& key) const;
+  bool IsArray(const std::string& key) const;  // present and an array (for "a number or an array" keys)
+  bool IsTable(const std::string& key) const;
+  std::vector<std::string> Keys() const;  // the table's keys in file order (claims none)
   void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else
   // The whole table, for a model's own loader that checks its keys itself (every key is claimed).
   const toml::table& Raw() const;
@@ -47,6 +53,8 @@ class Config {
   void RejectUnknownKeys() const;
   // "file:line:col: key 'a.b.c'" prefix for errors about this table or one of its keys.
   std::string Where(const std::string& key = "") const;
+  // Just the "file:line:col" of a key (of the table itself when absent or empty).
+  std::string Location(const std::string& key = "") const;
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
   const std::string& path() const { return path_; }
 
@@ -102,6 +110,8 @@ Scenario LoadScenario(const std::string& file);
 // A TOML data file (a model's parameters, a table) read as one key-checked Config: the same reader
 // and the same file:line:col errors as the scenario. The returned view owns the parsed document.
 Config LoadConfigFile(const std::string& file);
+// The same for TOML text already in memory (`file_name` names it in errors).
+Config ParseConfigText(const std::string& text, const std::string& file_name);
 Scenario ParseScenario(const std::string& text, const std::string& file_name);
 
 }  // namespace avfed::fedkit

@@ -19,8 +19,6 @@
 #include <array>
 #include <string_view>
 
-#include <toml++/toml.h>
-
 namespace avfed::models::cockpit {
 
 struct CockpitConfig {
@@ -69,6 +67,4 @@ class Cockpit {
 
 // Keys of [cockpit]: enabled, rate_hz, sea_level_density_kgpm3, standard_atmosphere,
 // altimeter_offset_m, compass_variation_deg.
-CockpitConfig LoadCockpitConfig(const toml::table& t, std::string_view path = "cockpit");
-
 }  // namespace avfed::models::cockpit

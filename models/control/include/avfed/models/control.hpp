@@ -36,7 +36,6 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
 
 #include "avfed/models/helicopter/stabder_table.hpp"
 
@@ -64,7 +63,8 @@ LinearModel Linearize(const helicopter::StabderPoint& p, const Inertia& in, bool
 struct ControlConfig {
   bool enabled = true;
   double rate_hz = 32.0;          // design sample rate (the federate's rate)
-  std::string table_path;         // STABDER table (models/helicopter/data/stabder_table.toml)
+  // The STABDER table the gains are designed on (models/helicopter/data/stabder_table.toml).
+  std::shared_ptr<const helicopter::StabderTable> table;
   Inertia inertia;
   bool coupled = false;
   // Bryson weights: largest acceptable error per state and stick displacement per channel.
@@ -120,7 +120,8 @@ struct ControlState {
 
 class ControlComputer {
  public:
-  // Loads the table, designs the gain schedule (throws ConfigError "control.<key>").
+  // Designs the gain schedule on c.table (throws ConfigError "control.<key>"); the second form
+  // uses `table` instead of c.table.
   explicit ControlComputer(const ControlConfig& c);
   ControlComputer(const ControlConfig& c, std::shared_ptr<const helicopter::StabderTable> table);
   const ControlConfig& config() const { return c_; }
@@ -136,10 +137,5 @@ class ControlComputer {
   std::shared_ptr<const helicopter::StabderTable> table_;
   GainSchedule schedule_;
 };
-
-// [control]: enabled, rate_hz, model ("velocity"), table (path, relative paths resolved by the
-// caller), coupled, max_velocity_error_mps[3], max_rate_radps[3], max_attitude_rad[3],
-// max_integral_m[3], max_stick_m[4], stick_limit_m[4], inertia_kgm2 = [ixx, iyy, izz, ixz].
-ControlConfig LoadControlConfig(const toml::table& t, std::string_view path = "control");
 
 }  // namespace avfed::models::control

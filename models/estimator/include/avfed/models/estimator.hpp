@@ -38,10 +38,8 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
 
 #include "avfed/models/navaid.hpp"
-#include "avfed/models/navaid_toml.hpp"
 #include "avfed/models/navigator.hpp"
 
 namespace avfed::models::estimator {
@@ -162,16 +160,5 @@ class Estimator {
   EstimatorConfig c_;
   double dme_sigma_, mls_az_sigma_, mls_el_sigma_, rd_sigma_;
 };
-
-// [estimator]: enabled, rate_hz, model ("perfect" | "pass_through" | "kalman"), wind ("input" |
-// "air_data"); [estimator.kalman]:
-// tilt_sigma_rad[3], position_sigma_m, velocity_sigma_mps, accel_bias_sigma_mps2[3],
-// gyro_scale_sigma[3], accel_noise_psd, gyro_noise_psd, accel_bias_walk_psd, gyro_scale_walk_psd,
-// dme_sigma_m, mls_azimuth_sigma_rad, mls_elevation_sigma_rad, rd_sigma_m, gate_nis,
-// linearize ("estimate" | "nominal"). The navigator and navaid configurations are passed in (the
-// scenario's [navigator] and [navaid] sections, loaded by their own loaders).
-EstimatorConfig LoadEstimatorConfig(const toml::table& t, const navigator::NavigatorConfig& nav,
-                                    const std::vector<navaid::NavaidModuleConfig>& navaids,
-                                    std::string_view path = "estimator");
 
 }  // namespace avfed::models::estimator

@@ -43,8 +43,6 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
-
 namespace avfed::models::guidance {
 
 inline constexpr std::size_t kMaxWaypoints = 10;
@@ -110,9 +108,6 @@ struct OverrideScript {
   std::vector<OverrideSegment> segments;
   Override At(double time_s) const;
 };
-// Array `key` of tables {start_s, end_s, groundspeed_mps?, track_deg?, altitude_m?, climb_rate_mps?}
-// in `t` (e.g. [[atc.commands]] or [[pilot.guidance]]); errors name "<path>.<key>[i].<field>".
-OverrideScript LoadOverrideScript(const toml::table& t, std::string_view path, std::string_view key);
 // Scenario check: overrides accepted from a source that has no federate in the run.
 // Throws ConfigError "guidance.accept_pilot_overrides: ..." / "guidance.accept_atc_overrides: ...".
 void ValidateOverrideSources(const GuidanceConfig& c, bool atc_federate_present, bool pilot_federate_present,
@@ -176,15 +171,6 @@ class Guidance {
   GuidanceConfig c_;
   double centre_lat_, centre_lon_;
 };
-
-// [guidance]: enabled, rate_hz, model ("enroute" | "spiral_descent"), max_bank_deg,
-// acceleration_limit_mps2, climb_rate_limit_mps, altitude_gain_per_s, lookahead_m,
-// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s, heading_rate_limit_deg_s, accept_atc_overrides,
-// accept_pilot_overrides; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
-// down), velocity_mps, descent_rate_mps (opt.), time_s (opt.); [guidance.spiral]:
-// pad_latitude_deg, pad_longitude_deg, pad_altitude_m, centre_latitude_deg, centre_longitude_deg,
-// airspeed_mps, radius_m, direction ("right" | "left"), descent_rate_mps, final_height_m.
-GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path = "guidance");
 
 double WrapPi(double a);
 

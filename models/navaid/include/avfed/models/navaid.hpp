@@ -4,7 +4,7 @@
 // computes the nominal measurement from the estimated station coordinates and the desired
 // aircraft position (no errors), for a filter linearized about a nominal path.
 //
-// Error draws (avfed/models/random.hpp) are pure functions of (seed, federate, stream, index):
+// Error draws (avfed/base/random.hpp) are pure functions of (seed, federate, stream, index):
 // biases are drawn once (index = station / measurement number), random errors with index = the
 // call count kept in the State, so the result never depends on call order.
 #pragma once
@@ -13,10 +13,11 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "avfed/models/navaid_geometry.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 namespace avfed::models::navaid {
@@ -86,8 +87,8 @@ class DmeModel {
 
  private:
   DmeConfig c_;
-  RandomStream bias_;
-  std::vector<RandomStream> noise_;
+  base::RandomStream bias_;
+  std::vector<base::RandomStream> noise_;
 };
 
 // ============================ MLS (conical angles, eqs. (5)-(6)) =================================
@@ -149,7 +150,7 @@ class MlsModel {
 
  private:
   MlsConfig c_;
-  RandomStream bias_, az_noise_, el_noise_;
+  base::RandomStream bias_, az_noise_, el_noise_;
 };
 
 // ===================== Range difference (Loran / Omega, eqs. (7)-(9)) ============================
@@ -206,7 +207,15 @@ class RangeDifferenceModel {
 
  private:
   RangeDifferenceConfig c_;
-  std::array<RandomStream, 2> noise_, corr_;
+  std::array<base::RandomStream, 2> noise_, corr_;
+};
+
+// One navaid module of a run, by name (its federate or its key in a navaid section). At most 9
+// modules (memo).
+inline constexpr std::size_t kMaxNavaidModules = 9;
+struct NavaidModuleConfig {
+  std::string name;
+  std::variant<DmeConfig, MlsConfig, RangeDifferenceConfig> config;
 };
 
 }  // namespace avfed::models::navaid

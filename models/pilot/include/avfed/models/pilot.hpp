@@ -1,7 +1,8 @@
 // Pilot (SYSTEM.md 3.9 and 7; Whirlwind Summary Report 1: a pilot in the loop): stick
-// displacements from a scripted profile of time-tagged segments or from a Linux joystick (evdev).
-// The joystick is the only wall-clock edge of the loop: it sits behind the StickDevice interface,
-// and a run with a device is real-time only (Pilot::RealTimeOnly()); batch runs use the script.
+// displacements from a scripted profile of time-tagged segments or from a joystick. The model sees
+// only stick samples (normalized deflections); the device itself is read by the federate layer
+// (federates/avionics: the evdev joystick is the only wall-clock edge of the loop, so a run with a
+// device is real-time only, Pilot::RealTimeOnly()); batch runs use the script.
 //
 // Output: displacements from the control computer's trim stick (m, StickCommand's channel order
 // and signs: longitudinal forward, collective up, lateral right, pedal right) and per channel
@@ -9,12 +10,10 @@
 // to the automatic command.
 #pragma once
 #include <array>
-#include <memory>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 namespace avfed::models::pilot {
 
@@ -28,6 +27,10 @@ struct ScriptSegment {
   std::array<double, 4> from_m{}, to_m{};
   bool engaged = false;
 };
+
+// Script keys of the four channels, StickCommand's order (dB dC dS dR).
+inline constexpr std::array<const char*, 4> kChannelKeys = {"longitudinal_m", "collective_m", "lateral_m",
+                                                            "directional_m"};
 
 struct JoystickConfig {
   std::string device;                        // /dev/input/eventN
@@ -57,51 +60,26 @@ struct PilotState {
   std::uint64_t step = 0;
 };
 
-// A stick device: normalized deflections in [-1, 1] per channel (dB dC dS dR).
-class StickDevice {
- public:
-  virtual ~StickDevice() = default;
-  virtual std::array<double, 4> Read() = 0;
-};
-
-// Linux evdev joystick. Throws std::runtime_error naming the key and the device when it cannot be
-// opened ("pilot.joystick.device: cannot open /dev/input/event9: No such file or directory").
-// Axis ranges from EVIOCGABS (default -32768..32767 when the file is not an input device).
-class EvdevJoystick final : public StickDevice {
- public:
-  explicit EvdevJoystick(const JoystickConfig& c);
-  ~EvdevJoystick() override;
-  EvdevJoystick(const EvdevJoystick&) = delete;
-  EvdevJoystick& operator=(const EvdevJoystick&) = delete;
-  std::array<double, 4> Read() override;  // drains pending events, non-blocking
-
- private:
-  JoystickConfig c_;
-  int fd_ = -1;
-  std::array<int, 4> min_{}, max_{}, value_{};
-};
+// One reading of the stick: normalized deflections in [-1, 1] per channel (dB dC dS dR), already
+// inverted and dead-banded as JoystickConfig says.
+using StickSample = std::array<double, 4>;
 
 class Pilot {
  public:
-  // A joystick source needs a device (ConfigError "pilot.joystick.device" otherwise); a script
-  // source ignores it.
-  explicit Pilot(const PilotConfig& c, std::shared_ptr<StickDevice> device = nullptr);
+  explicit Pilot(const PilotConfig& c);  // validates (ConfigError "pilot.<key>")
   const PilotConfig& config() const { return c_; }
   bool RealTimeOnly() const { return c_.source == PilotSource::kJoystick; }
   PilotState InitialState() const { return {}; }
-  PilotOutput Step(double time_s, double dt_s, PilotState& s) const;
+  // `stick`: the joystick source's reading for this instant (nullptr: none yet, the stick is
+  // centred); other sources ignore it.
+  PilotOutput Step(double time_s, double dt_s, PilotState& s, const StickSample* stick = nullptr) const;
 
  private:
   PilotConfig c_;
-  std::shared_ptr<StickDevice> device_;
 };
 
+// Throws ConfigError "<path>.<key>: ..." (script segments, travel, a joystick source without a
+// device path).
 void Validate(const PilotConfig& c, std::string_view path = "pilot");
-
-// [pilot]: enabled, rate_hz, source ("none" | "script" | "joystick"), max_displacement_m[4];
-// [[pilot.script]]: start_s, end_s, mode ("add" | "override"), and any of longitudinal_m,
-// collective_m, lateral_m, directional_m: a number (held) or [from, to] (linear ramp);
-// [pilot.joystick]: device, axes[4] (ABS codes), throw_m[4], invert[4], deadband, engaged.
-PilotConfig LoadPilotConfig(const toml::table& t, std::string_view path = "pilot");
 
 }  // namespace avfed::models::pilot

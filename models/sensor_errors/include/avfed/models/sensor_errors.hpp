@@ -6,7 +6,7 @@
 // sigma_S in percent. A measurement is y = S * x + bias + noise. A zero sigma leaves its term out
 // entirely, so an all-zero error model returns its input bit for bit (also for -0.0).
 //
-// Random draws are counter based (avfed::models::RandomStream): the bias and scale of channel c
+// Random draws are counter based (avfed::base::RandomStream): the bias and scale of channel c
 // are draw c of the streams "<source>.bias" and "<source>.scale"; the noise of channel c at call
 // k (k = 0, 1, ... counted in the State) is draw k of "<source>.noise.<channel>". Results are a
 // pure function of (seed, federate, source, channel, k), never of call order between federates.
@@ -20,7 +20,7 @@
 #include <string_view>
 #include <utility>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
 namespace avfed::models {
 
@@ -30,6 +30,17 @@ class ConfigError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+// "<path>.<key>" (either may be empty), the key a validation error names.
+inline std::string ConfigKey(std::string_view path, std::string_view key) {
+  if (path.empty()) return std::string(key);
+  if (key.empty()) return std::string(path);
+  return std::string(path) + "." + std::string(key);
+}
+// Throws ConfigError "<path>.<key>: <what>".
+[[noreturn]] inline void ConfigFail(std::string_view path, std::string_view key, std::string_view what) {
+  throw ConfigError(ConfigKey(path, key) + ": " + std::string(what));
+}
 
 // Which run and federate the random streams belong to (set by the federate wrapper).
 struct RandomContext {
@@ -104,17 +115,17 @@ class ChannelErrors {
  private:
   bool Active(double sigma) const { return cfg_.model == ErrorModel::kError && sigma != 0.0; }
   template <std::size_t... I>
-  static std::array<RandomStream, N> MakeNoise(const RandomContext& rc, std::string_view source,
+  static std::array<base::RandomStream, N> MakeNoise(const RandomContext& rc, std::string_view source,
                                                const std::array<std::string_view, N>& names,
                                                std::index_sequence<I...>) {
-    return {RandomStream(rc.seed, rc.federate, std::string(source) + ".noise." + std::string(names[I]))...};
+    return {base::RandomStream(rc.seed, rc.federate, std::string(source) + ".noise." + std::string(names[I]))...};
   }
 
   ChannelErrorConfig<N> cfg_;
   std::array<bool, N> wrap_;
-  RandomStream bias_;
-  RandomStream scale_;
-  std::array<RandomStream, N> noise_;
+  base::RandomStream bias_;
+  base::RandomStream scale_;
+  std::array<base::RandomStream, N> noise_;
 };
 
 }  // namespace avfed::models

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
 
 namespace avfed::stabder {
 
@@ -44,7 +44,8 @@ struct TandemParameters {
   std::array<std::vector<double>, 2> lct_tilt;
   double LongitudinalCyclicTrim(int rotor, double forward_airspeed) const;
 
-  static TandemParameters FromFile(const avfed::models::helicopter::ParameterFile& f);
+  // From the parameter file (models/helicopter/data/ch47b.toml); errors name file, line and key.
+  static TandemParameters FromFile(const avfed::fedkit::Config& parameter_file);
 };
 
 // Stick positions, metres from mid travel. Positive: forward stick, up collective, right stick, right pedal.

@@ -4,7 +4,8 @@
 // update outputs, and the initialization from the first waypoint (eqs. 26-27).
 //
 // Usage (one frame per instant, time given by the caller as seconds of an integer tick count):
-//   HelicopterModel model = HelicopterModel::Load(params_toml, table_toml);
+//   HelicopterModel model(config, table);   // plain structs (read from the data files by
+//                                           // federates/avionics/config: LoadHelicopterModel)
 //   HelicopterState s = model.Initialize(ic, wind_ned_at_start, t0);
 //   HelicopterOutputs y0 = model.Observe(s, inputs0, t0);          // output at t0
 //   HelicopterOutputs y1 = model.Step(inputs0, t0, dt, s);         // advances to t0 + dt
@@ -22,8 +23,6 @@
 
 namespace avfed::models::helicopter {
 
-class ParameterFile;
-
 struct HelicopterConfig {
   double rate_hz = 32;                  // memo default iteration frequency
   double ixx = 0, iyy = 0, izz = 0, ixz = 0;  // kg m^2 (memo printout)
@@ -34,12 +33,6 @@ struct HelicopterConfig {
   double operating_point_period_s = 1;  // memo STABDER
   bool coupled = false;                 // memo eq. 15: uncoupled blocks by default
   TableMethod table_method = TableMethod::kCubicFit;  // memo: cubic in airspeed
-
-  // Reads [vehicle], [actuators], [controls].stick_throw_*, [earth] and [stabder] of the parameter file.
-  static HelicopterConfig FromParameters(const ParameterFile& f);
-  // Scenario options, all optional: <section>.rate_hz, .coupled (bool), .table_method
-  // ("cubic_fit" | "raw_linear"). Errors name the key.
-  void ApplyScenario(const ParameterFile& scenario, const std::string& section = "helicopter");
 };
 
 // First waypoint, its desired velocity, and the three sets of initial errors (memo "Helicopter
@@ -55,13 +48,6 @@ struct InitialConditions {
   double groundspeed_error = 0, ground_track_error = 0, altitude_rate_error = 0;
   // Set 3, body referenced: pitch, bank, heading.
   double pitch_error = 0, bank_error = 0, heading_error = 0;
-
-  // All optional (default 0), degrees for angles: <section>.latitude_deg, .longitude_deg,
-  // .altitude_down_m, .groundspeed_mps, .ground_track_deg, .altitude_rate_up_mps,
-  // .along_track_error_m, .cross_track_error_m, .altitude_error_m, .groundspeed_error_mps,
-  // .ground_track_error_deg, .altitude_rate_error_mps, .pitch_error_deg, .bank_error_deg,
-  // .heading_error_deg.
-  static InitialConditions FromParameters(const ParameterFile& scenario, const std::string& section = "helicopter.initial");
 };
 
 struct HelicopterInputs {
@@ -115,7 +101,6 @@ class NonFiniteStateError : public std::runtime_error {
 class HelicopterModel {
  public:
   HelicopterModel(HelicopterConfig config, StabderTable table);
-  static HelicopterModel Load(const std::string& parameter_path, const std::string& table_path);
 
   HelicopterState Initialize(const InitialConditions& ic, const Eigen::Vector3d& wind_ned, double t0 = 0) const;
   // Advances the state from t to t + dt with the inputs held over the interval; output at t + dt.

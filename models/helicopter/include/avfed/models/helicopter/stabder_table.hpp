@@ -52,8 +52,11 @@ enum class TableMethod { kCubicFit, kRawLinear };
 
 class StabderTable {
  public:
-  static StabderTable Load(const std::string& path);
-  static StabderTable Parse(const std::string& text, const std::string& name);
+  // raw[(item * descent_rates.size() + d) * airspeeds_kt.size() + v] and
+  // fit[(item * descent_rates.size() + d) * 4 + k] (the file's order). Throws std::invalid_argument
+  // for a grid smaller than 4 airspeeds x 2 descent rates or arrays of the wrong size.
+  StabderTable(std::vector<double> airspeeds_kt, std::vector<double> descent_rates, std::vector<double> raw,
+               std::vector<double> fit, std::string parameter_hash);
 
   // Cubic in airspeed for the two bracketing descent-rate columns, linear in descent rate;
   // operating points outside the grid are clamped to it (flagged).

@@ -13,9 +13,6 @@
 #include <string>
 #include <vector>
 
-namespace avfed::models::helicopter {
-class ParameterFile;
-}
 
 namespace avfed::models::winds {
 
@@ -39,11 +36,8 @@ struct WindConfig {
   std::uint64_t seed = 0;
   std::string federate_name = "winds";  // random-stream key
 
-  // Reads <section>.model, .seed, .shear_heights_m, .shear_speeds_mps, .shear_directions_deg,
-  // .sigma_speed_mps, .sigma_direction_deg, .sigma_vertical_mps, .correlation_distance_speed_m,
-  // .correlation_distance_direction_m, .correlation_distance_vertical_m, .gust_sigma_horizontal_mps,
-  // .gust_sigma_vertical_mps (all optional; missing = default). Errors name the key.
-  static WindConfig FromParameters(const avfed::models::helicopter::ParameterFile& f, const std::string& section = "winds");
+  // Throws std::invalid_argument for a model outside 1..3, more than 4 or unordered shear points,
+  // negative sigmas or non-positive correlation distances.
   void Validate() const;
 };
 

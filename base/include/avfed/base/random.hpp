@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace avfed::models {
+namespace avfed::base {
 
 // 64-bit FNV-1a of a name: stable stream keys from federate and error-source names.
 constexpr std::uint64_t StableHash(std::string_view s) {
@@ -44,4 +44,4 @@ class RandomStream {
   std::uint64_t stream_;
 };
 
-}  // namespace avfed::models
+}  // namespace avfed::base

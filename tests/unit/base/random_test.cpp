@@ -3,11 +3,11 @@
 #include <cmath>
 #include <set>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
-using avfed::models::InverseNormalCdf;
-using avfed::models::Philox4x32;
-using avfed::models::RandomStream;
+using avfed::base::InverseNormalCdf;
+using avfed::base::Philox4x32;
+using avfed::base::RandomStream;
 
 TEST(Philox, KnownAnswerVectors) {
   // Random123 1.09 kat_vectors, philox4x32 with 10 rounds.

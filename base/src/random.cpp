@@ -1,9 +1,9 @@
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace avfed::models {
+namespace avfed::base {
 
 std::array<std::uint32_t, 4> Philox4x32(std::array<std::uint32_t, 4> c, std::array<std::uint32_t, 2> k) {
   // Constants from Salmon et al. (2011), Random123 reference values.
@@ -71,4 +71,4 @@ double InverseNormalCdf(double p) {
   return q < 0 ? -x : x;
 }
 
-}  // namespace avfed::models
+}  // namespace avfed::base

@@ -35,18 +35,21 @@ add_dependencies(federation_netns_test avfed avfed-test-federate nfq_delay)
 avfed_add_test(NAME sensors_wire_test SOURCES unit/sensors/wire_sensors_test.cpp
   LIBS avfed_types_sensors avfed_types_sensors_cyclone avfed_types_sensors_fastdds LABELS sensors)
 target_include_directories(sensors_wire_test PRIVATE support)
-avfed_add_test(NAME sensors_imu_test SOURCES unit/sensors/imu_test.cpp LIBS avfed_models_imu LABELS sensors)
+avfed_add_test(NAME sensors_imu_test SOURCES unit/sensors/imu_test.cpp LIBS avfed_models_imu avfed_model_config LABELS sensors)
+target_include_directories(sensors_imu_test PRIVATE support)
 avfed_add_test(NAME sensors_onboard_test SOURCES unit/sensors/onboard_sensors_test.cpp
-  LIBS avfed_models_sensors LABELS sensors)
+  LIBS avfed_models_sensors avfed_model_config LABELS sensors)
+target_include_directories(sensors_onboard_test PRIVATE support)
 # GeographicLib (Debian ships a find module, not a config file): the independent reference for
 # the navaid geometry tests only.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 avfed_add_test(NAME sensors_navaid_test SOURCES unit/sensors/navaid_test.cpp
-  LIBS avfed_models_navaid ${GeographicLib_LIBRARIES} LABELS sensors)
-target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
+  LIBS avfed_models_navaid avfed_model_config ${GeographicLib_LIBRARIES} LABELS sensors)
+target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS} support)
 avfed_add_test(NAME sensors_navigator_test SOURCES unit/sensors/navigator_test.cpp
-  LIBS avfed_models_navigator LABELS sensors)
+  LIBS avfed_models_navigator avfed_model_config LABELS sensors)
+target_include_directories(sensors_navigator_test PRIVATE support)
 avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_test.cpp
   LIBS avfed_models_imu avfed_models_navigator LABELS sensors)
 avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp

@@ -10,11 +10,16 @@
 #include <vector>
 
 #include "avfed/models/imu.hpp"
-#include "avfed/models/imu_toml.hpp"
+#include "avfed/model_config/imu_config.hpp"
+#include "config_text.hpp"
 #include "stats.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::imu;
+using avfed::fedkit::ScenarioError;
+using avfed::model_config::ReadImuConfig;
+using avfed::model_config::ReadImuSection;
+using avfed::test::ReadChecked;
 using avfed::testing::MeanTol;
 using avfed::testing::MomentsOf;
 using avfed::testing::SigmaTol;
@@ -164,36 +169,39 @@ TEST(Imu, AttitudeHeadingWrapsWhenAnErrorIsApplied) {
 }
 
 TEST(Imu, TomlConfigAndBadInput) {
-  auto t = toml::parse(R"(
-    [rate_gyro]
+  const std::string t = R"(
+    [imu.rate_gyro]
     model = "error"
     bias_sigma = [0.001, 0.002, 0.003]
     noise_sigma = 0.01
     scale_sigma_pct = 2
     rate_hz = 32
-    [bad_sigma]
+    [imu.bad_sigma]
     model = "error"
     noise_sigma = [0.1, -0.1, 0.1]
-    [bad_model]
+    [imu.bad_model]
     model = "kalman"
-    [accel_scale]
+    [imu.accel_scale]
     scale_sigma_pct = 1
-    [typo]
+    [imu.typo]
     bias_sigm = 1
-  )");
-  const auto c = LoadImuConfig(*t["rate_gyro"].as_table(), Kind::kRateGyro, "imu.rate_gyro");
+  )";
+  auto read = [&](const std::string& table, Kind k) {
+    return ReadChecked(t, "imu." + table, [&](const avfed::fedkit::Config& c) { return ReadImuConfig(c, k); });
+  };
+  const auto c = read("rate_gyro", Kind::kRateGyro);
   EXPECT_EQ(c.errors.model, ErrorModel::kError);
   EXPECT_EQ(c.errors.bias_sigma[2], 0.003);
   EXPECT_EQ(c.errors.noise_sigma[1], 0.01);
   EXPECT_EQ(c.errors.scale_sigma_pct[0], 2.0);
   EXPECT_EQ(c.rate_hz, 32.0);
   EXPECT_TRUE(c.enabled);
-  EXPECT_FALSE(LoadImuConfig(toml::table{}, Kind::kAngularAccel, "imu.angular_accelerometer").enabled);
+  EXPECT_FALSE(read("angular_accelerometer", Kind::kAngularAccel).enabled);
   auto expect_error = [&](const char* table, Kind k, const std::string& key) {
     try {
-      LoadImuConfig(*t[table].as_table(), k, std::string("imu.") + table);
+      read(table, k);
       ADD_FAILURE() << "no error for " << table;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -204,14 +212,14 @@ TEST(Imu, TomlConfigAndBadInput) {
 }
 
 TEST(Imu, SectionLoaderAndDefaults) {
-  const auto all = LoadImuSection(toml::parse(R"(
-      [rate_gyro]
+  auto section = [](const std::string& text) { return ReadChecked(text, "imu", ReadImuSection); };
+  const auto all = section(R"(
+      [imu.rate_gyro]
       model = "error"
       scale_sigma_pct = 2
-      [linear_accelerometer]
+      [imu.linear_accelerometer]
       model = "error"
-      bias_sigma = 0.003048)"),
-                                  "imu");
+      bias_sigma = 0.003048)");
   EXPECT_EQ(all[0].kind, Kind::kAttitude);
   EXPECT_EQ(all[0].errors.model, ErrorModel::kPerfect);
   EXPECT_EQ(all[1].errors.scale_sigma_pct[2], 2.0);
@@ -220,10 +228,10 @@ TEST(Imu, SectionLoaderAndDefaults) {
   EXPECT_FALSE(DefaultImuConfig(Kind::kAngularAccel).enabled);
   EXPECT_TRUE(DefaultImuConfig(Kind::kLinearAccel).enabled);
   try {
-    LoadImuSection(toml::parse("[rate_gyro]\nnoise_sigma = -1"), "imu");
+    section("[imu.rate_gyro]\nnoise_sigma = -1");
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("imu.rate_gyro.noise_sigma"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(LoadImuSection(toml::parse("[magnetometer]\nmodel = \"error\""), "imu"), ConfigError);
+  EXPECT_THROW(section("[imu.magnetometer]\nmodel = \"error\""), ScenarioError);
 }

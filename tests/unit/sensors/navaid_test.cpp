@@ -12,11 +12,36 @@
 #include <vector>
 
 #include "avfed/models/navaid.hpp"
-#include "avfed/models/navaid_toml.hpp"
+#include "avfed/model_config/navaid_config.hpp"
+#include "config_text.hpp"
 #include "stats.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::navaid;
+using avfed::fedkit::ScenarioError;
+using avfed::model_config::ReadDmeConfig;
+using avfed::model_config::ReadMlsConfig;
+using avfed::model_config::ReadNavaidModules;
+using avfed::model_config::ReadRangeDifferenceConfig;
+
+namespace {
+// `text` (top-level keys and inline tables) as the table `table`, read by `read`.
+template <class Read>
+auto ReadAs(const std::string& text, const std::string& table, Read read) {
+  return avfed::test::ReadChecked("[" + table + "]\n" + text, table, read);
+}
+// A navaid section whose module tables are written [name] in `text`.
+std::vector<NavaidModuleConfig> Modules(const std::string& text) {
+  std::string section;
+  bool line_start = true;
+  for (char ch : text) {
+    section += ch;
+    if (ch == '[' && line_start) section += "navaid.";
+    line_start = ch == '\n' || (line_start && (ch == ' ' || ch == '\t'));
+  }
+  return avfed::test::ReadChecked(section, "navaid", ReadNavaidModules);
+}
+}  // namespace
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -191,9 +216,9 @@ TEST(Dme, BiasConstantPerStationAndNoiseStatistics) {
 TEST(Dme, BadInputNamesTheKey) {
   auto expect_error = [](const char* text, const std::string& key) {
     try {
-      LoadDmeConfig(toml::parse(text), "navaid.dme");
+      ReadAs((text), "navaid.dme", ReadDmeConfig);
       ADD_FAILURE() << "no error for " << key;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -208,13 +233,13 @@ TEST(Dme, BadInputNamesTheKey) {
   expect_error("stations = [{lat_deg=1, lon_deg=1, bias_sigma_m=-2}]", "navaid.dme.stations[0].bias_sigma_m");
   expect_error("model = \"tacan\"\nstations = [{lat_deg=1, lon_deg=1}]", "navaid.dme.model");
   expect_error("stations = [{lat_deg=1}]", "navaid.dme.stations[0].lat_deg");
-  const auto ok = LoadDmeConfig(toml::parse(R"(
+  const auto ok = ReadAs((R"(
       model = "with_nominal"
       max_range_m = 300000
       noise_sigma_m = 5
       stations = [{name = "JFK", lat_deg = 40.63, lon_deg = -73.77, alt_m = 4, end_s = 100},
                   {lat_deg = 40.7, lon_deg = -74.1, est_lat_deg = 40.71, start_s = 50}])"),
-                                "navaid.dme");
+                         "navaid.dme", ReadDmeConfig);
   EXPECT_EQ(ok.stations.size(), 2u);
   EXPECT_EQ(ok.stations[0].name, "JFK");
   EXPECT_EQ(ok.stations[1].noise_sigma_m, 5.0);
@@ -328,17 +353,16 @@ TEST(Mls, ErrorsAndNominalAnglesAndBadInput) {
   }
   EXPECT_NEAR(avfed::testing::MomentsOf(e).sigma, 2e-3, avfed::testing::SigmaTol(2e-3, e.size()));
   try {
-    LoadMlsConfig(toml::parse("model = \"actual\""), "navaid.mls");
+    ReadAs(("model = \"actual\""), "navaid.mls", ReadMlsConfig);
     ADD_FAILURE();
-  } catch (const ConfigError& ex) {
+  } catch (const ScenarioError& ex) {
     EXPECT_NE(std::string(ex.what()).find("navaid.mls.station"), std::string::npos) << ex.what();
   }
-  EXPECT_THROW(LoadMlsConfig(toml::parse("azimuth_noise_sigma_rad = -1\nstation = {lat_deg=1, lon_deg=2}"), "navaid.mls"),
-               ConfigError);
-  const auto c = LoadMlsConfig(
-      toml::parse("azimuth_limit_deg = 40\nstation = {lat_deg=40.7, lon_deg=-73.9, centerline_deg = 220, "
+  EXPECT_THROW(ReadAs(("azimuth_noise_sigma_rad = -1\nstation = {lat_deg=1, lon_deg=2}"), "navaid.mls", ReadMlsConfig),
+               ScenarioError);
+  const auto c = ReadAs(("azimuth_limit_deg = 40\nstation = {lat_deg=40.7, lon_deg=-73.9, centerline_deg = 220, "
                   "elevation_offset_m = [2500, 120, 3]}"),
-      "navaid.mls");
+                        "navaid.mls", ReadMlsConfig);
   EXPECT_DOUBLE_EQ(c.azimuth_limit_rad, 40 * kDeg);
   EXPECT_EQ(c.station.elevation_offset_m[1], 120.0);
 }
@@ -452,9 +476,9 @@ TEST(RangeDifference, OmegaCycleTimeLagsValidityAndWindow) {
 TEST(RangeDifference, BadInputNamesTheKey) {
   auto expect_error = [](const char* text, const std::string& key) {
     try {
-      LoadRangeDifferenceConfig(toml::parse(text), "navaid.omega");
+      ReadAs((text), "navaid.omega", ReadRangeDifferenceConfig);
       ADD_FAILURE() << "no error for " << key;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -465,14 +489,14 @@ TEST(RangeDifference, BadInputNamesTheKey) {
   expect_error((stations + "correlated_sigma_m = 3").c_str(), "navaid.omega.correlated_tau_s");
   expect_error((stations + "model = \"decca\"").c_str(), "navaid.omega.model");
   expect_error((stations + "cycle_s = 10\nslave_lag_s = [3, 12]").c_str(), "navaid.omega.slave_lag_s");
-  const auto ok = LoadRangeDifferenceConfig(toml::parse(stations + "cycle_s = 10\nslave_lag_s = [3, 6]\ncorrelated_sigma_m = 300\ncorrelated_tau_s = 600"), "navaid.omega");
+  const auto ok = ReadAs((stations + "cycle_s = 10\nslave_lag_s = [3, 6]\ncorrelated_sigma_m = 300\ncorrelated_tau_s = 600"), "navaid.omega", ReadRangeDifferenceConfig);
   EXPECT_EQ(ok.cycle_s, 10.0);
   EXPECT_EQ(ok.slave_lag_s[1], 6.0);
   EXPECT_DOUBLE_EQ(ok.slaves[1].position.lon_rad, -82.2 * kDeg);
 }
 
 TEST(Navaids, ModuleSectionLoadsAnyCombinationUpToNine) {
-  const auto mods = LoadNavaidModules(toml::parse(R"(
+  const auto mods = Modules((R"(
       [dme_a]
       kind = "dme"
       stations = [{lat_deg = 40.6, lon_deg = -74.0}]
@@ -483,24 +507,23 @@ TEST(Navaids, ModuleSectionLoadsAnyCombinationUpToNine) {
       [loran]
       kind = "range_difference"
       master = {lat_deg = 41, lon_deg = -66}
-      slaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = -82.2}])"),
-                                      "navaid");
+      slaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = -82.2}])"));
   ASSERT_EQ(mods.size(), 3u);
   EXPECT_TRUE(std::holds_alternative<DmeConfig>(mods[0].config) || std::holds_alternative<DmeConfig>(mods[1].config) ||
               std::holds_alternative<DmeConfig>(mods[2].config));
   try {
-    LoadNavaidModules(toml::parse("[x]\nkind = \"vor\""), "navaid");
+    Modules(("[x]\nkind = \"vor\""));
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("navaid.x.kind"), std::string::npos) << e.what();
   }
   std::string ten;
   for (int i = 0; i < 10; ++i) ten += "[d" + std::to_string(i) + "]\nkind = \"dme\"\nstations = [{lat_deg = 1, lon_deg = 2}]\n";
-  EXPECT_THROW(LoadNavaidModules(toml::parse(ten), "navaid"), ConfigError);
+  EXPECT_THROW(Modules((ten)), ScenarioError);
   try {
-    LoadNavaidModules(toml::parse("[d]\nkind = \"dme\""), "navaid");
+    Modules(("[d]\nkind = \"dme\""));
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("navaid.d.stations"), std::string::npos) << e.what();
   }
 }

@@ -10,10 +10,18 @@
 #include <vector>
 
 #include "avfed/models/navigator.hpp"
-#include "avfed/models/navigator_toml.hpp"
+#include "avfed/model_config/navigator_config.hpp"
+#include "config_text.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::navigator;
+using avfed::fedkit::ScenarioError;
+
+namespace {
+NavigatorConfig Read(const std::string& text) {
+  return avfed::test::ReadChecked("[navigator]\n" + text, "navigator", avfed::model_config::ReadNavigatorConfig);
+}
+}  // namespace
 
 namespace {
 constexpr double kRe = 6378163.1, kG = 9.80665;
@@ -194,18 +202,17 @@ TEST(Navigator, FAndGHaveTheSchulerStructure) {
 }
 
 TEST(Navigator, TomlConfigAndBadInput) {
-  const auto c = LoadNavigatorConfig(toml::parse(R"(
+  const auto c = Read(R"(
       model = "seven_state"
       rate_hz = 32
-      initial_tilt_rad = [1e-6, 0, 0])"),
-                                     "navigator");
+      initial_tilt_rad = [1e-6, 0, 0])");
   EXPECT_EQ(c.model, NavModel::kSevenState);
   EXPECT_EQ(c.initial_tilt_rad[0], 1e-6);
   auto expect_error = [](const char* text, const std::string& key) {
     try {
-      LoadNavigatorConfig(toml::parse(text), "navigator");
+      Read(text);
       ADD_FAILURE() << key;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };

@@ -8,11 +8,15 @@
 #include <vector>
 
 #include "avfed/models/onboard_sensors.hpp"
-#include "avfed/models/onboard_sensors_toml.hpp"
+#include "avfed/model_config/onboard_sensors_config.hpp"
+#include "config_text.hpp"
 #include "stats.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::sensors;
+namespace mc = avfed::model_config;
+using avfed::fedkit::ScenarioError;
+using avfed::test::ReadChecked;
 using avfed::testing::MeanTol;
 using avfed::testing::MomentsOf;
 using avfed::testing::SigmaTol;
@@ -92,47 +96,47 @@ TEST(OnboardSensors, ErrorStatisticsFrom1e5Samples) {
 }
 
 TEST(OnboardSensors, TomlConfigAndBadInput) {
-  auto t = toml::parse(R"(
-    [air_data]
+  using avfed::fedkit::Config;
+  const auto c = ReadChecked(R"(
+    [sensors.air_data]
     enabled = true
     model = "error"
     noise_sigma = [0.1, 0.1, 0.1, 1.0, 0.001, 0.001]
-    [bad]
-    model = "error"
-    bias_sigma = -1
-    [short]
-    noise_sigma = [1, 2]
-  )");
-  const auto c = LoadAirDataConfig(*t["air_data"].as_table(), "sensors.air_data");
+  )", "sensors.air_data", mc::ReadAirDataConfig);
   EXPECT_TRUE(c.enabled);
   EXPECT_EQ(c.errors.noise_sigma[3], 1.0);
-  EXPECT_FALSE(LoadHeadingConfig(toml::table{}, "sensors.heading_reference").enabled);
+  EXPECT_FALSE(ReadChecked("", "sensors.heading_reference", mc::ReadHeadingConfig).enabled);
   try {
-    LoadGroundspeedConfig(*t["bad"].as_table(), "sensors.groundspeed");
+    ReadChecked("[sensors.groundspeed]\nmodel = \"error\"\nbias_sigma = -1\n", "sensors.groundspeed",
+                mc::ReadGroundspeedConfig);
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("sensors.groundspeed.bias_sigma"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.toml:3:"), std::string::npos) << e.what();  // file:line of the key
   }
-  EXPECT_THROW(LoadGroundspeedConfig(*t["short"].as_table(), "sensors.groundspeed"), ConfigError);
+  EXPECT_THROW(ReadChecked("[sensors.groundspeed]\nnoise_sigma = [1, 2]\n", "sensors.groundspeed", mc::ReadGroundspeedConfig),
+               ScenarioError);
+  EXPECT_THROW(ReadChecked("[sensors.groundspeed]\nnoise_sigm = 1\n", "sensors.groundspeed", mc::ReadGroundspeedConfig),
+               ScenarioError);  // unknown key
 }
 
 TEST(OnboardSensors, SectionLoader) {
-  const auto c = LoadOnboardSensorsSection(toml::parse(R"(
-      [groundspeed]
+  const auto c = ReadChecked(R"(
+      [sensors.groundspeed]
       enabled = true
       rate_hz = 8
-      [absolute_altitude]
+      [sensors.absolute_altitude]
       model = "error"
-      noise_sigma = 0.5)"),
-                                           "sensors");
+      noise_sigma = 0.5)",
+                             "sensors", mc::ReadOnboardSensorsSection);
   EXPECT_FALSE(c.air_data.enabled);
   EXPECT_TRUE(c.groundspeed.enabled);
   EXPECT_EQ(c.groundspeed.rate_hz, 8.0);
   EXPECT_EQ(c.absolute_altitude.errors.noise_sigma[0], 0.5);
   try {
-    LoadOnboardSensorsSection(toml::parse("[air_data]\nmodel = \"pitot\""), "sensors");
+    ReadChecked("[sensors.air_data]\nmodel = \"pitot\"", "sensors", mc::ReadOnboardSensorsSection);
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("sensors.air_data.model"), std::string::npos) << e.what();
   }
 }

@@ -100,15 +100,26 @@ add_dependencies(federation_avionics_test avfed avfed-avionics)
 avfed_add_test(NAME loop_wire_test SOURCES unit/loop/wire_loop_test.cpp
   LIBS avfed_types_loop avfed_types_loop_cyclone avfed_types_loop_fastdds LABELS loop)
 target_include_directories(loop_wire_test PRIVATE support)
-avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance LABELS loop)
-avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit LABELS loop)
-avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control LABELS loop)
+avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance avfed_model_config
+  LABELS loop)
+target_include_directories(loop_guidance_test PRIVATE support)
+avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit avfed_model_config
+  LABELS loop)
+target_include_directories(loop_cockpit_test PRIVATE support)
+avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control avfed_model_config
+  LABELS loop)
+target_include_directories(loop_control_test PRIVATE support)
 avfed_add_test(NAME loop_estimator_test SOURCES unit/loop/estimator_test.cpp
-  LIBS avfed_models_estimator avfed_models_imu LABELS loop)
-avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot LABELS loop)
+  LIBS avfed_models_estimator avfed_models_imu avfed_model_config LABELS loop)
+target_include_directories(loop_estimator_test PRIVATE support)
+# The pilot model with the federate layer's joystick (avfed_avionics) and config reader.
+avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot avfed_model_config avfed_avionics
+  LABELS loop)
+target_include_directories(loop_pilot_test PRIVATE support)
 avfed_add_test(NAME loop_msgs_test SOURCES unit/loop/loop_msgs_test.cpp LIBS avfed_models_loop_msgs LABELS loop)
 avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
-  LIBS avfed_models_guidance avfed_models_control avfed_models_cockpit avfed_models_helicopter LABELS loop)
+  LIBS avfed_models_guidance avfed_models_control avfed_models_cockpit avfed_models_helicopter avfed_model_config
+  LABELS loop)
 # Record and replay federates (issue 6): real processes over both vendors.
 avfed_add_test(NAME record_federation_test SOURCES federation/record_test.cpp LIBS avfed_test_support avfed_mcap
   LABELS record TIMEOUT 300)

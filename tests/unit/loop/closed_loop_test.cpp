@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/cockpit.hpp"
 #include "avfed/models/control.hpp"
 #include "avfed/models/guidance.hpp"
@@ -30,14 +31,14 @@ constexpr double kD2r = std::numbers::pi / 180.0;
 TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
   const std::string params = Src() + "/models/helicopter/data/ch47b.toml";
   const std::string table = Src() + "/models/helicopter/data/stabder_table.toml";
-  const mh::HelicopterModel heli = mh::HelicopterModel::Load(params, table);
+  const mh::HelicopterModel heli = avfed::model_config::LoadHelicopterModel(params, table);
   guidance::GuidanceConfig gc;
   gc.waypoints = {{40.64 * kD2r, -74.067 * kD2r, -426.7, 30.48},
                   {40.64 * kD2r, -74.04 * kD2r, -335.3, 24.38},
                   {40.66 * kD2r, -74.025 * kD2r, -243.8, 19.8}};
   const guidance::Guidance guid(gc);
   control::ControlConfig cc;
-  cc.table_path = table;
+  cc.table = std::make_shared<const mh::StabderTable>(avfed::model_config::ReadStabderTable(table));
   const control::ControlComputer ctl(cc);
 
   // Wind of the shear's top point (6.10 m/s from 235 deg; held above 304.8 m): air-mass velocity.
@@ -169,7 +170,7 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
 TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
   const std::string params = Src() + "/models/helicopter/data/ch47b.toml";
   const std::string table = Src() + "/models/helicopter/data/stabder_table.toml";
-  const mh::HelicopterModel heli = mh::HelicopterModel::Load(params, table);
+  const mh::HelicopterModel heli = avfed::model_config::LoadHelicopterModel(params, table);
   guidance::GuidanceConfig gc;
   gc.model = guidance::GuidanceModel::kSpiralDescent;
   gc.waypoints = {{40.64 * kD2r, -74.067 * kD2r, -426.7, 30.48},
@@ -182,7 +183,7 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
   gc.spiral.pad_altitude_down_m = 0.0;
   const guidance::Guidance guid(gc);
   control::ControlConfig cc;
-  cc.table_path = table;
+  cc.table = std::make_shared<const mh::StabderTable>(avfed::model_config::ReadStabderTable(table));
   const control::ControlComputer ctl(cc);
   const double from = 235.0 * kD2r, ws = 6.10;
   const Eigen::Vector3d wind(-ws * std::cos(from), -ws * std::sin(from), 0.0);

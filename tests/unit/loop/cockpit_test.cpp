@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "avfed/model_config/cockpit_config.hpp"
 #include "avfed/models/cockpit.hpp"
+#include "config_text.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 using namespace avfed::models::cockpit;
@@ -67,11 +69,14 @@ TEST(Cockpit, BallCentredInCoordinatedTurn) {
 
 TEST(Cockpit, BadInputNamesTheKey) {
   try {
-    (void)LoadCockpitConfig(toml::parse("[cockpit]\nsea_level_density_kgpm3 = -1\n")["cockpit"].ref<toml::table>());
+    (void)avfed::test::ReadChecked("[cockpit]\nsea_level_density_kgpm3 = -1\n", "cockpit", avfed::model_config::ReadCockpitConfig);
     FAIL();
-  } catch (const avfed::models::ConfigError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("cockpit.sea_level_density_kgpm3"), std::string::npos);
   }
-  EXPECT_THROW((void)LoadCockpitConfig(toml::parse("[cockpit]\nairspeed = 1\n")["cockpit"].ref<toml::table>()),
-               avfed::models::ConfigError);
+  EXPECT_THROW((void)avfed::test::ReadChecked("[cockpit]\nairspeed = 1\n", "cockpit", avfed::model_config::ReadCockpitConfig),
+               avfed::fedkit::ScenarioError);
+  CockpitConfig c;
+  c.sea_level_density_kgpm3 = 0;
+  EXPECT_THROW(Cockpit{c}, avfed::models::ConfigError);  // the model checks its plain struct too
 }

@@ -13,7 +13,10 @@
 #include <numbers>
 #include <string>
 
+#include "avfed/model_config/control_config.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/control.hpp"
+#include "config_text.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 using namespace avfed::models;
@@ -24,10 +27,15 @@ std::string TablePath() {
   const char* src = std::getenv("AVFED_SOURCE_DIR");
   return std::string(src ? src : ".") + "/models/helicopter/data/stabder_table.toml";
 }
+std::shared_ptr<const avfed::models::helicopter::StabderTable> Table() {
+  static const auto table =
+      std::make_shared<const avfed::models::helicopter::StabderTable>(avfed::model_config::ReadStabderTable(TablePath()));
+  return table;
+}
 const ControlComputer& Computer() {
   static const ControlComputer cc = [] {
     ControlConfig c;
-    c.table_path = TablePath();
+    c.table = Table();
     return ControlComputer(c);
   }();
   return cc;
@@ -148,7 +156,7 @@ TEST(Control, ClosedLoopModesMeetDampingAndBandwidthOverTheTable) {
 
 TEST(Control, CoupledDesignMeetsTheSameRequirement) {
   ControlConfig c;
-  c.table_path = TablePath();
+  c.table = Table();
   c.coupled = true;  // memo eq. 15 coupling blocks in the design and check model
   const ControlComputer cc(c);
   double min_damping = 1e9, slowest = 1e9;
@@ -219,16 +227,19 @@ TEST(Control, PilotEngagedChannelPassesThroughTrimPlusDisplacement) {
 TEST(Control, BadInputNamesTheKey) {
   auto expect_key = [](const std::string& text, const std::string& key) {
     try {
-      (void)LoadControlConfig(toml::parse(text)["control"].ref<toml::table>());
+      (void)avfed::test::ReadChecked(text, "control", [](const avfed::fedkit::Config& c) {
+        return avfed::model_config::ReadControlConfig(c, "");
+      });
       ADD_FAILURE() << key;
-    } catch (const ConfigError& e) {
+    } catch (const avfed::fedkit::ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
   expect_key("[control]\nmodel='pid'\ntable='x'\n", "control.model");
   expect_key("[control]\n", "control.table");
   expect_key("[control]\ntable='x'\nrate_hz=0\n", "control.rate_hz");
-  ControlConfig c;
-  c.table_path = "/nonexistent/table.toml";
+  expect_key("[control]\ntable='/nonexistent/table.toml'\n", "control.table");
+  expect_key("[control]\ntable='/nonexistent/table.toml'\n", "/nonexistent/table.toml");
+  ControlConfig c;  // no table
   EXPECT_THROW(ControlComputer{c}, ConfigError);
 }

@@ -17,7 +17,9 @@
 #include "avfed/models/imu.hpp"
 #include "avfed/models/navaid.hpp"
 #include "avfed/models/navigator.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
+#include "avfed/model_config/estimator_config.hpp"
+#include "config_text.hpp"
 
 using namespace avfed::models;
 using estimator::Estimator;
@@ -134,7 +136,7 @@ RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise,
     // Initial navigator errors drawn from the filter's initial covariance (a consistency test needs
     // truth distributed as P0): tilts sigma 1 urad (the memo's north misalignment as the scale),
     // position sigma 1 m, velocity sigma 0.01 m/s.
-    const RandomStream rs(seed, "estimator_test", "initial");
+    const avfed::base::RandomStream rs(seed, "estimator_test", "initial");
     const double r = kRe - kZ, cl = std::cos(kLat0);
     nc.initial_tilt_rad = {1e-6 * rs.Gaussian(0), 1e-6 * rs.Gaussian(1), 1e-6 * rs.Gaussian(2)};
     nc.initial_position_error = {1.0 / r * rs.Gaussian(3), 1.0 / (r * cl) * rs.Gaussian(4), 0.0};
@@ -362,9 +364,11 @@ TEST(Estimator, LoranWithNominalMeasurementsBeatsTheNavigator) {
 TEST(Estimator, BadInputNamesTheKey) {
   auto expect_key = [](const std::string& text, const std::string& key) {
     try {
-      (void)estimator::LoadEstimatorConfig(toml::parse(text)["estimator"].ref<toml::table>(), {}, {});
+      (void)avfed::test::ReadChecked(text, "estimator", [](const avfed::fedkit::Config& c) {
+        return avfed::model_config::ReadEstimatorConfig(c, {}, {});
+      });
       ADD_FAILURE() << key;
-    } catch (const ConfigError& e) {
+    } catch (const avfed::fedkit::ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };

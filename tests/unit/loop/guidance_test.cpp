@@ -6,7 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "avfed/model_config/guidance_config.hpp"
 #include "avfed/models/guidance.hpp"
+#include "config_text.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 using namespace avfed::models::guidance;
@@ -218,10 +220,14 @@ TEST(Guidance, OverridePriorityPilotOverAtc) {
 }
 
 TEST(Guidance, OverrideScriptsAndSources) {
-  const auto t = toml::parse(
+  auto commands = [](const std::string& text) {
+    return avfed::test::ReadChecked(text, "atc", [](const avfed::fedkit::Config& c) {
+      return avfed::model_config::ReadOverrideScript(c, "commands");
+    });
+  };
+  const OverrideScript s = commands(
       "[atc]\n[[atc.commands]]\nstart_s=10\nend_s=20\ngroundspeed_mps=25\n"
       "[[atc.commands]]\nstart_s=15\nend_s=30\naltitude_m=-500\ntrack_deg=45\n");
-  const OverrideScript s = LoadOverrideScript(t["atc"].ref<toml::table>(), "atc", "commands");
   EXPECT_FALSE(s.At(5.0).groundspeed_set);
   EXPECT_TRUE(s.At(12.0).groundspeed_set);
   EXPECT_FALSE(s.At(12.0).altitude_set);
@@ -230,12 +236,12 @@ TEST(Guidance, OverrideScriptsAndSources) {
   EXPECT_NEAR(o.track_rad, std::numbers::pi / 4, 1e-15);
   EXPECT_FALSE(s.At(20.0).groundspeed_set);
   try {
-    (void)LoadOverrideScript(toml::parse("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=2\n")["atc"].ref<toml::table>(),
-                             "atc", "commands");
+    (void)commands("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=2\n");
     ADD_FAILURE();
-  } catch (const avfed::models::ConfigError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("atc.commands[0].end_s"), std::string::npos) << e.what();
   }
+  EXPECT_THROW(commands("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=4\nspeed=3\n"), avfed::fedkit::ScenarioError);
   // Pilot override without a pilot federate.
   GuidanceConfig c = MemoWaypoints();
   c.accept_pilot_overrides = true;
@@ -269,9 +275,9 @@ TEST(Guidance, VelocityPerturbationRotatedToBody) {
 TEST(Guidance, BadInputNamesTheKey) {
   auto expect_key = [](const std::string& text, const std::string& key) {
     try {
-      (void)LoadGuidanceConfig(toml::parse(text)["guidance"].ref<toml::table>());
+      (void)avfed::test::ReadChecked(text, "guidance", avfed::model_config::ReadGuidanceConfig);
       ADD_FAILURE() << "no error for " << key;
-    } catch (const avfed::models::ConfigError& e) {
+    } catch (const avfed::fedkit::ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -290,10 +296,10 @@ TEST(Guidance, BadInputNamesTheKey) {
              "guidance.spiral.radius_m");
   expect_key("[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\naltitude_m=-300\n", "velocity_mps");
   // The memo's three waypoints load.
-  const auto ok = LoadGuidanceConfig(toml::parse(
+  const auto ok = avfed::test::ReadChecked(
       "[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40.64\nlongitude_deg=-74.067\naltitude_m=-426.7\nvelocity_mps=30.48\n"
       "[[guidance.waypoints]]\nlatitude_deg=40.64\nlongitude_deg=-74.04\naltitude_m=-335.3\nvelocity_mps=24.38\n"
-      "[[guidance.waypoints]]\nlatitude_deg=40.66\nlongitude_deg=-74.025\naltitude_m=-243.8\nvelocity_mps=19.8\n")["guidance"]
-                                     .ref<toml::table>());
+      "[[guidance.waypoints]]\nlatitude_deg=40.66\nlongitude_deg=-74.025\naltitude_m=-243.8\nvelocity_mps=19.8\n",
+      "guidance", avfed::model_config::ReadGuidanceConfig);
   EXPECT_EQ(ok.waypoints.size(), 3u);
 }

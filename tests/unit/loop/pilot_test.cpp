@@ -1,5 +1,5 @@
-// Pilot: scripted profile, evdev joystick reading (from a file of input_event records, so no
-// device is needed), missing device, bad input.
+// Pilot: scripted profile, the federate layer's evdev joystick (read from a file of input_event
+// records, so no device is needed) feeding the model's stick samples, missing device, bad input.
 #include <gtest/gtest.h>
 
 #include <linux/input.h>
@@ -9,14 +9,20 @@
 #include <cstdlib>
 #include <string>
 
+#include "avfed/avionics/joystick.hpp"
+#include "avfed/model_config/pilot_config.hpp"
 #include "avfed/models/pilot.hpp"
 #include "avfed/models/sensor_errors.hpp"
+#include "config_text.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::pilot;
+using avfed::avionics::EvdevJoystick;
 
 namespace {
-PilotConfig Load(const std::string& text) { return LoadPilotConfig(toml::parse(text)["pilot"].ref<toml::table>()); }
+PilotConfig Load(const std::string& text) {
+  return avfed::test::ReadChecked(text, "pilot", avfed::model_config::ReadPilotConfig);
+}
 }  // namespace
 
 TEST(Pilot, ScriptSegmentsHoldRampAndOverride) {
@@ -59,14 +65,15 @@ TEST(Pilot, EvdevJoystickReadsAbsoluteAxes) {
   close(fd);
   JoystickConfig jc;
   jc.device = path;
-  auto dev = std::make_shared<EvdevJoystick>(jc);
+  EvdevJoystick dev(jc, "pilot.joystick.device");
   PilotConfig c;
   c.source = PilotSource::kJoystick;
   c.joystick = jc;
-  const Pilot p(c, dev);
+  const Pilot p(c);
   EXPECT_TRUE(p.RealTimeOnly());
   PilotState s = p.InitialState();
-  const PilotOutput o = p.Step(0.0, 0.0, s);
+  const StickSample stick = dev.Read();
+  const PilotOutput o = p.Step(0.0, 0.0, s, &stick);
   EXPECT_NEAR(o.displacement_m[0], 0.127, 1e-12);  // -32768 is beyond the midpoint-centred range: clamped to 1
   EXPECT_NEAR(o.displacement_m[2], 0.127 * (16383 + 0.5) / 32767.5, 1e-12);
   EXPECT_EQ(o.displacement_m[3], 0.0);
@@ -78,11 +85,11 @@ TEST(Pilot, MissingDeviceAndBadInputAreClearErrors) {
   JoystickConfig jc;
   jc.device = "/dev/input/event_avfed_does_not_exist";
   try {
-    EvdevJoystick j(jc);
+    EvdevJoystick j(jc, "federates.pilot.config.joystick.device");
     FAIL();
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("pilot.joystick.device"), std::string::npos) << m;
+    EXPECT_NE(m.find("federates.pilot.config.joystick.device"), std::string::npos) << m;
     EXPECT_NE(m.find("event_avfed_does_not_exist"), std::string::npos) << m;
     EXPECT_NE(m.find("No such file"), std::string::npos) << m;
   }
@@ -90,7 +97,7 @@ TEST(Pilot, MissingDeviceAndBadInputAreClearErrors) {
     try {
       (void)Pilot(Load(text));
       ADD_FAILURE() << key;
-    } catch (const ConfigError& e) {
+    } catch (const avfed::fedkit::ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -100,9 +107,15 @@ TEST(Pilot, MissingDeviceAndBadInputAreClearErrors) {
   expect_key("[pilot]\nsource='script'\n[[pilot.script]]\nstart_s=0\nend_s=1\nlateral_m=1.0\n",
              "pilot.script[0].lateral_m");
   expect_key("[pilot]\nsource='script'\n[[pilot.script]]\nstart_s=0\nend_s=1\nmode='both'\n", "pilot.script[0].mode");
-  // A joystick config without a device object (batch run): refused by the model.
+  // The model checks its plain struct too: a joystick source without a device path.
   PilotConfig c;
   c.source = PilotSource::kJoystick;
-  c.joystick.device = "/dev/input/event0";
   EXPECT_THROW(Pilot{c}, ConfigError);
+  // Without a reading (none yet) the joystick source's stick is centred but held.
+  c.joystick.device = "/dev/input/event0";
+  const Pilot p(c);
+  PilotState s = p.InitialState();
+  const PilotOutput o = p.Step(0.0, 0.0, s);
+  EXPECT_EQ(o.displacement_m[0], 0.0);
+  EXPECT_TRUE(o.engaged[0]);
 }

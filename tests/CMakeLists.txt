@@ -83,15 +83,18 @@ set_tests_properties(mcap_node_check PROPERTIES LABELS record FIXTURES_REQUIRED 
 # Helicopter and winds (issue 3): pure models, the STABDER tool and the wire types.
 avfed_add_test(NAME helicopter_wire_test SOURCES unit/helicopter/wire_test.cpp
   LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds avfed_models_helicopter_msg
-  LABELS helicopter)
+  avfed_model_config LABELS helicopter)
 target_include_directories(helicopter_wire_test PRIVATE support)
 avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test.cpp unit/helicopter/rotor_test.cpp
-  LIBS avfed_stabder LABELS helicopter)
+  LIBS avfed_stabder avfed_model_config LABELS helicopter)
 target_compile_definitions(helicopter_stabder_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_test.cpp
-  LIBS avfed_models_helicopter avfed_models_winds LABELS helicopter)
+  LIBS avfed_models_helicopter avfed_models_winds avfed_model_config LABELS helicopter)
 target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
-avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds LABELS helicopter)
+target_include_directories(helicopter_model_test PRIVATE support)
+avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds avfed_model_config
+  LABELS helicopter)
+target_include_directories(helicopter_winds_test PRIVATE support)
 # The avionics federates (issues 3 and 4) under the federation core.
 avfed_add_test(NAME federation_avionics_test SOURCES federation/avionics_test.cpp LIBS avfed_test_support
   LABELS "federation;helicopter;sensors" TIMEOUT 900)

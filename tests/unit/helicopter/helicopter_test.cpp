@@ -8,9 +8,12 @@
 #include <cstdlib>
 
 #include "avfed/models/helicopter/helicopter.hpp"
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
+#include "config_text.hpp"
 
 namespace mh = avfed::models::helicopter;
+namespace mc = avfed::model_config;
 using Eigen::Vector3d;
 
 namespace {
@@ -21,7 +24,7 @@ std::string SourceDir() {
   return s ? s : AVFED_TEST_SOURCE_DIR;
 }
 const mh::HelicopterModel& Model() {
-  static const mh::HelicopterModel m = mh::HelicopterModel::Load(SourceDir() + "/models/helicopter/data/ch47b.toml",
+  static const mh::HelicopterModel m = mc::LoadHelicopterModel(SourceDir() + "/models/helicopter/data/ch47b.toml",
                                                                  SourceDir() + "/models/helicopter/data/stabder_table.toml");
   return m;
 }
@@ -244,7 +247,7 @@ TEST(Helicopter, TrimmedFlightHoldsItsStateFor60Seconds) {
   // 60 kt, +0.83 1/s at 120 kt), so rounding alone grows by e^21..e^50 in 60 s. Open loop we check
   // the equilibrium itself (flat Earth, 5 s); over 60 s on the memo's Earth a weak attitude and
   // rate loop (as the memo's control computer provides) must hold the state.
-  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  auto cfg = mc::ReadHelicopterParameterFile(SourceDir() + "/models/helicopter/data/ch47b.toml");
   cfg.earth.radius_m = 1e12;
   const mh::HelicopterModel flat(cfg, m.Table());
   for (double kt : {60.0, 120.0}) {
@@ -376,7 +379,7 @@ TEST(Helicopter, InitializationFromTheFirstWaypointFollowsMemoEquations26And27) 
 }
 
 TEST(Helicopter, UncoupledBlocksByDefaultAndCouplingOnRequest) {
-  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  auto cfg = mc::ReadHelicopterParameterFile(SourceDir() + "/models/helicopter/data/ch47b.toml");
   for (bool coupled : {false, true}) {
     cfg.coupled = coupled;
     const mh::HelicopterModel m(cfg, Model().Table());
@@ -411,45 +414,50 @@ TEST(Helicopter, NonFiniteStateStopsTheRunNamingTheState) {
 }
 
 TEST(Helicopter, MalformedParameterFileNamesTheKey) {
-  const std::string good = "[vehicle]\nixx = { value = 1.0 }\n";
-  const auto f = mh::ParameterFile::Parse(good, "test.toml");
-  EXPECT_DOUBLE_EQ(f.Number("vehicle.ixx"), 1.0);
+  using avfed::fedkit::ParseConfigText;
+  using avfed::fedkit::ScenarioError;
+  const auto f = ParseConfigText("[vehicle]\nixx = { value = 1.0, unit = \"kg m2\" }\n", "test.toml");
+  EXPECT_DOUBLE_EQ(mc::ParameterNumber(f, "vehicle.ixx"), 1.0);
   try {
-    mh::HelicopterConfig::FromParameters(f);
+    mc::ReadHelicopterParameters(f);
     FAIL();
-  } catch (const mh::ParameterError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("vehicle.iyy"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.toml"), std::string::npos) << e.what();
   }
   try {
-    mh::ParameterFile::Parse("[vehicle]\nixx = { value = \"heavy\" }\n", "bad.toml").Number("vehicle.ixx");
+    mc::ParameterNumber(ParseConfigText("[vehicle]\nixx = { value = \"heavy\" }\n", "bad.toml"), "vehicle.ixx");
     FAIL();
-  } catch (const mh::ParameterError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("vehicle.ixx"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.toml:2:"), std::string::npos) << e.what();  // the value's line
   }
-  EXPECT_THROW(mh::ParameterFile::Parse("[vehicle\n", "broken.toml"), mh::ParameterError);
-  EXPECT_THROW(mh::StabderTable::Parse("[header]\nairspeeds_kt = [1.0]\n", "t.toml"), mh::ParameterError);
+  EXPECT_THROW(ParseConfigText("[vehicle\n", "broken.toml"), ScenarioError);
+  EXPECT_THROW(mc::ReadStabderTable(ParseConfigText("[header]\nairspeeds_kt = [1.0]\n", "t.toml")), ScenarioError);
 }
 
 TEST(Helicopter, ScenarioOptionsAndInitialConditionsLoadFromToml) {
-  const auto f = mh::ParameterFile::Parse(
-      "[helicopter]\nrate_hz = 64.0\ncoupled = true\ntable_method = \"raw_linear\"\n"
+  const std::string text =
+      "[helicopter]\ncoupled = true\ntable_method = \"raw_linear\"\n"
       "[helicopter.initial]\nlatitude_deg = 40.64\nlongitude_deg = -74.067\naltitude_down_m = -426.7\n"
-      "groundspeed_mps = 30.48\nalong_track_error_m = -30.48\naltitude_error_m = 3.04\ngroundspeed_error_mps = 0.9144\n",
-      "scenario.toml");
+      "groundspeed_mps = 30.48\nalong_track_error_m = -30.48\naltitude_error_m = 3.04\ngroundspeed_error_mps = 0.9144\n";
   mh::HelicopterConfig c;
-  c.ApplyScenario(f);
-  EXPECT_DOUBLE_EQ(c.rate_hz, 64);
+  avfed::test::ReadChecked(text, "helicopter", [&](const avfed::fedkit::Config& h) {
+    mc::ReadHelicopterOptions(h, c);
+    return mc::ReadInitialConditions(h.Table("initial"));
+  });
   EXPECT_TRUE(c.coupled);
   EXPECT_EQ(c.table_method, mh::TableMethod::kRawLinear);
-  const auto ic = mh::InitialConditions::FromParameters(f);
+  const auto ic = avfed::test::ReadChecked(text.substr(text.find("[helicopter.initial]")), "helicopter.initial",
+                                           [](const avfed::fedkit::Config& i) { return mc::ReadInitialConditions(i); });
   EXPECT_NEAR(ic.latitude, 40.64 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(ic.along_track_error, -30.48);
   EXPECT_DOUBLE_EQ(ic.heading_error, 0);
-  const auto bad = mh::ParameterFile::Parse("[helicopter]\ntable_method = \"spline\"\n", "s.toml");
   try {
-    c.ApplyScenario(bad);
+    avfed::test::ReadChecked("[helicopter]\ntable_method = \"spline\"\n", "helicopter",
+                             [&](const avfed::fedkit::Config& h) { mc::ReadHelicopterOptions(h, c); return 0; });
     FAIL();
-  } catch (const mh::ParameterError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("helicopter.table_method"), std::string::npos);
   }
 }

@@ -6,10 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "avfed/models/helicopter/params.hpp"
 #include "avfed/stabder/tandem.hpp"
 
-namespace mh = avfed::models::helicopter;
 namespace st = avfed::stabder;
 
 namespace {
@@ -20,7 +18,7 @@ std::string SourceDir() {
 // A reference rotor: the CH-47B rotor with no cut-out, no tip loss, ~zero hinge offset, zero
 // zero-lift angle and drag, no shaft tilt, no interference, kappa 1 and no fuselage.
 st::TandemParameters Reference() {
-  auto p = st::TandemParameters::FromFile(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  auto p = st::TandemParameters::FromFile(avfed::fedkit::LoadConfigFile(SourceDir() + "/models/helicopter/data/ch47b.toml"));
   p.root_cutout = 1e-3;
   p.hinge_offset = 1e-4;
   p.tip_loss = 1 - 1e-9;

@@ -10,7 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/helicopter/stabder_table.hpp"
 #include "avfed/stabder/report.hpp"
 #include "avfed/stabder/trim.hpp"
@@ -29,8 +31,8 @@ std::string SourceDir() {
 }
 std::string ParamPath() { return SourceDir() + "/models/helicopter/data/ch47b.toml"; }
 
-const mh::ParameterFile& Params() {
-  static const mh::ParameterFile f = mh::ParameterFile::Load(ParamPath());
+const avfed::fedkit::Config& Params() {
+  static const avfed::fedkit::Config f = avfed::fedkit::LoadConfigFile(ParamPath());
   return f;
 }
 const st::TandemModel& Model() {
@@ -39,7 +41,8 @@ const st::TandemModel& Model() {
 }
 // The whole table, built once for all tests (about 10 s).
 const st::Table& FullTable() {
-  static const st::Table t = st::BuildTable(Model(), Params().Numbers("stabder.airspeeds_kt"), Params().Numbers("stabder.descent_rates"));
+  static const st::Table t = st::BuildTable(Model(), avfed::model_config::ParameterNumbers(Params(), "stabder.airspeeds_kt"),
+                                                  avfed::model_config::ParameterNumbers(Params(), "stabder.descent_rates"));
   return t;
 }
 const st::TablePoint& Level(double kt) {
@@ -191,7 +194,7 @@ TEST(StabderTierA, CubicFitsAreReportedAndTheFitIsExactForCubics) {
 }
 
 TEST(StabderTierA, InterpolatedTableIsContinuousAcrossTheOperatingRange) {
-  const auto table = mh::StabderTable::Load(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  const auto table = avfed::model_config::ReadStabderTable(SourceDir() + "/models/helicopter/data/stabder_table.toml");
   // A5: step the operating point in 0.1 kt and 0.05 m/s; no item may jump by > 1 % of its range.
   for (int item = 0; item < mh::kItemCount; ++item) {
     double lo = 1e300, hi = -1e300;
@@ -231,12 +234,20 @@ TEST(StabderTierA, InterpolatedTableIsContinuousAcrossTheOperatingRange) {
 
 TEST(StabderTierA, CrossDerivativesAreSmallInSymmetricFlight) {
   // A6 (report): lateral -> longitudinal couplings relative to the direct terms, level flight.
+  // The airframe is mirror-symmetric and the two rotors turn in opposite senses, so each rotor's
+  // off-axis flapping response to a roll or pitch rate is cancelled by the other's: what remains
+  // comes only from their differences (hub heights, shaft tilts, the aft rotor in the forward
+  // rotor's wake). That residual must stay well below the direct damping: at most half of M_q for
+  // M_p and M_r (0.31 at hover, 0.15-0.19 in forward flight when written), a quarter of L_p for L_q
+  // (0.06-0.11).
   for (double kt : {0.0, 60.0, 120.0}) {
     const auto& D = Level(kt).derivatives;
     const double direct = std::abs(D(4, 4));   // M_q
     const double cross = std::max(std::abs(D(4, 3)), std::abs(D(4, 5)));  // M_p, M_r
-    std::printf("A6 %3.0f kt: max(|M_p|, |M_r|) / |M_q| = %.3f; |L_q| / |L_p| = %.3f\n", kt, cross / direct,
-                std::abs(D(3, 4)) / std::abs(D(3, 3)));
+    const double roll_cross = std::abs(D(3, 4)) / std::abs(D(3, 3));      // L_q / L_p
+    std::printf("A6 %3.0f kt: max(|M_p|, |M_r|) / |M_q| = %.3f; |L_q| / |L_p| = %.3f\n", kt, cross / direct, roll_cross);
+    EXPECT_LT(cross, 0.5 * direct) << kt << " kt";
+    EXPECT_LT(roll_cross, 0.25) << kt << " kt";
   }
 }
 
@@ -348,7 +359,7 @@ TEST(StabderTierD, TrendsAcrossTheEnvelope) {
 TEST(StabderTierA, FittedTableReproducesTheOpenLoopRootsOfTheRawTable) {
   // The memo: "the third-order curves have approximately the same dynamic responses as those
   // obtained by using all of the derivatives". Report the roots of both at the level-flight points.
-  const auto table = mh::StabderTable::Load(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  const auto table = avfed::model_config::ReadStabderTable(SourceDir() + "/models/helicopter/data/stabder_table.toml");
   for (double kt : {0.0, 60.0, 120.0}) {
     const auto& raw = Level(kt);
     st::TablePoint fit = raw;

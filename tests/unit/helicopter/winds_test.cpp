@@ -5,7 +5,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/model_config/winds_config.hpp"
+#include "config_text.hpp"
 #include "avfed/models/winds/winds.hpp"
 
 namespace mw = avfed::models::winds;
@@ -158,18 +159,20 @@ TEST(Winds, ConfigurationErrorsNameTheProblem) {
   c.shear.push_back({500, 1, 0});
   c.shear.push_back({600, 1, 0});
   EXPECT_THROW(mw::WindModel{c}, std::invalid_argument);  // 5 points
-  const auto f = avfed::models::helicopter::ParameterFile::Parse(
-      "[winds]\nmodel = 3\nshear_heights_m = [0.0, 100.0]\nshear_speeds_mps = [1.0]\nshear_directions_deg = [0.0, 10.0]\n", "w.toml");
+  auto read = [](const std::string& text) {
+    return avfed::test::ReadChecked(text, "winds", [](const avfed::fedkit::Config& c) {
+      return avfed::model_config::ReadWindConfig(c, 4, "winds");
+    });
+  };
   try {
-    mw::WindConfig::FromParameters(f);
+    read("[winds]\nmodel = 3\nshear_heights_m = [0.0, 100.0]\nshear_speeds_mps = [1.0]\nshear_directions_deg = [0.0, 10.0]\n");
     FAIL();
-  } catch (const avfed::models::helicopter::ParameterError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("winds.shear"), std::string::npos) << e.what();
   }
-  const auto g = avfed::models::helicopter::ParameterFile::Parse(
-      "[winds]\nmodel = 3\nseed = 4\nsigma_speed_mps = 1.5\nshear_heights_m = [0.0]\nshear_speeds_mps = [3.0]\nshear_directions_deg = [90.0]\n",
-      "w.toml");
-  const auto cfg = mw::WindConfig::FromParameters(g);
+  EXPECT_THROW(read("[winds]\nmodel = 3\nsigma_speeed_mps = 1.5\n"), avfed::fedkit::ScenarioError);  // unknown key
+  const auto cfg =
+      read("[winds]\nmodel = 3\nsigma_speed_mps = 1.5\nshear_heights_m = [0.0]\nshear_speeds_mps = [3.0]\nshear_directions_deg = [90.0]\n");
   EXPECT_EQ(cfg.model, 3);
   EXPECT_EQ(cfg.seed, 4u);
   EXPECT_DOUBLE_EQ(cfg.horizontal_speed.sigma, 1.5);

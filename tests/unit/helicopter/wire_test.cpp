@@ -21,12 +21,13 @@ TEST(HelicopterWireConformance, EveryTypeMatchesBothVendors) {
 
 #include <cstdlib>
 
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/helicopter/messages.hpp"
 
 TEST(HelicopterMessages, ModelOutputsMapOntoTheWireTypes) {
   const std::string dir = std::string(std::getenv("AVFED_SOURCE_DIR") ? std::getenv("AVFED_SOURCE_DIR") : ".") + "/models/helicopter/data/";
   namespace mh = avfed::models::helicopter;
-  const auto m = mh::HelicopterModel::Load(dir + "ch47b.toml", dir + "stabder_table.toml");
+  const auto m = avfed::model_config::LoadHelicopterModel(dir + "ch47b.toml", dir + "stabder_table.toml");
   mh::InitialConditions ic;
   ic.latitude = 0.7;
   ic.longitude = -1.29;

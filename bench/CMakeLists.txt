@@ -17,9 +17,9 @@ target_link_libraries(mcap_writer_bench PRIVATE avfed_mcap benchmark::benchmark)
 find_package(benchmark REQUIRED)
 add_executable(avfed_helicopter_bench helicopter_bench.cpp)
 target_compile_definitions(avfed_helicopter_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
-target_link_libraries(avfed_helicopter_bench PRIVATE avfed_models_helicopter avfed_models_winds avfed_stabder benchmark::benchmark)
+target_link_libraries(avfed_helicopter_bench PRIVATE avfed_models_helicopter avfed_models_winds avfed_stabder avfed_model_config benchmark::benchmark)
 # Loop models (issue 5): estimator, guidance, control computer, cockpit step cost.
 add_executable(loop_bench loop_bench.cpp)
 target_compile_definitions(loop_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 target_link_libraries(loop_bench PRIVATE avfed_models_estimator avfed_models_guidance avfed_models_control
-  avfed_models_cockpit benchmark::benchmark)
+  avfed_models_cockpit avfed_model_config benchmark::benchmark)

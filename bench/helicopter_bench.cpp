@@ -5,7 +5,9 @@
 #include <string>
 
 #include "avfed/models/helicopter/helicopter.hpp"
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/winds/winds.hpp"
 #include "avfed/stabder/trim.hpp"
 
@@ -17,7 +19,7 @@ const std::string kData = std::string(AVFED_BENCH_SOURCE_DIR) + "/models/helicop
 }
 
 static void BM_HelicopterStep32Hz(benchmark::State& state) {
-  const auto m = mh::HelicopterModel::Load(kData + "ch47b.toml", kData + "stabder_table.toml");
+  const auto m = avfed::model_config::LoadHelicopterModel(kData + "ch47b.toml", kData + "stabder_table.toml");
   mh::InitialConditions ic;
   ic.latitude = 0.709;
   ic.groundspeed = 30;
@@ -52,7 +54,7 @@ static void BM_WindsModel3Step(benchmark::State& state) {
 BENCHMARK(BM_WindsModel3Step);
 
 static void BM_TandemModelEvaluate(benchmark::State& state) {
-  const auto pf = mh::ParameterFile::Load(kData + "ch47b.toml");
+  const auto pf = avfed::fedkit::LoadConfigFile(kData + "ch47b.toml");
   const st::TandemModel m(st::TandemParameters::FromFile(pf));
   const auto trim = st::Trim(m, {60 * st::kKnot, 0});
   for (auto _ : state) {
@@ -63,10 +65,11 @@ static void BM_TandemModelEvaluate(benchmark::State& state) {
 BENCHMARK(BM_TandemModelEvaluate);
 
 static void BM_StabderTableGeneration(benchmark::State& state) {
-  const auto pf = mh::ParameterFile::Load(kData + "ch47b.toml");
+  const auto pf = avfed::fedkit::LoadConfigFile(kData + "ch47b.toml");
   const st::TandemModel m(st::TandemParameters::FromFile(pf));
   for (auto _ : state)
-    benchmark::DoNotOptimize(st::BuildTable(m, pf.Numbers("stabder.airspeeds_kt"), pf.Numbers("stabder.descent_rates"), false));
+    benchmark::DoNotOptimize(st::BuildTable(m, avfed::model_config::ParameterNumbers(pf, "stabder.airspeeds_kt"),
+                                            avfed::model_config::ParameterNumbers(pf, "stabder.descent_rates"), false));
 }
 BENCHMARK(BM_StabderTableGeneration)->Iterations(1)->Unit(benchmark::kSecond);
 

@@ -2,9 +2,11 @@
 // DME update, guidance, the control computer (scheduled gains + trim lookup), the cockpit.
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <numbers>
 #include <string>
 
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/cockpit.hpp"
 #include "avfed/models/control.hpp"
 #include "avfed/models/estimator.hpp"
@@ -50,7 +52,8 @@ BENCHMARK(BM_GuidanceEnroute);
 
 void BM_ControlComputer(benchmark::State& st) {
   control::ControlConfig c;
-  c.table_path = std::string(AVFED_BENCH_SOURCE_DIR) + "/models/helicopter/data/stabder_table.toml";
+  c.table = std::make_shared<const avfed::models::helicopter::StabderTable>(avfed::model_config::ReadStabderTable(
+      std::string(AVFED_BENCH_SOURCE_DIR) + "/models/helicopter/data/stabder_table.toml"));
   const control::ControlComputer cc(c);
   auto s = cc.InitialState();
   control::ControlInputs in;

@@ -102,3 +102,33 @@ TEST(Config, StringArrays) {
   EXPECT_THROW(c.Strings("bad"), ScenarioError);
   EXPECT_THROW(c.Strings("missing"), ScenarioError);
 }
+
+TEST(Config, DataFileHelpers) {
+  // The readers of model configs and data files (federates/avionics/config) rely on these.
+  const auto c = avfed::fedkit::ParseConfigText(
+      "[t]\nflags = [true, false]\nrows = [[1, 2.5], [3]]\nnum = 4\narr = [1, 2]\nsub = { a = 1 }\n"
+      "bad_flags = [1]\nbad_rows = [1, 2]\nunread = 1\n",
+      "d.toml");
+  const auto t = c.Table("t");
+  EXPECT_EQ(t.Keys(), (std::vector<std::string>{"arr", "bad_flags", "bad_rows", "flags", "num", "rows", "sub", "unread"}));
+  EXPECT_TRUE(t.IsArray("arr"));
+  EXPECT_FALSE(t.IsArray("num"));
+  EXPECT_FALSE(t.IsArray("missing"));
+  EXPECT_TRUE(t.IsTable("sub"));
+  EXPECT_FALSE(t.IsTable("arr"));
+  EXPECT_EQ(t.Bools("flags"), (std::vector<bool>{true, false}));
+  EXPECT_EQ(t.NumberRows("rows"), (std::vector<std::vector<double>>{{1, 2.5}, {3}}));
+  EXPECT_THROW(t.Bools("bad_flags"), ScenarioError);
+  EXPECT_THROW(t.NumberRows("bad_rows"), ScenarioError);
+  EXPECT_EQ(t.Location("num"), "d.toml:4:7");
+  EXPECT_EQ(t.Where("num"), "d.toml:4:7: key 't.num'");
+  // Keys(), IsArray and IsTable claim nothing: unread keys are still reported.
+  (void)t.Number("num"), (void)t.Numbers("arr"), (void)t.Table("sub").Number("a");
+  try {
+    c.RejectUnknownKeys();
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("d.toml:9:10: key 't.unread'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(avfed::fedkit::ParseConfigText("[t\n", "broken.toml"), ScenarioError);
+}

@@ -40,7 +40,7 @@ class Config {
   bool Has(const std::string& key) const;
   bool IsArray(const std::string& key) const;  // present and an array (for "a number or an array" keys)
   bool IsTable(const std::string& key) const;
-  std::vector<std::string> Keys() const;  // the table's keys in file order (claims none)
+  std::vector<std::string> Keys() const;  // the table's keys, sorted (claims none)
   void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else
   // The whole table, for a model's own loader that checks its keys itself (every key is claimed).
   const toml::table& Raw() const;

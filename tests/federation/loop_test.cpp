@@ -20,10 +20,12 @@ namespace {
 std::string Example() { return Source("scenarios/tmx3491-example.toml"); }
 
 std::string ErrorOf(const std::string& name, const std::vector<std::pair<std::string, std::string>>& edits,
-                    const std::map<std::string, std::string>& env = {}) {
+                    const std::vector<std::string>& extra_args = {}) {
   std::string text = ReadFile(Example());
   for (const auto& [re, rep] : edits) text = std::regex_replace(text, std::regex(re), rep);
-  const auto r = Avfed({"run", WriteTemp(name, text), "--executive", "inprocess"}, 30, env);
+  std::vector<std::string> args = {"run", WriteTemp(name, text), "--executive", "inprocess"};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  const auto r = Avfed(args, 30);
   EXPECT_NE(r.exit_code, 0) << r.output;
   return r.output;
 }
@@ -64,7 +66,9 @@ TEST(MemoExample, BadLoopInputsNameTheKey) {
   EXPECT_NE(pilot.find("accept_pilot_overrides"), std::string::npos) << pilot;
   const auto stick = ErrorOf("l5.toml", {{"\\[federates\\.printout\\]",
                                           "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", joystick = { device = \"/dev/input/event-none\" } }\n\n[federates.printout]"}},
-                             {{"AVFED_REALTIME", "1"}});
+                             {"--realtime", "1"});
+  // A real-time run opens the device when it starts: the error names the key and the path.
+  EXPECT_NE(stick.find("federates.pilot.config.joystick.device"), std::string::npos) << stick;
   EXPECT_NE(stick.find("/dev/input/event-none"), std::string::npos) << stick;
   const auto batch = ErrorOf("l6.toml", {{"\\[federates\\.printout\\]",
                                           "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", joystick = { device = \"/dev/input/event0\" } }\n\n[federates.printout]"}});

@@ -195,7 +195,8 @@ Pilot::Pilot(Context& ctx)
       overrides_(mc::ReadOverrideScript(ctx.config(), "guidance")),
       sticks_(ctx.Out<msg::PilotStick>(topics::kPilotSticks)),
       override_(ctx.Out<msg::GuidanceOverride>(topics::kPilotOverride)),
-      joystick_key_(ctx.config().path() + ".joystick.device") {
+      // "file:line:col: key 'federates.<name>.config.joystick.device'", for the error at Start.
+      joystick_key_(ctx.config().Location("joystick") + ": key '" + ctx.config().path() + ".joystick.device'") {
   // A device is read on the wall clock: only a paced run keeps it repeatable to the instant.
   if (model_.RealTimeOnly() && ctx.scenario().realtime_factor <= 0)
     ctx.config().Fail("source", "a joystick needs a real-time run (avfed run --realtime 1); batch runs use the script");

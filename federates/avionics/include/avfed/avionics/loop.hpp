@@ -107,7 +107,7 @@ class Pilot : public fedkit::Core {
   models::guidance::OverrideScript overrides_;
   fedkit::Output<msg::PilotStick> sticks_;
   fedkit::Output<msg::GuidanceOverride> override_;
-  std::string joystick_key_;                // "federates.<name>.config.joystick.device", for errors
+  std::string joystick_key_;                // where the device is configured, for errors
   std::unique_ptr<EvdevJoystick> joystick_;  // opened in Start for the joystick source
 };
 

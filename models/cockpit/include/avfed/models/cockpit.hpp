@@ -65,6 +65,4 @@ class Cockpit {
   CockpitConfig c_;
 };
 
-// Keys of [cockpit]: enabled, rate_hz, sea_level_density_kgpm3, standard_atmosphere,
-// altimeter_offset_m, compass_variation_deg.
 }  // namespace avfed::models::cockpit

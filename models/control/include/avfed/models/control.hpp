@@ -36,7 +36,6 @@
 #include <string_view>
 #include <vector>
 
-
 #include "avfed/models/helicopter/stabder_table.hpp"
 
 namespace avfed::models::control {

@@ -38,7 +38,6 @@
 #include <string_view>
 #include <vector>
 
-
 #include "avfed/models/navaid.hpp"
 #include "avfed/models/navigator.hpp"
 

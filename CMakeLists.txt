@@ -49,9 +49,11 @@ if(BUILD_TESTING)
   enable_testing()
 endif()
 
-# Layer order: types and time first, pure models, then the federation kit, federates and the CLI.
+# Layer order: types, time and the base library first, pure models, then the federation kit,
+# federates and the CLI.
 add_subdirectory(idl)
 add_subdirectory(clock)
+add_subdirectory(base)
 add_subdirectory(models)
 add_subdirectory(recording)
 add_subdirectory(federates)

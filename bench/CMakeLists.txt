@@ -1,6 +1,6 @@
 add_executable(avfed-pingpong pingpong.cpp)
 target_link_libraries(avfed-pingpong PRIVATE avfed_fedkit avfed_types_test avfed_types_test_cyclone CLI11::CLI11)
-# Cost per call of the sensor, navaid and navigator models (issue 4).
+# Cost per call of the sensor, navaid and navigator models.
 if(NOT benchmark_FOUND)
   find_package(benchmark REQUIRED)
 endif()
@@ -13,17 +13,17 @@ if(NOT TARGET benchmark::benchmark)
 endif()
 add_executable(mcap_writer_bench mcap_writer_bench.cpp)
 target_link_libraries(mcap_writer_bench PRIVATE avfed_mcap benchmark::benchmark)
-# Helicopter and winds (issue 3): step cost and STABDER table generation time.
+# Helicopter and winds: step cost and STABDER table generation time.
 find_package(benchmark REQUIRED)
 add_executable(avfed_helicopter_bench helicopter_bench.cpp)
 target_compile_definitions(avfed_helicopter_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
-target_link_libraries(avfed_helicopter_bench PRIVATE avfed_models_helicopter avfed_models_winds avfed_stabder benchmark::benchmark)
-# Loop models (issue 5): estimator, guidance, control computer, cockpit step cost.
+target_link_libraries(avfed_helicopter_bench PRIVATE avfed_models_helicopter avfed_models_winds avfed_stabder avfed_model_config benchmark::benchmark)
+# Loop models: estimator, guidance, control computer, cockpit step cost.
 add_executable(loop_bench loop_bench.cpp)
 target_compile_definitions(loop_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 target_link_libraries(loop_bench PRIVATE avfed_models_estimator avfed_models_guidance avfed_models_control
-  avfed_models_cockpit benchmark::benchmark)
-# Fixed-wing airplane (issue 15): step cost per frame for both data sets, trim time.
+  avfed_models_cockpit avfed_model_config benchmark::benchmark)
+# Fixed-wing airplane: step cost per frame for both data sets, trim time.
 add_executable(fixedwing_bench fixedwing_bench.cpp)
 target_compile_definitions(fixedwing_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 target_link_libraries(fixedwing_bench PRIVATE avfed_fixedwing_data avfed_models_fixedwing benchmark::benchmark)

@@ -2,9 +2,11 @@
 // DME update, guidance, the control computer (scheduled gains + trim lookup), the cockpit.
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <numbers>
 #include <string>
 
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/cockpit.hpp"
 #include "avfed/models/control.hpp"
 #include "avfed/models/estimator.hpp"
@@ -34,7 +36,8 @@ BENCHMARK(BM_EstimatorKalmanPredict);
 
 void BM_GuidanceEnroute(benchmark::State& st) {
   guidance::GuidanceConfig c;
-  c.waypoints = {{40.64 * kDeg, -74.067 * kDeg, -426.7, 30.48}, {40.64 * kDeg, -74.04 * kDeg, -335.3, 24.38},
+  c.waypoints = {{40.64 * kDeg, -74.067 * kDeg, -426.7, 30.48},
+                 {40.64 * kDeg, -74.04 * kDeg, -335.3, 24.38},
                  {40.66 * kDeg, -74.025 * kDeg, -243.8, 19.8}};
   const guidance::Guidance g(c);
   auto s = g.InitialState();
@@ -50,7 +53,8 @@ BENCHMARK(BM_GuidanceEnroute);
 
 void BM_ControlComputer(benchmark::State& st) {
   control::ControlConfig c;
-  c.table_path = std::string(AVFED_BENCH_SOURCE_DIR) + "/models/helicopter/data/stabder_table.toml";
+  c.table = std::make_shared<const avfed::models::helicopter::StabderTable>(avfed::model_config::ReadStabderTable(
+      std::string(AVFED_BENCH_SOURCE_DIR) + "/models/helicopter/data/stabder_table.toml"));
   const control::ControlComputer cc(c);
   auto s = cc.InitialState();
   control::ControlInputs in;

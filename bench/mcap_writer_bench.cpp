@@ -1,5 +1,5 @@
 // MCAP writer throughput (samples/s and MB/s of payload), with and without zstd, and the linear
-// scan rate of the reader. Target from issue 6: >= 200 k samples/s.
+// scan rate of the reader. Target: >= 200 k samples/s.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -13,7 +13,8 @@
 namespace {
 
 std::filesystem::path BenchFile(const char* name) {
-  return std::filesystem::temp_directory_path() / (std::string("avfed_mcap_bench_") + std::to_string(::getpid()) + "_" + name);
+  return std::filesystem::temp_directory_path() /
+         (std::string("avfed_mcap_bench_") + std::to_string(::getpid()) + "_" + name);
 }
 
 // Payloads shaped like avionics samples: a Stamp header then slowly varying doubles.

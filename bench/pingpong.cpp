@@ -95,14 +95,15 @@ int main(int argc, char** argv) {
       while (in->Take(&r)) mine = mine || r.header.seq == static_cast<std::uint32_t>(i);
       if (mine) break;
     }
-    if (i >= warmup) rtt.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (i >= warmup)
+      rtt.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   v.header.seq = 0xffffffffu;
   out->Write(&v);
   std::sort(rtt.begin(), rtt.end());
   const double mean = std::accumulate(rtt.begin(), rtt.end(), 0.0) / static_cast<double>(rtt.size());
-  std::printf("pingpong %s: round trips %zu  mean %.1f us  median %.1f us  p99 %.1f us\n", vendor.c_str(), rtt.size(), mean,
-              rtt[rtt.size() / 2], rtt[rtt.size() * 99 / 100]);
+  std::printf("pingpong %s: round trips %zu  mean %.1f us  median %.1f us  p99 %.1f us\n", vendor.c_str(), rtt.size(),
+              mean, rtt[rtt.size() / 2], rtt[rtt.size() * 99 / 100]);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   return 0;
 }

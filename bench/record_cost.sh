@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bench/record_cost.sh: frame-rate cost of recording (issue 6: target <= 10 %, i.e. ratio >= 0.90).
+# bench/record_cost.sh: frame-rate cost of recording (target <= 10 %, i.e. ratio >= 0.90).
 # Baseline: the same scenario without `--record`, run alternately with it in one sitting (so drift
 # in machine load hits both alike). Prints the median frames per second of each, their ratio, the
 # UDP datagrams per run (the recorder is one more reader of every topic: one more datagram per

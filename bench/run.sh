@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# bench/run.sh: the lockstep benchmark of issue 2, in one sitting. Prints frames per second per
+# bench/run.sh: the lockstep benchmark, in one sitting. Prints frames per second per
 # scenario and vendor next to the DDS round-trip time measured in the same run (ddsperf and
 # avfed's own ping-pong), as ratios, and peak memory. Baseline: OpenRTI 0.10, 7 federates,
-# ~1,250 steps/s on this machine class = 0.019 frames per Cyclone round trip (LOCKSTEP-NOTES);
+# ~1,250 steps/s on this machine class = 0.019 frames per Cyclone round trip;
 # target 0.056 (3x).  Usage: bench/run.sh [BUILD_DIR] [REPEATS]
 set -euo pipefail
 cd "$(dirname "$0")/.."

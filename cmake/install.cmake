@@ -4,7 +4,7 @@
 set(AVFED_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/avfed)
 
 get_property(type_targets GLOBAL PROPERTY AVFED_EXPORTED_TYPES)
-install(TARGETS avfed_fedkit avfed_clock avfed_models_common avfed_codec avfed_type_registry ${type_targets}
+install(TARGETS avfed_fedkit avfed_clock avfed_base avfed_codec avfed_type_registry ${type_targets}
   EXPORT avfedTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -12,7 +12,7 @@ install(TARGETS avfed_fedkit avfed_clock avfed_models_common avfed_codec avfed_t
 install(EXPORT avfedTargets NAMESPACE avfed:: DESTINATION ${AVFED_CMAKE_DIR})
 
 # Headers: the kit's API, the codec and type registry, the clock, random streams, generated types.
-install(DIRECTORY federates/common/include/ idl/include/ clock/include/ models/common/include/
+install(DIRECTORY federates/common/include/ idl/include/ clock/include/ base/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/generated/plain/ ${CMAKE_BINARY_DIR}/generated/cyclone/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")

@@ -5,9 +5,9 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config python3
   cyclonedds-dev cyclonedds-tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
-  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libxxhash-dev libzstd-dev
-  nlohmann-json3-dev libgeographiclib-dev
+  libeigen3-dev libgtest-dev libbenchmark-dev
+  libtomlplusplus-dev libcli11-dev libxxhash-dev libzstd-dev
+  libgeographiclib-dev
   iproute2 iptables libnetfilter-queue-dev procps
   nodejs
 )

@@ -15,7 +15,7 @@ add_custom_target(avfed_test_programs DEPENDS avfed avfed_avionics avfed_recorde
 
 avfed_add_test(NAME clock_test SOURCES unit/clock/rational_test.cpp unit/clock/schedule_test.cpp
   LIBS avfed_clock LABELS core)
-avfed_add_test(NAME random_test SOURCES unit/models/random_test.cpp LIBS avfed_models_common LABELS core)
+avfed_add_test(NAME random_test SOURCES unit/base/random_test.cpp LIBS avfed_base LABELS core)
 avfed_add_test(NAME idl_codec_test SOURCES unit/idl/codec_test.cpp
   LIBS avfed_types_core avfed_types_core_cyclone avfed_types_core_fastdds LABELS core)
 target_include_directories(idl_codec_test PRIVATE support)
@@ -39,22 +39,25 @@ target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ)
 avfed_add_test(NAME federation_netns_test SOURCES federation/netns_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 900)
 add_dependencies(federation_netns_test avfed_test_programs nfq_delay)
-# Sensors, navaids and navigation computer (issue 4).
+# Sensors, navaids and navigation computer.
 avfed_add_test(NAME sensors_wire_test SOURCES unit/sensors/wire_sensors_test.cpp
   LIBS avfed_types_sensors avfed_types_sensors_cyclone avfed_types_sensors_fastdds LABELS sensors)
 target_include_directories(sensors_wire_test PRIVATE support)
-avfed_add_test(NAME sensors_imu_test SOURCES unit/sensors/imu_test.cpp LIBS avfed_models_imu LABELS sensors)
+avfed_add_test(NAME sensors_imu_test SOURCES unit/sensors/imu_test.cpp LIBS avfed_models_imu avfed_model_config LABELS sensors)
+target_include_directories(sensors_imu_test PRIVATE support)
 avfed_add_test(NAME sensors_onboard_test SOURCES unit/sensors/onboard_sensors_test.cpp
-  LIBS avfed_models_sensors LABELS sensors)
+  LIBS avfed_models_sensors avfed_model_config LABELS sensors)
+target_include_directories(sensors_onboard_test PRIVATE support)
 # GeographicLib (Debian ships a find module, not a config file): the independent reference for
 # the navaid geometry tests only.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 avfed_add_test(NAME sensors_navaid_test SOURCES unit/sensors/navaid_test.cpp
-  LIBS avfed_models_navaid ${GeographicLib_LIBRARIES} LABELS sensors)
-target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
+  LIBS avfed_models_navaid avfed_model_config ${GeographicLib_LIBRARIES} LABELS sensors)
+target_include_directories(sensors_navaid_test PRIVATE ${GeographicLib_INCLUDE_DIRS} support)
 avfed_add_test(NAME sensors_navigator_test SOURCES unit/sensors/navigator_test.cpp
-  LIBS avfed_models_navigator LABELS sensors)
+  LIBS avfed_models_navigator avfed_model_config LABELS sensors)
+target_include_directories(sensors_navigator_test PRIVATE support)
 avfed_add_test(NAME sensors_memo_example_test SOURCES unit/sensors/memo_example_test.cpp
   LIBS avfed_models_imu avfed_models_navigator LABELS sensors)
 avfed_add_test(NAME sensors_msgs_test SOURCES unit/sensors/sensor_msgs_test.cpp
@@ -68,7 +71,7 @@ avfed_add_test(NAME fedkit_protocol_test SOURCES unit/fedkit/protocol_test.cpp L
 avfed_add_test(NAME mcap_recording_test
   SOURCES unit/recording/mcap_roundtrip_test.cpp unit/recording/mcap_damage_test.cpp
           unit/recording/cdr_idl_test.cpp unit/recording/mcap_tools_test.cpp unit/recording/mcap_crash_test.cpp
-  LIBS avfed_mcap avfed_types_core avfed_models_common LABELS record)
+  LIBS avfed_mcap avfed_types_core avfed_base LABELS record)
 add_dependencies(mcap_recording_test avfed)
 
 # Node check: the official TypeScript MCAP reader (@mcap/core) and @foxglove/omgidl-serialization
@@ -89,40 +92,54 @@ else()
 endif()
 set_tests_properties(mcap_node_check PROPERTIES LABELS record FIXTURES_REQUIRED mcap_node_files
   SKIP_RETURN_CODE 77 TIMEOUT 120)
-# Helicopter and winds (issue 3): pure models, the STABDER tool and the wire types.
+# Helicopter and winds: pure models, the STABDER tool and the wire types.
 avfed_add_test(NAME helicopter_wire_test SOURCES unit/helicopter/wire_test.cpp
   LIBS avfed_types_helicopter avfed_types_helicopter_cyclone avfed_types_helicopter_fastdds avfed_models_helicopter_msg
-  LABELS helicopter)
+  avfed_model_config LABELS helicopter)
 target_include_directories(helicopter_wire_test PRIVATE support)
 avfed_add_test(NAME helicopter_stabder_test SOURCES unit/helicopter/stabder_test.cpp unit/helicopter/rotor_test.cpp
-  LIBS avfed_stabder LABELS helicopter)
+  LIBS avfed_stabder avfed_model_config LABELS helicopter)
 target_compile_definitions(helicopter_stabder_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 avfed_add_test(NAME helicopter_model_test SOURCES unit/helicopter/helicopter_test.cpp
-  LIBS avfed_models_helicopter avfed_models_winds LABELS helicopter)
+  LIBS avfed_models_helicopter avfed_models_winds avfed_model_config LABELS helicopter)
 target_compile_definitions(helicopter_model_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
-avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds LABELS helicopter)
-# The avionics federates (issues 3 and 4) under the federation core.
+target_include_directories(helicopter_model_test PRIVATE support)
+avfed_add_test(NAME helicopter_winds_test SOURCES unit/helicopter/winds_test.cpp LIBS avfed_models_winds avfed_model_config
+  LABELS helicopter)
+target_include_directories(helicopter_winds_test PRIVATE support)
+# The avionics federates under the federation core.
 avfed_add_test(NAME federation_avionics_test SOURCES federation/avionics_test.cpp LIBS avfed_test_support
   LABELS "federation;helicopter;sensors" TIMEOUT 900)
 add_dependencies(federation_avionics_test avfed_test_programs)
-# Estimator, guidance, control computer, pilot and cockpit instruments (issue 5).
+# Estimator, guidance, control computer, pilot and cockpit instruments.
 avfed_add_test(NAME loop_wire_test SOURCES unit/loop/wire_loop_test.cpp
   LIBS avfed_types_loop avfed_types_loop_cyclone avfed_types_loop_fastdds LABELS loop)
 target_include_directories(loop_wire_test PRIVATE support)
-avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance LABELS loop)
-avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit LABELS loop)
-avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control LABELS loop)
+avfed_add_test(NAME loop_guidance_test SOURCES unit/loop/guidance_test.cpp LIBS avfed_models_guidance avfed_model_config
+  LABELS loop)
+target_include_directories(loop_guidance_test PRIVATE support)
+avfed_add_test(NAME loop_cockpit_test SOURCES unit/loop/cockpit_test.cpp LIBS avfed_models_cockpit avfed_model_config
+  LABELS loop)
+target_include_directories(loop_cockpit_test PRIVATE support)
+avfed_add_test(NAME loop_control_test SOURCES unit/loop/control_test.cpp LIBS avfed_models_control avfed_model_config
+  LABELS loop)
+target_include_directories(loop_control_test PRIVATE support)
 avfed_add_test(NAME loop_estimator_test SOURCES unit/loop/estimator_test.cpp
-  LIBS avfed_models_estimator avfed_models_imu LABELS loop)
-avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot LABELS loop)
+  LIBS avfed_models_estimator avfed_models_imu avfed_model_config LABELS loop)
+target_include_directories(loop_estimator_test PRIVATE support)
+# The pilot model with the federate layer's joystick and config reader.
+avfed_add_test(NAME loop_pilot_test SOURCES unit/loop/pilot_test.cpp LIBS avfed_models_pilot avfed_model_config avfed_joystick
+  LABELS loop)
+target_include_directories(loop_pilot_test PRIVATE support)
 avfed_add_test(NAME loop_msgs_test SOURCES unit/loop/loop_msgs_test.cpp LIBS avfed_models_loop_msgs LABELS loop)
 avfed_add_test(NAME loop_closed_loop_test SOURCES unit/loop/closed_loop_test.cpp
-  LIBS avfed_models_guidance avfed_models_control avfed_models_cockpit avfed_models_helicopter LABELS loop)
-# Record and replay federates (issue 6): real processes over both vendors.
+  LIBS avfed_models_guidance avfed_models_control avfed_models_cockpit avfed_models_helicopter avfed_model_config
+  LABELS loop)
+# Record and replay federates: real processes over both vendors.
 avfed_add_test(NAME record_federation_test SOURCES federation/record_test.cpp LIBS avfed_test_support avfed_mcap
   LABELS record TIMEOUT 300)
 add_dependencies(record_federation_test avfed_test_programs)
-# `avfed play` / `avfed echo` (issue 6, item 2): the player logic without DDS, then real processes.
+# `avfed play` / `avfed echo`: the player logic without DDS, then real processes.
 avfed_add_test(NAME playback_test SOURCES unit/replayer/playback_test.cpp
   LIBS avfed_playback avfed_mcap avfed_types_test avfed_types_test_cyclone LABELS record)
 avfed_add_test(NAME play_federation_test SOURCES federation/play_test.cpp LIBS avfed_test_support avfed_mcap
@@ -143,7 +160,7 @@ else()
 endif()
 set_tests_properties(record_node_check PROPERTIES LABELS record FIXTURES_REQUIRED recorded_node_files
   SKIP_RETURN_CODE 77 TIMEOUT 120)
-# The memo's example federation end to end (issue 5).
+# The memo's example federation end to end.
 avfed_add_test(NAME federation_loop_test SOURCES federation/loop_test.cpp
   LIBS avfed_test_support avfed_mcap avfed_types_loop avfed_types_sensors avfed_types_helicopter ${GeographicLib_LIBRARIES}
   LABELS "federation;loop" TIMEOUT 900)

@@ -188,7 +188,7 @@ class Parser:
             elif kw == "struct":
                 if "final" not in annotations:
                     self.error("every struct must be annotated @final (Cyclone and Fast DDS only "
-                               "interoperate on final types, DDS-NOTES §4)", line)
+                               "interoperate on final types)", line)
                 bad = [a for a in annotations if a not in ("final", "topic", "nested")]
                 if bad:
                     self.error(f"annotation @{bad[0]} is not supported", line)

@@ -38,8 +38,8 @@ int Check(const McapArgs& a) {
 int Recover(const McapArgs& a) {
   const mcap::MappedFile mapped(a.file);
   const mcap::RecoverResult r = mcap::Recover(mapped.bytes(), a.output);
-  std::printf("%s: %llu messages, %llu metadata records\n", a.output.c_str(), static_cast<unsigned long long>(r.messages),
-              static_cast<unsigned long long>(r.metadata_records));
+  std::printf("%s: %llu messages, %llu metadata records\n", a.output.c_str(),
+              static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.metadata_records));
   if (r.lossy) {
     std::fprintf(stderr, "avfed mcap recover: warning: %s is readable only to byte %llu: %s\n", a.file.c_str(),
                  static_cast<unsigned long long>(r.readable_bytes), r.reason.c_str());
@@ -59,7 +59,9 @@ int Export(const McapArgs& a) {
   for (const auto& t : a.topics) {
     bool found = false;
     for (const auto& f : result.files) found = found || f.topic == t;
-    if (!found) std::fprintf(stderr, "avfed mcap export: warning: %s: topic filter '%s' matches no channel\n", a.file.c_str(), t.c_str());
+    if (!found)
+      std::fprintf(stderr, "avfed mcap export: warning: %s: topic filter '%s' matches no channel\n", a.file.c_str(),
+                   t.c_str());
   }
   if (result.cut_short) {
     std::fprintf(stderr, "avfed mcap export: warning: %s was cut short at byte %llu: %s\n", a.file.c_str(),
@@ -77,7 +79,8 @@ int Report(const McapArgs& a) {
   std::ofstream o(a.output, std::ios::binary | std::ios::trunc);
   o << r.html;
   if (!o) throw std::runtime_error("avfed mcap report: cannot write " + a.output);
-  std::printf("%s: %zu topic(s), %zu plot(s)%s\n", a.output.c_str(), r.topics, r.plots, r.cut_short ? ", input cut short" : "");
+  std::printf("%s: %zu topic(s), %zu plot(s)%s\n", a.output.c_str(), r.topics, r.plots,
+              r.cut_short ? ", input cut short" : "");
   return r.cut_short ? mcap::kExitCutShort : 0;
 }
 
@@ -85,13 +88,16 @@ int Report(const McapArgs& a) {
 
 std::function<int()> AddMcapCommands(CLI::App& app, CLI::App*& group) {
   auto args = std::make_shared<McapArgs>();
-  group = app.add_subcommand("mcap", "inspect, validate, repair and export MCAP recordings (exit 3: cut short, 1: damaged)");
+  group = app.add_subcommand("mcap",
+                             "inspect, validate, repair and export MCAP recordings (exit 3: cut short, 1: damaged)");
   group->require_subcommand(1);
-  auto* info = group->add_subcommand("info", "topics, counts, schemas, time range, metadata; says if the file was cut short");
+  auto* info =
+      group->add_subcommand("info", "topics, counts, schemas, time range, metadata; says if the file was cut short");
   info->add_option("FILE", args->file, "MCAP file")->required();
   auto* check = group->add_subcommand("check", "strict validation of every record, CRC and index");
   check->add_option("FILE", args->file, "MCAP file")->required();
-  auto* recover = group->add_subcommand("recover", "rewrite every readable message of a cut-short or damaged file into a complete one");
+  auto* recover = group->add_subcommand(
+      "recover", "rewrite every readable message of a cut-short or damaged file into a complete one");
   recover->add_option("FILE", args->file, "MCAP file")->required();
   recover->add_option("-o,--output", args->output, "output MCAP file")->required();
   auto* exp = group->add_subcommand("export", "export every topic to CSV, one file per topic (flattened field names)");

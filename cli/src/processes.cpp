@@ -52,7 +52,8 @@ ChildProcesses::~ChildProcesses() {
 }
 
 void ChildProcesses::Start(const std::string& name, const std::vector<std::string>& args) {
-  if (g_count.load() >= kMaxChildren) throw std::runtime_error("avfed run: more than 1024 federate processes on one host");
+  if (g_count.load() >= kMaxChildren)
+    throw std::runtime_error("avfed run: more than 1024 federate processes on one host");
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -99,8 +100,8 @@ void ChildProcesses::ReapAll(double timeout_s) {
   }
   for (auto& c : children_)
     if (!c.exited) {
-      std::fprintf(stderr, "avfed: federate '%s' (pid %d) did not exit within %.0f s; killing it\n", c.name.c_str(), c.pid,
-                   timeout_s);
+      std::fprintf(stderr, "avfed: federate '%s' (pid %d) did not exit within %.0f s; killing it\n", c.name.c_str(),
+                   c.pid, timeout_s);
       kill(c.pid, SIGKILL);
       waitpid(c.pid, &c.status, 0);
       c.exited = true;

@@ -10,7 +10,7 @@
 
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/plugins.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/recorder/recording_scenario.hpp"
 #include "avfed/replayer/replay_scenario.hpp"
 #include "processes.hpp"
@@ -78,18 +78,23 @@ void AddRunCommand(CLI::App& app, RunOptions& o) {
   // Test-only perturbations of the start (hidden from --help).
   run->add_flag("--shuffle", o.shuffle, "start federates in a shuffled order")->group("");
   run->add_option("--shuffle-seed", o.shuffle_seed, "seed of the start-order shuffle and delays")->group("");
-  run->add_option("--max-start-delay", o.max_start_delay_s, "random delay before each federate start, seconds")->group("");
+  run->add_option("--max-start-delay", o.max_start_delay_s, "random delay before each federate start, seconds")
+      ->group("");
 }
 
 void AddReplayCommand(CLI::App& app, ReplayOptions& o) {
-  auto* replay = app.add_subcommand("replay", "rerun a recorded scenario with some federates replayed from the recording");
+  auto* replay =
+      app.add_subcommand("replay", "rerun a recorded scenario with some federates replayed from the recording");
   replay->add_option("FILE", o.file, "MCAP file written by --record")->required();
-  auto* feds = replay->add_option("--federates", o.federates, "comma-separated federates to replay (the others run live)");
-  auto* tops = replay
-                   ->add_option("--topics", o.topics,
-                                "replay the federates that published these topics (fnmatch patterns, comma-separated or repeated)")
-                   ->delimiter(',')
-                   ->allow_extra_args(false);
+  auto* feds =
+      replay->add_option("--federates", o.federates, "comma-separated federates to replay (the others run live)");
+  auto* tops =
+      replay
+          ->add_option(
+              "--topics", o.topics,
+              "replay the federates that published these topics (fnmatch patterns, comma-separated or repeated)")
+          ->delimiter(',')
+          ->allow_extra_args(false);
   replay->callback([feds, tops] {
     if (feds->count() == 0 && tops->count() == 0) throw CLI::RequiredError("--federates or --topics");
   });
@@ -139,7 +144,8 @@ int RunCommand(RunOptions o) {
 
   std::vector<const FederateSpec*> to_start;
   for (const auto& f : sc.federates)
-    if (!o.master_only && !f.rate.IsZero() && (only.empty() || std::find(only.begin(), only.end(), f.name) != only.end()))
+    if (!o.master_only && !f.rate.IsZero() &&
+        (only.empty() || std::find(only.begin(), only.end(), f.name) != only.end()))
       to_start.push_back(&f);
   // Vendor per federate: mixed alternates in scenario order so both vendors talk on the wire.
   auto vendor_of = [&](std::size_t k) {
@@ -149,7 +155,7 @@ int RunCommand(RunOptions o) {
   std::vector<std::size_t> order(to_start.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   // Test-only start-order and start-delay perturbation, from the project's counter-based streams.
-  const models::RandomStream perturb(o.shuffle_seed, "launcher", "start_order");
+  const base::RandomStream perturb(o.shuffle_seed, "launcher", "start_order");
   std::uint64_t draw = 0;
   if (o.shuffle)
     for (std::size_t k = order.size(); k > 1; --k)  // Fisher-Yates
@@ -170,8 +176,8 @@ int RunCommand(RunOptions o) {
         throw ScenarioError(sc.file + ": federate '" + f.name + "': program " + prog.string() + " not found");
       args = {prog.string()};
     }
-    args.insert(args.end(), {"--scenario", sc.file, "--name", f.name, "--run-id", run_id, "--dds", vendor_of(k), "--domain",
-                             std::to_string(sc.domain), "--seed", std::to_string(sc.seed)});
+    args.insert(args.end(), {"--scenario", sc.file, "--name", f.name, "--run-id", run_id, "--dds", vendor_of(k),
+                             "--domain", std::to_string(sc.domain), "--seed", std::to_string(sc.seed)});
     if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
     if (o.realtime > 0) args.insert(args.end(), {"--realtime", std::to_string(o.realtime)});
     if (!o.units.empty()) args.insert(args.end(), {"--units", o.units});

@@ -30,7 +30,9 @@ Rational Rational::Make(std::int64_t n, std::int64_t d) {
 }
 
 Rational Rational::Parse(std::string_view text) {
-  auto fail = [&] { return std::invalid_argument("'" + std::string(text) + "' is not a number (write 32, 0.1 or 1/3)"); };
+  auto fail = [&] {
+    return std::invalid_argument("'" + std::string(text) + "' is not a number (write 32, 0.1 or 1/3)");
+  };
   if (text.empty()) throw fail();
   if (auto slash = text.find('/'); slash != std::string_view::npos) {
     const Rational a = Parse(text.substr(0, slash));
@@ -88,7 +90,10 @@ Rational Rational::FromDouble(double v, std::int64_t max_den, double rel_tol) {
     const auto ai = static_cast<std::int64_t>(a);
     const std::int64_t h2 = CheckedMul(ai, h1) + h0, k2 = CheckedMul(ai, k1) + k0;
     if (k2 > max_den) break;
-    h0 = h1; h1 = h2; k0 = k1; k1 = k2;
+    h0 = h1;
+    h1 = h2;
+    k0 = k1;
+    k1 = k2;
     const double approx = static_cast<double>(h1) / static_cast<double>(k1);
     if (std::fabs(approx - v) <= rel_tol * std::max(1.0, std::fabs(v))) return Make(h1, k1);
     const double frac = x - a;

@@ -47,8 +47,8 @@ Schedule Schedule::Derive(std::vector<FederateDecl> decls, const Rational& durat
     for (const auto& topic : active[i].outputs) {
       auto [it, fresh] = producer_of.emplace(topic, i);
       if (!fresh)
-        throw std::invalid_argument("topic '" + topic + "' is published by both '" + active[it->second].name + "' and '" +
-                                    active[i].name + "'; every topic has one producer");
+        throw std::invalid_argument("topic '" + topic + "' is published by both '" + active[it->second].name +
+                                    "' and '" + active[i].name + "'; every topic has one producer");
     }
 
   // Same-instant edges producer -> consumer; longest-path layering, cycle detection by DFS.

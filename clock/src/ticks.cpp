@@ -13,7 +13,8 @@ TickBase TickBase::Choose(const std::vector<DeclaredRate>& rates, const Rational
   // Period of rate p/q is q/p seconds. The gcd of fractions a_i/b_i is gcd(a_i)/lcm(b_i).
   std::int64_t g = 0, l = 1;
   for (const auto& r : rates) {
-    if (r.rate.num < 0) throw std::invalid_argument("federate '" + r.federate + "': rate " + r.rate.ToString() + " is negative");
+    if (r.rate.num < 0)
+      throw std::invalid_argument("federate '" + r.federate + "': rate " + r.rate.ToString() + " is negative");
     if (r.rate.IsZero()) continue;
     try {
       g = std::gcd(g, r.rate.den);
@@ -35,13 +36,16 @@ TickBase TickBase::Choose(const std::vector<DeclaredRate>& rates, const Rational
 std::int64_t TickBase::PeriodTicks(const Rational& rate) const {
   if (rate.IsZero()) return 0;
   const Rational p = Rational::Make(1, 1) / (rate * tick_);
-  if (p.den != 1) throw std::invalid_argument("rate " + rate.ToString() + " has no integer period in ticks of " + tick_.ToString() + " s");
+  if (p.den != 1)
+    throw std::invalid_argument("rate " + rate.ToString() + " has no integer period in ticks of " + tick_.ToString() +
+                                " s");
   return p.num;
 }
 
 std::int64_t TickBase::TicksFor(const Rational& seconds) const {
   const Rational t = seconds / tick_;
-  if (t.den != 1) throw std::invalid_argument(seconds.ToString() + " s is not a whole number of ticks of " + tick_.ToString() + " s");
+  if (t.den != 1)
+    throw std::invalid_argument(seconds.ToString() + " s is not a whole number of ticks of " + tick_.ToString() + " s");
   return t.num;
 }
 

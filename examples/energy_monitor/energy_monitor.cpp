@@ -3,7 +3,7 @@
 // acceleration, d/dt (h + V^2/2g) = h' + (V . a) / g.
 #include "avfed/example/energy.hpp"  // generated from idl/avfed/example/energy.idl
 #include "avfed/fedkit/core.hpp"
-#include "avfed/helicopter.hpp"      // the installed helicopter's output type
+#include "avfed/helicopter.hpp"  // the installed helicopter's output type
 
 namespace {
 

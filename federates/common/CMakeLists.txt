@@ -9,7 +9,7 @@ target_include_directories(avfed_fedkit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 target_compile_definitions(avfed_fedkit PRIVATE AVFED_PLUGIN_SUBDIR="${AVFED_PLUGIN_SUBDIR}"
   AVFED_DATA_FROM_LIBDIR="${AVFED_DATA_FROM_LIBDIR}")
 target_link_libraries(avfed_fedkit
-  PUBLIC avfed_clock avfed_models_common avfed_types_core avfed_types_core_cyclone tomlplusplus::tomlplusplus
+  PUBLIC avfed_clock avfed_base avfed_types_core avfed_types_core_cyclone tomlplusplus::tomlplusplus
   PRIVATE CycloneDDS::ddsc fastrtps fastcdr CLI11::CLI11 PkgConfig::XXHASH ${CMAKE_DL_LIBS})
 # Reproducible floating point for every core built against the kit, in this tree or outside it.
 target_compile_options(avfed_fedkit INTERFACE -ffp-contract=off -fno-fast-math)

@@ -36,7 +36,8 @@ void RegisterType(const TypeOps& type) {
   for (const TypeOps* t : r.types) {
     if (std::string_view(t->name) != type.name) continue;
     // The same type linked into two loaded libraries (an in-tree type a plugin reads): one entry.
-    if (t->hash != type.hash) r.conflicts.push_back(std::string(type.name) + ": hash " + HexOf(t->hash) + " vs " + HexOf(type.hash));
+    if (t->hash != type.hash)
+      r.conflicts.push_back(std::string(type.name) + ": hash " + HexOf(t->hash) + " vs " + HexOf(type.hash));
     return;
   }
   r.types.push_back(&type);
@@ -53,7 +54,8 @@ const TypeOps* FindType(std::string_view name) {
   std::lock_guard l(r.mu);
   for (const auto& c : r.conflicts)
     if (c.compare(0, name.size() + 1, std::string(name) + ":") == 0)
-      throw std::runtime_error("type " + c + ": two loaded libraries were generated from different IDL; rebuild them from the same IDL");
+      throw std::runtime_error(
+          "type " + c + ": two loaded libraries were generated from different IDL; rebuild them from the same IDL");
   for (const TypeOps* t : r.types)
     if (name == t->name) return t;
   return nullptr;

@@ -39,15 +39,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     std::vector<std::string> values;
-    ScanFile(file, [&](const MessageView& m) {
-      auto d = decoders.find(m.channel_id);
-      if (d == decoders.end()) return;
-      try {
-        d->second->DecodeToText(m.data, values);
-      } catch (const avfed::CdrError& e) {
-        if (e.offset() > m.data.size()) std::abort();
-      }
-    }, options);
+    ScanFile(
+        file,
+        [&](const MessageView& m) {
+          auto d = decoders.find(m.channel_id);
+          if (d == decoders.end()) return;
+          try {
+            d->second->DecodeToText(m.data, values);
+          } catch (const avfed::CdrError& e) {
+            if (e.offset() > m.data.size()) std::abort();
+          }
+        },
+        options);
   } catch (const McapError& e) {
     CheckOffset(e, size);
   }
@@ -55,7 +58,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Summary s = ReadSummary(file);
     IndexedReadOptions indexed;
     indexed.max_chunk_uncompressed_bytes = 16u << 20;
-    ReadIndexedMessages(file, s, [](const MessageView&) {}, indexed);
+    ReadIndexedMessages(
+        file, s, [](const MessageView&) {}, indexed);
     ReadIndexedMetadata(file, s);
   } catch (const McapError& e) {
     CheckOffset(e, size);

@@ -78,7 +78,11 @@ class FieldReader {
   // 12 of its records"); error_offset is the file offset reported by McapError::offset().
   FieldReader(const std::uint8_t* data, std::uint64_t size, std::string record, std::uint64_t error_offset,
               std::string context = {})
-      : data_(data), size_(size), record_(std::move(record)), error_offset_(error_offset), context_(std::move(context)) {}
+      : data_(data),
+        size_(size),
+        record_(std::move(record)),
+        error_offset_(error_offset),
+        context_(std::move(context)) {}
 
   std::uint8_t U8(const char* field) { return static_cast<std::uint8_t>(Fixed(1, field)); }
   std::uint16_t U16(const char* field) { return static_cast<std::uint16_t>(Fixed(2, field)); }

@@ -114,9 +114,7 @@ struct Library {
   std::map<std::string, EnumDef> enums;
   std::map<std::string, TypeRef> typedefs;
   std::map<std::string, std::int64_t> consts;
-  bool Known(const std::string& n) const {
-    return structs.count(n) || enums.count(n) || typedefs.count(n);
-  }
+  bool Known(const std::string& n) const { return structs.count(n) || enums.count(n) || typedefs.count(n); }
 };
 
 class Parser {
@@ -327,7 +325,8 @@ class Parser {
     while (Peek().text == "[") {
       const Token& at = Next();
       const std::int64_t n = IntegerValue();
-      if (n <= 0 || n > static_cast<std::int64_t>(kMaxColumns)) Fail("array bound outside 1.." + std::to_string(kMaxColumns), at);
+      if (n <= 0 || n > static_cast<std::int64_t>(kMaxColumns))
+        Fail("array bound outside 1.." + std::to_string(kMaxColumns), at);
       outer.push_back(static_cast<std::uint64_t>(n));
       Expect("]");
     }
@@ -370,12 +369,15 @@ class Parser {
     if (w == "unsigned") {
       Next();
       const Token& u = Next();
-      if (u.text == "short") leaf(CdrLeafKind::kUInt16);
+      if (u.text == "short")
+        leaf(CdrLeafKind::kUInt16);
       else if (u.text == "long" && Peek().text == "long") {
         Next();
         leaf(CdrLeafKind::kUInt64);
-      } else if (u.text == "long") leaf(CdrLeafKind::kUInt32);
-      else Fail("expected short or long after unsigned", u);
+      } else if (u.text == "long")
+        leaf(CdrLeafKind::kUInt32);
+      else
+        Fail("expected short or long after unsigned", u);
       return r;
     }
     if (w == "long") {
@@ -391,11 +393,11 @@ class Parser {
       return r;
     }
     static const std::map<std::string, CdrLeafKind> kSimple = {
-        {"boolean", CdrLeafKind::kBool},   {"octet", CdrLeafKind::kUInt8},   {"char", CdrLeafKind::kChar},
-        {"short", CdrLeafKind::kInt16},    {"float", CdrLeafKind::kFloat},   {"double", CdrLeafKind::kDouble},
-        {"int8", CdrLeafKind::kInt8},      {"uint8", CdrLeafKind::kUInt8},   {"int16", CdrLeafKind::kInt16},
-        {"uint16", CdrLeafKind::kUInt16},  {"int32", CdrLeafKind::kInt32},   {"uint32", CdrLeafKind::kUInt32},
-        {"int64", CdrLeafKind::kInt64},    {"uint64", CdrLeafKind::kUInt64},
+        {"boolean", CdrLeafKind::kBool},  {"octet", CdrLeafKind::kUInt8},   {"char", CdrLeafKind::kChar},
+        {"short", CdrLeafKind::kInt16},   {"float", CdrLeafKind::kFloat},   {"double", CdrLeafKind::kDouble},
+        {"int8", CdrLeafKind::kInt8},     {"uint8", CdrLeafKind::kUInt8},   {"int16", CdrLeafKind::kInt16},
+        {"uint16", CdrLeafKind::kUInt16}, {"int32", CdrLeafKind::kInt32},   {"uint32", CdrLeafKind::kUInt32},
+        {"int64", CdrLeafKind::kInt64},   {"uint64", CdrLeafKind::kUInt64},
     };
     if (auto it = kSimple.find(w); it != kSimple.end()) {
       Next();
@@ -487,17 +489,21 @@ std::size_t LeafSize(CdrLeafKind k) {
     case CdrLeafKind::kBool:
     case CdrLeafKind::kInt8:
     case CdrLeafKind::kUInt8:
-    case CdrLeafKind::kChar: return 1;
+    case CdrLeafKind::kChar:
+      return 1;
     case CdrLeafKind::kInt16:
-    case CdrLeafKind::kUInt16: return 2;
+    case CdrLeafKind::kUInt16:
+      return 2;
     case CdrLeafKind::kInt32:
     case CdrLeafKind::kUInt32:
     case CdrLeafKind::kFloat:
     case CdrLeafKind::kEnum:
-    case CdrLeafKind::kString: return 4;
+    case CdrLeafKind::kString:
+      return 4;
     case CdrLeafKind::kInt64:
     case CdrLeafKind::kUInt64:
-    case CdrLeafKind::kDouble: return 8;
+    case CdrLeafKind::kDouble:
+      return 8;
   }
   return 1;
 }
@@ -532,11 +538,22 @@ void CdrSchema::DecodeToText(std::span<const std::uint8_t> payload, std::vector<
   bool little = false;
   std::size_t max_align = 8;
   switch (p[1]) {
-    case 0x00: little = false; break;  // CDR_BE
-    case 0x01: little = true; break;   // CDR_LE
-    case 0x06: little = false; max_align = 4; break;  // PLAIN_CDR2_BE
-    case 0x07: little = true; max_align = 4; break;   // PLAIN_CDR2_LE
-    default: throw CdrError("unsupported encapsulation identifier 00 " + std::to_string(p[1]), 0);
+    case 0x00:
+      little = false;
+      break;  // CDR_BE
+    case 0x01:
+      little = true;
+      break;  // CDR_LE
+    case 0x06:
+      little = false;
+      max_align = 4;
+      break;  // PLAIN_CDR2_BE
+    case 0x07:
+      little = true;
+      max_align = 4;
+      break;  // PLAIN_CDR2_LE
+    default:
+      throw CdrError("unsupported encapsulation identifier 00 " + std::to_string(p[1]), 0);
   }
   out.resize(leaves_.size());
   std::size_t pos = 4;
@@ -567,15 +584,33 @@ void CdrSchema::DecodeToText(std::span<const std::uint8_t> payload, std::vector<
         text = v ? "1" : "0";
         break;
       }
-      case CdrLeafKind::kInt8: AppendNumber(text, static_cast<std::int8_t>(load(1))); break;
-      case CdrLeafKind::kUInt8: AppendNumber(text, static_cast<std::uint8_t>(load(1))); break;
-      case CdrLeafKind::kChar: text.assign(1, static_cast<char>(load(1))); break;
-      case CdrLeafKind::kInt16: AppendNumber(text, static_cast<std::int16_t>(load(2))); break;
-      case CdrLeafKind::kUInt16: AppendNumber(text, static_cast<std::uint16_t>(load(2))); break;
-      case CdrLeafKind::kInt32: AppendNumber(text, static_cast<std::int32_t>(load(4))); break;
-      case CdrLeafKind::kUInt32: AppendNumber(text, static_cast<std::uint32_t>(load(4))); break;
-      case CdrLeafKind::kInt64: AppendNumber(text, static_cast<std::int64_t>(load(8))); break;
-      case CdrLeafKind::kUInt64: AppendNumber(text, load(8)); break;
+      case CdrLeafKind::kInt8:
+        AppendNumber(text, static_cast<std::int8_t>(load(1)));
+        break;
+      case CdrLeafKind::kUInt8:
+        AppendNumber(text, static_cast<std::uint8_t>(load(1)));
+        break;
+      case CdrLeafKind::kChar:
+        text.assign(1, static_cast<char>(load(1)));
+        break;
+      case CdrLeafKind::kInt16:
+        AppendNumber(text, static_cast<std::int16_t>(load(2)));
+        break;
+      case CdrLeafKind::kUInt16:
+        AppendNumber(text, static_cast<std::uint16_t>(load(2)));
+        break;
+      case CdrLeafKind::kInt32:
+        AppendNumber(text, static_cast<std::int32_t>(load(4)));
+        break;
+      case CdrLeafKind::kUInt32:
+        AppendNumber(text, static_cast<std::uint32_t>(load(4)));
+        break;
+      case CdrLeafKind::kInt64:
+        AppendNumber(text, static_cast<std::int64_t>(load(8)));
+        break;
+      case CdrLeafKind::kUInt64:
+        AppendNumber(text, load(8));
+        break;
       case CdrLeafKind::kFloat: {
         const auto bits = static_cast<std::uint32_t>(load(4));
         float f;

@@ -81,7 +81,9 @@ std::string RecordAt(std::uint8_t op, std::uint64_t offset) {
   return OpcodeName(op) + " record at byte " + std::to_string(offset);
 }
 
-bool IsMagicPrefix(const std::uint8_t* p, std::size_t n) { return std::memcmp(p, kMagic, std::min(n, kMagicSize)) == 0; }
+bool IsMagicPrefix(const std::uint8_t* p, std::size_t n) {
+  return std::memcmp(p, kMagic, std::min(n, kMagicSize)) == 0;
+}
 
 // ---- record parsers (content only; the FieldReader knows where it is) ----
 
@@ -184,8 +186,8 @@ void AddSchema(std::map<std::uint16_t, Schema>& schemas, Schema s, const FieldRe
   if (!inserted && !(it->second == s)) r.Fail("Schema id " + std::to_string(s.id) + " redefined differently");
 }
 
-void AddChannel(std::map<std::uint16_t, Channel>& channels, const std::map<std::uint16_t, Schema>& schemas,
-                Channel c, const FieldReader& r) {
+void AddChannel(std::map<std::uint16_t, Channel>& channels, const std::map<std::uint16_t, Schema>& schemas, Channel c,
+                const FieldReader& r) {
   if (c.schema_id != 0 && !schemas.count(c.schema_id))
     r.Fail("Channel '" + c.topic + "' refers to schema id " + std::to_string(c.schema_id) +
            ", which no earlier Schema record defines");
@@ -419,8 +421,12 @@ void ScanInto(ScanReport& rep, std::span<const std::uint8_t> file, const Message
         std::vector<Pending> pending;
         ForEachChunkRecord(body.records, pos, [&](std::uint8_t inner_op, FieldReader& ir) {
           switch (static_cast<Opcode>(inner_op)) {
-            case Opcode::kSchema: AddSchema(rep.schemas, ParseSchema(ir), ir); break;
-            case Opcode::kChannel: AddChannel(rep.channels, rep.schemas, ParseChannel(ir), ir); break;
+            case Opcode::kSchema:
+              AddSchema(rep.schemas, ParseSchema(ir), ir);
+              break;
+            case Opcode::kChannel:
+              AddChannel(rep.channels, rep.schemas, ParseChannel(ir), ir);
+              break;
             case Opcode::kMessage: {
               MessageView m = ParseMessage(ir);
               CheckMessageChannel(m, rep.channels, ir);
@@ -428,7 +434,8 @@ void ScanInto(ScanReport& rep, std::span<const std::uint8_t> file, const Message
               pending.push_back({m});
               break;
             }
-            default: break;  // other records inside chunks: skipped (forward compatibility)
+            default:
+              break;  // other records inside chunks: skipped (forward compatibility)
           }
         });
         for (const Pending& p : pending) {
@@ -470,8 +477,8 @@ void ScanInto(ScanReport& rep, std::span<const std::uint8_t> file, const Message
         if (std::memcmp(data + record_end, kMagic, kMagicSize) != 0)
           throw McapError("bytes after the Footer are not the trailing magic", record_end, "magic");
         if (left > kMagicSize)
-          throw McapError(std::to_string(left - kMagicSize) + " bytes after the trailing magic", record_end + kMagicSize,
-                          "magic");
+          throw McapError(std::to_string(left - kMagicSize) + " bytes after the trailing magic",
+                          record_end + kMagicSize, "magic");
         rep.footer_seen = true;
         return;
       }
@@ -535,9 +542,10 @@ Summary ReadSummary(std::span<const std::uint8_t> file) {
     fr.Fail("summary_offset_start " + std::to_string(s.summary_offset_start) + " outside the summary (" +
             std::to_string(s.summary_start) + ".." + std::to_string(footer_at) + ")");
   if (crc != 0) {
-    const std::uint32_t actual =
-        ComputeCrc32(data + s.summary_start, static_cast<std::size_t>(footer_at + kRecordPrefixSize + 16 - s.summary_start));
-    if (actual != crc) fr.Fail("summary CRC mismatch: Footer says " + Hex32(crc) + ", summary hashes to " + Hex32(actual));
+    const std::uint32_t actual = ComputeCrc32(
+        data + s.summary_start, static_cast<std::size_t>(footer_at + kRecordPrefixSize + 16 - s.summary_start));
+    if (actual != crc)
+      fr.Fail("summary CRC mismatch: Footer says " + Hex32(crc) + ", summary hashes to " + Hex32(actual));
   }
   const std::uint64_t end = s.summary_offset_start != 0 ? s.summary_offset_start : footer_at;
   std::uint64_t pos = s.summary_start;
@@ -553,8 +561,12 @@ Summary ReadSummary(std::span<const std::uint8_t> file) {
                       pos, OpcodeName(op));
     FieldReader r(data + pos + kRecordPrefixSize, len, OpcodeName(op), pos, RecordAt(op, pos) + ": ");
     switch (static_cast<Opcode>(op)) {
-      case Opcode::kSchema: AddSchema(s.schemas, ParseSchema(r), r); break;
-      case Opcode::kChannel: AddChannel(s.channels, s.schemas, ParseChannel(r), r); break;
+      case Opcode::kSchema:
+        AddSchema(s.schemas, ParseSchema(r), r);
+        break;
+      case Opcode::kChannel:
+        AddChannel(s.channels, s.schemas, ParseChannel(r), r);
+        break;
       case Opcode::kStatistics:
         if (s.statistics) r.Fail("a second Statistics record");
         s.statistics = ParseStatistics(r);
@@ -577,7 +589,8 @@ Summary ReadSummary(std::span<const std::uint8_t> file) {
         s.metadata_indexes.push_back(std::move(m));
         break;
       }
-      default: break;  // AttachmentIndex, private and future records
+      default:
+        break;  // AttachmentIndex, private and future records
     }
     pos += kRecordPrefixSize + len;
   }

@@ -20,11 +20,20 @@ std::string Escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -75,12 +84,14 @@ std::string Svg(const std::string& title, const std::vector<Series>& lines) {
   auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
   auto py = [&](double y) { return T + (y1 - y) / (y1 - y0) * (H - T - B); };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' '
-    << H << "\">\n<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
+    << ' ' << H << "\">\n<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
     << "\" fill=\"#fafafa\" stroke=\"#999\"/>\n<text x=\"" << L << "\" y=\"15\" font-size=\"13\">" << Escape(title)
     << "</text>\n";
-  o << "<text x=\"" << L - 4 << "\" y=\"" << T + 10 << "\" font-size=\"10\" text-anchor=\"end\">" << Num(y1) << "</text>\n";
-  o << "<text x=\"" << L - 4 << "\" y=\"" << H - B << "\" font-size=\"10\" text-anchor=\"end\">" << Num(y0) << "</text>\n";
+  o << "<text x=\"" << L - 4 << "\" y=\"" << T + 10 << "\" font-size=\"10\" text-anchor=\"end\">" << Num(y1)
+    << "</text>\n";
+  o << "<text x=\"" << L - 4 << "\" y=\"" << H - B << "\" font-size=\"10\" text-anchor=\"end\">" << Num(y0)
+    << "</text>\n";
   o << "<text x=\"" << L << "\" y=\"" << H - B + 14 << "\" font-size=\"10\">" << Num(x0) << " s</text>\n";
   o << "<text x=\"" << W - R << "\" y=\"" << H - B + 14 << "\" font-size=\"10\" text-anchor=\"end\">" << Num(x1)
     << " s</text>\n";
@@ -89,8 +100,8 @@ std::string Svg(const std::string& title, const std::vector<Series>& lines) {
     o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.2\" points=\"";
     for (auto [x, y] : lines[k].points)
       if (std::isfinite(y)) o << Num(px(x)) << ',' << Num(py(y)) << ' ';
-    o << "\"/>\n<text x=\"" << L + 8 + 110 * static_cast<double>(k) << "\" y=\"" << H - 4 << "\" font-size=\"11\" fill=\""
-      << color << "\">" << Escape(lines[k].name) << "</text>\n";
+    o << "\"/>\n<text x=\"" << L + 8 + 110 * static_cast<double>(k) << "\" y=\"" << H - 4
+      << "\" font-size=\"11\" fill=\"" << color << "\">" << Escape(lines[k].name) << "</text>\n";
   }
   o << "</svg>\n";
   return o.str();
@@ -175,11 +186,12 @@ ReportResult HtmlReport(std::span<const std::uint8_t> file, const ReportOptions&
   const std::string title = options.title.empty() ? "avfed recording" : options.title;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << Escape(title)
     << "</title>\n<style>body{font-family:sans-serif;margin:2em}pre{background:#f4f4f4;padding:1em}"
-       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;font-size:13px}</style></head><body>\n";
+       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px "
+       "8px;font-size:13px}</style></head><body>\n";
   h << "<h1>" << Escape(title) << "</h1>\n";
   if (info.cut_short)
-    h << "<p><b>This file was cut short</b> (readable to byte " << info.readable_bytes << "): "
-      << Escape(info.cut_short_reason) << "</p>\n";
+    h << "<p><b>This file was cut short</b> (readable to byte " << info.readable_bytes
+      << "): " << Escape(info.cut_short_reason) << "</p>\n";
   h << "<h2>Summary</h2>\n<pre>" << Escape(FormatInfo(info)) << "</pre>\n";
   for (const auto& m : info.metadata) {
     h << "<h2>Metadata " << Escape(m.name) << "</h2>\n<table>\n";

@@ -44,8 +44,8 @@ std::string Seconds(std::uint64_t ns) {
 std::string SafeFileStem(const std::string& topic) {
   std::string s;
   for (char c : topic) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || c == '.';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     s.push_back(ok ? c : '_');
   }
   while (!s.empty() && (s.front() == '_' || s.front() == '.')) s.erase(s.begin());
@@ -129,11 +129,13 @@ std::string FormatInfo(const InfoReport& info) {
   o << "size:        " << info.file_size << " bytes\n";
   o << "profile:     \"" << info.header.profile << "\"\n";
   o << "library:     " << info.header.library << "\n";
-  if (info.corrupt) o << "status:      DAMAGED: " << info.error << " (readable up to byte " << info.readable_bytes << ")\n";
+  if (info.corrupt)
+    o << "status:      DAMAGED: " << info.error << " (readable up to byte " << info.readable_bytes << ")\n";
   else if (info.cut_short)
     o << "status:      CUT SHORT at byte " << info.readable_bytes << " of " << info.file_size
       << " (every complete chunk is readable): " << info.cut_short_reason << "\n";
-  else if (info.complete) o << "status:      complete" << (info.from_summary ? " (summary)" : " (scanned)") << "\n";
+  else if (info.complete)
+    o << "status:      complete" << (info.from_summary ? " (summary)" : " (scanned)") << "\n";
   o << "messages:    " << info.message_count << "\n";
   if (info.message_count > 0) {
     o << "start:       " << Seconds(info.message_start_time) << " s\n";
@@ -144,7 +146,8 @@ std::string FormatInfo(const InfoReport& info) {
   if (info.uncompressed_chunk_bytes > 0) {
     char ratio[32];
     std::snprintf(ratio, sizeof ratio, "%.2f",
-                  static_cast<double>(info.uncompressed_chunk_bytes) / static_cast<double>(std::max<std::uint64_t>(1, info.compressed_chunk_bytes)));
+                  static_cast<double>(info.uncompressed_chunk_bytes) /
+                      static_cast<double>(std::max<std::uint64_t>(1, info.compressed_chunk_bytes)));
     o << " (" << info.uncompressed_chunk_bytes << " bytes uncompressed, " << info.compressed_chunk_bytes
       << " stored, ratio " << ratio << ")";
   }
@@ -220,9 +223,9 @@ CsvExportResult ExportCsv(std::span<const std::uint8_t> file, const std::filesys
       try {
         sink.schema = std::make_unique<CdrSchema>(CdrSchema::Parse(schema_it->second.data, schema_it->second.name));
       } catch (const IdlError& e) {
-        throw McapError("topic '" + channel.topic + "': cannot decode schema '" + schema_it->second.name +
-                            "': " + e.what(),
-                        0, "Schema");
+        throw McapError(
+            "topic '" + channel.topic + "': cannot decode schema '" + schema_it->second.name + "': " + e.what(), 0,
+            "Schema");
       }
       columns = sink.schema->column_names();
     } else {
@@ -275,7 +278,8 @@ CsvExportResult ExportCsv(std::span<const std::uint8_t> file, const std::filesys
     if (!sinks.count(id) && !skipped.count(id)) open_sink(id);
   for (auto& [id, sink] : sinks) {
     sink.out->flush();
-    if (!*sink.out) throw McapError("writing " + result.files[sink.result_index].path.string() + " failed", 0, "export");
+    if (!*sink.out)
+      throw McapError("writing " + result.files[sink.result_index].path.string() + " failed", 0, "export");
   }
   result.cut_short = layout.truncated;
   result.readable_bytes = layout.truncated ? layout.truncated_at : file.size();
@@ -303,10 +307,13 @@ RecoverResult Recover(std::span<const std::uint8_t> file, const std::filesystem:
     channel_ids[id] = w.AddChannel(schema, c.topic, c.message_encoding, c.metadata);
   }
   // The second scan stops where the first did (same input, same options): same messages.
-  ScanFile(file, [&](const MessageView& m) {
-    w.WriteMessage(channel_ids.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data);
-    ++result.messages;
-  }, scan_options);
+  ScanFile(
+      file,
+      [&](const MessageView& m) {
+        w.WriteMessage(channel_ids.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data);
+        ++result.messages;
+      },
+      scan_options);
   for (const MetadataRecord& m : layout.metadata) {
     w.WriteMetadata(m.name, m.entries);
     ++result.metadata_records;

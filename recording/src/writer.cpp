@@ -30,9 +30,8 @@ std::uint64_t TicksToNanoseconds(std::int64_t instant, std::int64_t tick_numerat
                     0, "time");
   __extension__ typedef unsigned __int128 U128;
   const U128 scaled = static_cast<U128>(instant) * static_cast<U128>(tick_numerator);
-  const U128 ns = scaled > ~U128{0} / 1'000'000'000u
-                      ? ~U128{0}
-                      : scaled * 1'000'000'000u / static_cast<U128>(tick_denominator);
+  const U128 ns =
+      scaled > ~U128{0} / 1'000'000'000u ? ~U128{0} : scaled * 1'000'000'000u / static_cast<U128>(tick_denominator);
   if (ns > std::numeric_limits<std::uint64_t>::max())
     throw McapError("instant " + std::to_string(instant) + " is beyond the uint64 nanosecond range", 0, "time");
   return static_cast<std::uint64_t>(ns);
@@ -281,8 +280,8 @@ Writer::Writer(const std::filesystem::path& path, WriterOptions options) : s_(st
   s_->options = std::move(options);
   s_->path = path;
   if (s_->options.zstd_level < ZSTD_minCLevel() || s_->options.zstd_level > ZSTD_maxCLevel())
-    s_->Fail("zstd level " + std::to_string(s_->options.zstd_level) + " outside " +
-             std::to_string(ZSTD_minCLevel()) + ".." + std::to_string(ZSTD_maxCLevel()));
+    s_->Fail("zstd level " + std::to_string(s_->options.zstd_level) + " outside " + std::to_string(ZSTD_minCLevel()) +
+             ".." + std::to_string(ZSTD_maxCLevel()));
   if (s_->options.max_queued_chunks == 0) s_->options.max_queued_chunks = 1;
   s_->fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (s_->fd < 0) s_->Fail(std::string("cannot create the file: ") + std::strerror(errno));

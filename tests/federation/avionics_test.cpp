@@ -1,4 +1,4 @@
-// Helicopter, winds, IMU, onboard sensors, navaids and navigator federates (issues 3 and 4):
+// Helicopter, winds, IMU, onboard sensors, navaids and navigator federates:
 // the same digest in-process, on Cyclone, on Fast DDS and mixed, whatever the start order.
 #include "federation_support.hpp"
 
@@ -39,16 +39,22 @@ TEST(Avionics, EveryExecutiveAndVendorGivesTheSameDigest) {
 }
 
 TEST(Avionics, BadConfigurationNamesTheKey) {
-  EXPECT_NE(ErrorOf("a1.toml", {{"bias_sigma = 0\\.003048", "bias_sigma = -1.0"}}).find("federates.imu_linear_accelerometer.config"),
+  EXPECT_NE(ErrorOf("a1.toml", {{"bias_sigma = 0\\.003048", "bias_sigma = -1.0"}})
+                .find("federates.imu_linear_accelerometer.config"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("a2.toml", {{"module = \"attitude\"", "module = \"compass\""}}).find("key 'federates.imu_attitude.config.module'"),
+  EXPECT_NE(ErrorOf("a2.toml", {{"module = \"attitude\"", "module = \"compass\""}})
+                .find("key 'federates.imu_attitude.config.module'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("a3.toml", {{"model = \"seven_state\"", "model = \"eleven_state\""}}).find("eleven_state"), std::string::npos);
-  const auto winds_rate = ErrorOf("a4.toml", {{"\\[federates\\.winds\\]\nkind = \"winds\"\nrate = 32", "[federates.winds]\nkind = \"winds\"\nrate = 16"}});
+  EXPECT_NE(ErrorOf("a3.toml", {{"model = \"seven_state\"", "model = \"eleven_state\""}}).find("eleven_state"),
+            std::string::npos);
+  const auto winds_rate = ErrorOf("a4.toml", {{"\\[federates\\.winds\\]\nkind = \"winds\"\nrate = 32",
+                                               "[federates.winds]\nkind = \"winds\"\nrate = 16"}});
   EXPECT_NE(winds_rate.find("the winds run at the helicopter's rate"), std::string::npos) << winds_rate;
   const auto no_stations = ErrorOf("a5.toml", {{"stations = \\[[^\\]]*\\] \\}", "stations = [] }"}});
   EXPECT_NE(no_stations.find("stations"), std::string::npos) << no_stations;
-  const auto table = ErrorOf("a6.toml", {{"ground_track_deg = 90\\.0", "ground_track_deg = 90.0\n[federates.helicopter.config]\ntable_method = \"spline\""}});
+  const auto table =
+      ErrorOf("a6.toml", {{"ground_track_deg = 90\\.0",
+                           "ground_track_deg = 90.0\n[federates.helicopter.config]\ntable_method = \"spline\""}});
   EXPECT_NE(table.find("table_method"), std::string::npos) << table;
 }
 
@@ -61,6 +67,7 @@ TEST(Avionics, ANonFiniteStateStopsTheRunNamingFederateStateAndInstant) {
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("federate 'helicopter' failed"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("at instant 5: helicopter state 'velocity_north' is not finite"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at instant 5: helicopter state 'velocity_north' is not finite"), std::string::npos)
+      << r.output;
   ExpectNothingLeft(run_id);
 }

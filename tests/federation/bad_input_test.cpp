@@ -15,7 +15,8 @@ void ExpectFailure(const ProcessResult& r, const std::vector<std::string>& needl
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_FALSE(r.timed_out) << r.output;
   EXPECT_LT(r.seconds, max_seconds) << r.output;
-  for (const auto& n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in:\n" << r.output;
+  for (const auto& n : needles)
+    EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in:\n" << r.output;
 }
 
 }  // namespace
@@ -24,7 +25,8 @@ TEST(BadInput, MissingFederateTimesOutNamingIt) {
   const auto s = Short("missing.toml");
   const std::string run_id = NextRunId();
   // Only the oscillator is started here; the others would run on another host and never come.
-  const auto r = Avfed({"run", s, "--only", "oscillator", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
+  const auto r =
+      Avfed({"run", s, "--only", "oscillator", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
   ExpectFailure(r, {"did not join", "'damper'", "'stats'"}, 20);
   const auto from = r.output.find("run failed:");
   const auto line = r.output.substr(from, r.output.find('\n', from) - from);  // the master's line only
@@ -36,7 +38,8 @@ TEST(BadInput, DuplicateFederateIsRejected) {
   const auto s = Short("duplicate.toml");
   const std::string run_id = NextRunId();
   const std::string domain = std::to_string(NextDomain());
-  BackgroundProcess extra({Bin("avfed"), "federate", "--scenario", s, "--name", "damper", "--run-id", run_id, "--domain", domain});
+  BackgroundProcess extra(
+      {Bin("avfed"), "federate", "--scenario", s, "--name", "damper", "--run-id", run_id, "--domain", domain});
   usleep(300000);
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", domain}, 60);
   ExpectFailure(r, {"joined twice", "'damper'"}, 20);
@@ -46,10 +49,14 @@ TEST(BadInput, DuplicateFederateIsRejected) {
 
 TEST(BadInput, UnknownFederateIsRejected) {
   const auto s = Short("unknown.toml");
-  const auto intruder = Short("intruder.toml", {{"\\[federates\\.stats\\]", "[federates.intruder]\nkind = \"stats\"\nrate = 1\nconfig = { output = \"x\" }\n\n[federates.stats]"}});
+  const auto intruder =
+      Short("intruder.toml",
+            {{"\\[federates\\.stats\\]",
+              "[federates.intruder]\nkind = \"stats\"\nrate = 1\nconfig = { output = \"x\" }\n\n[federates.stats]"}});
   const std::string run_id = NextRunId();
   const std::string domain = std::to_string(NextDomain());
-  BackgroundProcess extra({Bin("avfed"), "federate", "--scenario", intruder, "--name", "intruder", "--run-id", run_id, "--domain", domain});
+  BackgroundProcess extra(
+      {Bin("avfed"), "federate", "--scenario", intruder, "--name", "intruder", "--run-id", run_id, "--domain", domain});
   usleep(300000);
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", domain}, 60);
   ExpectFailure(r, {"unknown federate 'intruder'"}, 20);
@@ -62,7 +69,8 @@ TEST(BadInput, UnknownFederateIsRejected) {
 TEST(BadInput, TypeHashMismatchNamesTopicTypeAndBothHashes) {
   // The damper runs in the test-only program avfed-test-federate, whose transport wrapper makes its
   // Join claim another hash for that port (as if built from another version of the IDL).
-  const auto s = Short("typehash.toml", {{"kind = \"damper\"", "kind = \"damper\"\nprogram = \"avfed-test-federate\""}});
+  const auto s =
+      Short("typehash.toml", {{"kind = \"damper\"", "kind = \"damper\"\nprogram = \"avfed-test-federate\""}});
   const std::string run_id = NextRunId();
   const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60,
                        {{"AVFED_FAULT_TYPE_HASH", "damper:force"}});
@@ -85,7 +93,8 @@ config = { input = "loop_a_out", output = "loop_b_out" }
   for (const char* exec : {"inprocess", "federated"}) {
     SCOPED_TRACE(exec);
     const std::string run_id = NextRunId();
-    const auto r = Avfed({"run", s, "--executive", exec, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
+    const auto r =
+        Avfed({"run", s, "--executive", exec, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
     ExpectFailure(r, {"same-instant cycle", "'loop_a'", "'loop_b'"}, 20);
     EXPECT_EQ(r.output.find("run digest:"), std::string::npos) << r.output;
     ExpectNothingLeft(run_id);

@@ -14,8 +14,8 @@ std::string Golden() {
 
 std::string FederatedDigest(const std::vector<std::string>& extra) {
   const std::string run_id = NextRunId();
-  std::vector<std::string> args = {"run", Source("tests/data/multirate.toml"), "--run-id", run_id, "--domain",
-                                   std::to_string(NextDomain())};
+  std::vector<std::string> args = {"run",      Source("tests/data/multirate.toml"), "--run-id", run_id,
+                                   "--domain", std::to_string(NextDomain())};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = Avfed(args, 120);
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -29,7 +29,8 @@ std::string FederatedDigest(const std::vector<std::string>& extra) {
 TEST(Determinism, InProcessDigestMatchesTheGoldenFile) {
   const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(RunDigestOf(r.output), Golden()) << "the reference changed: update tests/data/golden/ deliberately\n" << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << "the reference changed: update tests/data/golden/ deliberately\n"
+                                             << r.output;
 }
 
 TEST(Determinism, CycloneEqualsInProcess) { EXPECT_EQ(FederatedDigest({"--dds", "cyclone"}), Golden()); }
@@ -68,9 +69,10 @@ TEST(Determinism, TwoConcurrentRunsInOneDomainDoNotMix) {
   // Same scenario, same domain, at the same time: only the run ids (DDS partitions) differ.
   const std::string domain = std::to_string(NextDomain());
   const std::string a = NextRunId(), b = NextRunId();
-  BackgroundProcess first({Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--run-id", a, "--domain", domain});
-  BackgroundProcess second({Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--run-id", b, "--domain", domain,
-                            "--dds", "mixed"});
+  BackgroundProcess first(
+      {Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--run-id", a, "--domain", domain});
+  BackgroundProcess second(
+      {Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--run-id", b, "--domain", domain, "--dds", "mixed"});
   const auto ra = first.Wait(120);
   const auto rb = second.Wait(120);
   EXPECT_EQ(ra.exit_code, 0) << ra.output;
@@ -82,7 +84,8 @@ TEST(Determinism, TwoConcurrentRunsInOneDomainDoNotMix) {
 }
 
 TEST(Determinism, ComputingInTheReceiveCallbackGivesTheSameDigest) {
-  const std::string s = MultirateWith("callback.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\ncallback_stepping = true"}});
+  const std::string s =
+      MultirateWith("callback.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\ncallback_stepping = true"}});
   for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
     SCOPED_TRACE(dds);
     const std::string run_id = NextRunId();
@@ -98,11 +101,10 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
   // windows and a sink that sleeps 20 ms per step, the others run ahead up to the bound; the
   // digest stays that of the in-process reference.
   const std::string s = MultirateWith(
-      "slow_sink.toml",
-      {{"lookahead = 0\\.25", "lookahead = 0.025"},
-       {"\\[federates\\.spare_noise\\]",
-        "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
-        "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+      "slow_sink.toml", {{"lookahead = 0\\.25", "lookahead = 0.025"},
+                         {"\\[federates\\.spare_noise\\]",
+                          "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
+                          "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
   const auto reference = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(reference.exit_code, 0) << reference.output;
   for (const char* dds : {"cyclone", "fastdds"}) {

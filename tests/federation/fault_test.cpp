@@ -39,8 +39,8 @@ TEST_P(KilledFederate, MasterEndsTheRunWithinTwoSecondsNamingItAndTheInstant) {
   const double reported = Now() - killed_at;
   const auto r = run.Wait(20);
   const double exited = Now() - killed_at;
-  std::printf("killed %s federate: run failed after %.2f s, every process gone after %.2f s\n", GetParam().c_str(), reported,
-              exited);
+  std::printf("killed %s federate: run failed after %.2f s, every process gone after %.2f s\n", GetParam().c_str(),
+              reported, exited);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_LT(reported, 2.0) << r.output;
   EXPECT_LT(exited, 4.0) << r.output;
@@ -56,7 +56,8 @@ TEST(KilledMaster, FederatesNoticeAndExitWithinTwoSeconds) {
   const std::string domain = std::to_string(NextDomain());
   const std::string s = LongRun();
   BackgroundProcess feds({Bin("avfed"), "run", s, "--no-master", "--run-id", run_id, "--domain", domain});
-  BackgroundProcess master({Bin("avfed"), "run", s, "--master-only", "--realtime", "1", "--run-id", run_id, "--domain", domain});
+  BackgroundProcess master(
+      {Bin("avfed"), "run", s, "--master-only", "--realtime", "1", "--run-id", run_id, "--domain", domain});
   // Wait until the run is under way: the oscillator has been granted time.
   sleep(3);
   ASSERT_FALSE(ProcessesMatching("--name oscillator --run-id " + run_id).empty());

@@ -35,7 +35,8 @@ inline std::string WriteTemp(const std::string& name, const std::string& text) {
 }
 
 // multirate.toml with some lines replaced (regex -> replacement).
-inline std::string MultirateWith(const std::string& name, const std::vector<std::pair<std::string, std::string>>& edits) {
+inline std::string MultirateWith(const std::string& name,
+                                 const std::vector<std::pair<std::string, std::string>>& edits) {
   std::string text = ReadFile(Source("tests/data/multirate.toml"));
   for (const auto& [re, rep] : edits) text = std::regex_replace(text, std::regex(re), rep);
   return WriteTemp(name, text);

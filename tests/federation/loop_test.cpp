@@ -1,4 +1,4 @@
-// The memo's example run end to end (issue 5): the same run digest in-process, on Cyclone and on
+// The memo's example run end to end: the same run digest in-process, on Cyclone and on
 // Fast DDS; the loop's bad inputs end the run with a message naming the key.
 #include <GeographicLib/Geocentric.hpp>
 
@@ -41,7 +41,8 @@ TEST(MemoExample, FliesWithTheSameDigestInProcessOnCycloneAndOnFastdds) {
   for (const char* dds : {"cyclone", "fastdds"}) {
     SCOPED_TRACE(dds);
     const std::string run_id = NextRunId();
-    const auto r = Avfed({"run", Example(), "--dds", dds, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+    const auto r =
+        Avfed({"run", Example(), "--dds", dds, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), digest);
     ExpectNothingLeft(run_id);
@@ -55,21 +56,32 @@ TEST(MemoExample, PrintsInFeetWithUnitsUs) {
 }
 
 TEST(MemoExample, BadLoopInputsNameTheKey) {
-  EXPECT_NE(ErrorOf("l1.toml", {{"waypoints = \\[[^\\]]*\\]", "waypoints = []"}}).find("federates.guidance.config"), std::string::npos);
+  EXPECT_NE(ErrorOf("l1.toml", {{"waypoints = \\[[^\\]]*\\]", "waypoints = []"}}).find("federates.guidance.config"),
+            std::string::npos);
   std::string eleven = "waypoints = [";
-  for (int i = 0; i < 11; ++i) eleven += "{ latitude_deg = 40.6" + std::to_string(i) + ", longitude_deg = -74.0, altitude_m = -300.0, velocity_mps = 20.0 },";
+  for (int i = 0; i < 11; ++i)
+    eleven += "{ latitude_deg = 40.6" + std::to_string(i) +
+              ", longitude_deg = -74.0, altitude_m = -300.0, velocity_mps = 20.0 },";
   eleven += "]";
   EXPECT_NE(ErrorOf("l2.toml", {{"waypoints = \\[[^\\]]*\\]", eleven}}).find("waypoints"), std::string::npos);
-  const auto close = ErrorOf("l3.toml", {{"latitude_deg = 40\\.64, longitude_deg = -74\\.04,", "latitude_deg = 40.64, longitude_deg = -74.0669,"}});
+  const auto close = ErrorOf("l3.toml", {{"latitude_deg = 40\\.64, longitude_deg = -74\\.04,",
+                                          "latitude_deg = 40.64, longitude_deg = -74.0669,"}});
   EXPECT_NE(close.find("turn radius"), std::string::npos) << close;
-  const auto pilot = ErrorOf("l4.toml", {{"model = \"enroute\"", "model = \"enroute\"\naccept_pilot_overrides = true"}});
+  const auto pilot =
+      ErrorOf("l4.toml", {{"model = \"enroute\"", "model = \"enroute\"\naccept_pilot_overrides = true"}});
   EXPECT_NE(pilot.find("accept_pilot_overrides"), std::string::npos) << pilot;
-  const auto stick = ErrorOf("l5.toml", {{"\\[federates\\.printout\\]",
-                                          "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", joystick = { device = \"/dev/input/event-none\" } }\n\n[federates.printout]"}},
+  const auto stick = ErrorOf("l5.toml",
+                             {{"\\[federates\\.printout\\]",
+                               "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", "
+                               "joystick = { device = \"/dev/input/event-none\" } }\n\n[federates.printout]"}},
                              {"--realtime", "1"});
+  // A real-time run opens the device when it starts: the error names the key and the path.
+  EXPECT_NE(stick.find("federates.pilot.config.joystick.device"), std::string::npos) << stick;
   EXPECT_NE(stick.find("/dev/input/event-none"), std::string::npos) << stick;
-  const auto batch = ErrorOf("l6.toml", {{"\\[federates\\.printout\\]",
-                                          "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", joystick = { device = \"/dev/input/event0\" } }\n\n[federates.printout]"}});
+  const auto batch =
+      ErrorOf("l6.toml", {{"\\[federates\\.printout\\]",
+                           "[federates.pilot]\nkind = \"pilot\"\nrate = 32\nconfig = { source = \"joystick\", joystick "
+                           "= { device = \"/dev/input/event0\" } }\n\n[federates.printout]"}});
   EXPECT_NE(batch.find("real-time run"), std::string::npos) << batch;
 }
 
@@ -85,11 +97,12 @@ std::string FederateDigest(const std::string& output, const std::string& name) {
 
 TEST(MemoExample, ReplayedSensorsDriveTheLiveLoopBitForBit) {
   // Record the example; then replay the helicopter, winds, IMU, navigator and cockpit topics into a
-  // federation whose estimator, guidance and control are live (issue 6 acceptance).
+  // federation whose estimator, guidance and control are live.
   const std::string file = "/tmp/avfed-" + std::to_string(getpid()) + "-example.mcap";
   const auto rec = Avfed({"run", Example(), "--record", file, "--domain", std::to_string(NextDomain())}, 180);
   ASSERT_EQ(rec.exit_code, 0) << rec.output;
-  const auto rep = Avfed({"replay", file, "--federates", "helicopter,winds,imu_attitude,imu_rate_gyro,imu_linear_accelerometer,navigator,cockpit",
+  const auto rep = Avfed({"replay", file, "--federates",
+                          "helicopter,winds,imu_attitude,imu_rate_gyro,imu_linear_accelerometer,navigator,cockpit",
                           "--dds", "mixed", "--domain", std::to_string(NextDomain())},
                          180);
   ASSERT_EQ(rep.exit_code, 0) << rep.output;
@@ -104,7 +117,8 @@ TEST(MemoExample, AFederateThatDiesBeforeJoiningEndsTheRunAtOnce) {
   std::string text = std::regex_replace(ReadFile(Example()), std::regex("config = \\{ model = \"velocity\" \\}"),
                                         "config = { model = \"velocity\", gian = 1 }");
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", WriteTemp("dies.toml", text), "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
+  const auto r =
+      Avfed({"run", WriteTemp("dies.toml", text), "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 60);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_LT(r.seconds, 15) << r.output;
   EXPECT_NE(r.output.find("federate 'control'"), std::string::npos) << r.output;
@@ -119,13 +133,15 @@ TEST(MemoExample, AFederateThatDiesBeforeJoiningEndsTheRunAtOnce) {
 // frame earlier; at the first instant, before guidance has published, to the actual position.
 TEST(MemoExample, NavaidNominalMeasurementsUseTheGuidanceNominalPosition) {
   const std::string dme =
-      "[federates.dme]\nkind = \"dme\"\nrate = 32\nconfig = { model = \"with_nominal\", noise_sigma_m = 5.0, stations = [\n"
+      "[federates.dme]\nkind = \"dme\"\nrate = 32\nconfig = { model = \"with_nominal\", noise_sigma_m = 5.0, stations "
+      "= [\n"
       "  { name = \"JFK\", lat_deg = 40.63, lon_deg = -73.77, alt_m = 5.0 },\n"
       "  { name = \"LGA\", lat_deg = 40.78, lon_deg = -73.87, alt_m = 5.0 },\n"
       "  { name = \"EWR\", lat_deg = 40.69, lon_deg = -74.17, alt_m = 5.0 } ] }\n\n";
   std::string text = ReadFile(Example());
-  text = std::regex_replace(text, std::regex("config = \\{ model = \"perfect\" \\}"),
-                            "config = { model = \"kalman\", kalman = { linearize = \"nominal\" }, navaids = [\"dme\"] }");
+  text =
+      std::regex_replace(text, std::regex("config = \\{ model = \"perfect\" \\}"),
+                         "config = { model = \"kalman\", kalman = { linearize = \"nominal\" }, navaids = [\"dme\"] }");
   text = std::regex_replace(text, std::regex("\\[federates\\.printout\\]"), dme + "[federates.printout]");
   const std::string scenario = WriteTemp("nominal.toml", text);
   const std::string file = WriteTemp("nominal.mcap", "");
@@ -182,7 +198,8 @@ TEST(MemoExample, NavaidNominalMeasurementsUseTheGuidanceNominalPosition) {
         continue;
       }
       const auto& g = guidance.at(instant - 1);
-      EXPECT_NEAR(r.nominal_range_m[c], distance(st, g.nominal_latitude_rad, g.nominal_longitude_rad, g.nominal_altitude_down_m), 1e-6)
+      EXPECT_NEAR(r.nominal_range_m[c],
+                  distance(st, g.nominal_latitude_rad, g.nominal_longitude_rad, g.nominal_altitude_down_m), 1e-6)
           << "instant " << instant << " channel " << c;
       far_from_actual += std::abs(r.nominal_range_m[c] - actual) > 0.5;
       ++checked;
@@ -191,5 +208,6 @@ TEST(MemoExample, NavaidNominalMeasurementsUseTheGuidanceNominalPosition) {
   EXPECT_GT(checked, 600);
   // The helicopter starts 30 m behind and 3 m off the nominal path: the two positions differ.
   EXPECT_GT(far_from_actual, checked / 2);
-  std::printf("[ nominal ] %d nominal ranges checked, %d more than 0.5 m from the actual-position range\n", checked, far_from_actual);
+  std::printf("[ nominal ] %d nominal ranges checked, %d more than 0.5 m from the actual-position range\n", checked,
+              far_from_actual);
 }

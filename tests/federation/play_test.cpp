@@ -1,4 +1,4 @@
-// `avfed play` and `avfed echo` (issue 6, item 2) as real processes over real DDS: a recorded run
+// `avfed play` and `avfed echo` as real processes over real DDS: a recorded run
 // played back in a time window reaches a reader as exactly the file's instants, in order, with
 // the values `avfed export --csv` prints; --rate paces it; --loops repeats it; pause / step / quit
 // work through a stdin pipe; end of stdin neither quits nor spins; Fast DDS and Cyclone interoperate;
@@ -139,18 +139,19 @@ class PlayTest : public ::testing::Test {
     return out;
   }
 
-  static BackgroundProcess StartEcho(const std::string& topic, const std::string& dds, int domain, const std::string& run_id,
-                                     std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {Bin("avfed"), "echo", topic, "--from", file_, "--dds", dds,
-                                     "--domain", std::to_string(domain), "--run-id", run_id};
+  static BackgroundProcess StartEcho(const std::string& topic, const std::string& dds, int domain,
+                                     const std::string& run_id, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {
+        Bin("avfed"),           "echo",     topic, "--from", file_, "--dds", dds, "--domain",
+        std::to_string(domain), "--run-id", run_id};
     args.insert(args.end(), extra.begin(), extra.end());
     return BackgroundProcess(args);
   }
 
   static std::vector<std::string> PlayArgs(const std::string& dds, int domain, const std::string& run_id,
                                            std::vector<std::string> extra) {
-    std::vector<std::string> args = {Bin("avfed"), "play", file_, "--dds", dds, "--domain", std::to_string(domain),
-                                     "--run-id", run_id};
+    std::vector<std::string> args = {Bin("avfed"),           "play",     file_, "--dds", dds, "--domain",
+                                     std::to_string(domain), "--run-id", run_id};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
@@ -170,7 +171,8 @@ TEST_F(PlayTest, WindowArrivesInOrderWithTheExportedValuesAndIsPaced) {
   auto echo = StartEcho("oscillator", "cyclone", 91, run_id, {"--count", "41", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
   BackgroundProcess play(PlayArgs("fastdds", 91, run_id,
-                                  {"--topics", "oscillator", "--start", "1", "--end", "2", "--rate", "2", "--wait-readers", "1", "--wait-timeout", "20"}));
+                                  {"--topics", "oscillator", "--start", "1", "--end", "2", "--rate", "2",
+                                   "--wait-readers", "1", "--wait-timeout", "20"}));
   const Arrival arrival = WaitForRows(echo, 41, 40);
   const auto played = play.Wait(30);
   const auto echoed = echo.Wait(10);
@@ -197,8 +199,8 @@ TEST_F(PlayTest, LoopsDeliverTheSequenceTwice) {
   auto echo = StartEcho("energy", "cyclone", 92, run_id, {"--count", "12", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
   const auto played = RunProcess(PlayArgs("cyclone", 92, run_id,
-                                          {"--topics", "energy", "--start", "0", "--end", "1", "--rate", "8", "--loops", "2",
-                                           "--wait-readers", "1", "--wait-timeout", "20"}),
+                                          {"--topics", "energy", "--start", "0", "--end", "1", "--rate", "8", "--loops",
+                                           "2", "--wait-readers", "1", "--wait-timeout", "20"}),
                                  60);
   const auto echoed = echo.Wait(20);
   EXPECT_EQ(played.exit_code, 0) << played.output;
@@ -219,9 +221,10 @@ TEST_F(PlayTest, PausedStepsThroughStdinThenResumes) {
   const std::string run_id = NextRunId();
   auto echo = StartEcho("oscillator", "fastdds", 93, run_id, {"--count", "21", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
-  BackgroundProcess play(PlayArgs("cyclone", 93, run_id,
-                                  {"--topics", "oscillator", "--end", "0.5", "--paused", "--wait-readers", "1", "--wait-timeout", "20"}),
-                         {}, /*pipe_stdin=*/true);
+  BackgroundProcess play(
+      PlayArgs("cyclone", 93, run_id,
+               {"--topics", "oscillator", "--end", "0.5", "--paused", "--wait-readers", "1", "--wait-timeout", "20"}),
+      {}, /*pipe_stdin=*/true);
   ASSERT_TRUE(play.WaitForOutput("ready:", 30)) << play.Output();
   play.WriteStdin("bogus\n");
   play.WriteStdin("s\ns\ns\n");
@@ -245,7 +248,9 @@ TEST_F(PlayTest, QuitStopsPlaybackAndReportsWhatWasPublished) {
   const std::string run_id = NextRunId();
   auto echo = StartEcho("oscillator", "cyclone", 94, run_id, {"--count", "1", "--timeout", "30"});
   ASSERT_TRUE(echo.WaitForOutput("listening", 20)) << echo.Output();
-  BackgroundProcess play(PlayArgs("cyclone", 94, run_id, {"--topics", "osc*", "--paused", "--wait-readers", "1", "--wait-timeout", "20"}), {}, true);
+  BackgroundProcess play(
+      PlayArgs("cyclone", 94, run_id, {"--topics", "osc*", "--paused", "--wait-readers", "1", "--wait-timeout", "20"}),
+      {}, true);
   ASSERT_TRUE(play.WaitForOutput("ready:", 30)) << play.Output();
   play.WriteStdin("step\nrate 0\n");
   ASSERT_TRUE(WaitForRows(echo, 1, 10).complete) << play.Output();

@@ -1,4 +1,4 @@
-// Record and replay (issue 6): recording a run leaves its digest unchanged on every vendor mix,
+// Record and replay: recording a run leaves its digest unchanged on every vendor mix,
 // the file counts every sample, replaying recorded federates into a live federation reproduces
 // the run digest exactly, a killed recorder leaves a file readable to its last complete chunk,
 // and bad input is refused with names.
@@ -48,8 +48,9 @@ std::map<std::string, std::uint64_t> SamplesOf(const std::string& output) {
 
 ProcessResult RecordRun(const std::string& file, const std::vector<std::string>& extra) {
   const std::string run_id = NextRunId();
-  std::vector<std::string> args = {"run", Source("tests/data/multirate.toml"), "--record", file, "--run-id", run_id,
-                                   "--domain", std::to_string(NextDomain())};
+  std::vector<std::string> args = {
+      "run",      Source("tests/data/multirate.toml"), "--record", file, "--run-id", run_id,
+      "--domain", std::to_string(NextDomain())};
   args.insert(args.end(), extra.begin(), extra.end());
   auto r = Avfed(args, 120);
   ExpectNothingLeft(run_id);
@@ -98,11 +99,10 @@ const std::string& Recording() {
 // multirate.toml with oscillator and noise replayed from `file`; every other federate is live
 // (damper and mixer consume the replayed topics, damper -> oscillator is the feedback edge).
 std::string ReplayScenario(const std::string& name, const std::string& file) {
-  return MultirateWith(
-      name, {{R"(kind = "oscillator"\nrate = 40\nconfig = \{[^}]*\})",
-              "kind = \"replay\"\nrate = 40\nconfig = { file = \"" + file + "\" }"},
-             {R"(kind = "noise"\nrate = 8\nconfig = \{[^}]*\})",
-              "kind = \"replay\"\nrate = 8\nconfig = { file = \"" + file + "\" }"}});
+  return MultirateWith(name, {{R"(kind = "oscillator"\nrate = 40\nconfig = \{[^}]*\})",
+                               "kind = \"replay\"\nrate = 40\nconfig = { file = \"" + file + "\" }"},
+                              {R"(kind = "noise"\nrate = 8\nconfig = \{[^}]*\})",
+                               "kind = \"replay\"\nrate = 8\nconfig = { file = \"" + file + "\" }"}});
 }
 
 }  // namespace
@@ -115,6 +115,24 @@ TEST(Record, InProcessRecordingKeepsTheDigestAndCountsEverySample) {
   ExpectCountsMatch(f, r.output);
 }
 
+TEST(Record, ReadOnlyCommandsLeaveTheRecordingByteIdentical) {
+  // Cores open their files in Start(), never in their constructors: scheduling the recorded
+  // scenario (which constructs the recorder) and inspecting the file must not touch it.
+  const std::string f = TempPath("readonly.mcap");
+  const auto r = RecordRun(f, {"--executive", "inprocess"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string before = ReadFile(f);
+  ASSERT_GT(before.size(), 10000u);
+  const auto s = Avfed({"schedule", f + ".scenario.toml"});
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("recorder"), std::string::npos) << "the recorder is scheduled (after every publisher)\n"
+                                                          << s.output;
+  EXPECT_EQ(s.output.find("warning"), std::string::npos) << "the recorder sees the run's topics\n" << s.output;
+  EXPECT_EQ(Avfed({"mcap", "info", f}).exit_code, 0);
+  EXPECT_EQ(Avfed({"mcap", "check", f}).exit_code, 0);
+  EXPECT_TRUE(ReadFile(f) == before) << "the recording changed";
+}
+
 class RecordVendor : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
@@ -123,7 +141,8 @@ TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
   ExpectCountsMatch(f, r.output);
-  std::printf("[ record ] %s: %ju bytes\n", GetParam().c_str(), static_cast<std::uintmax_t>(std::filesystem::file_size(f)));
+  std::printf("[ record ] %s: %ju bytes\n", GetParam().c_str(),
+              static_cast<std::uintmax_t>(std::filesystem::file_size(f)));
   // The same messages as the in-process recording, byte for byte (log times, sequences, payloads).
   const mcap::MappedFile a(f), b(Recording());
   std::vector<std::string> ma, mb;
@@ -251,7 +270,7 @@ TEST(Tools, ExportAndReport) {
   for (const auto& ch : mcap::InfoFile(Recording()).channels)
     if (ch.topic == "oscillator") recorded = ch.message_count;
   EXPECT_EQ(static_cast<std::uint64_t>(std::count(osc.begin(), osc.end(), '\n')), recorded + 1);  // + the header
-  EXPECT_EQ(recorded, 201u);  // 40 Hz over [0, 5] s
+  EXPECT_EQ(recorded, 201u);                                                                      // 40 Hz over [0, 5] s
   EXPECT_EQ(osc.substr(0, osc.find('\n')).find("log_time_ns,publish_time_ns,sequence"), 0u);
   const std::string html = TempPath("report.html");
   const auto r = Avfed({"mcap", "report", Recording(), "-o", html});
@@ -261,7 +280,7 @@ TEST(Tools, ExportAndReport) {
   EXPECT_NE(page.find("Topic oscillator"), std::string::npos);
   EXPECT_NE(page.find("run_digest"), std::string::npos);
   EXPECT_EQ(page.find("<script"), std::string::npos);
-  EXPECT_EQ(page.find("http://") , page.find("http://www.w3.org/2000/svg"));  // no external resources
+  EXPECT_EQ(page.find("http://"), page.find("http://www.w3.org/2000/svg"));  // no external resources
 }
 
 TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
@@ -286,7 +305,8 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
     const std::string name = stat.substr(stat.find('(') + 1, stat.rfind(')') - stat.find('(') - 1);
     std::istringstream rest(stat.substr(stat.rfind(')') + 2));
     std::string field;
-    for (int k = 3; k <= 19 && rest >> field; ++k) {}
+    for (int k = 3; k <= 19 && rest >> field; ++k) {
+    }
     nice_by_thread[name].insert(field);
   }
   EXPECT_EQ(nice_by_thread["recvUC"], std::set<std::string>{"19"});
@@ -304,9 +324,11 @@ TEST(Crash, KilledRecorderLeavesAFileReadableToItsLastCompleteChunk) {
   EXPECT_FALSE(report.corrupt) << report.error;
   EXPECT_GE(report.chunk_count, 1u);
   EXPECT_GT(report.message_count, 0u);
-  std::printf("[ crash ] killed after ~4 s wall: %ju bytes on disk, %llu messages in %llu complete chunk(s), up to %.3f s logical\n",
-              static_cast<std::uintmax_t>(std::filesystem::file_size(f)), static_cast<unsigned long long>(report.message_count),
-              static_cast<unsigned long long>(report.chunk_count), static_cast<double>(report.message_end_time) * 1e-9);
+  std::printf(
+      "[ crash ] killed after ~4 s wall: %ju bytes on disk, %llu messages in %llu complete chunk(s), up to %.3f s "
+      "logical\n",
+      static_cast<std::uintmax_t>(std::filesystem::file_size(f)), static_cast<unsigned long long>(report.message_count),
+      static_cast<unsigned long long>(report.chunk_count), static_cast<double>(report.message_end_time) * 1e-9);
   // Every message that is there is whole: the export reads it all and says it was cut short.
   const auto e = Avfed({"mcap", "export", f, "--csv", TempPath("killed-csv")});
   EXPECT_EQ(e.exit_code, 3) << e.output;
@@ -358,11 +380,12 @@ TEST(Replay, ReplayCommandRebuildsTheRecordedScenario) {
   const std::string derived = ReadFile(Recording() + ".replay.toml");
   // Two replayers (written by toml++: either quote style), and the recorder left out.
   const std::regex replay_kind(R"(kind = ['"]replay['"])"), recorder_kind(R"(kind = ['"]recorder['"])");
-  EXPECT_EQ(std::distance(std::sregex_iterator(derived.begin(), derived.end(), replay_kind), std::sregex_iterator()), 2) << derived;
+  EXPECT_EQ(std::distance(std::sregex_iterator(derived.begin(), derived.end(), replay_kind), std::sregex_iterator()), 2)
+      << derived;
   EXPECT_FALSE(std::regex_search(derived, recorder_kind)) << derived;
   const std::string run_id = NextRunId();
-  const auto b = Avfed({"replay", Recording(), "--federates", "noise", "--dds", "fastdds", "--run-id", run_id, "--domain",
-                        std::to_string(NextDomain())});
+  const auto b = Avfed({"replay", Recording(), "--federates", "noise", "--dds", "fastdds", "--run-id", run_id,
+                        "--domain", std::to_string(NextDomain())});
   ASSERT_EQ(b.exit_code, 0) << b.output;
   EXPECT_EQ(RunDigestOf(b.output), Golden()) << b.output;
   ExpectNothingLeft(run_id);
@@ -412,12 +435,14 @@ TEST(Replay, TopicsChooseTheFederatesThatPublishedThem) {
     for (const auto& [id, s] : scan.schemas) schema_ids[id] = w.AddSchema(s.name, s.encoding, s.data);
     for (const auto& [id, c] : scan.channels) {
       channel_ids[id] = w.AddChannel(schema_ids.at(c.schema_id), c.topic, c.message_encoding, c.metadata);
-      if (c.topic == "oscillator") w.AddChannel(schema_ids.at(c.schema_id), "oscillator_copy", c.message_encoding, c.metadata);
+      if (c.topic == "oscillator")
+        w.AddChannel(schema_ids.at(c.schema_id), "oscillator_copy", c.message_encoding, c.metadata);
     }
     for (const auto& m : scan.metadata) w.WriteMetadata(m.name, m.entries);
     w.Close();
   }
   const auto partial = Avfed({"replay", two, "--topics", "oscillator", "--executive", "inprocess"});
   EXPECT_NE(partial.exit_code, 0);
-  EXPECT_NE(partial.output.find("federate 'oscillator' but not its 'oscillator_copy'"), std::string::npos) << partial.output;
+  EXPECT_NE(partial.output.find("federate 'oscillator' but not its 'oscillator_copy'"), std::string::npos)
+      << partial.output;
 }

@@ -74,15 +74,18 @@ int main(int argc, char** argv) {
     options.chunk_size_bytes = 8192;
     options.chunk_duration_ns = 250'000'000;
     mcap::Writer w(file, options);
-    const auto stamp_ch = w.AddDdsChannel(w.AddSchemaFor<msg::Stamp>(),
-                                          {"avfed/stamp", TypeTraits<msg::Stamp>::kName, TypeTraits<msg::Stamp>::kHash,
-                                           "reliable", "clock", {}});
-    const auto join_ch = w.AddDdsChannel(w.AddSchemaFor<msg::Join>(),
-                                         {"avfed/join", TypeTraits<msg::Join>::kName, TypeTraits<msg::Join>::kHash,
-                                          "reliable,transient_local", "heli", {}});
-    const auto progress_ch = w.AddDdsChannel(w.AddSchemaFor<msg::Progress>(),
-                                             {"avfed/progress", TypeTraits<msg::Progress>::kName,
-                                              TypeTraits<msg::Progress>::kHash, "reliable", "heli", {}});
+    const auto stamp_ch = w.AddDdsChannel(
+        w.AddSchemaFor<msg::Stamp>(),
+        {"avfed/stamp", TypeTraits<msg::Stamp>::kName, TypeTraits<msg::Stamp>::kHash, "reliable", "clock", {}});
+    const auto join_ch = w.AddDdsChannel(w.AddSchemaFor<msg::Join>(), {"avfed/join",
+                                                                       TypeTraits<msg::Join>::kName,
+                                                                       TypeTraits<msg::Join>::kHash,
+                                                                       "reliable,transient_local",
+                                                                       "heli",
+                                                                       {}});
+    const auto progress_ch = w.AddDdsChannel(
+        w.AddSchemaFor<msg::Progress>(),
+        {"avfed/progress", TypeTraits<msg::Progress>::kName, TypeTraits<msg::Progress>::kHash, "reliable", "heli", {}});
     const auto kin_ch = w.AddChannel(w.AddSchema("test::Kinematics", "omgidl", kKinematicsIdl), "test/kinematics",
                                      "cdr", {{"topic", "test/kinematics"}, {"type", "test::Kinematics"}});
     auto put = [&](std::uint16_t ch, const std::string& topic, std::uint32_t seq, std::uint64_t t,
@@ -141,8 +144,11 @@ int main(int argc, char** argv) {
         put(progress_ch, "avfed/progress", static_cast<std::uint32_t>(i / 50), t, bytes);
       }
     }
-    w.WriteMetadata("avfed.run", {{"scenario", "example.toml"}, {"seeds", "7,11"}, {"versions", "avfed 0.1.0"},
-                                  {"vendors", "cyclone,fastdds"}, {"digest", "0x0123456789abcdef"}});
+    w.WriteMetadata("avfed.run", {{"scenario", "example.toml"},
+                                  {"seeds", "7,11"},
+                                  {"versions", "avfed 0.1.0"},
+                                  {"vendors", "cyclone,fastdds"},
+                                  {"digest", "0x0123456789abcdef"}});
     w.Close();
   }
 
@@ -161,8 +167,9 @@ int main(int argc, char** argv) {
   std::ofstream j(out / "expected.json", std::ios::trunc);
   std::map<std::string, std::uint64_t> counts;
   for (const Row& r : rows) counts[r.topic] += 1;
-  j << "{\n  \"recorded\": " << (from_recording ? "true" : "false") << ",\n  \"messageCount\": " << rows.size() << ",\n  \"cutMessageCount\": " << cut_scan.message_count
-    << ",\n  \"cutTruncatedAt\": " << cut_scan.truncated_at << ",\n  \"counts\": {";
+  j << "{\n  \"recorded\": " << (from_recording ? "true" : "false") << ",\n  \"messageCount\": " << rows.size()
+    << ",\n  \"cutMessageCount\": " << cut_scan.message_count << ",\n  \"cutTruncatedAt\": " << cut_scan.truncated_at
+    << ",\n  \"counts\": {";
   bool first = true;
   for (const auto& [topic, n] : counts) {
     j << (first ? "" : ", ") << JsonString(topic) << ": " << n;

@@ -83,15 +83,16 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
-ProcessResult RunProcess(const std::vector<std::string>& argv, double timeout_s, const std::map<std::string, std::string>& env) {
+ProcessResult RunProcess(const std::vector<std::string>& argv, double timeout_s,
+                         const std::map<std::string, std::string>& env) {
   const std::string log = TempLog();
   const auto start = std::chrono::steady_clock::now();
   const int pid = Spawn(argv, env, log);
   return WaitFor(pid, timeout_s, start, log);
 }
 
-BackgroundProcess::BackgroundProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
-                                     bool pipe_stdin)
+BackgroundProcess::BackgroundProcess(const std::vector<std::string>& argv,
+                                     const std::map<std::string, std::string>& env, bool pipe_stdin)
     : log_(TempLog()), start_(std::chrono::steady_clock::now()) {
   pid_ = Spawn(argv, env, log_, pipe_stdin ? &stdin_fd_ : nullptr);
 }

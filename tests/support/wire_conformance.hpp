@@ -94,8 +94,9 @@ void CheckType() {
   EXPECT_EQ(PubSub().getName(), std::string(avfed::TypeTraits<Plain>::kName));
 }
 
-
 template <class Plain, class FastType, class PubSub>
-void CheckWireConformance() { CheckType<Plain, FastType, PubSub>(); }
+void CheckWireConformance() {
+  CheckType<Plain, FastType, PubSub>();
+}
 
 }  // namespace avfed::testing

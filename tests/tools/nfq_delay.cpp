@@ -1,5 +1,5 @@
 // nfq_delay QUEUE DELAY_US MAX_SECONDS: holds every packet of an iptables NFQUEUE for a fixed
-// delay, then accepts it (a stand-in for tc netem, which this kernel lacks: DDS-NOTES §7).
+// delay, then accepts it (a stand-in for tc netem, which this kernel lacks).
 // Exits by itself after MAX_SECONDS, accepting whatever is still queued.
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -27,7 +27,8 @@ std::deque<Pending> g_queue;
 std::chrono::microseconds g_delay{0};
 
 int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void*) {
-  if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa)) g_queue.push_back({ntohl(h->packet_id), Clock::now() + g_delay});
+  if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa))
+    g_queue.push_back({ntohl(h->packet_id), Clock::now() + g_delay});
   return 0;
 }
 
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
   while (Clock::now() < end) {
     int timeout_ms = 100;
     if (!g_queue.empty()) {
-      const auto wait = std::chrono::duration_cast<std::chrono::microseconds>(g_queue.front().due - Clock::now()).count();
+      const auto wait =
+          std::chrono::duration_cast<std::chrono::microseconds>(g_queue.front().due - Clock::now()).count();
       timeout_ms = wait <= 0 ? 0 : static_cast<int>((wait + 999) / 1000);
     }
     pollfd p{fd, POLLIN, 0};

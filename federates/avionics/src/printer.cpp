@@ -21,16 +21,17 @@ struct Unit {
   const char* us_name;
 };
 constexpr Unit kUnits[] = {
-    {"_mps2", 3.280839895013123, "ft/s2"}, {"_mps", 3.280839895013123, "ft/s"}, {"_m", 3.280839895013123, "ft"},
-    {"_radps2", 57.29577951308232, "deg/s2"}, {"_rad_s2", 57.29577951308232, "deg/s2"},
-    {"_radps", 57.29577951308232, "deg/s"},  {"_rad_s", 57.29577951308232, "deg/s"},
-    {"_rad", 57.29577951308232, "deg"},
+    {"_mps2", 3.280839895013123, "ft/s2"},    {"_mps", 3.280839895013123, "ft/s"},
+    {"_m", 3.280839895013123, "ft"},          {"_radps2", 57.29577951308232, "deg/s2"},
+    {"_rad_s2", 57.29577951308232, "deg/s2"}, {"_radps", 57.29577951308232, "deg/s"},
+    {"_rad_s", 57.29577951308232, "deg/s"},   {"_rad", 57.29577951308232, "deg"},
 };
 
 const Unit* UnitOf(std::string name) {
   if (auto b = name.find('['); b != std::string::npos) name = name.substr(0, b);
   for (const auto& u : kUnits)
-    if (name.size() > std::strlen(u.suffix) && name.compare(name.size() - std::strlen(u.suffix), std::string::npos, u.suffix) == 0)
+    if (name.size() > std::strlen(u.suffix) &&
+        name.compare(name.size() - std::strlen(u.suffix), std::string::npos, u.suffix) == 0)
       return &u;
   return nullptr;
 }
@@ -49,14 +50,16 @@ Printer::Printer(fedkit::Context& ctx) : scenario_(ctx.scenario()), name_(ctx.na
     columns_.push_back(std::move(col));
   }
   if (columns_.empty())
-    std::fprintf(stderr, "avfed printer '%s': warning: no topic matches its `topics`; it prints the initialization only\n",
+    std::fprintf(stderr,
+                 "avfed printer '%s': warning: no topic matches its `topics`; it prints the initialization only\n",
                  name_.c_str());
 }
 
 void Printer::PrintInitialization() {
   std::ostringstream o;
   o << "==== INITIALIZATION (" << scenario_.name << ", " << scenario_.file << ") ====\n";
-  o << "run: duration " << scenario_.duration.ToString() << " s, seed " << scenario_.seed << ", units " << units_ << "\n";
+  o << "run: duration " << scenario_.duration.ToString() << " s, seed " << scenario_.seed << ", units " << units_
+    << "\n";
   o << "rates (iterations per second; 0 = off):\n";
   for (const auto& f : scenario_.federates) o << "  " << f.name << " (" << f.kind << "): " << f.rate.ToString() << "\n";
   o << "module data (trajectory, helicopter, error models):\n";
@@ -97,7 +100,8 @@ void Printer::Step(const fedkit::StepInfo& s) {
           if (end && *end == '\0') {
             std::snprintf(buf, sizeof buf, "%.7g", v * u->us_factor);
             value = buf;
-            name = name.substr(0, name.rfind(u->suffix)) + "[" + u->us_name + "]" + name.substr(name.rfind(u->suffix) + std::strlen(u->suffix));
+            name = name.substr(0, name.rfind(u->suffix)) + "[" + u->us_name + "]" +
+                   name.substr(name.rfind(u->suffix) + std::strlen(u->suffix));
           }
         }
       o << (on_line == 0 ? "  " : "  ") << name << " = " << value;

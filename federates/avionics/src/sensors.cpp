@@ -1,18 +1,18 @@
-// IMU, onboard-sensor, navaid and navigation-computer federates (issue 4): each reads the
+// IMU, onboard-sensor, navaid and navigation-computer federates: each reads the
 // helicopter's truth of this instant and publishes its model's measurement.
 #include "avfed/avionics/sensors.hpp"
 
-#include "avfed/models/imu_toml.hpp"
-#include "avfed/models/navaid_toml.hpp"
-#include "avfed/models/navigator_toml.hpp"
-#include "avfed/models/onboard_sensors_toml.hpp"
+#include "avfed/avionics/topics.hpp"
+#include "avfed/model_config/imu_config.hpp"
+#include "avfed/model_config/navaid_config.hpp"
+#include "avfed/model_config/navigator_config.hpp"
+#include "avfed/model_config/onboard_sensors_config.hpp"
 #include "avfed/models/sensor_msgs.hpp"
-
-#include "wrapper_config.hpp"
 
 namespace avfed::avionics {
 
 namespace m = avfed::models;
+namespace mc = avfed::model_config;
 using fedkit::Context;
 using fedkit::StepInfo;
 using fedkit::Timing;
@@ -32,12 +32,21 @@ m::imu::Kind ImuKind(const Context& ctx) {
 
 const char* DefaultImuTopic(m::imu::Kind k) {
   switch (k) {
-    case m::imu::Kind::kAttitude: return "imu_attitude";
-    case m::imu::Kind::kRateGyro: return "imu_rate_gyro";
-    case m::imu::Kind::kLinearAccel: return "imu_linear_accelerometer";
-    case m::imu::Kind::kAngularAccel: return "imu_angular_accelerometer";
+    case m::imu::Kind::kAttitude:
+      return topics::kImuAttitude;
+    case m::imu::Kind::kRateGyro:
+      return topics::kImuRateGyro;
+    case m::imu::Kind::kLinearAccel:
+      return topics::kImuLinearAccelerometer;
+    case m::imu::Kind::kAngularAccel:
+      return topics::kImuAngularAccelerometer;
   }
   return "imu";
+}
+
+// The helicopter truth every sensor reads (same instant).
+fedkit::Input<msg::HelicopterOutput> TruthInput(Context& ctx) {
+  return ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", topics::kHelicopter));
 }
 
 m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
@@ -45,7 +54,8 @@ m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
   t.euler_rad = {h.pitch_rad, h.roll_rad, h.yaw_rad};
   t.body_rate_rad_s = {h.rates_body_radps[0], h.rates_body_radps[1], h.rates_body_radps[2]};
   t.specific_force_mps2 = {h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]};
-  t.angular_accel_rad_s2 = {h.angular_accel_body_radps2[0], h.angular_accel_body_radps2[1], h.angular_accel_body_radps2[2]};
+  t.angular_accel_rad_s2 = {h.angular_accel_body_radps2[0], h.angular_accel_body_radps2[1],
+                            h.angular_accel_body_radps2[2]};
   return t;
 }
 
@@ -53,15 +63,23 @@ m::imu::ImuTruth TruthOf(const msg::HelicopterOutput& h) {
 
 Imu::Imu(Context& ctx)
     : kind_(ImuKind(ctx)),
-      model_(m::imu::LoadImuConfig(ModelTable(ctx, {"module", "topic", "helicopter_topic"}), kind_, PathOf(ctx)), Rc(ctx)),
+      model_(mc::ReadImuConfig(ctx.config(), kind_), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))) {
+      truth_(TruthInput(ctx)) {
   const std::string topic = ctx.config().String("topic", DefaultImuTopic(kind_));
   switch (kind_) {
-    case m::imu::Kind::kAttitude: attitude_.emplace(ctx.Out<msg::ImuAttitude>(topic)); break;
-    case m::imu::Kind::kRateGyro: rate_.emplace(ctx.Out<msg::ImuBodyRate>(topic)); break;
-    case m::imu::Kind::kLinearAccel: force_.emplace(ctx.Out<msg::ImuSpecificForce>(topic)); break;
-    case m::imu::Kind::kAngularAccel: angular_.emplace(ctx.Out<msg::ImuAngularAccel>(topic)); break;
+    case m::imu::Kind::kAttitude:
+      attitude_.emplace(ctx.Out<msg::ImuAttitude>(topic));
+      break;
+    case m::imu::Kind::kRateGyro:
+      rate_.emplace(ctx.Out<msg::ImuBodyRate>(topic));
+      break;
+    case m::imu::Kind::kLinearAccel:
+      force_.emplace(ctx.Out<msg::ImuSpecificForce>(topic));
+      break;
+    case m::imu::Kind::kAngularAccel:
+      angular_.emplace(ctx.Out<msg::ImuAngularAccel>(topic));
+      break;
   }
 }
 
@@ -75,23 +93,23 @@ void Imu::Step(const StepInfo& s) {
 }
 
 AirData::AirData(Context& ctx)
-    : model_(m::sensors::LoadAirDataConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadAirDataConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::AirData>(ctx.config().String("topic", "air_data"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::AirData>(ctx.config().String("topic", topics::kAirData))) {}
 
 void AirData::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
   m::sensors::AirDataInputs in{h.airspeed_body_mps[0], h.airspeed_body_mps[1], h.airspeed_body_mps[2],
-                               h.altitude_down_m,       h.angle_of_attack_rad,   h.sideslip_rad};
+                               h.altitude_down_m,      h.angle_of_attack_rad,  h.sideslip_rad};
   out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
 
 Groundspeed::Groundspeed(Context& ctx)
-    : model_(m::sensors::LoadGroundspeedConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadGroundspeedConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::GroundVelocity>(ctx.config().String("topic", "groundspeed"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::GroundVelocity>(ctx.config().String("topic", topics::kGroundspeed))) {}
 
 void Groundspeed::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
@@ -100,10 +118,10 @@ void Groundspeed::Step(const StepInfo& s) {
 }
 
 HeadingReference::HeadingReference(Context& ctx)
-    : model_(m::sensors::LoadHeadingConfig(ModelTable(ctx, {"topic", "helicopter_topic"}), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadHeadingConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::HeadingReference>(ctx.config().String("topic", "heading_reference"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::HeadingReference>(ctx.config().String("topic", topics::kHeadingReference))) {}
 
 void HeadingReference::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
@@ -113,12 +131,10 @@ void HeadingReference::Step(const StepInfo& s) {
 
 AbsoluteAltitude::AbsoluteAltitude(Context& ctx)
     : terrain_height_m_(ctx.config().Number("terrain_height_m", 0.0)),
-      model_(m::sensors::LoadAbsoluteAltitudeConfig(ModelTable(ctx, {"topic", "helicopter_topic", "terrain_height_m"}),
-                                                    PathOf(ctx)),
-             Rc(ctx)),
+      model_(mc::ReadAbsoluteAltitudeConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      out_(ctx.Out<msg::AbsoluteAltitude>(ctx.config().String("topic", "absolute_altitude"))) {}
+      truth_(TruthInput(ctx)),
+      out_(ctx.Out<msg::AbsoluteAltitude>(ctx.config().String("topic", topics::kAbsoluteAltitude))) {}
 
 void AbsoluteAltitude::Step(const StepInfo& s) {
   m::sensors::AbsoluteAltitudeInputs in{truth_.Value().altitude_down_m, terrain_height_m_};
@@ -129,54 +145,62 @@ namespace {
 // The desired position of the model-2 nominal measurement (memo "External Navaids") is the
 // guidance's nominal position; before guidance has published (or without guidance) the actual one.
 m::navaid::NavaidInputs NavaidInputsOf(const msg::HelicopterOutput& h, const msg::GuidanceCommand* g) {
-  if (!g) return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, h.latitude_rad, h.longitude_rad, h.altitude_down_m};
-  return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, g->nominal_latitude_rad, g->nominal_longitude_rad,
-          g->nominal_altitude_down_m};
+  if (!g)
+    return {h.latitude_rad, h.longitude_rad, h.altitude_down_m, h.latitude_rad, h.longitude_rad, h.altitude_down_m};
+  return {h.latitude_rad,          h.longitude_rad,          h.altitude_down_m,
+          g->nominal_latitude_rad, g->nominal_longitude_rad, g->nominal_altitude_down_m};
 }
-constexpr std::initializer_list<const char*> kNavaidWiringKeys = {"topic", "helicopter_topic", "guidance_topic"};
+// Guidance's nominal position of the previous instant (guidance runs after the estimator).
+fedkit::Input<msg::GuidanceCommand> GuidanceInput(Context& ctx) {
+  return ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", topics::kGuidance),
+                                      Timing::kPreviousInstant);
+}
 }  // namespace
 
 Dme::Dme(Context& ctx)
-    : model_(m::navaid::LoadDmeConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadDmeConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
+      truth_(TruthInput(ctx)),
+      guidance_(GuidanceInput(ctx)),
       out_(ctx.Out<msg::DmeRanges>(ctx.config().String("topic", ctx.name()))) {}
 
 void Dme::Step(const StepInfo& s) {
-  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_),
+                            msg::Stamp{}));
 }
 
 Mls::Mls(Context& ctx)
-    : model_(m::navaid::LoadMlsConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadMlsConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
+      truth_(TruthInput(ctx)),
+      guidance_(GuidanceInput(ctx)),
       out_(ctx.Out<msg::MlsAngles>(ctx.config().String("topic", ctx.name()))) {}
 
 void Mls::Step(const StepInfo& s) {
-  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_),
+                            msg::Stamp{}));
 }
 
 RangeDifference::RangeDifference(Context& ctx)
-    : model_(m::navaid::LoadRangeDifferenceConfig(ModelTable(ctx, kNavaidWiringKeys), PathOf(ctx)), Rc(ctx)),
+    : model_(mc::ReadRangeDifferenceConfig(ctx.config()), Rc(ctx)),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      guidance_(ctx.In<msg::GuidanceCommand>(ctx.config().String("guidance_topic", "guidance"), Timing::kPreviousInstant)),
+      truth_(TruthInput(ctx)),
+      guidance_(GuidanceInput(ctx)),
       out_(ctx.Out<msg::RangeDifference>(ctx.config().String("topic", ctx.name()))) {}
 
 void RangeDifference::Step(const StepInfo& s) {
-  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_), msg::Stamp{}));
+  out_.Write(m::msgs::ToMsg(model_.Step(NavaidInputsOf(truth_.Value(), guidance_.Get()), s.time_s, s.dt_s, state_),
+                            msg::Stamp{}));
 }
 
 Navigator::Navigator(Context& ctx)
-    : model_(m::navigator::LoadNavigatorConfig(
-          ModelTable(ctx, {"topic", "helicopter_topic", "rate_gyro_topic", "accelerometer_topic"}), PathOf(ctx))),
+    : model_(mc::ReadNavigatorConfig(ctx.config())),
       state_(model_.InitialState()),
-      truth_(ctx.In<msg::HelicopterOutput>(ctx.config().String("helicopter_topic", "helicopter"))),
-      gyro_(ctx.In<msg::ImuBodyRate>(ctx.config().String("rate_gyro_topic", "imu_rate_gyro"))),
-      accel_(ctx.In<msg::ImuSpecificForce>(ctx.config().String("accelerometer_topic", "imu_linear_accelerometer"))),
-      out_(ctx.Out<msg::NavigatorSolution>(ctx.config().String("topic", "navigator"))) {}
+      truth_(TruthInput(ctx)),
+      gyro_(ctx.In<msg::ImuBodyRate>(ctx.config().String("rate_gyro_topic", topics::kImuRateGyro))),
+      accel_(
+          ctx.In<msg::ImuSpecificForce>(ctx.config().String("accelerometer_topic", topics::kImuLinearAccelerometer))),
+      out_(ctx.Out<msg::NavigatorSolution>(ctx.config().String("topic", topics::kNavigator))) {}
 
 void Navigator::Step(const StepInfo& s) {
   const auto& h = truth_.Value();
@@ -189,14 +213,16 @@ void Navigator::Step(const StepInfo& s) {
   in.v_down_mps = h.velocity_ned_mps[2];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) in.c_b_n(r, c) = h.dcm_body_to_ned[3 * r + c];
-  in.specific_force_b = Eigen::Vector3d(h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]);
+  in.specific_force_b =
+      Eigen::Vector3d(h.specific_force_body_mps2[0], h.specific_force_body_mps2[1], h.specific_force_body_mps2[2]);
   // The INS is forced by what its instruments get wrong (TM X-3491 navigation computer).
   if (const auto* g = gyro_.Get())
     in.gyro_error_b = Eigen::Vector3d(g->p_rad_s - h.rates_body_radps[0], g->q_rad_s - h.rates_body_radps[1],
                                       g->r_rad_s - h.rates_body_radps[2]);
   if (const auto* a = accel_.Get())
-    in.accel_error_b = Eigen::Vector3d(a->fx_mps2 - h.specific_force_body_mps2[0], a->fy_mps2 - h.specific_force_body_mps2[1],
-                                       a->fz_mps2 - h.specific_force_body_mps2[2]);
+    in.accel_error_b =
+        Eigen::Vector3d(a->fx_mps2 - h.specific_force_body_mps2[0], a->fy_mps2 - h.specific_force_body_mps2[1],
+                        a->fz_mps2 - h.specific_force_body_mps2[2]);
   out_.Write(m::msgs::ToMsg(model_.Step(in, s.time_s, s.dt_s, state_), msg::Stamp{}));
 }
 

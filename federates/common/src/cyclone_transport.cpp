@@ -44,7 +44,7 @@ void ApplyEndpointQos(dds_qos_t* q, const EndpointQos& e) {
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, e.depth);
   if (e.transient_local) {
     dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    // The default durability-service depth is 1: late joiners would get one sample (DDS-NOTES §3).
+    // The default durability-service depth is 1: late joiners would get one sample.
     dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_ALL, 0, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED);
   } else {
@@ -72,7 +72,8 @@ class CycloneWriter : public Writer {
 
 class CycloneReader : public Reader {
  public:
-  CycloneReader(std::string topic, std::function<void()> on_data) : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
+  CycloneReader(std::string topic, std::function<void()> on_data)
+      : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
   bool HasCallback() const { return static_cast<bool>(on_data_); }
   void Attach(dds_entity_t r) { r_.reset(r); }
   bool Take(void* sample) override {

@@ -103,7 +103,8 @@ class FastWriter : public Writer {
 
 class FastReader : public Reader, public dds::DataReaderListener {
  public:
-  FastReader(std::string topic, std::function<void()> on_data) : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
+  FastReader(std::string topic, std::function<void()> on_data)
+      : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
   ~FastReader() override {
     if (r_) {
       r_->set_listener(nullptr);
@@ -158,12 +159,14 @@ class FastTransport : public Transport {
       builtin.initialPeersList.push_back(loc);
     }
     builtin.metatrafficMulticastLocatorList.clear();
-    builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(c.lease_ms / 1000, (c.lease_ms % 1000) * 1000000u);
+    builtin.discovery_config.leaseDuration =
+        eprosima::fastrtps::Duration_t(c.lease_ms / 1000, (c.lease_ms % 1000) * 1000000u);
     const int announce_ms = std::max(50, c.lease_ms / 4);
     builtin.discovery_config.leaseDuration_announcementperiod =
         eprosima::fastrtps::Duration_t(announce_ms / 1000, (announce_ms % 1000) * 1000000u);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), pq);
-    if (!participant_) throw TransportError("Fast DDS: cannot create a participant in domain " + std::to_string(c.domain));
+    if (!participant_)
+      throw TransportError("Fast DDS: cannot create a participant in domain " + std::to_string(c.domain));
     dds::PublisherQos pubq = dds::PUBLISHER_QOS_DEFAULT;
     pubq.partition().push_back(c.partition.c_str());
     publisher_ = participant_->create_publisher(pubq);

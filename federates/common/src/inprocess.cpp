@@ -38,7 +38,8 @@ long PeakRssKib() {
 void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::printf("executive: %s\n", executive.c_str());
   for (std::size_t i = 0; i < s.digests.size(); ++i)
-    std::printf("  federate %-20s digest %s  samples %llu%s%s\n", s.digests[i].first.c_str(), Hex(s.digests[i].second).c_str(),
+    std::printf("  federate %-20s digest %s  samples %llu%s%s\n", s.digests[i].first.c_str(),
+                Hex(s.digests[i].second).c_str(),
                 static_cast<unsigned long long>(i < s.samples.size() ? s.samples[i] : 0),
                 i < s.vendors.size() ? "  dds " : "", i < s.vendors.size() ? s.vendors[i].c_str() : "");
   if (!s.ok) {

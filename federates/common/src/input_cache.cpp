@@ -5,7 +5,8 @@
 
 namespace avfed::fedkit {
 
-void InputCache::Add(InputSlot& slot, Transport& transport, const EndpointQos& qos, const std::function<void()>& notify) {
+void InputCache::Add(InputSlot& slot, Transport& transport, const EndpointQos& qos,
+                     const std::function<void()>& notify) {
   Port p;
   p.slot = &slot;
   std::function<void()> on_data;

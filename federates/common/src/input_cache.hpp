@@ -25,7 +25,7 @@ class InputCache {
     std::unique_ptr<Reader> reader;
     std::int64_t producer_period = 0;  // from the master's accept
     int peer_count = 0;
-    std::deque<CachedSample> cache;  // ordered by instant (one reliable writer)
+    std::deque<CachedSample> cache;                // ordered by instant (one reliable writer)
     std::vector<std::vector<std::uint8_t>> spare;  // buffers of consumed samples, reused
     std::vector<std::uint8_t> scratch;
     std::shared_ptr<std::atomic<bool>> dirty = std::make_shared<std::atomic<bool>>(true);

@@ -84,13 +84,14 @@ class Master {
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
-    progress_r_ = transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
-      {
-        std::lock_guard l(wake_mu_);
-        wake_ = true;
-      }
-      wake_cv_.notify_one();
-    });
+    progress_r_ =
+        transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
+          {
+            std::lock_guard l(wake_mu_);
+            wake_ = true;
+          }
+          wake_cv_.notify_one();
+        });
     control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
     topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable());
     beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
@@ -105,7 +106,8 @@ class Master {
         } catch (...) {
         }
         std::unique_lock l(beat_mu_);
-        beat_cv_.wait_for(l, std::chrono::duration<double>(sc_.liveness_timeout_s / 5), [&] { return beat_stop_.load(); });
+        beat_cv_.wait_for(l, std::chrono::duration<double>(sc_.liveness_timeout_s / 5),
+                          [&] { return beat_stop_.load(); });
       }
     });
   }
@@ -146,14 +148,15 @@ class Master {
         const std::string topic = p.topic.str();
         auto [it, fresh] = topics.emplace(topic, TopicUse{p.type_name.str(), p.type_hash, name});
         if (!fresh && (it->second.type != p.type_name.view() || it->second.hash != p.type_hash))
-          throw MasterError("type mismatch on topic '" + topic + "': federate '" + it->second.who + "' uses " + it->second.type +
-                            " (hash " + Hex(it->second.hash) + ") but '" + name + "' uses " + p.type_name.str() + " (hash " +
-                            Hex(p.type_hash) + "): rebuild both from the same IDL");
+          throw MasterError("type mismatch on topic '" + topic + "': federate '" + it->second.who + "' uses " +
+                            it->second.type + " (hash " + Hex(it->second.hash) + ") but '" + name + "' uses " +
+                            p.type_name.str() + " (hash " + Hex(p.type_hash) + "): rebuild both from the same IDL");
         if (p.direction == msg::PortDirection::PORT_OUTPUT)
           d.outputs.push_back(topic);
         else
-          d.inputs.push_back({topic, p.timing == msg::InputTiming::INPUT_SAME_INSTANT ? clock::Timing::kSameInstant
-                                                                                      : clock::Timing::kPreviousInstant});
+          d.inputs.push_back({topic, p.timing == msg::InputTiming::INPUT_SAME_INSTANT
+                                         ? clock::Timing::kSameInstant
+                                         : clock::Timing::kPreviousInstant});
       }
       decls.push_back(std::move(d));
     }
@@ -241,8 +244,8 @@ class Master {
       m.waiting_for = p.waiting_for;
       switch (p.kind) {
         case msg::ProgressKind::PROGRESS_FAILED:
-          throw MasterError("federate '" + m.spec->name + "' failed after instant " + std::to_string(p.completed) + ": " +
-                            wire::Printable(p.message));
+          throw MasterError("federate '" + m.spec->name + "' failed after instant " + std::to_string(p.completed) +
+                            ": " + wire::Printable(p.message));
         case msg::ProgressKind::PROGRESS_DONE:
           if (p.completed < 0) {
             m.ready = true;
@@ -256,7 +259,8 @@ class Master {
           m.stopped = true;
           m.peak_rss_kib = static_cast<long>(p.peak_rss_kib);
           break;
-        case msg::ProgressKind::PROGRESS_HEARTBEAT: break;
+        case msg::ProgressKind::PROGRESS_HEARTBEAT:
+          break;
       }
     }
   }
@@ -268,9 +272,9 @@ class Master {
     for (auto& [name, m] : members_) {
       const double age = protocol::Since(m.last_seen);
       if (age > limit)
-        throw MasterError("federate '" + name + "' stopped responding (no heartbeat for " + std::to_string(age).substr(0, 5) +
-                          " s; last completed instant " + std::to_string(m.completed) + ", run frontier " +
-                          std::to_string(frontier) + ")");
+        throw MasterError("federate '" + name + "' stopped responding (no heartbeat for " +
+                          std::to_string(age).substr(0, 5) + " s; last completed instant " +
+                          std::to_string(m.completed) + ", run frontier " + std::to_string(frontier) + ")");
     }
   }
 
@@ -289,8 +293,8 @@ class Master {
       if (all && protocol_matched) return;
       if (protocol::Since(start) > sc_.join_timeout_s) {
         if (!all)
-          throw MasterError("federate(s) " + admission_.Missing(&Member::ready) + " did not match their data topics within " +
-                            std::to_string(sc_.join_timeout_s) + " s");
+          throw MasterError("federate(s) " + admission_.Missing(&Member::ready) +
+                            " did not match their data topics within " + std::to_string(sc_.join_timeout_s) + " s");
         throw MasterError("the master's protocol endpoints did not match every federate within " +
                           std::to_string(sc_.join_timeout_s) + " s (control readers " +
                           std::to_string(control_w_->MatchedReaders()) + ", beat readers " +
@@ -304,7 +308,9 @@ class Master {
   }
 
   // The last instant of federate f that lies at or before instant t (its periods start at 0).
-  static clock::Instant LastOwnAtOrBefore(const clock::ScheduledFederate& f, clock::Instant t) { return t - t % f.period; }
+  static clock::Instant LastOwnAtOrBefore(const clock::ScheduledFederate& f, clock::Instant t) {
+    return t - t % f.period;
+  }
 
   void SendGrant(clock::Instant horizon) {
     msg::Control c{};
@@ -360,7 +366,8 @@ class Master {
     while (windows_done < windows_total) {
       Pump();
       // A window is done when every federate has completed its last instant inside it.
-      for (; windows_ahead < windows_total && complete(windows_ahead, false); ++windows_ahead) last_progress = Clock::now();
+      for (; windows_ahead < windows_total && complete(windows_ahead, false); ++windows_ahead)
+        last_progress = Clock::now();
       for (; windows_done < windows_ahead && complete(windows_done, true); ++windows_done) {
         frontier = window_horizon(windows_done);
         last_progress = Clock::now();
@@ -401,7 +408,9 @@ class Master {
           return true;
         },
         5.0);
-    if (!all) std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n", admission_.Missing(&Member::stopped).c_str());
+    if (!all)
+      std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n",
+                   admission_.Missing(&Member::stopped).c_str());
   }
 
   void Abort(const std::string& why) {

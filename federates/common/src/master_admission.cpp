@@ -34,33 +34,40 @@ void Admission::HandleJoin(const msg::Join& j) {
   auto it = members_.find(name);
   if (it == members_.end()) {
     const FederateSpec* spec = sc_.Find(name);
-    Reject(name, j, spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
-                         : "unknown federate '" + name + "' (" + sender + ") is not in " + sc_.file);
+    Reject(name, j,
+           spec ? "federate '" + name + "' has rate 0 (off) in " + sc_.file
+                : "unknown federate '" + name + "' (" + sender + ") is not in " + sc_.file);
   }
   Member& m = it->second;
   if (m.joined || m.awaiting_topics || m.declaring) {
     if (m.join.pid != j.pid || m.join.host != j.host)
-      Reject(name, j, "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " +
-                          wire::Printable(m.join.host) + " and " + sender);
+      Reject(name, j,
+             "federate '" + name + "' joined twice: pid " + std::to_string(m.join.pid) + " on " +
+                 wire::Printable(m.join.host) + " and " + sender);
     if (m.joined || j.awaiting_topics) return;  // the same join, delivered again
   }
   if (j.protocol_version != protocol::kVersion)
-    Reject(name, j, "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
-                        std::to_string(protocol::kVersion));
-  const std::uint64_t expected_hash = sc_.hash ^ (sc_.seed * 0x9E3779B97F4A7C15ull);
+    Reject(name, j,
+           "federate '" + name + "' speaks clock protocol " + std::to_string(j.protocol_version) + ", master " +
+               std::to_string(protocol::kVersion));
+  const std::uint64_t expected_hash = protocol::ScenarioFingerprint(sc_.hash, sc_.seed);
   if (j.scenario_hash != expected_hash)
-    Reject(name, j, "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
+    Reject(name, j,
+           "federate '" + name + "' loaded a different scenario file or seed than the master (" + sc_.file + ")");
   if (clock::Rational::Make(j.rate_numerator, j.rate_denominator) != m.spec->rate)
-    Reject(name, j, "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
-                        std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
+    Reject(name, j,
+           "federate '" + name + "' declares rate " + std::to_string(j.rate_numerator) + "/" +
+               std::to_string(j.rate_denominator) + " but the scenario says " + m.spec->rate.ToString());
   if (scheduled_) Reject(name, j, "federate '" + name + "' joined after the run was scheduled");
   if (m.awaiting_topics && !j.observer)
-    Reject(name, j, "federate '" + name + "' asked for the topic catalog as an observer, then joined as a non-observer");
+    Reject(name, j,
+           "federate '" + name + "' asked for the topic catalog as an observer, then joined as a non-observer");
   if (m.awaiting_topics && !catalogs_sent_)
     Reject(name, j, "observer '" + name + "' declared its ports before the master sent it the topic catalog");
   if (m.declaring && (j.port_total != static_cast<std::int32_t>(m.ports.size()) || j.observer != m.observer))
-    Reject(name, j, "federate '" + name + "' changed its declaration between joins (" + std::to_string(m.ports.size()) +
-                        " ports, then " + std::to_string(j.port_total) + ")");
+    Reject(name, j,
+           "federate '" + name + "' changed its declaration between joins (" + std::to_string(m.ports.size()) +
+               " ports, then " + std::to_string(j.port_total) + ")");
   m.last_seen = std::chrono::steady_clock::now();
   if (j.awaiting_topics) {
     m.join = j;
@@ -116,8 +123,9 @@ void Admission::SendCatalogsWhenComplete() {
   const std::vector<msg::CatalogEntry> entries = Catalog();
   const int total = static_cast<int>(entries.size());
   if (total > wire::kMaxCatalogTopics)
-    throw MasterError("the run publishes " + std::to_string(total) + " topics, more than an observer's catalog holds (" +
-                      std::to_string(wire::kMaxCatalogTopics) + ")");
+    throw MasterError("the run publishes " + std::to_string(total) +
+                      " topics, more than an observer's catalog holds (" + std::to_string(wire::kMaxCatalogTopics) +
+                      ")");
   for (const auto& [name, m] : members_) {
     if (!m.awaiting_topics) continue;
     int first = 0;
@@ -149,6 +157,5 @@ void Admission::Reject(const std::string& name, const msg::Join& j, const std::s
   control_->Write(&c);
   throw MasterError(why);
 }
-
 
 }  // namespace avfed::fedkit

@@ -22,10 +22,10 @@ class MasterError : public std::runtime_error {
 struct Member {
   const FederateSpec* spec = nullptr;
   msg::Join join{};
-  bool observer = false;          // its join says so: it gets the topic catalog before it declares ports
-  bool awaiting_topics = false;   // an observer that has asked for the catalog
-  bool declaring = false;         // some of its ports are declared (they may come in several joins)
-  bool joined = false;            // all of its ports are declared
+  bool observer = false;             // its join says so: it gets the topic catalog before it declares ports
+  bool awaiting_topics = false;      // an observer that has asked for the catalog
+  bool declaring = false;            // some of its ports are declared (they may come in several joins)
+  bool joined = false;               // all of its ports are declared
   std::vector<msg::PortDecl> ports;  // port_total of them once joined
   std::vector<bool> declared;        // per port: received
   std::size_t declared_count = 0;

@@ -32,7 +32,9 @@ void Append(std::deque<Bytes>& history, const EndpointQos& qos, Bytes sample) {
 }
 
 // DDS request/offer: a transient-local reader matches only a transient-local writer.
-bool Matches(const EndpointQos& writer, const EndpointQos& reader) { return writer.transient_local || !reader.transient_local; }
+bool Matches(const EndpointQos& writer, const EndpointQos& reader) {
+  return writer.transient_local || !reader.transient_local;
+}
 
 }  // namespace
 
@@ -116,7 +118,12 @@ class MemoryReader : public Reader {
  public:
   MemoryReader(std::shared_ptr<MemoryBus> bus, MemoryTopic& topic, const TypeOps& type, const EndpointQos& qos,
                std::function<void()> on_data, Dispatcher& dispatcher)
-      : bus_(std::move(bus)), topic_(topic), type_(type), qos_(qos), on_data_(std::move(on_data)), dispatcher_(dispatcher) {
+      : bus_(std::move(bus)),
+        topic_(topic),
+        type_(type),
+        qos_(qos),
+        on_data_(std::move(on_data)),
+        dispatcher_(dispatcher) {
     bool replayed = false;
     {
       std::lock_guard l(bus_->mu);
@@ -206,7 +213,8 @@ int MemoryWriter::MatchedReaders() const {
 
 class MemoryParticipant : public Transport {
  public:
-  MemoryParticipant(std::shared_ptr<MemoryBus> bus, std::string partition) : bus_(std::move(bus)), partition_(std::move(partition)) {}
+  MemoryParticipant(std::shared_ptr<MemoryBus> bus, std::string partition)
+      : bus_(std::move(bus)), partition_(std::move(partition)) {}
   std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& qos) override {
     return std::make_unique<MemoryWriter>(bus_, Topic(topic, type), type, qos);
   }

@@ -25,8 +25,8 @@ std::string HostName() {
 
 }  // namespace
 
-ProtocolClient::ProtocolClient(const Scenario& scenario, const FederateOptions& options, const FederateSpec& spec, bool observer,
-                               Wake& wake)
+ProtocolClient::ProtocolClient(const Scenario& scenario, const FederateOptions& options, const FederateSpec& spec,
+                               bool observer, Wake& wake)
     : scenario_(scenario), opt_(options), spec_(spec), observer_(observer), wake_(wake), host_(HostName()) {}
 
 ProtocolClient::~ProtocolClient() { Close(); }
@@ -41,23 +41,29 @@ void ProtocolClient::StartHeartbeatThread() {
 void ProtocolClient::Open(Transport& transport, const std::function<void()>& on_activity) {
   vendor_ = transport.vendor();
   join_w_ = transport.CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
-  control_r_ = transport.CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), [this, on_activity] {
-    control_dirty_ = true;
-    on_activity();
-  });
+  control_r_ =
+      transport.CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), [this, on_activity] {
+        control_dirty_ = true;
+        on_activity();
+      });
   progress_w_ = transport.CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
   beat_r_ = transport.CreateReader(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest(), on_activity);
   if (observer_)
-    topics_r_ = transport.CreateReader(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable(), on_activity);
+    topics_r_ =
+        transport.CreateReader(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable(), on_activity);
 }
 
 void ProtocolClient::AwaitMaster() {
-  if (!protocol::WaitUntil([&] { return join_w_->MatchedReaders() > 0 && control_r_->MatchedWriters() > 0 &&
-                                        progress_w_->MatchedReaders() > 0 && beat_r_->MatchedWriters() > 0 &&
-                                        (!topics_r_ || topics_r_->MatchedWriters() > 0); },
-                           scenario_.join_timeout_s))
-    throw FederateError("no master found for run '" + opt_.run_id + "' in DDS domain " + std::to_string(scenario_.domain) +
-                        " within " + std::to_string(scenario_.join_timeout_s) + " s");
+  if (!protocol::WaitUntil(
+          [&] {
+            return join_w_->MatchedReaders() > 0 && control_r_->MatchedWriters() > 0 &&
+                   progress_w_->MatchedReaders() > 0 && beat_r_->MatchedWriters() > 0 &&
+                   (!topics_r_ || topics_r_->MatchedWriters() > 0);
+          },
+          scenario_.join_timeout_s))
+    throw FederateError("no master found for run '" + opt_.run_id + "' in DDS domain " +
+                        std::to_string(scenario_.domain) + " within " + std::to_string(scenario_.join_timeout_s) +
+                        " s");
 }
 
 bool ProtocolClient::ForMe(const BoundedString<31>& run_id, const BoundedString<63>& target, std::int32_t target_pid,
@@ -88,7 +94,7 @@ void ProtocolClient::SendJoin(const std::vector<DeclaredPort>& ports, bool await
   j.protocol_version = protocol::kVersion;
   j.rate_numerator = spec_.rate.num;
   j.rate_denominator = spec_.rate.den;
-  j.scenario_hash = scenario_.hash ^ (scenario_.seed * 0x9E3779B97F4A7C15ull);
+  j.scenario_hash = protocol::ScenarioFingerprint(scenario_.hash, scenario_.seed);
   j.observer = observer_;
   j.awaiting_topics = awaiting_topics;
   const int total = static_cast<int>(ports.size());
@@ -105,7 +111,8 @@ void ProtocolClient::SendJoin(const std::vector<DeclaredPort>& ports, bool await
       p.type_name.assign(port.type->name);
       p.type_hash = port.type->hash;
       p.direction = port.direction;
-      p.timing = port.timing == Timing::kSameInstant ? msg::InputTiming::INPUT_SAME_INSTANT : msg::InputTiming::INPUT_PREVIOUS_INSTANT;
+      p.timing = port.timing == Timing::kSameInstant ? msg::InputTiming::INPUT_SAME_INSTANT
+                                                     : msg::InputTiming::INPUT_PREVIOUS_INSTANT;
     }
     join_w_->Write(&j);
   }
@@ -158,7 +165,8 @@ void ProtocolClient::HandlePreRunControl(const msg::Control& c) {
       stop_received_ = true;
       run_digest_ = c.run_digest;
       return;
-    case msg::ControlKind::CONTROL_HEARTBEAT: return;
+    case msg::ControlKind::CONTROL_HEARTBEAT:
+      return;
   }
 }
 
@@ -193,8 +201,9 @@ std::vector<PublishedTopic> ProtocolClient::AwaitTopics() {
         auto& slot = entries[static_cast<std::size_t>(cat.first + k)];
         if (slot) continue;  // the same part delivered again
         const auto& e = cat.entries[k];
-        slot = PublishedTopic{e.topic.str(), FindType(e.type_name.view()), e.type_name.str(), e.type_hash, e.producer.str(),
-                              e.vendor.str()};
+        slot = PublishedTopic{e.topic.str(),     FindType(e.type_name.view()),
+                              e.type_name.str(), e.type_hash,
+                              e.producer.str(),  e.vendor.str()};
         ++have;
       }
     }
@@ -242,7 +251,8 @@ void ProtocolClient::DrainControl(bool all) {
       case msg::ControlKind::CONTROL_REJECT:
         aborted_by_master_ = true;
         throw FederateError("the master aborted the run: " + wire::Printable(c.message));
-      default: break;
+      default:
+        break;
     }
   }
 }
@@ -251,7 +261,8 @@ double ProtocolClient::MasterLimitS() const {
   return scenario_.liveness_timeout_s * (observer_ ? kObserverMasterLimitFactor : 1);
 }
 
-void ProtocolClient::SendProgress(msg::ProgressKind kind, Instant completed, const std::string& message, long long peak_rss_kib) {
+void ProtocolClient::SendProgress(msg::ProgressKind kind, Instant completed, const std::string& message,
+                                  long long peak_rss_kib) {
   msg::Progress p{};
   p.header.instant = completed;
   p.run_id.assign(opt_.run_id);

@@ -58,7 +58,8 @@ struct AcceptPlan {
 
 class ProtocolClient {
  public:
-  ProtocolClient(const Scenario& scenario, const FederateOptions& options, const FederateSpec& spec, bool observer, Wake& wake);
+  ProtocolClient(const Scenario& scenario, const FederateOptions& options, const FederateSpec& spec, bool observer,
+                 Wake& wake);
   ~ProtocolClient();
 
   // Starts the heartbeat thread, idle until the first join. Linux nice is per thread and

@@ -80,8 +80,9 @@ class FederateRunner {
     AwaitDataMatches();
     instance_->Start();
     client_->SendReady();
-    stepper_ = std::make_unique<Stepper>(Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping},
-                                         plan_, *instance_, *client_, inputs_, outputs_, wake_);
+    stepper_ = std::make_unique<Stepper>(
+        Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping}, plan_,
+        *instance_, *client_, inputs_, outputs_, wake_);
     stepper_ready_ = true;
     stepper_->Loop();
     instance_->SetRunDigest(Hex(client_->run_digest()));
@@ -127,7 +128,8 @@ class FederateRunner {
 
   std::vector<DeclaredPort> DeclaredPorts() const {
     std::vector<DeclaredPort> ports;
-    for (const auto& o : outputs_) ports.push_back({o.slot->topic, o.slot->type, msg::PortDirection::PORT_OUTPUT, Timing::kSameInstant});
+    for (const auto& o : outputs_)
+      ports.push_back({o.slot->topic, o.slot->type, msg::PortDirection::PORT_OUTPUT, Timing::kSameInstant});
     for (const auto& i : inputs_.ports())
       ports.push_back({i.slot->topic, i.slot->type, msg::PortDirection::PORT_INPUT, i.slot->timing});
     return ports;
@@ -150,7 +152,8 @@ class FederateRunner {
             found = true;
           }
       }
-      if (!found) throw FederateError("the master's plan names a port '" + p.topic + "' that '" + opt_.name + "' lacks");
+      if (!found)
+        throw FederateError("the master's plan names a port '" + p.topic + "' that '" + opt_.name + "' lacks");
     }
   }
 

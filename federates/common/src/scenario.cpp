@@ -25,14 +25,19 @@ Config::Config(std::string file, std::string path, std::shared_ptr<const toml::t
       used_(std::make_shared<std::set<std::string>>()),
       children_(std::make_shared<std::vector<Config>>()) {}
 
-std::string Config::Where(const std::string& key) const {
+std::string Config::Location(const std::string& key) const {
   const toml::node* n = key.empty() ? table_ : Find(key);
-  const std::string full = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
-  const std::string loc = n ? Loc(file_, n->source()) : (table_ ? Loc(file_, table_->source()) : file_);
-  return loc + ": key '" + full + "'";
+  return n ? Loc(file_, n->source()) : (table_ ? Loc(file_, table_->source()) : file_);
 }
 
-void Config::Fail(const std::string& key, const std::string& what) const { throw ScenarioError(Where(key) + ": " + what); }
+std::string Config::Where(const std::string& key) const {
+  const std::string full = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
+  return Location(key) + ": key '" + full + "'";
+}
+
+void Config::Fail(const std::string& key, const std::string& what) const {
+  throw ScenarioError(Where(key) + ": " + what);
+}
 
 const toml::node* Config::Find(const std::string& key) const {
   if (!table_) return nullptr;
@@ -41,93 +46,121 @@ const toml::node* Config::Find(const std::string& key) const {
 
 bool Config::Has(const std::string& key) const { return Find(key) != nullptr; }
 
-double Config::Number(const std::string& key, std::optional<double> fallback) const {
+bool Config::IsArray(const std::string& key) const {
+  const toml::node* n = Find(key);
+  return n && n->is_array();
+}
+
+bool Config::IsTable(const std::string& key) const {
+  const toml::node* n = Find(key);
+  return n && n->is_table();
+}
+
+std::vector<std::string> Config::Keys() const {
+  std::vector<std::string> out;
+  if (table_)
+    for (const auto& [k, v] : *table_) out.emplace_back(k.str());
+  return out;
+}
+
+const toml::node* Config::Require(const std::string& key, bool has_fallback, const char* what) const {
   used_->insert(key);
   const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (a number)");
+  if (!n && !has_fallback) Fail(key, std::string("is required (") + what + ")");
+  return n;
+}
+
+namespace {
+
+// The elements of the array at `n`, each converted by `element` (which gives nullopt for a wrong
+// element type): the shared body of the array getters.
+template <class T, class Element>
+std::vector<T> ArrayOf(const Config& c, const toml::node* n, const std::string& key, const char* what,
+                       Element element) {
+  const toml::array* a = n->as_array();
+  if (!a) c.Fail(key, std::string("must be an array of ") + what);
+  std::vector<T> out;
+  for (const auto& e : *a) {
+    std::optional<T> v = element(e);
+    if (!v) c.Fail(key, std::string("must contain only ") + what);
+    out.push_back(*v);
   }
+  return out;
+}
+
+}  // namespace
+
+double Config::Number(const std::string& key, std::optional<double> fallback) const {
+  const toml::node* n = Require(key, fallback.has_value(), "a number");
+  if (!n) return *fallback;
   if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
   Fail(key, "must be a number");
 }
 
 std::int64_t Config::Integer(const std::string& key, std::optional<std::int64_t> fallback) const {
-  used_->insert(key);
-  const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (an integer)");
-  }
+  const toml::node* n = Require(key, fallback.has_value(), "an integer");
+  if (!n) return *fallback;
   if (n->is_integer()) return *n->value<std::int64_t>();
   Fail(key, "must be an integer");
 }
 
 bool Config::Bool(const std::string& key, std::optional<bool> fallback) const {
-  used_->insert(key);
-  const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (true or false)");
-  }
+  const toml::node* n = Require(key, fallback.has_value(), "true or false");
+  if (!n) return *fallback;
   if (n->is_boolean()) return *n->value<bool>();
   Fail(key, "must be true or false");
 }
 
 std::string Config::String(const std::string& key, std::optional<std::string> fallback) const {
-  used_->insert(key);
-  const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (a string)");
-  }
+  const toml::node* n = Require(key, fallback.has_value(), "a string");
+  if (!n) return *fallback;
   if (n->is_string()) return *n->value<std::string>();
   Fail(key, "must be a string");
 }
 
 std::vector<double> Config::Numbers(const std::string& key, std::optional<std::vector<double>> fallback) const {
-  used_->insert(key);
-  const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (an array of numbers)");
-  }
-  const toml::array* a = n->as_array();
-  if (!a) Fail(key, "must be an array of numbers");
-  std::vector<double> out;
-  for (const auto& e : *a) {
-    auto v = e.value<double>();
-    if (!v) Fail(key, "must contain only numbers");
-    out.push_back(*v);
-  }
-  return out;
+  const toml::node* n = Require(key, fallback.has_value(), "an array of numbers");
+  if (!n) return *fallback;
+  return ArrayOf<double>(*this, n, key, "numbers", [](const toml::node& e) { return e.value<double>(); });
 }
 
-std::vector<std::string> Config::Strings(const std::string& key, std::optional<std::vector<std::string>> fallback) const {
+std::vector<std::string> Config::Strings(const std::string& key,
+                                         std::optional<std::vector<std::string>> fallback) const {
+  const toml::node* n = Require(key, fallback.has_value(), "an array of strings");
+  if (!n) return *fallback;
+  return ArrayOf<std::string>(*this, n, key, "strings", [](const toml::node& e) { return e.value<std::string>(); });
+}
+
+std::vector<bool> Config::Bools(const std::string& key, std::optional<std::vector<bool>> fallback) const {
+  const toml::node* n = Require(key, fallback.has_value(), "an array of true or false");
+  if (!n) return *fallback;
+  return ArrayOf<bool>(*this, n, key, "true or false",
+                       [](const toml::node& e) { return e.is_boolean() ? e.value<bool>() : std::nullopt; });
+}
+
+std::vector<std::vector<double>> Config::NumberRows(const std::string& key) const {
   used_->insert(key);
   const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (an array of strings)");
-  }
+  if (!n) Fail(key, "is required (an array of arrays of numbers)");
   const toml::array* a = n->as_array();
-  if (!a) Fail(key, "must be an array of strings");
-  std::vector<std::string> out;
-  for (const auto& e : *a) {
-    auto v = e.value<std::string>();
-    if (!v) Fail(key, "must contain only strings");
-    out.push_back(*v);
+  if (!a) Fail(key, "must be an array of arrays of numbers");
+  std::vector<std::vector<double>> rows;
+  for (const auto& r : *a) {
+    const toml::array* ra = r.as_array();
+    if (!ra) Fail(key, "must be an array of arrays of numbers");
+    std::vector<double> row;
+    for (const auto& e : *ra) {
+      if (!(e.is_floating_point() || e.is_integer())) Fail(key, "must contain only numbers");
+      row.push_back(*e.value<double>());
+    }
+    rows.push_back(std::move(row));
   }
-  return out;
+  return rows;
 }
 
 clock::Rational Config::Exact(const std::string& key, std::optional<clock::Rational> fallback) const {
-  used_->insert(key);
-  const toml::node* n = Find(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    Fail(key, "is required (a number such as 32, 0.1 or \"1/3\")");
-  }
+  const toml::node* n = Require(key, fallback.has_value(), "a number such as 32, 0.1 or \"1/3\"");
+  if (!n) return *fallback;
   try {
     if (n->is_integer()) return clock::Rational::Make(*n->value<std::int64_t>(), 1);
     if (n->is_floating_point()) return clock::Rational::FromDouble(*n->value<double>());
@@ -218,9 +251,9 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   if (s.domain < 0 || s.domain > 230) run.Fail("domain", "must be a DDS domain id from 0 to 230");
   s.lookahead = run.Exact("lookahead", clock::Rational{1, 4});
   if (s.lookahead.num <= 0) run.Fail("lookahead", "must be positive");
-  for (auto [key, value, fallback] : {std::tuple{"join_timeout", &s.join_timeout_s, 30.0},
-                                      std::tuple{"step_timeout", &s.step_timeout_s, 30.0},
-                                      std::tuple{"liveness_timeout", &s.liveness_timeout_s, 1.0}}) {
+  for (auto [key, value, fallback] :
+       {std::tuple{"join_timeout", &s.join_timeout_s, 30.0}, std::tuple{"step_timeout", &s.step_timeout_s, 30.0},
+        std::tuple{"liveness_timeout", &s.liveness_timeout_s, 1.0}}) {
     *value = run.Number(key, fallback);
     if (*value <= 0) run.Fail(key, "must be positive");
   }
@@ -228,7 +261,8 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
     if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");
     const auto slash = file.rfind('/');
-    s.plugins.push_back(plugin.front() == '/' || slash == std::string::npos ? plugin : file.substr(0, slash + 1) + plugin);
+    s.plugins.push_back(plugin.front() == '/' || slash == std::string::npos ? plugin
+                                                                            : file.substr(0, slash + 1) + plugin);
   }
 
   const Config net = top.Table("network");
@@ -262,7 +296,8 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
     f.Claim("config");
     const toml::node* cfg = v.as_table()->get("config");
     if (cfg && !cfg->is_table()) f.Fail("config", "must be a table");
-    spec.config = std::make_shared<Config>(file, "federates." + name + ".config", root, cfg ? cfg->as_table() : nullptr);
+    spec.config =
+        std::make_shared<Config>(file, "federates." + name + ".config", root, cfg ? cfg->as_table() : nullptr);
     s.federates.push_back(std::move(spec));
   }
   top.RejectUnknownKeys();
@@ -282,9 +317,13 @@ Config LoadConfigFile(const std::string& file) {
   if (!in) throw ScenarioError(file + ": cannot open the file");
   std::ostringstream ss;
   ss << in.rdbuf();
+  return ParseConfigText(ss.str(), file);
+}
+
+Config ParseConfigText(const std::string& text, const std::string& file) {
   toml::table parsed;
   try {
-    parsed = toml::parse(ss.str(), file);
+    parsed = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
   }

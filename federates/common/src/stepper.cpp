@@ -33,8 +33,8 @@ Stepper::Progress Stepper::Advance(bool may_step) {
     client_.DrainControl(false);
     inputs_.Take(false);
     if (client_.master_lost())
-      throw FederateError("lost the master (no heartbeat for " + std::to_string(client_.MasterLimitS()) + " s) while at instant " +
-                          std::to_string(next_));
+      throw FederateError("lost the master (no heartbeat for " + std::to_string(client_.MasterLimitS()) +
+                          " s) while at instant " + std::to_string(next_));
     const Instant granted = client_.granted();
     if (next_ > plan_.end) {
       if (client_.stop_received()) return Progress::kFinished;
@@ -52,7 +52,8 @@ Stepper::Progress Stepper::Advance(bool may_step) {
       });
       client_.SetCompleted(t);
       next_ = t + plan_.period;
-      if (next_ > plan_.end || next_ / plan_.report_every != t / plan_.report_every || next_ > granted) client_.SendDone(t);
+      if (next_ > plan_.end || next_ / plan_.report_every != t / plan_.report_every || next_ > granted)
+        client_.SendDone(t);
       blocked_since_ = Clock::now();
       continue;
     } else {
@@ -61,8 +62,8 @@ Stepper::Progress Stepper::Advance(bool may_step) {
     }
     if (protocol::Since(blocked_since_) > settings_.step_timeout_s) {
       if (waiting_on_.empty()) waiting_on_ = inputs_.Missing();
-      throw FederateError("federate '" + settings_.name + "' waited " + std::to_string(settings_.step_timeout_s) + " s for " +
-                          waiting_on_ + " (next instant " + std::to_string(next_) + ")");
+      throw FederateError("federate '" + settings_.name + "' waited " + std::to_string(settings_.step_timeout_s) +
+                          " s for " + waiting_on_ + " (next instant " + std::to_string(next_) + ")");
     }
     return Progress::kBlocked;
   }
@@ -139,10 +140,11 @@ void Stepper::WaitNotBusy() {
   const auto start = Clock::now();
   while (busy_.load()) {
     if (protocol::Since(start) > kLimitS) {
-      std::fprintf(stderr,
-                   "avfed federate '%s': warning: a middleware callback was still stepping the federate %.1f s after the "
-                   "stop; tearing down regardless\n",
-                   settings_.name.c_str(), kLimitS);
+      std::fprintf(
+          stderr,
+          "avfed federate '%s': warning: a middleware callback was still stepping the federate %.1f s after the "
+          "stop; tearing down regardless\n",
+          settings_.name.c_str(), kLimitS);
       return;
     }
     std::this_thread::sleep_for(std::chrono::microseconds(100));

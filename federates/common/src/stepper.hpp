@@ -27,11 +27,11 @@ class Stepper {
   struct Settings {
     std::string name;
     double step_timeout_s;
-    bool observer;       // polls its inputs every kObserverPollMs instead of waiting for callbacks
+    bool observer;          // polls its inputs every kObserverPollMs instead of waiting for callbacks
     bool step_in_callback;  // [run] callback_stepping: callbacks compute and publish themselves
   };
-  Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client, InputCache& inputs,
-          std::vector<OutputPort>& outputs, Wake& wake);
+  Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client,
+          InputCache& inputs, std::vector<OutputPort>& outputs, Wake& wake);
 
   bool running() const { return running_; }
   // Advances as far as possible on the calling thread: the federate's own (may_step) or a

@@ -25,9 +25,11 @@ std::string JoinProblem(const msg::Join& j) {
   if (auto p = CountProblem("port_count", j.port_count, kMaxPorts); !p.empty()) return p;
   if (auto p = PartProblem(j.port_total, j.first_port, j.port_count); !p.empty()) return p;
   if (j.rate_numerator <= 0 || j.rate_denominator <= 0)
-    return "rate " + std::to_string(j.rate_numerator) + "/" + std::to_string(j.rate_denominator) + " is not a positive fraction";
+    return "rate " + std::to_string(j.rate_numerator) + "/" + std::to_string(j.rate_denominator) +
+           " is not a positive fraction";
   if (j.federate.view().empty()) return "empty federate name";
-  if (j.awaiting_topics && (!j.observer || j.port_total != 0)) return "awaiting_topics is set on a join that is not an observer's first";
+  if (j.awaiting_topics && (!j.observer || j.port_total != 0))
+    return "awaiting_topics is set on a join that is not an observer's first";
   for (int k = 0; k < j.port_count; ++k)
     if (j.ports[k].topic.view().empty() || j.ports[k].type_name.view().empty())
       return "ports[" + std::to_string(k) + "] has an empty topic or type name";
@@ -41,7 +43,8 @@ std::string ControlProblem(const msg::Control& c) {
   switch (c.kind) {
     case msg::ControlKind::CONTROL_ACCEPT:
       if (c.tick_numerator <= 0 || c.tick_denominator <= 0)
-        return "tick " + std::to_string(c.tick_numerator) + "/" + std::to_string(c.tick_denominator) + " is not a positive fraction";
+        return "tick " + std::to_string(c.tick_numerator) + "/" + std::to_string(c.tick_denominator) +
+               " is not a positive fraction";
       if (c.period <= 0) return "period " + std::to_string(c.period) + " is not positive";
       if (c.end_instant < 0) return "end_instant " + std::to_string(c.end_instant) + " is negative";
       for (int k = 0; k < c.port_count; ++k) {
@@ -55,7 +58,8 @@ std::string ControlProblem(const msg::Control& c) {
     case msg::ControlKind::CONTROL_GRANT:
       if (c.horizon < 0) return "grant horizon " + std::to_string(c.horizon) + " is negative";
       return "";
-    default: return "";
+    default:
+      return "";
   }
 }
 
@@ -72,8 +76,8 @@ std::string CatalogProblem(const msg::TopicCatalog& c) {
   if (auto p = CountProblem("total_count", c.total_count, kMaxCatalogTopics); !p.empty()) return p;
   if (auto p = CountProblem("entry_count", c.entry_count, kMaxCatalogEntries); !p.empty()) return p;
   if (c.first < 0 || c.first + c.entry_count > c.total_count)
-    return "entries " + std::to_string(c.first) + ".." + std::to_string(c.first + c.entry_count - 1) + " lie outside the " +
-           std::to_string(c.total_count) + " topics of the catalog";
+    return "entries " + std::to_string(c.first) + ".." + std::to_string(c.first + c.entry_count - 1) +
+           " lie outside the " + std::to_string(c.total_count) + " topics of the catalog";
   for (int k = 0; k < c.entry_count; ++k) {
     const auto& e = c.entries[k];
     if (e.topic.view().empty() || e.type_name.view().empty() || e.producer.view().empty())

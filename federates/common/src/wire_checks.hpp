@@ -86,19 +86,17 @@ class FieldCheck {
     if (v > 1) problem_ = "boolean '" + Path() + "' holds " + std::to_string(v);
   }
   template <class T>
-    requires std::is_enum_v<T>
+  requires std::is_enum_v<T>
   void Field(const T& e) {
     if (std::string_view(msg::ToString(e)) == "?")
       problem_ = "'" + Path() + "' holds " + std::to_string(static_cast<std::int64_t>(e)) + ", not a value of its enum";
   }
   template <class T>
-    requires std::is_arithmetic_v<T>
+  requires std::is_arithmetic_v<T>
   void Field(const T&) {}
   template <class T>
-    requires std::is_class_v<T>
-  void Field(const T& x) {
-    VisitFields(*this, x);
-  }
+  requires std::is_class_v<T>
+  void Field(const T& x) { VisitFields(*this, x); }
 
   static constexpr int kMaxDepth = 8;
   std::array<Step, kMaxDepth> path_{};

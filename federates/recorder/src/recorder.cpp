@@ -31,7 +31,8 @@ std::string ReadWhole(const std::string& path) {
 
 std::uint64_t WallNanoseconds() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 class Recorder : public Core {
@@ -58,7 +59,9 @@ class Recorder : public Core {
       if (!MatchesAny(include, t.topic) || MatchesAny(exclude, t.topic)) continue;
       if (!t.type) {
         // Another build's type: there is no IDL text or codec for it here.
-        std::fprintf(stderr, "avfed-recorder: warning: federate '%s': topic '%s' of '%s' has type %s, which this recorder was not built with; not recorded\n",
+        std::fprintf(stderr,
+                     "avfed-recorder: warning: federate '%s': topic '%s' of '%s' has type %s, which this recorder was "
+                     "not built with; not recorded\n",
                      ctx.name().c_str(), t.topic.c_str(), t.producer.c_str(), t.type_name.c_str());
         continue;
       }
@@ -71,7 +74,9 @@ class Recorder : public Core {
       chosen.push_back(&t);
     }
     if (chosen.empty())
-      std::fprintf(stderr, "avfed-recorder: warning: federate '%s': include/exclude filter matches none of the %zu topic(s) of the run; %s will hold no messages\n",
+      std::fprintf(stderr,
+                   "avfed-recorder: warning: federate '%s': include/exclude filter matches none of the %zu topic(s) of "
+                   "the run; %s will hold no messages\n",
                    ctx.name().c_str(), ctx.Topics().size(), file.string().c_str());
 
     file_ = file.string();
@@ -134,7 +139,8 @@ class Recorder : public Core {
       if (c.last_instant && *c.last_instant == h->instant) continue;
       c.last_instant = h->instant;
       c.in.type().encode(sample, bytes_);
-      writer_->WriteMessage(c.channel, h->seq, mcap::TicksToNanoseconds(h->instant, s.tick.num, s.tick.den), wall, bytes_);
+      writer_->WriteMessage(c.channel, h->seq, mcap::TicksToNanoseconds(h->instant, s.tick.num, s.tick.den), wall,
+                            bytes_);
       ++c.count;
     }
   }
@@ -152,8 +158,8 @@ class Recorder : public Core {
     end["messages"] = std::to_string(total);
     writer_->WriteMetadata(mcap::kRunEndMetadata, end);
     const mcap::WriterTotals t = writer_->Close();
-    std::fprintf(stderr, "avfed-recorder: %s: %llu messages on %zu channel(s), %llu chunk(s), %llu bytes\n", file_.c_str(),
-                 static_cast<unsigned long long>(t.message_count), recorded_channels_,
+    std::fprintf(stderr, "avfed-recorder: %s: %llu messages on %zu channel(s), %llu chunk(s), %llu bytes\n",
+                 file_.c_str(), static_cast<unsigned long long>(t.message_count), recorded_channels_,
                  static_cast<unsigned long long>(t.chunk_count), static_cast<unsigned long long>(t.file_bytes));
   }
 
@@ -166,7 +172,7 @@ class Recorder : public Core {
     std::optional<clock::Instant> last_instant{};
     std::uint64_t count = 0;
   };
-  Context ctx_;  // a copy: the one passed to the constructor is a temporary of the executive
+  Context ctx_;                           // a copy: the one passed to the constructor is a temporary of the executive
   std::unique_ptr<mcap::Writer> writer_;  // created by Start
   mcap::WriterOptions writer_options_;
   std::string file_;

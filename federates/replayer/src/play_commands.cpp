@@ -47,7 +47,8 @@ void InstallInterruptHandlers() {
 }
 
 WallNs Now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 struct NetworkOptions {
@@ -58,7 +59,9 @@ struct NetworkOptions {
   std::string interface_address;
 
   void AddTo(CLI::App& app) {
-    app.add_option("--dds", dds, "DDS implementation")->check(CLI::IsMember({"cyclone", "fastdds"}))->capture_default_str();
+    app.add_option("--dds", dds, "DDS implementation")
+        ->check(CLI::IsMember({"cyclone", "fastdds"}))
+        ->capture_default_str();
     app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
     app.add_option("--run-id", run_id, "run id: the DDS partition is avfed.<run id>")->capture_default_str();
     app.add_option("--peers", peers, "unicast discovery peers (comma-separated); default: loopback only")
@@ -129,31 +132,42 @@ std::string Fixed(double v, int digits) {
 }  // namespace
 
 int PlayMain(int argc, char** argv) {
-  CLI::App app{"Publish a recording's topics on DDS paced by the wall clock, for viewing (the exact logical-time "
-               "replay is `avfed replay`). Controls on stdin, one per line: " + std::string(CommandHelp()),
-               "avfed play"};
+  CLI::App app{
+      "Publish a recording's topics on DDS paced by the wall clock, for viewing (the exact logical-time "
+      "replay is `avfed replay`). Controls on stdin, one per line: " +
+          std::string(CommandHelp()),
+      "avfed play"};
   std::string file;
   double rate = 1.0, start_s = 0, end_s = 0, wait_timeout_s = 10;
   int loops = 1, wait_readers = 0;
   bool loop_forever = false, paused = false, verbose = false;
   std::vector<std::string> topics{"*"};
   NetworkOptions net;
-  app.add_option("FILE", file, "MCAP file recorded by avfed (a file cut short plays to its last complete chunk)")->required();
-  app.add_option("--rate", rate, "speed factor: 2 = twice as fast")->check(CLI::Range(kMinRate, kMaxRate))->capture_default_str();
-  auto* start_opt = app.add_option("--start", start_s, "first logical time to play, seconds (log time; default: the file's first)");
-  auto* end_opt = app.add_option("--end", end_s, "last logical time to play, seconds (inclusive; default: the file's last)");
+  app.add_option("FILE", file, "MCAP file recorded by avfed (a file cut short plays to its last complete chunk)")
+      ->required();
+  app.add_option("--rate", rate, "speed factor: 2 = twice as fast")
+      ->check(CLI::Range(kMinRate, kMaxRate))
+      ->capture_default_str();
+  auto* start_opt =
+      app.add_option("--start", start_s, "first logical time to play, seconds (log time; default: the file's first)");
+  auto* end_opt =
+      app.add_option("--end", end_s, "last logical time to play, seconds (inclusive; default: the file's last)");
   auto* loop_opt = app.add_flag("--loop", loop_forever, "repeat until quit");
-  auto* loops_opt = app.add_option("--loops", loops, "play the range this many times")->check(CLI::PositiveNumber)->capture_default_str();
+  auto* loops_opt = app.add_option("--loops", loops, "play the range this many times")
+                        ->check(CLI::PositiveNumber)
+                        ->capture_default_str();
   loop_opt->excludes(loops_opt);
   // One value per occurrence (comma-separated or repeated), so FILE may follow.
-  app.add_option("--topics", topics, "fnmatch patterns of the topics to play, comma-separated or repeated (default: all)")
+  app.add_option("--topics", topics,
+                 "fnmatch patterns of the topics to play, comma-separated or repeated (default: all)")
       ->delimiter(',')
       ->allow_extra_args(false);
   net.AddTo(app);
   app.add_option("--wait-readers", wait_readers, "before playing, wait until every writer matches this many readers")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-timeout", wait_timeout_s, "bound of --wait-readers, seconds (then exit 1)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--paused", paused, "start paused (s steps, r resumes)");
   app.add_flag("-v,--verbose", verbose, "print each published instant on stderr");
   try {
@@ -180,7 +194,8 @@ int PlayMain(int argc, char** argv) {
 
     if (wait_readers > 0) {
       const auto matched = [&] {
-        return std::all_of(writers.begin(), writers.end(), [&](const auto& w) { return w->MatchedReaders() >= wait_readers; });
+        return std::all_of(writers.begin(), writers.end(),
+                           [&](const auto& w) { return w->MatchedReaders() >= wait_readers; });
       };
       const bool all_matched = protocol::WaitUntil([&] { return matched() || g_interrupted; }, wait_timeout_s);
       if (g_interrupted) throw PlayError("interrupted while waiting for readers (--wait-readers)");
@@ -192,7 +207,8 @@ int PlayMain(int argc, char** argv) {
                        std::to_string(writers[i]->MatchedReaders()) + ")";
         throw PlayError("--wait-readers " + std::to_string(wait_readers) + ": after " + Fixed(wait_timeout_s, 1) +
                         " s (--wait-timeout) these topics have fewer readers: " + missing + " [domain " +
-                        std::to_string(net.domain) + ", partition " + protocol::Partition(net.run_id) + ", " + net.dds + "]");
+                        std::to_string(net.domain) + ", partition " + protocol::Partition(net.run_id) + ", " + net.dds +
+                        "]");
       }
     }
 
@@ -203,10 +219,13 @@ int PlayMain(int argc, char** argv) {
     ps.loops = loop_forever ? 0 : loops;
     ps.paused = paused;
     CommandInput input;
-    std::fprintf(stderr, "avfed play: ready: %zu instants, %zu messages of %zu topic(s) in [%s, %s] s, rate %g%s%s on %s domain %d partition %s\n",
-                 plan.instants.size(), plan.samples.size(), plan.topics.size(), Fixed(LogNsToSeconds(plan.start_ns), 3).c_str(),
-                 Fixed(LogNsToSeconds(plan.end_ns), 3).c_str(), rate, loop_forever ? ", loop" : "", paused ? ", paused" : "",
-                 net.dds.c_str(), net.domain, protocol::Partition(net.run_id).c_str());
+    std::fprintf(stderr,
+                 "avfed play: ready: %zu instants, %zu messages of %zu topic(s) in [%s, %s] s, rate %g%s%s on %s "
+                 "domain %d partition %s\n",
+                 plan.instants.size(), plan.samples.size(), plan.topics.size(),
+                 Fixed(LogNsToSeconds(plan.start_ns), 3).c_str(), Fixed(LogNsToSeconds(plan.end_ns), 3).c_str(), rate,
+                 loop_forever ? ", loop" : "", paused ? ", paused" : "", net.dds.c_str(), net.domain,
+                 protocol::Partition(net.run_id).c_str());
     if (input.interactive()) std::fprintf(stderr, "avfed play: commands: %s\n", CommandHelp());
 
     const WallNs began = Now();
@@ -226,8 +245,9 @@ int PlayMain(int argc, char** argv) {
         last_publish = Now();
         if (!first_publish) first_publish = last_publish;
         if (verbose)
-          std::fprintf(stderr, "avfed play: t = %s s: %zu sample(s)%s\n", Fixed(LogNsToSeconds(instant.log_time_ns), 6).c_str(),
-                       instant.count, player.loop() ? (" (loop " + std::to_string(player.loop() + 1) + ")").c_str() : "");
+          std::fprintf(stderr, "avfed play: t = %s s: %zu sample(s)%s\n",
+                       Fixed(LogNsToSeconds(instant.log_time_ns), 6).c_str(), instant.count,
+                       player.loop() ? (" (loop " + std::to_string(player.loop() + 1) + ")").c_str() : "");
         continue;
       }
       // One command at a time, each applied before the next is read (so "s" three times steps three instants).
@@ -243,8 +263,7 @@ int PlayMain(int argc, char** argv) {
     // Reliable writers: the last samples are delivered before the participant goes.
     for (auto& w : writers) w->WaitForAcknowledgments(5.0);
     const double wall_s = static_cast<double>(Now() - began) / 1e9;
-    const double span_s =
-        first_publish ? static_cast<double>(*last_publish - *first_publish) / 1e9 : 0.0;
+    const double span_s = first_publish ? static_cast<double>(*last_publish - *first_publish) / 1e9 : 0.0;
     const double logical_s = static_cast<double>(player.logical_played_ns()) / 1e9;
     std::printf("avfed play: %s\n", file.c_str());
     std::printf("instants published: %llu\n", static_cast<unsigned long long>(player.instants_published()));
@@ -295,7 +314,8 @@ const TypeOps* TypeFromRecording(const std::string& file, const std::string& top
       auto it = ch.metadata.find("type");
       if (it == ch.metadata.end()) throw PlayError("channel '" + topic + "' has no avfed 'type' metadata");
       const TypeOps* type = FindType(it->second);
-      if (!type) throw PlayError("topic '" + topic + "' has type '" + it->second + "', which this program was not built with");
+      if (!type)
+        throw PlayError("topic '" + topic + "' has type '" + it->second + "', which this program was not built with");
       if (found && found != type) throw PlayError("topic '" + topic + "' is recorded with two types");
       found = type;
     }
@@ -309,9 +329,10 @@ const TypeOps* TypeFromRecording(const std::string& file, const std::string& top
 }  // namespace
 
 int EchoMain(int argc, char** argv) {
-  CLI::App app{"Print each sample of a DDS topic as one CSV line (flattened IDL field names in a header line first). "
-               "The type comes from --type or from the topic's channel in --from FILE.mcap.",
-               "avfed echo"};
+  CLI::App app{
+      "Print each sample of a DDS topic as one CSV line (flattened IDL field names in a header line first). "
+      "The type comes from --type or from the topic's channel in --from FILE.mcap.",
+      "avfed echo"};
   std::string topic, type_name, from_file;
   std::uint64_t count = 0;
   double timeout_s = 10;
@@ -321,8 +342,10 @@ int EchoMain(int argc, char** argv) {
   app.add_option("--type", type_name, "IDL type, scoped (avfed::test::Scalar) or a unique tail (Scalar)");
   app.add_option("--from", from_file, "take the topic's type from this recording");
   app.add_option("--count", count, "exit 0 after this many samples (0 = no limit)");
-  app.add_option("--timeout", timeout_s, "exit after this many seconds without a sample (status 1 if nothing, or fewer than --count, arrived)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--timeout", timeout_s,
+                 "exit after this many seconds without a sample (status 1 if nothing, or fewer than --count, arrived)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--no-header", no_header, "omit the header line");
   net.AddTo(app);
   try {
@@ -337,8 +360,8 @@ int EchoMain(int argc, char** argv) {
     if (!from_file.empty()) {
       const TypeOps* recorded = TypeFromRecording(from_file, topic);
       if (type && type != recorded)
-        throw PlayError("--type " + std::string(type->name) + " differs from the type " + recorded->name + " of '" + topic +
-                        "' in " + from_file);
+        throw PlayError("--type " + std::string(type->name) + " differs from the type " + recorded->name + " of '" +
+                        topic + "' in " + from_file);
       type = recorded;
     }
     // The same flattening as `avfed export --csv`, from the type's own IDL text.
@@ -396,7 +419,8 @@ int EchoMain(int argc, char** argv) {
       if (std::chrono::steady_clock::now() - last_data > idle_limit) break;
     }
     if (received == 0) {
-      std::fprintf(stderr, "avfed echo: no sample on '%s' within %s s [%s domain %d partition %s, %d matched writer(s)]\n",
+      std::fprintf(stderr,
+                   "avfed echo: no sample on '%s' within %s s [%s domain %d partition %s, %d matched writer(s)]\n",
                    topic.c_str(), Fixed(timeout_s, 1).c_str(), net.dds.c_str(), net.domain,
                    protocol::Partition(net.run_id).c_str(), reader->MatchedWriters());
       return 1;
@@ -414,6 +438,5 @@ int EchoMain(int argc, char** argv) {
     return 1;
   }
 }
-
 
 }  // namespace avfed::replayer

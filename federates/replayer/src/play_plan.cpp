@@ -60,7 +60,8 @@ PlayPlan LoadPlayPlan(const std::filesystem::path& path, const PlanOptions& opti
       if (!selected) continue;
       const TypeOps* live = &LiveTypeOf(ch);  // errors get the file name below
       // Two channels of one topic (several producers) share one writer when their types agree.
-      auto same = std::find_if(plan.topics.begin(), plan.topics.end(), [&](const PlayTopic& t) { return t.topic == ch.topic; });
+      auto same =
+          std::find_if(plan.topics.begin(), plan.topics.end(), [&](const PlayTopic& t) { return t.topic == ch.topic; });
       if (same != plan.topics.end() && same->type != live)
         throw PlayError(file + ": topic '" + ch.topic + "' is recorded with two types (" + same->type->name + ", " +
                         live->name + ")");

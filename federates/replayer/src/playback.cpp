@@ -9,7 +9,8 @@
 namespace avfed::replayer {
 
 std::uint64_t SecondsToLogNs(double seconds) {
-  if (!(seconds >= 0) || !std::isfinite(seconds)) throw std::invalid_argument("time must be a non-negative number of seconds");
+  if (!(seconds >= 0) || !std::isfinite(seconds))
+    throw std::invalid_argument("time must be a non-negative number of seconds");
   return static_cast<std::uint64_t>(std::llround(seconds * 1e9));
 }
 
@@ -21,8 +22,7 @@ std::vector<InstantRange> GroupInstants(const std::vector<std::uint64_t>& sorted
   for (std::size_t i = 0; i < sorted_times.size(); ++i) {
     const std::uint64_t t = sorted_times[i];
     if (t < start_ns || t > end_ns) continue;
-    if (out.empty() || out.back().log_time_ns != t)
-      out.push_back({t, i, 0});
+    if (out.empty() || out.back().log_time_ns != t) out.push_back({t, i, 0});
     ++out.back().count;
   }
   return out;
@@ -84,7 +84,8 @@ ParsedCommand ParseCommand(std::string_view line) {
     if (end == text.c_str() || *end != '\0' || !std::isfinite(rate))
       return {std::nullopt, "'rate': '" + text + "' is not a number"};
     if (rate < kMinRate || rate > kMaxRate)
-      return {std::nullopt, "'rate': " + text + " is outside [" + FormatRate(kMinRate) + ", " + FormatRate(kMaxRate) + "]"};
+      return {std::nullopt,
+              "'rate': " + text + " is outside [" + FormatRate(kMinRate) + ", " + FormatRate(kMaxRate) + "]"};
     return {Command{CommandKind::kSetRate, rate}, {}};
   }
   return {std::nullopt, "unknown command '" + std::string(line) + "' (commands: " + CommandHelp() + ")"};
@@ -124,7 +125,8 @@ Player::Player(std::vector<std::uint64_t> instant_times_ns, const PlayerSettings
       paused_(s.paused) {
   if (times_.empty()) throw std::invalid_argument("nothing to play");
   if (!std::is_sorted(times_.begin(), times_.end())) throw std::invalid_argument("instants out of order");
-  if (start_ns_ > times_.front() || end_ns_ < times_.back()) throw std::invalid_argument("instants outside [start, end]");
+  if (start_ns_ > times_.front() || end_ns_ < times_.back())
+    throw std::invalid_argument("instants outside [start, end]");
   if (!(rate_ >= kMinRate && rate_ <= kMaxRate)) throw std::invalid_argument("rate out of range");
   if (loops_ < 0) throw std::invalid_argument("negative loop count");
   Anchor(now, static_cast<double>(start_ns_));
@@ -138,9 +140,7 @@ void Player::Anchor(WallNs wall, double logical_ns) {
   anchor_logical_ns_ = logical_ns;
 }
 
-double Player::NextLogicalNs() const {
-  return static_cast<double>(next_ < times_.size() ? times_[next_] : end_ns_);
-}
+double Player::NextLogicalNs() const { return static_cast<double>(next_ < times_.size() ? times_[next_] : end_ns_); }
 
 WallNs Player::DueTime(std::size_t index) const {
   const double delta = (static_cast<double>(times_.at(index)) - anchor_logical_ns_) / rate_;
@@ -171,8 +171,9 @@ PlayerAction Player::Next(WallNs now) {
     if (!MoreLoops()) return {PlayerAction::kFinished, 0, 0};
     // The next loop starts where this one ends (end_ns), with the pacing origin back at start_ns.
     const double end = static_cast<double>(end_ns_);
-    if (!paused_) Anchor(anchor_wall_ + static_cast<WallNs>(std::ceil((end - anchor_logical_ns_) / rate_)),
-                         static_cast<double>(start_ns_));
+    if (!paused_)
+      Anchor(anchor_wall_ + static_cast<WallNs>(std::ceil((end - anchor_logical_ns_) / rate_)),
+             static_cast<double>(start_ns_));
     if (last_published_ns_) logical_played_ns_ += end_ns_ - *last_published_ns_;
     last_published_ns_ = start_ns_;
     paused_position_ns_ = static_cast<double>(start_ns_);

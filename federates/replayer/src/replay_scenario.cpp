@@ -36,8 +36,8 @@ std::string WriteReplayScenario(const fedkit::Registry& registry, const std::str
     }
     for (const auto& pattern : topics)
       if (!patterns_used.count(pattern))
-        std::fprintf(stderr, "avfed replay: warning: --topics pattern '%s' matches no recorded topic of %s\n", pattern.c_str(),
-                     file.string().c_str());
+        std::fprintf(stderr, "avfed replay: warning: --topics pattern '%s' matches no recorded topic of %s\n",
+                     pattern.c_str(), file.string().c_str());
     for (const auto& [producer, list] : by_producer) {
       std::string matched, unmatched;
       for (const auto& [topic, m] : list) {
@@ -47,15 +47,20 @@ std::string WriteReplayScenario(const fedkit::Registry& registry, const std::str
       if (matched.empty()) continue;
       if (!unmatched.empty())
         throw fedkit::ScenarioError(file.string() + ": --topics matches " + matched + " of federate '" + producer +
-                            "' but not its " + unmatched + ": a replayer stands in for a whole federate (match them too, or use --federates)");
+                                    "' but not its " + unmatched +
+                                    ": a replayer stands in for a whole federate (match them too, or use --federates)");
       if (std::find(names.begin(), names.end(), producer) == names.end()) names.push_back(producer);
     }
-    if (names.empty()) throw fedkit::ScenarioError(file.string() + ": --topics matches no recorded topic: nothing to replay");
+    if (names.empty())
+      throw fedkit::ScenarioError(file.string() + ": --topics matches no recorded topic: nothing to replay");
   }
   const mcap::StringMap* run = nullptr;
   for (const auto& m : scan.metadata)
     if (m.name == mcap::kRunMetadata && m.entries.count("scenario_text")) run = &m.entries;
-  if (!run) throw std::runtime_error(file.string() + ": no 'avfed.run' metadata with the scenario text (not written by avfed-recorder 0.1 or later)");
+  if (!run)
+    throw std::runtime_error(
+        file.string() +
+        ": no 'avfed.run' metadata with the scenario text (not written by avfed-recorder 0.1 or later)");
   toml::table root;
   try {
     root = toml::parse(run->at("scenario_text"), file.string() + " (recorded scenario)");
@@ -67,12 +72,16 @@ std::string WriteReplayScenario(const fedkit::Registry& registry, const std::str
   if (auto it = run->find("recorder"); it != run->end()) feds->erase(it->second);
   // The recorded run may have had --seed: replay under the seed it actually ran with.
   if (auto it = run->find("seed"); it != run->end())
-    if (toml::table* r = root["run"].as_table()) r->insert_or_assign("seed", static_cast<std::int64_t>(std::stoull(it->second)));
-  const fedkit::Scenario original = fedkit::ParseScenario(run->at("scenario_text"), file.string() + " (recorded scenario)");
+    if (toml::table* r = root["run"].as_table())
+      r->insert_or_assign("seed", static_cast<std::int64_t>(std::stoull(it->second)));
+  const fedkit::Scenario original =
+      fedkit::ParseScenario(run->at("scenario_text"), file.string() + " (recorded scenario)");
   for (const auto& name : names) {
     toml::table* f = (*feds)[name].as_table();
     const fedkit::FederateSpec* spec = original.Find(name);
-    if (!f || !spec) throw fedkit::ScenarioError(file.string() + ": --federates names '" + name + "', which is not a federate of the recorded scenario");
+    if (!f || !spec)
+      throw fedkit::ScenarioError(file.string() + ": --federates names '" + name +
+                                  "', which is not a federate of the recorded scenario");
     // The original's same-instant inputs keep the replayer in the original's schedule layer, so
     // it gets the original index and the executive stamps the recorded headers.
     toml::array inputs;
@@ -88,7 +97,8 @@ std::string WriteReplayScenario(const fedkit::Registry& registry, const std::str
   }
   const std::string derived = file.string() + ".replay.toml";
   std::ofstream o(derived, std::ios::binary | std::ios::trunc);
-  o << "# Written by `avfed replay " << record_file << "`: the recorded scenario, replaying some federates.\n" << root << "\n";
+  o << "# Written by `avfed replay " << record_file << "`: the recorded scenario, replaying some federates.\n"
+    << root << "\n";
   if (!o) throw std::runtime_error("replay: cannot write " + derived);
   return derived;
 }

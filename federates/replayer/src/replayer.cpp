@@ -44,18 +44,19 @@ class Replayer : public Core {
         for (const auto& [id, ch] : report.channels)
           if (ch.topic == topic) type = FindType(ChannelMeta(ch, "type"));
         if (!type)
-          throw std::runtime_error("key 'inputs': topic '" + topic + "' is not recorded with a type this program was built with");
+          throw std::runtime_error("key 'inputs': topic '" + topic +
+                                   "' is not recorded with a type this program was built with");
         layer_inputs_.push_back(ctx.InRaw(topic, *type));
       }
       if (tracks_.empty())
-        throw std::runtime_error("no channel with producer '" + producer + "' matches topics filter (channels: " +
-                                 std::to_string(report.channels.size()) + ")");
+        throw std::runtime_error("no channel with producer '" + producer +
+                                 "' matches topics filter (channels: " + std::to_string(report.channels.size()) + ")");
       for (const auto& m : report.metadata) {
         auto it = m.entries.find("rate." + producer);
         if (m.name == mcap::kRunMetadata && it != m.entries.end() && clock::Rational::Parse(it->second) != ctx.rate())
           throw fedkit::ScenarioError(ctx.scenario().file + ": federate '" + name_ + "': key 'rate' " +
-                                      ctx.rate().ToString() + " differs from the recorded rate " + it->second + " of '" +
-                                      producer + "' (" + file_ + ")");
+                                      ctx.rate().ToString() + " differs from the recorded rate " + it->second +
+                                      " of '" + producer + "' (" + file_ + ")");
       }
       std::vector<std::uint8_t> plain;
       mcap::ScanFile(mapped.bytes(), [&](const mcap::MessageView& m) {
@@ -72,7 +73,8 @@ class Replayer : public Core {
       throw std::runtime_error(where + e.what());
     }
     if (report.truncated)
-      std::fprintf(stderr, "avfed-replayer: warning: %sthe file was cut short (%s); it replays to its last complete chunk\n",
+      std::fprintf(stderr,
+                   "avfed-replayer: warning: %sthe file was cut short (%s); it replays to its last complete chunk\n",
                    where.c_str(), report.truncation.c_str());
   }
 
@@ -81,8 +83,8 @@ class Replayer : public Core {
       auto it = t->samples.find(s.instant);
       if (it == t->samples.end())
         throw std::runtime_error("federate '" + name_ + "': replay file " + file_ + " has no sample of topic '" +
-                                 t->out.topic() + "' at instant " + std::to_string(s.instant) + " (t = " +
-                                 std::to_string(s.time_s) + " s)");
+                                 t->out.topic() + "' at instant " + std::to_string(s.instant) +
+                                 " (t = " + std::to_string(s.time_s) + " s)");
       t->out.Write(it->second.data());
     }
   }

@@ -1,7 +1,7 @@
 // XCDR1 little-endian codec for avfed's plain message structs (OMG DDS-XTypes 1.3 §7.4.3.4,
 // "plain CDR": every primitive aligned to its own size, measured from the start of the body after
 // the 4-byte encapsulation header). This is the byte stream Cyclone DDS 0.10 and Fast DDS 2.9 put
-// on the wire for @final types (DDS-NOTES §3); tests/unit/idl checks it against both vendors'
+// on the wire for @final types; tests/unit/idl checks it against both vendors'
 // generated serializers.
 #pragma once
 #include <cstddef>
@@ -23,7 +23,8 @@ struct BoundedString {
   std::string str() const { return std::string(view()); }
   // Throws when the text does not fit: a silently cut name would match the wrong federate.
   void assign(std::string_view s) {
-    if (s.size() > N) throw std::length_error("'" + std::string(s) + "' is longer than the IDL bound " + std::to_string(N));
+    if (s.size() > N)
+      throw std::length_error("'" + std::string(s) + "' is longer than the IDL bound " + std::to_string(N));
     std::memset(data, 0, sizeof data);
     std::memcpy(data, s.data(), s.size());
   }
@@ -78,7 +79,8 @@ class CdrReader {
   CdrReader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {
     if (size_ < 4) throw CdrError("CDR payload shorter than its 4-byte encapsulation header", 0);
     if (data_[0] != 0x00 || data_[1] != 0x01)
-      throw CdrError("unsupported encapsulation (want CDR_LE 00 01, got " + Hex(data_[0]) + " " + Hex(data_[1]) + ")", 0);
+      throw CdrError("unsupported encapsulation (want CDR_LE 00 01, got " + Hex(data_[0]) + " " + Hex(data_[1]) + ")",
+                     0);
     pos_ = 4;
   }
   template <class T>
@@ -108,11 +110,12 @@ class CdrReader {
     const std::size_t at = pos_;
     Get(len, field);
     if (len == 0 || len > bound + 1)
-      throw CdrError(std::string("field '") + field + "': string length " + std::to_string(len) +
-                         " outside 1.." + std::to_string(bound + 1),
+      throw CdrError(std::string("field '") + field + "': string length " + std::to_string(len) + " outside 1.." +
+                         std::to_string(bound + 1),
                      at);
     Need(len, field);
-    if (data_[pos_ + len - 1] != 0) throw CdrError(std::string("field '") + field + "': string not NUL-terminated", pos_);
+    if (data_[pos_ + len - 1] != 0)
+      throw CdrError(std::string("field '") + field + "': string not NUL-terminated", pos_);
     std::memset(dst, 0, bound + 1);
     std::memcpy(dst, data_ + pos_, len - 1);
     pos_ += len;

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "avfed/models/navaid_geometry.hpp"
-#include "avfed/models/toml_config.hpp"
 
 namespace avfed::models::estimator {
 namespace {
@@ -68,15 +67,15 @@ void Correct(const navigator::NavigatorConfig& nav, const navigator::NavigatorOu
 void Validate(const EstimatorConfig& c, std::string_view path) {
   const KalmanConfig& k = c.kalman;
   const std::string kp = std::string(path) + ".kalman";
-  if (!(c.rate_hz >= 0.0)) cfg::Fail(path, "rate_hz", "must be >= 0");
+  if (!(c.rate_hz >= 0.0)) ConfigFail(path, "rate_hz", "must be >= 0");
   if (c.model != EstimatorModel::kKalman) return;
   if (k.navigator.model == navigator::NavModel::kPerfect && k.dme.empty() && k.mls.empty() &&
       k.range_difference.empty())
-    cfg::Fail(kp, "navaids", "the Kalman filter needs a navigator error model or at least one navaid");
-  for (double v : {k.position_sigma_m, k.velocity_sigma_mps, k.accel_noise_psd, k.gyro_noise_psd,
-                   k.accel_bias_walk_psd, k.gyro_scale_walk_psd})
-    if (!(v >= 0.0)) cfg::Fail(kp, "position_sigma_m", "sigmas and PSDs must be >= 0");
-  if (!(k.gate_nis > 0.0)) cfg::Fail(kp, "gate_nis", "must be > 0");
+    ConfigFail(kp, "navaids", "the Kalman filter needs a navigator error model or at least one navaid");
+  for (double v : {k.position_sigma_m, k.velocity_sigma_mps, k.accel_noise_psd, k.gyro_noise_psd, k.accel_bias_walk_psd,
+                   k.gyro_scale_walk_psd})
+    if (!(v >= 0.0)) ConfigFail(kp, "position_sigma_m", "sigmas and PSDs must be >= 0");
+  if (!(k.gate_nis > 0.0)) ConfigFail(kp, "gate_nis", "must be > 0");
 }
 
 Estimator::Estimator(const EstimatorConfig& c) : c_(c) {
@@ -176,7 +175,7 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
     f.block<9, 3>(0, 9) = em.G.block<9, 3>(0, 3) * in.c_b_n;
     f.block<9, 3>(0, 12) = em.G.block<9, 3>(0, 0) * in.c_b_n * w_corr.asDiagonal();
     Eigen::Matrix<double, 6, 6> qn = Eigen::Matrix<double, 6, 6>::Zero();
-    qn.block<3, 3>(0, 0) = k.gyro_noise_psd * Eigen::Matrix3d::Identity();   // rotation-invariant
+    qn.block<3, 3>(0, 0) = k.gyro_noise_psd * Eigen::Matrix3d::Identity();  // rotation-invariant
     qn.block<3, 3>(3, 3) = k.accel_noise_psd * Eigen::Matrix3d::Identity();
     Matrix15 qc = Matrix15::Zero();
     qc.block<9, 9>(0, 0) = em.G * qn * em.G.transpose();
@@ -214,16 +213,26 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
     Eigen::Vector3d grad;
     for (int i = 0; i < 3; ++i) {
       GeoPoint a = at, b = at;
-      if (i == 0) { a.lat_rad += kDa; b.lat_rad -= kDa; }
-      if (i == 1) { a.lon_rad += kDa; b.lon_rad -= kDa; }
-      if (i == 2) { a.height_m -= kDz; b.height_m += kDz; }  // +z down
+      if (i == 0) {
+        a.lat_rad += kDa;
+        b.lat_rad -= kDa;
+      }
+      if (i == 1) {
+        a.lon_rad += kDa;
+        b.lon_rad -= kDa;
+      }
+      if (i == 2) {
+        a.height_m -= kDz;
+        b.height_m += kDz;
+      }  // +z down
       double dh = h(a) - h(b);
       if (angle) dh = std::remainder(dh, 2.0 * 3.14159265358979323846);
       grad(i) = dh / (2.0 * (i == 2 ? kDz : kDa));
     }
     double predicted;
     if (use_nominal) {
-      const Eigen::Vector3d d(p.lat_rad - desired.lat_rad, p.lon_rad - desired.lon_rad, -(p.height_m - desired.height_m));
+      const Eigen::Vector3d d(p.lat_rad - desired.lat_rad, p.lon_rad - desired.lon_rad,
+                              -(p.height_m - desired.height_m));
       predicted = z_nominal + grad.dot(d);
     } else {
       predicted = h(p);
@@ -252,7 +261,8 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
     if (!in.dme[m]) continue;
     const navaid::DmeConfig& dc = k.dme[m];
     for (const navaid::DmeChannel& ch : in.dme[m]->channels) {
-      if (!ch.valid || ch.station_index < 0 || static_cast<std::size_t>(ch.station_index) >= dc.stations.size()) continue;
+      if (!ch.valid || ch.station_index < 0 || static_cast<std::size_t>(ch.station_index) >= dc.stations.size())
+        continue;
       double& last = s.dme_last[m][static_cast<std::size_t>(ch.station_index)];
       if (!(ch.last_valid_time_s > last)) continue;
       last = ch.last_valid_time_s;
@@ -269,14 +279,17 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
     s.mls_last[m] = mo.last_valid_time_s;
     const navaid::MlsConfig& mc = k.mls[m];
     const bool nominal = mc.model == navaid::NavaidModel::kWithNominal;
-    update([&](const GeoPoint& a) {
-             return navaid::MlsAngles(mc.station, mc.station.estimated_azimuth_antenna, a, mc.earth_radius_m).azimuth_rad;
-           },
-           mo.azimuth_rad, mls_az_sigma_, nominal, mo.nominal_azimuth_rad, true);
-    update([&](const GeoPoint& a) {
-             return navaid::MlsAngles(mc.station, mc.station.estimated_azimuth_antenna, a, mc.earth_radius_m).elevation_rad;
-           },
-           mo.elevation_rad, mls_el_sigma_, nominal, mo.nominal_elevation_rad, true);
+    update(
+        [&](const GeoPoint& a) {
+          return navaid::MlsAngles(mc.station, mc.station.estimated_azimuth_antenna, a, mc.earth_radius_m).azimuth_rad;
+        },
+        mo.azimuth_rad, mls_az_sigma_, nominal, mo.nominal_azimuth_rad, true);
+    update(
+        [&](const GeoPoint& a) {
+          return navaid::MlsAngles(mc.station, mc.station.estimated_azimuth_antenna, a, mc.earth_radius_m)
+              .elevation_rad;
+        },
+        mo.elevation_rad, mls_el_sigma_, nominal, mo.nominal_elevation_rad, true);
   }
   for (std::size_t m = 0; m < k.range_difference.size() && m < in.range_difference.size(); ++m) {
     if (!in.range_difference[m]) continue;
@@ -288,11 +301,12 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
       s.rd_last[m][i] = ro.last_valid_time_s[i];
       const GeoPoint ms = rc.master.estimated, sl = rc.slaves[i].estimated;
       const double re = rc.earth_radius_m;
-      update([&](const GeoPoint& a) {
-               return navaid::GreatCircleDistance(ms, a, re) - navaid::GreatCircleDistance(sl, a, re);
-             },
-             ro.delta_range_m[i], rd_sigma_, rc.model == navaid::NavaidModel::kWithNominal,
-             ro.nominal_delta_range_m[i], false);
+      update(
+          [&](const GeoPoint& a) {
+            return navaid::GreatCircleDistance(ms, a, re) - navaid::GreatCircleDistance(sl, a, re);
+          },
+          ro.delta_range_m[i], rd_sigma_, rc.model == navaid::NavaidModel::kWithNominal, ro.nominal_delta_range_m[i],
+          false);
     }
   }
   (void)time_s;
@@ -307,75 +321,6 @@ EstimatorOutput Estimator::Step(const EstimatorInputs& in, double time_s, double
   for (int i = 0; i < 9; ++i) o.covariance_diagonal[static_cast<std::size_t>(i)] = pm(i, i);
   for (int i = 9; i < kNx; ++i) o.covariance_diagonal[static_cast<std::size_t>(i)] = s.p(i, i);
   return o;
-}
-
-EstimatorConfig LoadEstimatorConfig(const toml::table& t, const navigator::NavigatorConfig& nav,
-                                    const std::vector<navaid::NavaidModuleConfig>& navaids, std::string_view path) {
-  cfg::RejectUnknownKeys(t, path, {"enabled", "rate_hz", "model", "wind", "kalman"});
-  EstimatorConfig c;
-  c.enabled = cfg::GetBool(t, path, "enabled", c.enabled);
-  c.rate_hz = cfg::GetNonNegative(t, path, "rate_hz", c.rate_hz);
-  const std::string model = cfg::GetString(t, path, "model", "perfect");
-  if (model == "perfect") {
-    c.model = EstimatorModel::kPerfect;
-  } else if (model == "pass_through") {
-    c.model = EstimatorModel::kPassThrough;
-  } else if (model == "kalman") {
-    c.model = EstimatorModel::kKalman;
-  } else {
-    cfg::Fail(path, "model", "unknown model \"" + model + "\" (perfect, pass_through, kalman)");
-  }
-  const std::string wind = cfg::GetString(t, path, "wind", "input");
-  if (wind == "input") {
-    c.wind = WindSource::kInput;
-  } else if (wind == "air_data") {
-    c.wind = WindSource::kAirData;
-  } else {
-    cfg::Fail(path, "wind", "unknown wind source \"" + wind + "\" (input, air_data)");
-  }
-  KalmanConfig& k = c.kalman;
-  k.navigator = nav;
-  for (const auto& m : navaids) {
-    if (const auto* d = std::get_if<navaid::DmeConfig>(&m.config)) {
-      if (d->enabled) k.dme.push_back(*d);
-    } else if (const auto* ml = std::get_if<navaid::MlsConfig>(&m.config)) {
-      if (ml->enabled) k.mls.push_back(*ml);
-    } else if (const auto* r = std::get_if<navaid::RangeDifferenceConfig>(&m.config)) {
-      if (r->enabled) k.range_difference.push_back(*r);
-    }
-  }
-  if (const auto* kt = t["kalman"].as_table()) {
-    const std::string p = cfg::Join(path, "kalman");
-    cfg::RejectUnknownKeys(*kt, p, {"tilt_sigma_rad", "position_sigma_m", "velocity_sigma_mps",
-                                    "accel_bias_sigma_mps2", "gyro_scale_sigma", "accel_noise_psd", "gyro_noise_psd",
-                                    "accel_bias_walk_psd", "gyro_scale_walk_psd", "dme_sigma_m",
-                                    "mls_azimuth_sigma_rad", "mls_elevation_sigma_rad", "rd_sigma_m", "gate_nis",
-                                    "linearize"});
-    k.tilt_sigma_rad = cfg::GetVector<3>(*kt, p, "tilt_sigma_rad", k.tilt_sigma_rad, true);
-    k.position_sigma_m = cfg::GetNonNegative(*kt, p, "position_sigma_m", k.position_sigma_m);
-    k.velocity_sigma_mps = cfg::GetNonNegative(*kt, p, "velocity_sigma_mps", k.velocity_sigma_mps);
-    k.accel_bias_sigma_mps2 = cfg::GetVector<3>(*kt, p, "accel_bias_sigma_mps2", k.accel_bias_sigma_mps2, true);
-    k.gyro_scale_sigma = cfg::GetVector<3>(*kt, p, "gyro_scale_sigma", k.gyro_scale_sigma, true);
-    k.accel_noise_psd = cfg::GetNonNegative(*kt, p, "accel_noise_psd", k.accel_noise_psd);
-    k.gyro_noise_psd = cfg::GetNonNegative(*kt, p, "gyro_noise_psd", k.gyro_noise_psd);
-    k.accel_bias_walk_psd = cfg::GetNonNegative(*kt, p, "accel_bias_walk_psd", k.accel_bias_walk_psd);
-    k.gyro_scale_walk_psd = cfg::GetNonNegative(*kt, p, "gyro_scale_walk_psd", k.gyro_scale_walk_psd);
-    k.dme_sigma_m = cfg::GetDouble(*kt, p, "dme_sigma_m", k.dme_sigma_m);
-    k.mls_azimuth_sigma_rad = cfg::GetDouble(*kt, p, "mls_azimuth_sigma_rad", k.mls_azimuth_sigma_rad);
-    k.mls_elevation_sigma_rad = cfg::GetDouble(*kt, p, "mls_elevation_sigma_rad", k.mls_elevation_sigma_rad);
-    k.rd_sigma_m = cfg::GetDouble(*kt, p, "rd_sigma_m", k.rd_sigma_m);
-    k.gate_nis = cfg::GetDouble(*kt, p, "gate_nis", k.gate_nis);
-    const std::string lin = cfg::GetString(*kt, p, "linearize", "estimate");
-    if (lin == "estimate") {
-      k.linearize = Linearization::kEstimate;
-    } else if (lin == "nominal") {
-      k.linearize = Linearization::kNominal;
-    } else {
-      cfg::Fail(p, "linearize", "unknown linearization \"" + lin + "\" (estimate, nominal)");
-    }
-  }
-  Validate(c, path);
-  return c;
 }
 
 }  // namespace avfed::models::estimator

@@ -10,9 +10,9 @@ using Eigen::Vector3d;
 
 namespace {
 
-constexpr double kRho0 = 1.225;           // ISA sea-level density (eq. 82a rho_0)
-constexpr double kMinAirspeed = 1.0;      // m/s: nondimensional rates are taken at least at this speed
-constexpr double kNoStall = 1e9;          // stall angle without a stall_angle table: never reached
+constexpr double kRho0 = 1.225;       // ISA sea-level density (eq. 82a rho_0)
+constexpr double kMinAirspeed = 1.0;  // m/s: nondimensional rates are taken at least at this speed
+constexpr double kNoStall = 1e9;      // stall angle without a stall_angle table: never reached
 
 const std::array<TableInfo, kTableCount>& TableInfos() {
   static const std::array<TableInfo, kTableCount> infos = [] {
@@ -29,9 +29,8 @@ Matrix3d BodyToNed(double phi, double theta, double psi) {
   const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
   const double cp = std::cos(psi), sp = std::sin(psi);
   Matrix3d c;
-  c << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
-       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-       -st, sf * ct, cf * ct;
+  c << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
+      -st, sf * ct, cf * ct;
   return c;
 }
 
@@ -78,7 +77,8 @@ void Config::Validate() const {
   positive(izz, "izz");
   positive(gravity_mps2, "gravity_mps2");
   if (engines.size() > static_cast<std::size_t>(kMaxEngines))
-    throw std::invalid_argument(name + ": at most " + std::to_string(kMaxEngines) + " engines (the report's T1 ... T4)");
+    throw std::invalid_argument(name + ": at most " + std::to_string(kMaxEngines) +
+                                " engines (the report's T1 ... T4)");
   for (std::size_t i = 0; i < engines.size(); ++i) {
     const auto& e = engines[i];
     const std::string en = name + ": engine " + std::to_string(i + 1);
@@ -88,7 +88,8 @@ void Config::Validate() const {
     if (!e.thrust_per_power.Present()) throw TableError(en + ": thrust_per_power table is missing");
     e.thrust_per_power.Validate(en + ".thrust_per_power");
   }
-  if (!(gear.pitch_max_rad >= gear.pitch_min_rad)) throw std::invalid_argument(name + ": gear pitch_max below pitch_min");
+  if (!(gear.pitch_max_rad >= gear.pitch_min_rad))
+    throw std::invalid_argument(name + ": gear pitch_max below pitch_min");
   ForEachTable(aero, [&](const TableInfo& info, const auto& t) {
     if (t.Present()) t.Validate(name + ": table " + std::string(info.name));
   });
@@ -128,7 +129,8 @@ void AirplaneModel::Unpack(const StateVector& x, State& s) {
   s.position_ned = x.segment<3>(9);
 }
 
-void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges, Evaluation& e, ClampCounts* counts) const {
+void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges, Evaluation& e,
+                             ClampCounts* counts) const {
   const AeroData& a = cfg_.aero;
   const Constants& k = a.k;
   const ManualSettings& M = cfg_.manual;
@@ -168,11 +170,17 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
     e.thrust[i] = power / nD * ratio;
     e.thrust_total += e.thrust[i];
     // Eqs. 84-89, limited to the data's range (4.311: T'c goes to infinity at zero speed).
-    e.tc[i] = qS > 1e-9 ? std::min(e.thrust[i] / qS, k.thrust_coefficient_max) : (e.thrust[i] > 0 ? k.thrust_coefficient_max : 0);
+    e.tc[i] = qS > 1e-9 ? std::min(e.thrust[i] / qS, k.thrust_coefficient_max)
+                        : (e.thrust[i] > 0 ? k.thrust_coefficient_max : 0);
     e.tc_sum += e.tc[i];
-    if (en.lateral_position_m < 0) e.tc_left += e.tc[i];
-    else if (en.lateral_position_m > 0) e.tc_right += e.tc[i];
-    else { e.tc_left += e.tc[i] / 2; e.tc_right += e.tc[i] / 2; }
+    if (en.lateral_position_m < 0)
+      e.tc_left += e.tc[i];
+    else if (en.lateral_position_m > 0)
+      e.tc_right += e.tc[i];
+    else {
+      e.tc_left += e.tc[i] / 2;
+      e.tc_right += e.tc[i] / 2;
+    }
   }
   e.tc_sum = std::min(e.tc_sum, k.thrust_coefficient_max);
 
@@ -223,8 +231,8 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
   }
 
   // Eq. 26 lift, and the stall term (4.4): while stalled C_L is held at the dropped value.
-  e.lift_curve = LOOK(lift_basic) * LOOK(lift_sideslip_factor, 1.0) + LOOK(lift_elevator) * (1 + k.lift_elevator_thrust * e.tc_sum) +
-                 LOOK(lift_mach) + M[1];
+  e.lift_curve = LOOK(lift_basic) * LOOK(lift_sideslip_factor, 1.0) +
+                 LOOK(lift_elevator) * (1 + k.lift_elevator_thrust * e.tc_sum) + LOOK(lift_mach) + M[1];
   e.stall_angle = a.stall_angle.Present() ? LOOK(stall_angle) : kNoStall;
   e.CL = s.stalled ? std::min(e.lift_curve, s.stall_lift_coefficient) : e.lift_curve;
   const bool stall_increments = s.stalled && s.stall_increment_left_s > 0;
@@ -236,20 +244,21 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
          LOOK(side_rudder) * (1 + tc_rudder_side) + M[3] + M[4] * be + M[5] * in.rudder;
   // Eq. 29 pitching moment (about the reference point), with ground effect f17(h) alpha.
   e.Cm = LOOK(pitch_basic) + LOOK(pitch_thrust_asymmetry) + tc_pitch + LOOK(pitch_sideslip) + LOOK(pitch_rudder) +
-         k.pitch_elevator_tab * in.elevator_tab + k.pitch_gear * in.gear + LOOK(pitch_mach) + LOOK(pitch_ground_effect) * al +
-         M[6] + M[7] * al + M[8] * in.elevator + (stall_increments ? cfg_.stall.pitch_increment : 0.0);
+         k.pitch_elevator_tab * in.elevator_tab + k.pitch_gear * in.gear + LOOK(pitch_mach) +
+         LOOK(pitch_ground_effect) * al + M[6] + M[7] * al + M[8] * in.elevator +
+         (stall_increments ? cfg_.stall.pitch_increment : 0.0);
   // Eq. 30 yawing moment.
-  e.Cn = LOOK(yaw_sideslip) + LOOK(yaw_rudder) + LOOK(yaw_thrust_asymmetry) + LOOK(yaw_aileron_left) + LOOK(yaw_aileron_right) +
-         k.yaw_rudder_tab * in.rudder_tab + M[9] + M[10] * be + M[11] * in.rudder +
+  e.Cn = LOOK(yaw_sideslip) + LOOK(yaw_rudder) + LOOK(yaw_thrust_asymmetry) + LOOK(yaw_aileron_left) +
+         LOOK(yaw_aileron_right) + k.yaw_rudder_tab * in.rudder_tab + M[9] + M[10] * be + M[11] * in.rudder +
          (stall_increments ? s.stall_yaw_sign * cfg_.stall.yaw_increment : 0.0);
   // Eq. 31 rolling moment: aileron power reduced by wing twist (1 - V/V_d)^K27.1 and in the stall (4.4 item 3).
   double aileron_factor = 1;
   if (k.aileron_divergence_speed > 0)
     aileron_factor = std::pow(std::max(0.0, 1 - e.V / k.aileron_divergence_speed), k.aileron_reversal_exponent);
   if (s.stalled) aileron_factor *= cfg_.stall.aileron_effectiveness;
-  e.Cl = LOOK(roll_sideslip) + (LOOK(roll_aileron_left) + LOOK(roll_aileron_right)) * aileron_factor + LOOK(roll_rudder) + tc_roll +
-         k.roll_aileron_left_tab * in.aileron_left_tab + k.roll_aileron_right_tab * in.aileron_right_tab + M[12] + M[13] * be +
-         M[14] * in.rudder;
+  e.Cl = LOOK(roll_sideslip) + (LOOK(roll_aileron_left) + LOOK(roll_aileron_right)) * aileron_factor +
+         LOOK(roll_rudder) + tc_roll + k.roll_aileron_left_tab * in.aileron_left_tab +
+         k.roll_aileron_right_tab * in.aileron_right_tab + M[12] + M[13] * be + M[14] * in.rudder;
   // Eqs. 32-37: rotary derivatives, defined per (qc/V), (pb/V), (rb/V) as in the report.
   const double Cmq = LOOK(pitch_damping), Cmad = LOOK(pitch_alpha_rate);
   const double Cnr = LOOK(yaw_damping) + tc_yaw_damping + k.yaw_damping_thrust * e.tc_sum;
@@ -266,7 +275,8 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
   // Eqs. 13-18: wind-axis forces composed along the body axes, plus thrust along OX.
   const double ca = std::cos(al), sa = std::sin(al), cb = std::cos(be), sb = std::sin(be);
   const double lift = e.CL * qS, drag = e.CD * qS, side = e.CY * qS;
-  Vector3d f_aero(-drag * ca * cb - side * ca * sb + lift * sa, -drag * sb + side * cb, -drag * sa * cb - side * sa * sb - lift * ca);
+  Vector3d f_aero(-drag * ca * cb - side * ca * sb + lift * sa, -drag * sb + side * cb,
+                  -drag * sa * cb - side * sa * sb - lift * ca);
   Vector3d force = f_aero + Vector3d(e.thrust_total, 0, 0);
   const Vector3d gravity_body = Cbn * Vector3d(0, 0, m * g);
 
@@ -299,8 +309,10 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
     const double along = f_ned.dot(heading);
     const double ground_speed = s.velocity_body.x() * std::cos(s.pitch) + s.velocity_body.z() * std::sin(s.pitch);
     const double friction_limit = mu * e.normal;
-    if (ground_speed > 0.01) e.friction = friction_limit;
-    else e.friction = std::clamp(along, -friction_limit, friction_limit);  // at rest: static friction holds it
+    if (ground_speed > 0.01)
+      e.friction = friction_limit;
+    else
+      e.friction = std::clamp(along, -friction_limit, friction_limit);  // at rest: static friction holds it
     e.ground_accel = (along - e.friction) / m;
     // Ground reaction and friction act at the main wheels: their moment about the c.g. (eq. 19
     // "ground reaction"), and differential braking yaws (eq. 20 "ground braking", tread G'/4).
@@ -311,7 +323,8 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
     moment_static.z() -= cfg_.gear.ground_yaw_damping * r;
     e.force_body = force + reaction_body;
     const double ct = std::cos(s.pitch), st = std::sin(s.pitch);
-    e.accel_body = Vector3d(e.ground_accel * ct - ground_speed * st * q, 0, e.ground_accel * st + ground_speed * ct * q);
+    e.accel_body =
+        Vector3d(e.ground_accel * ct - ground_speed * st * q, 0, e.ground_accel * st + ground_speed * ct * q);
   }
 
   // Rate of change of angle of attack (for C_m alpha-dot, eq. 33) from the rate of change of the
@@ -341,7 +354,9 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
   } else {
     double qd = e.angular_accel.y();
     // The nose- or tail-wheel stop: no rotation into it.
-    if ((s.pitch <= cfg_.gear.pitch_min_rad && q <= 0 && qd < 0) || (s.pitch >= cfg_.gear.pitch_max_rad && q >= 0 && qd > 0)) qd = 0;
+    if ((s.pitch <= cfg_.gear.pitch_min_rad && q <= 0 && qd < 0) ||
+        (s.pitch >= cfg_.gear.pitch_max_rad && q >= 0 && qd > 0))
+      qd = 0;
     e.angular_accel = Vector3d(0, qd, e.angular_accel.z());
     xd.segment<3>(0) = e.accel_body;
     xd.segment<3>(3) = e.angular_accel;
@@ -359,14 +374,16 @@ void AirplaneModel::Evaluate(const State& s, const Inputs& in, bool with_hinges,
     // hinge-moment "modulus"), times rho V^2 / 2.
     const double qc = q * c / e.Vn, ac = e.alpha_rate * c / e.Vn, rb = r * b / e.Vn, pb = p * b / e.Vn;
     const double che = LOOK(elevator_hinge) + LOOK(elevator_tab_hinge) + M[15] * al + M[16] * in.elevator;
-    e.H_E = (che + LOOK(elevator_hinge_pitch_rate) * qc + LOOK(elevator_hinge_alpha_rate) * ac) * e.qbar * cfg_.feel.elevator_area_chord_m3;
+    e.H_E = (che + LOOK(elevator_hinge_pitch_rate) * qc + LOOK(elevator_hinge_alpha_rate) * ac) * e.qbar *
+            cfg_.feel.elevator_area_chord_m3;
     const double chr = LOOK(rudder_hinge) + LOOK(rudder_tab_hinge) * LOOK(rudder_tab_sideslip_factor, 1.0) +
                        LOOK(rudder_hinge_sideslip) + M[17] * be + M[18] * in.rudder;
     e.H_R = (chr + LOOK(rudder_hinge_yaw_rate) * rb) * e.qbar * cfg_.feel.rudder_area_chord_m3;
     const double chal = LOOK(aileron_left_hinge) + LOOK(aileron_left_hinge_sideslip) + LOOK(aileron_left_hinge_alpha) +
                         LOOK(aileron_left_tab_hinge) + M[19] * al + M[20] * in.aileron_left;
-    const double char_ = LOOK(aileron_right_hinge) + LOOK(aileron_right_hinge_sideslip) + LOOK(aileron_right_hinge_alpha) +
-                         LOOK(aileron_right_tab_hinge) + M[21] * al + M[22] * in.aileron_right;
+    const double char_ = LOOK(aileron_right_hinge) + LOOK(aileron_right_hinge_sideslip) +
+                         LOOK(aileron_right_hinge_alpha) + LOOK(aileron_right_tab_hinge) + M[21] * al +
+                         M[22] * in.aileron_right;
     e.H_AL = (chal + k.aileron_left_hinge_roll_rate * pb) * e.qbar * cfg_.feel.aileron_area_chord_m3;
     e.H_AR = (char_ + k.aileron_right_hinge_roll_rate * pb) * e.qbar * cfg_.feel.aileron_area_chord_m3;
   }
@@ -383,8 +400,14 @@ void AirplaneModel::ProjectGround(State& s) const {
   const GearConfig& g = cfg_.gear;
   s.roll = 0;
   s.rates_body.x() = 0;
-  if (s.pitch <= g.pitch_min_rad) { s.pitch = g.pitch_min_rad; s.rates_body.y() = std::max(0.0, s.rates_body.y()); }
-  if (s.pitch >= g.pitch_max_rad) { s.pitch = g.pitch_max_rad; s.rates_body.y() = std::min(0.0, s.rates_body.y()); }
+  if (s.pitch <= g.pitch_min_rad) {
+    s.pitch = g.pitch_min_rad;
+    s.rates_body.y() = std::max(0.0, s.rates_body.y());
+  }
+  if (s.pitch >= g.pitch_max_rad) {
+    s.pitch = g.pitch_max_rad;
+    s.rates_body.y() = std::min(0.0, s.rates_body.y());
+  }
   const double ct = std::cos(s.pitch), st = std::sin(s.pitch);
   const double ground_speed = std::max(0.0, s.velocity_body.x() * ct + s.velocity_body.z() * st);
   s.velocity_body = Vector3d(ground_speed * ct, 0, ground_speed * st);
@@ -502,7 +525,7 @@ Outputs AirplaneModel::MakeOutputs(const State& s, const Inputs&, const Evaluati
   o.beta = e.beta;
   o.alpha_rate = e.alpha_rate;
   o.dynamic_pressure = e.qbar;
-  o.rate_of_climb = -o.velocity_ned.z();  // eq. 50
+  o.rate_of_climb = -o.velocity_ned.z();                                             // eq. 50
   o.ball_angle = std::atan2(o.specific_force_body.y(), -o.specific_force_body.z());  // eq. 55
   o.lift_coefficient = e.CL;
   o.drag_coefficient = e.CD;
@@ -517,7 +540,9 @@ Outputs AirplaneModel::MakeOutputs(const State& s, const Inputs&, const Evaluati
   o.stall_angle = e.stall_angle;
   const double margin = cfg_.stall.warning_margin_rad;
   const double onset = e.stall_angle - margin;
-  o.buffet = s.stalled ? 1.0 : (margin > 0 ? std::clamp((e.alpha - onset) / margin, 0.0, 1.0) : (e.alpha >= onset ? 1.0 : 0.0));
+  o.buffet = s.stalled
+                 ? 1.0
+                 : (margin > 0 ? std::clamp((e.alpha - onset) / margin, 0.0, 1.0) : (e.alpha >= onset ? 1.0 : 0.0));
   o.stall_warning = !s.on_ground && (s.stalled || e.alpha >= onset);
   if (s.on_ground) o.buffet = 0;
   o.elevator_hinge_moment = e.H_E;
@@ -563,14 +588,16 @@ TrimResult AirplaneModel::Trim(const TrimRequest& rq) const {
     const double ca = std::cos(al) * std::cos(be);
     const double cb = std::sin(phi) * std::sin(be) + std::cos(phi) * std::sin(al) * std::cos(be);
     const double sg = std::sin(gamma);
-    const double theta = std::atan((ca * cb + sg * std::sqrt(std::max(0.0, ca * ca - sg * sg + cb * cb))) / (ca * ca - sg * sg));
+    const double theta =
+        std::atan((ca * cb + sg * std::sqrt(std::max(0.0, ca * ca - sg * sg + cb * cb))) / (ca * ca - sg * sg));
     s = State{};
     s.roll = phi;
     s.pitch = theta;
     s.yaw = rq.heading_rad;
     s.position_ned = Vector3d(0, 0, -rq.altitude_m);
     s.velocity_body = Vector3d(V * std::cos(al) * std::cos(be), V * std::sin(be), V * std::sin(al) * std::cos(be));
-    s.rates_body = Vector3d(-turn * std::sin(theta), turn * std::cos(theta) * std::sin(phi), turn * std::cos(theta) * std::cos(phi));
+    s.rates_body = Vector3d(-turn * std::sin(theta), turn * std::cos(theta) * std::sin(phi),
+                            turn * std::cos(theta) * std::cos(phi));
   };
   auto residual = [&](const Vec& z) {
     State s;
@@ -620,8 +647,8 @@ TrimResult AirplaneModel::Trim(const TrimRequest& rq) const {
   result.residual = norm;
   result.flight_path_rad = rq.solve_throttle ? rq.flight_path_rad : z(5);
   if (rq.solve_throttle && (z(5) < 0 || z(5) > 1))
-    throw std::runtime_error(cfg_.name + ": trim at " + std::to_string(V) + " m/s needs throttle " + std::to_string(z(5)) +
-                             " (outside 0..1)");
+    throw std::runtime_error(cfg_.name + ": trim at " + std::to_string(V) + " m/s needs throttle " +
+                             std::to_string(z(5)) + " (outside 0..1)");
   return result;
 }
 

@@ -32,7 +32,8 @@ ActuatorChannelState SteadyChannel(const ActuatorConfig& c, int channel, double 
   return {a, a, 0, a, 0};
 }
 
-double StepChannel(const ActuatorConfig& c, const ActuatorDiscretization& d, int channel, double cmd, ActuatorChannelState& s) {
+double StepChannel(const ActuatorConfig& c, const ActuatorDiscretization& d, int channel, double cmd,
+                   ActuatorChannelState& s) {
   const double target = std::clamp(c.gain[channel] * cmd, -c.position_limit_m, c.position_limit_m);
   const double max_move = c.rate_limit_mps * d.dt;
   s.actuator_m += std::clamp(target - s.actuator_m, -max_move, max_move);

@@ -3,86 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
-#include "avfed/models/helicopter/params.hpp"
-
 namespace avfed::models::helicopter {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-HelicopterConfig HelicopterConfig::FromParameters(const ParameterFile& f) {
-  HelicopterConfig c;
-  c.ixx = f.Number("vehicle.ixx");
-  c.iyy = f.Number("vehicle.iyy");
-  c.izz = f.Number("vehicle.izz");
-  c.ixz = f.Number("vehicle.ixz");
-  c.earth.gravity_mps2 = f.Number("vehicle.gravity");
-  c.earth.radius_m = f.Number("earth.radius");
-  auto& a = c.actuators;
-  a.position_limit_m = f.Number("actuators.position_limit");
-  a.rate_limit_mps = f.Number("actuators.rate_limit");
-  a.boost_damping = f.Number("actuators.boost_damping");
-  a.boost_natural_frequency = f.Number("actuators.boost_natural_frequency");
-  a.flapping_damping = f.Number("actuators.flapping_damping");
-  a.flapping_natural_frequency = f.Number("actuators.flapping_natural_frequency");
-  // The gains map full actuator travel to full stick throw (memo, actuator and rotor section).
-  const char* throws[4] = {"controls.stick_throw_longitudinal", "controls.stick_throw_collective",
-                           "controls.stick_throw_lateral", "controls.stick_throw_directional"};
-  for (int k = 0; k < 4; ++k) a.gain[k] = a.position_limit_m / f.Number(throws[k]);
-  c.airspeed_window_mps = f.Number("stabder.airspeed_window");
-  c.descent_window_mps = f.Number("stabder.descent_window");
-  c.operating_point_period_s = f.Number("stabder.update_period");
-  return c;
-}
-
-void HelicopterConfig::ApplyScenario(const ParameterFile& f, const std::string& sec) {
-  if (f.Has(sec + ".rate_hz")) rate_hz = f.Number(sec + ".rate_hz");
-  if (!(rate_hz > 0)) throw ParameterError(f.Name() + ": " + sec + ".rate_hz must be positive");
-  if (f.Has(sec + ".coupled")) coupled = f.Flag(sec + ".coupled");
-  if (f.Has(sec + ".table_method")) {
-    const std::string m = f.Text(sec + ".table_method");
-    if (m == "cubic_fit") table_method = TableMethod::kCubicFit;
-    else if (m == "raw_linear") table_method = TableMethod::kRawLinear;
-    else throw ParameterError(f.Name() + ": " + sec + ".table_method must be \"cubic_fit\" or \"raw_linear\", not \"" + m + "\"");
-  }
-}
-
-InitialConditions InitialConditions::FromParameters(const ParameterFile& f, const std::string& sec) {
-  InitialConditions ic;
-  const double deg = M_PI / 180;
-  auto opt = [&](const char* key, double& v, double scale) {
-    if (f.Has(sec + "." + key)) v = f.Number(sec + "." + key) * scale;
-  };
-  opt("latitude_deg", ic.latitude, deg);
-  opt("longitude_deg", ic.longitude, deg);
-  opt("altitude_down_m", ic.altitude_down, 1);
-  opt("groundspeed_mps", ic.groundspeed, 1);
-  opt("ground_track_deg", ic.ground_track, deg);
-  opt("altitude_rate_up_mps", ic.altitude_rate_up, 1);
-  opt("along_track_error_m", ic.along_track_error, 1);
-  opt("cross_track_error_m", ic.cross_track_error, 1);
-  opt("altitude_error_m", ic.altitude_error, 1);
-  opt("groundspeed_error_mps", ic.groundspeed_error, 1);
-  opt("ground_track_error_deg", ic.ground_track_error, deg);
-  opt("altitude_rate_error_mps", ic.altitude_rate_error, 1);
-  opt("pitch_error_deg", ic.pitch_error, deg);
-  opt("bank_error_deg", ic.bank_error, deg);
-  opt("heading_error_deg", ic.heading_error, deg);
-  return ic;
-}
-
-HelicopterModel::HelicopterModel(HelicopterConfig config, StabderTable table) : cfg_(std::move(config)), table_(std::move(table)) {
+HelicopterModel::HelicopterModel(HelicopterConfig config, StabderTable table)
+    : cfg_(std::move(config)), table_(std::move(table)) {
   if (!(cfg_.rate_hz > 0)) throw std::invalid_argument("helicopter rate_hz must be positive");
   disc_ = ActuatorDiscretization::Make(cfg_.actuators, 1.0 / cfg_.rate_hz);
   // Memo eq. 21: inertia products for the body angular accelerations.
   i1_ = cfg_.ixx * cfg_.izz / (cfg_.ixx * cfg_.izz - cfg_.ixz * cfg_.ixz);
   i2_ = i1_ * cfg_.ixz / cfg_.izz;
   i3_ = i1_ * cfg_.ixz / cfg_.ixx;
-}
-
-HelicopterModel HelicopterModel::Load(const std::string& parameter_path, const std::string& table_path) {
-  const ParameterFile f = ParameterFile::Load(parameter_path);
-  return HelicopterModel(HelicopterConfig::FromParameters(f), StabderTable::Load(table_path));
 }
 
 void HelicopterModel::ActualAirData(const KinematicState& k, const Vector3d& wind, double& airspeed, double& descent) {
@@ -120,7 +53,8 @@ void HelicopterModel::UpdateOperatingPoint(const HelicopterInputs& in, double t,
   const double v_op = pick(va, in.commanded_airspeed_mps, cfg_.airspeed_window_mps);
   const double d_op = pick(da, in.commanded_descent_rate_mps, cfg_.descent_window_mps);
   const StabderPoint p = table_.Evaluate(v_op, d_op, cfg_.table_method);
-  if (s.operating_point_updates == 0 || p.airspeed_mps != s.op.airspeed_mps || p.descent_rate_mps != s.op.descent_rate_mps) {
+  if (s.operating_point_updates == 0 || p.airspeed_mps != s.op.airspeed_mps ||
+      p.descent_rate_mps != s.op.descent_rate_mps) {
     s.op = Masked(p, cfg_.coupled);
     // Airspeed trims from the operating point and trim attitude (zero-sideslip relation), so a
     // trimmed state has exactly zero perturbation airspeed.
@@ -151,8 +85,10 @@ HelicopterState HelicopterModel::Initialize(const InitialConditions& ic, const V
   // Set 1: position errors along and across the desired track, altitude error.
   k.altitude_down = ic.altitude_down + ic.altitude_error;
   const double RH = Re - k.altitude_down;
-  const double north = ic.along_track_error * std::cos(ic.ground_track) - ic.cross_track_error * std::sin(ic.ground_track);
-  const double east = ic.along_track_error * std::sin(ic.ground_track) + ic.cross_track_error * std::cos(ic.ground_track);
+  const double north =
+      ic.along_track_error * std::cos(ic.ground_track) - ic.cross_track_error * std::sin(ic.ground_track);
+  const double east =
+      ic.along_track_error * std::sin(ic.ground_track) + ic.cross_track_error * std::cos(ic.ground_track);
   k.latitude = ic.latitude + north / RH;
   k.longitude = ic.longitude + east / (RH * std::cos(ic.latitude));
   // Set 2: groundspeed, track and altitude rate errors.
@@ -165,7 +101,8 @@ HelicopterState HelicopterModel::Initialize(const InitialConditions& ic, const V
   // Trims from the table at that airspeed; then set 3 (attitude errors).
   s.op = Masked(table_.Evaluate(xa, air.z(), cfg_.table_method), cfg_.coupled);
   double crab = 0;
-  s.op.air_velocity_body = ZeroSideslipAirVelocity(s.op.airspeed_mps, s.op.descent_rate_mps, s.op.pitch, s.op.roll, &crab);
+  s.op.air_velocity_body =
+      ZeroSideslipAirVelocity(s.op.airspeed_mps, s.op.descent_rate_mps, s.op.pitch, s.op.roll, &crab);
   s.operating_point_updates = 1;
   k.pitch = s.op.pitch + ic.pitch_error;
   k.roll = s.op.roll + ic.bank_error;
@@ -183,21 +120,35 @@ HelicopterState HelicopterModel::Initialize(const InitialConditions& ic, const V
 
 HelicopterOutputs HelicopterModel::Step(const HelicopterInputs& in, double t, double dt, HelicopterState& s) const {
   if (t + 1e-9 >= s.next_operating_point_time_s) UpdateOperatingPoint(in, t, s);
-  const ActuatorDiscretization d = std::abs(dt - disc_.dt) < 1e-12 ? disc_ : ActuatorDiscretization::Make(cfg_.actuators, dt);
+  const ActuatorDiscretization d =
+      std::abs(dt - disc_.dt) < 1e-12 ? disc_ : ActuatorDiscretization::Make(cfg_.actuators, dt);
   std::array<double, 4> dstick;
   for (int c = 0; c < 4; ++c) {
     const double cmd = in.stick_valid ? in.stick_m[c] : s.op.sticks[c];
     s.equivalent_stick_m[c] = StepChannel(cfg_.actuators, d, c, cmd, s.actuators[c]);
     dstick[c] = s.equivalent_stick_m[c] - s.op.sticks[c];
   }
-  const auto forces = [&](const KinematicState& k, Vector3d& f, Vector3d& w) { Forces(k, s, in.wind_ned, dstick, f, w); };
+  const auto forces = [&](const KinematicState& k, Vector3d& f, Vector3d& w) {
+    Forces(k, s, in.wind_ned, dstick, f, w);
+  };
   s.kin = IntegrateRk4(s.kin, dt, forces, cfg_.earth);
   ++s.frames;
   const KinematicState& k = s.kin;
-  const double vals[12] = {k.velocity_ned.x(), k.velocity_ned.y(), k.velocity_ned.z(), k.rates_body.x(), k.rates_body.y(),
-                           k.rates_body.z(), k.roll, k.pitch, k.yaw, k.latitude, k.longitude, k.altitude_down};
-  static const char* names[12] = {"velocity_north", "velocity_east", "velocity_down", "p", "q", "r",
-                                  "roll", "pitch", "yaw", "latitude", "longitude", "altitude_down"};
+  const double vals[12] = {k.velocity_ned.x(),
+                           k.velocity_ned.y(),
+                           k.velocity_ned.z(),
+                           k.rates_body.x(),
+                           k.rates_body.y(),
+                           k.rates_body.z(),
+                           k.roll,
+                           k.pitch,
+                           k.yaw,
+                           k.latitude,
+                           k.longitude,
+                           k.altitude_down};
+  static const char* names[12] = {
+      "velocity_north", "velocity_east", "velocity_down", "p",        "q",         "r",
+      "roll",           "pitch",         "yaw",           "latitude", "longitude", "altitude_down"};
   for (int i = 0; i < 12; ++i)
     if (!std::isfinite(vals[i])) throw NonFiniteStateError(names[i], t + dt);
   return Observe(s, in, t + dt);

@@ -8,10 +8,11 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 Matrix3d BodyToNed(double ph, double th, double ps) {
-  const double cf = std::cos(ph), sf = std::sin(ph), ct = std::cos(th), st = std::sin(th), cp = std::cos(ps), sp = std::sin(ps);
+  const double cf = std::cos(ph), sf = std::sin(ph), ct = std::cos(th), st = std::sin(th), cp = std::cos(ps),
+               sp = std::sin(ps);
   Matrix3d C;
-  C << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp, -st,
-      sf * ct, cf * ct;
+  C << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
+      -st, sf * ct, cf * ct;
   return C;
 }
 

@@ -4,10 +4,14 @@ namespace avfed::models::imu {
 
 std::string_view TableName(Kind k) {
   switch (k) {
-    case Kind::kAttitude: return "attitude";
-    case Kind::kRateGyro: return "rate_gyro";
-    case Kind::kLinearAccel: return "linear_accelerometer";
-    case Kind::kAngularAccel: return "angular_accelerometer";
+    case Kind::kAttitude:
+      return "attitude";
+    case Kind::kRateGyro:
+      return "rate_gyro";
+    case Kind::kLinearAccel:
+      return "linear_accelerometer";
+    case Kind::kAngularAccel:
+      return "angular_accelerometer";
   }
   return "?";
 }
@@ -22,10 +26,14 @@ ImuConfig DefaultImuConfig(Kind k) {
 namespace {
 std::array<std::string_view, 3> ChannelNames(Kind k) {
   switch (k) {
-    case Kind::kAttitude: return {"pitch", "roll", "heading"};
-    case Kind::kRateGyro: return {"p", "q", "r"};
-    case Kind::kLinearAccel: return {"fx", "fy", "fz"};
-    case Kind::kAngularAccel: return {"p_dot", "q_dot", "r_dot"};
+    case Kind::kAttitude:
+      return {"pitch", "roll", "heading"};
+    case Kind::kRateGyro:
+      return {"p", "q", "r"};
+    case Kind::kLinearAccel:
+      return {"fx", "fy", "fz"};
+    case Kind::kAngularAccel:
+      return {"p_dot", "q_dot", "r_dot"};
   }
   return {"0", "1", "2"};
 }
@@ -42,10 +50,14 @@ ImuOutput ImuModule::Step(const ImuInputs& in, double /*time_s*/, double /*dt_s*
 
 ImuInputs InputsFor(Kind k, const ImuTruth& t) {
   switch (k) {
-    case Kind::kAttitude: return {t.euler_rad};
-    case Kind::kRateGyro: return {t.body_rate_rad_s};
-    case Kind::kLinearAccel: return {t.specific_force_mps2};
-    case Kind::kAngularAccel: return {t.angular_accel_rad_s2};
+    case Kind::kAttitude:
+      return {t.euler_rad};
+    case Kind::kRateGyro:
+      return {t.body_rate_rad_s};
+    case Kind::kLinearAccel:
+      return {t.specific_force_mps2};
+    case Kind::kAngularAccel:
+      return {t.angular_accel_rad_s2};
   }
   return {};
 }

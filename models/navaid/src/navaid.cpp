@@ -60,8 +60,7 @@ void Validate(const DmeConfig& c, std::string_view path) {
   }
 }
 
-DmeModel::DmeModel(const DmeConfig& c, const RandomContext& rc)
-    : c_(c), bias_(rc.seed, rc.federate, "dme.bias") {
+DmeModel::DmeModel(const DmeConfig& c, const RandomContext& rc) : c_(c), bias_(rc.seed, rc.federate, "dme.bias") {
   Validate(c_, "navaid.dme");
   for (std::size_t i = 0; i < c_.stations.size(); ++i) {
     noise_.emplace_back(rc.seed, rc.federate, "dme.noise." + std::to_string(i));
@@ -118,7 +117,8 @@ MlsGeometry MlsAngles(const MlsStation& st, const GeoPoint& antenna, const GeoPo
   // Conical elevation (eq. (5)): angle above the horizontal plane seen from the elevation antenna;
   // subtracting the antenna's offset is the memo's correction for the frame's origin at the
   // azimuth antenna.
-  const Eigen::Vector3d e = l - Eigen::Vector3d(st.elevation_offset_m[0], st.elevation_offset_m[1], st.elevation_offset_m[2]);
+  const Eigen::Vector3d e =
+      l - Eigen::Vector3d(st.elevation_offset_m[0], st.elevation_offset_m[1], st.elevation_offset_m[2]);
   g.elevation_rad = std::asin(e.z() / e.norm());
   return g;
 }
@@ -129,7 +129,8 @@ void Validate(const MlsConfig& c, std::string_view path) {
   CheckWindow(c.start_s, c.end_s, path, "start_s");
   NonNegative(c.max_range_m, path, "max_range_m");
   NonNegative(c.azimuth_limit_rad, path, "azimuth_limit_deg");
-  if (!(c.elevation_min_rad <= c.elevation_max_rad)) Fail(path, "elevation_min_deg", "must not exceed elevation_max_deg");
+  if (!(c.elevation_min_rad <= c.elevation_max_rad))
+    Fail(path, "elevation_min_deg", "must not exceed elevation_max_deg");
   NonNegative(c.azimuth_bias_sigma_rad, path, "azimuth_bias_sigma_rad");
   NonNegative(c.azimuth_noise_sigma_rad, path, "azimuth_noise_sigma_rad");
   NonNegative(c.elevation_bias_sigma_rad, path, "elevation_bias_sigma_rad");
@@ -137,7 +138,9 @@ void Validate(const MlsConfig& c, std::string_view path) {
 }
 
 MlsModel::MlsModel(const MlsConfig& c, const RandomContext& rc)
-    : c_(c), bias_(rc.seed, rc.federate, "mls.bias"), az_noise_(rc.seed, rc.federate, "mls.noise.azimuth"),
+    : c_(c),
+      bias_(rc.seed, rc.federate, "mls.bias"),
+      az_noise_(rc.seed, rc.federate, "mls.noise.azimuth"),
       el_noise_(rc.seed, rc.federate, "mls.noise.elevation") {
   Validate(c_, "navaid.mls");
 }
@@ -156,9 +159,10 @@ MlsOutput MlsModel::Step(const NavaidInputs& in, double t, double, MlsState& s) 
             g.elevation_rad >= c_.elevation_min_rad && g.elevation_rad <= c_.elevation_max_rad &&
             g.range_m <= c_.max_range_m;
   if (o.valid) {
-    o.azimuth_rad = g.azimuth_rad + s.azimuth_bias_rad + Err(c_.errors, c_.azimuth_noise_sigma_rad, az_noise_.Gaussian(s.step));
-    o.elevation_rad =
-        g.elevation_rad + s.elevation_bias_rad + Err(c_.errors, c_.elevation_noise_sigma_rad, el_noise_.Gaussian(s.step));
+    o.azimuth_rad =
+        g.azimuth_rad + s.azimuth_bias_rad + Err(c_.errors, c_.azimuth_noise_sigma_rad, az_noise_.Gaussian(s.step));
+    o.elevation_rad = g.elevation_rad + s.elevation_bias_rad +
+                      Err(c_.errors, c_.elevation_noise_sigma_rad, el_noise_.Gaussian(s.step));
     o.range_m = g.range_m;
     s.last_valid_time_s = t;
   }
@@ -195,14 +199,15 @@ void Validate(const RangeDifferenceConfig& c, std::string_view path) {
 
 RangeDifferenceModel::RangeDifferenceModel(const RangeDifferenceConfig& c, const RandomContext& rc)
     : c_(c),
-      noise_{RandomStream(rc.seed, rc.federate, "range_difference.noise.0"),
-             RandomStream(rc.seed, rc.federate, "range_difference.noise.1")},
-      corr_{RandomStream(rc.seed, rc.federate, "range_difference.correlated.0"),
-            RandomStream(rc.seed, rc.federate, "range_difference.correlated.1")} {
+      noise_{base::RandomStream(rc.seed, rc.federate, "range_difference.noise.0"),
+             base::RandomStream(rc.seed, rc.federate, "range_difference.noise.1")},
+      corr_{base::RandomStream(rc.seed, rc.federate, "range_difference.correlated.0"),
+            base::RandomStream(rc.seed, rc.federate, "range_difference.correlated.1")} {
   Validate(c_, "navaid.range_difference");
 }
 
-RangeDifferenceOutput RangeDifferenceModel::Step(const NavaidInputs& in, double t, double, RangeDifferenceState& s) const {
+RangeDifferenceOutput RangeDifferenceModel::Step(const NavaidInputs& in, double t, double,
+                                                 RangeDifferenceState& s) const {
   RangeDifferenceOutput& o = s.held;
   o.updated = {false, false};
   const bool active = c_.start_s <= t && t <= c_.end_s;

@@ -38,7 +38,13 @@ msg::DmeRanges ToMsg(const navaid::DmeOutput& o, const msg::Stamp& h) {
   return m;
 }
 msg::MlsAngles ToMsg(const navaid::MlsOutput& o, const msg::Stamp& h) {
-  return {h, o.valid, o.azimuth_rad, o.elevation_rad, o.range_m, o.nominal_azimuth_rad, o.nominal_elevation_rad,
+  return {h,
+          o.valid,
+          o.azimuth_rad,
+          o.elevation_rad,
+          o.range_m,
+          o.nominal_azimuth_rad,
+          o.nominal_elevation_rad,
           o.last_valid_time_s};
 }
 msg::RangeDifference ToMsg(const navaid::RangeDifferenceOutput& o, const msg::Stamp& h) {
@@ -54,8 +60,16 @@ msg::RangeDifference ToMsg(const navaid::RangeDifferenceOutput& o, const msg::St
   return m;
 }
 msg::NavigatorSolution ToMsg(const navigator::NavigatorOutput& o, const msg::Stamp& h) {
-  return {h, o.lat_rad, o.lon_rad, o.z_m, o.v_north_mps, o.v_east_mps, o.v_down_mps, o.tilt_north_rad,
-          o.tilt_east_rad, o.tilt_down_rad};
+  return {h,
+          o.lat_rad,
+          o.lon_rad,
+          o.z_m,
+          o.v_north_mps,
+          o.v_east_mps,
+          o.v_down_mps,
+          o.tilt_north_rad,
+          o.tilt_east_rad,
+          o.tilt_down_rad};
 }
 
 }  // namespace avfed::models::msgs

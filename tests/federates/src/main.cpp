@@ -18,7 +18,8 @@ using namespace avfed;
 
 class HashAlteringJoinWriter : public fedkit::Writer {
  public:
-  HashAlteringJoinWriter(std::unique_ptr<fedkit::Writer> inner, std::string fault) : inner_(std::move(inner)), fault_(std::move(fault)) {}
+  HashAlteringJoinWriter(std::unique_ptr<fedkit::Writer> inner, std::string fault)
+      : inner_(std::move(inner)), fault_(std::move(fault)) {}
   void Write(const void* sample) override {
     msg::Join j = *static_cast<const msg::Join*>(sample);
     for (int k = 0; k < j.port_count && k < 32; ++k)
@@ -35,15 +36,16 @@ class HashAlteringJoinWriter : public fedkit::Writer {
 
 class TypeHashFault : public fedkit::Transport {
  public:
-  TypeHashFault(std::unique_ptr<fedkit::Transport> inner, std::string fault) : inner_(std::move(inner)), fault_(std::move(fault)) {}
+  TypeHashFault(std::unique_ptr<fedkit::Transport> inner, std::string fault)
+      : inner_(std::move(inner)), fault_(std::move(fault)) {}
   std::unique_ptr<fedkit::Writer> CreateWriter(const std::string& topic, const TypeOps& type,
                                                const fedkit::EndpointQos& qos) override {
     auto w = inner_->CreateWriter(topic, type, qos);
     if (topic == fedkit::protocol::kJoinTopic) return std::make_unique<HashAlteringJoinWriter>(std::move(w), fault_);
     return w;
   }
-  std::unique_ptr<fedkit::Reader> CreateReader(const std::string& topic, const TypeOps& type, const fedkit::EndpointQos& qos,
-                                               std::function<void()> on_data) override {
+  std::unique_ptr<fedkit::Reader> CreateReader(const std::string& topic, const TypeOps& type,
+                                               const fedkit::EndpointQos& qos, std::function<void()> on_data) override {
     return inner_->CreateReader(topic, type, qos, std::move(on_data));
   }
   std::string vendor() const override { return inner_->vendor(); }

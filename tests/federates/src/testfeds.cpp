@@ -52,7 +52,8 @@ class Oscillator : public Core {
 class Damper : public Core {
  public:
   explicit Damper(Context& ctx)
-      : state_(ctx.In<t::OscillatorState>("oscillator")), force_(ctx.Out<t::Force>("force")),
+      : state_(ctx.In<t::OscillatorState>("oscillator")),
+        force_(ctx.Out<t::Force>("force")),
         c_(ctx.config().Number("damping", 0.1)) {}
   void Step(const StepInfo&) override { force_.Write({{}, -c_ * state_.Value().velocity}); }
 
@@ -65,7 +66,8 @@ class Damper : public Core {
 // Samples the oscillator position at its own (slower) rate.
 class Sampler : public Core {
  public:
-  explicit Sampler(Context& ctx) : state_(ctx.In<t::OscillatorState>("oscillator")), out_(ctx.Out<t::Scalar>("sample")) {}
+  explicit Sampler(Context& ctx)
+      : state_(ctx.In<t::OscillatorState>("oscillator")), out_(ctx.Out<t::Scalar>("sample")) {}
   void Step(const StepInfo& s) override { out_.Write({{}, state_.Value().position, static_cast<long long>(s.step)}); }
 
  private:
@@ -82,11 +84,13 @@ class Noise : public Core {
         sigma_(ctx.config().Number("sigma", 0.01)) {
     if (sigma_ < 0) ctx.config().Fail("sigma", "must not be negative");
   }
-  void Step(const StepInfo& s) override { out_.Write({{}, sigma_ * stream_.Gaussian(s.step), static_cast<long long>(s.step)}); }
+  void Step(const StepInfo& s) override {
+    out_.Write({{}, sigma_ * stream_.Gaussian(s.step), static_cast<long long>(s.step)});
+  }
 
  private:
   fedkit::Output<t::Scalar> out_;
-  models::RandomStream stream_;
+  base::RandomStream stream_;
   double sigma_;
 };
 
@@ -133,7 +137,8 @@ class Stats : public Core {
 class Energy : public Core {
  public:
   explicit Energy(Context& ctx)
-      : state_(ctx.In<t::OscillatorState>("oscillator")), out_(ctx.Out<t::Scalar>("energy")),
+      : state_(ctx.In<t::OscillatorState>("oscillator")),
+        out_(ctx.Out<t::Scalar>("energy")),
         omega_(ctx.config().Number("omega", 2.0)) {}
   void Step(const StepInfo& s) override {
     const auto& st = state_.Value();
@@ -151,7 +156,8 @@ class Energy : public Core {
 class AllToAll : public Core {
  public:
   explicit AllToAll(Context& ctx)
-      : index_(static_cast<int>(ctx.config().Integer("index"))), members_(static_cast<int>(ctx.config().Integer("members"))),
+      : index_(static_cast<int>(ctx.config().Integer("index"))),
+        members_(static_cast<int>(ctx.config().Integer("members"))),
         out_(ctx.Out<t::Vector12>("a2a_" + std::to_string(index_))) {
     for (int k = 0; k < members_; ++k)
       if (k != index_) in_.push_back(ctx.In<t::Vector12>("a2a_" + std::to_string(k), Timing::kPreviousInstant));

@@ -31,7 +31,8 @@ TEST(Schedule, MemoChainIsLayeredInDataFlowOrderWithFeedback) {
       {20, 1});
   std::vector<std::string> order;
   for (const auto& f : s.federates()) order.push_back(f.name + ":" + std::to_string(f.layer));
-  EXPECT_EQ(order, (std::vector<std::string>{"winds:0", "helicopter:1", "imu:2", "navigator:3", "control:4", "printer:4"}));
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"winds:0", "helicopter:1", "imu:2", "navigator:3", "control:4", "printer:4"}));
   EXPECT_EQ(s.layer_count(), 5);
   EXPECT_EQ(s.Find("off"), nullptr);
   const auto* heli = s.Find("helicopter");
@@ -46,7 +47,7 @@ TEST(Schedule, IndependentFederatesShareALayer) {
                             {1, 1});
   const auto due0 = s.Due(0);
   ASSERT_EQ(due0.size(), 2u);
-  EXPECT_EQ(due0[0].size(), 2u);  // a and b together
+  EXPECT_EQ(due0[0].size(), 2u);                 // a and b together
   const auto due1 = s.Due(s.Find("b")->period);  // only b is due at 1/20 s
   ASSERT_EQ(due1.size(), 1u);
   EXPECT_EQ(due1[0], (std::vector<int>{s.Find("b")->index}));
@@ -62,24 +63,26 @@ TEST(Schedule, SourceInstantIsTheLatestProducerSampleAtOrBefore) {
 }
 
 TEST(Schedule, SameInstantCycleIsRejectedNamingTheFederates) {
-  const auto msg = ErrorOf({Fed("a", {1, 1}, {{"z", Timing::kSameInstant}}, {"x"}),
-                            Fed("b", {1, 1}, {{"x", Timing::kSameInstant}}, {"y"}),
-                            Fed("c", {1, 1}, {{"y", Timing::kSameInstant}}, {"z"}),
-                            Fed("d", {1, 1}, {{"z", Timing::kSameInstant}}, {})});
+  const auto msg = ErrorOf(
+      {Fed("a", {1, 1}, {{"z", Timing::kSameInstant}}, {"x"}), Fed("b", {1, 1}, {{"x", Timing::kSameInstant}}, {"y"}),
+       Fed("c", {1, 1}, {{"y", Timing::kSameInstant}}, {"z"}), Fed("d", {1, 1}, {{"z", Timing::kSameInstant}}, {})});
   EXPECT_NE(msg.find("same-instant cycle"), std::string::npos) << msg;
   for (const char* n : {"'a'", "'b'", "'c'"}) EXPECT_NE(msg.find(n), std::string::npos) << msg;
   EXPECT_EQ(msg.find("'d'"), std::string::npos) << msg;
   // The same loop with one feedback edge is fine.
-  EXPECT_NO_THROW(Schedule::Derive({Fed("a", {1, 1}, {{"z", Timing::kPreviousInstant}}, {"x"}),
-                                    Fed("b", {1, 1}, {{"x", Timing::kSameInstant}}, {"y"}),
-                                    Fed("c", {1, 1}, {{"y", Timing::kSameInstant}}, {"z"})},
-                                   {1, 1}));
+  EXPECT_NO_THROW(Schedule::Derive(
+      {Fed("a", {1, 1}, {{"z", Timing::kPreviousInstant}}, {"x"}),
+       Fed("b", {1, 1}, {{"x", Timing::kSameInstant}}, {"y"}), Fed("c", {1, 1}, {{"y", Timing::kSameInstant}}, {"z"})},
+      {1, 1}));
 }
 
 TEST(Schedule, ConfigurationErrors) {
-  EXPECT_NE(ErrorOf({Fed("a", {1, 1}, {}, {"x"}), Fed("a", {1, 1}, {}, {"y"})}).find("declared twice"), std::string::npos);
-  EXPECT_NE(ErrorOf({Fed("a", {1, 1}, {}, {"x"}), Fed("b", {1, 1}, {}, {"x"})}).find("published by both"), std::string::npos);
-  EXPECT_NE(ErrorOf({Fed("self", {1, 1}, {{"x", Timing::kSameInstant}}, {"x"})}).find("its own output"), std::string::npos);
+  EXPECT_NE(ErrorOf({Fed("a", {1, 1}, {}, {"x"}), Fed("a", {1, 1}, {}, {"y"})}).find("declared twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf({Fed("a", {1, 1}, {}, {"x"}), Fed("b", {1, 1}, {}, {"x"})}).find("published by both"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf({Fed("self", {1, 1}, {{"x", Timing::kSameInstant}}, {"x"})}).find("its own output"),
+            std::string::npos);
   // An off producer leaves its consumers without a source, which is not an error.
   auto s = Schedule::Derive({Fed("p", {0, 1}, {}, {"x"}), Fed("c", {1, 1}, {{"x", Timing::kSameInstant}}, {})}, {1, 1});
   EXPECT_EQ(s.federates().at(0).inputs.at(0).producer, -1);

@@ -33,9 +33,10 @@ TEST(InProcess, EveryFederatePublishesOncePerOwnInstant) {
   ASSERT_TRUE(s.ok);
   // 5 s at 40, 20, 10, 8, 5 and 1 per second, both ends included.
   std::map<std::string, std::uint64_t> expected{{"oscillator", 201}, {"damper", 101}, {"sampler", 51}, {"noise", 41},
-                                                {"mixer", 51},      {"energy", 26},  {"stats", 6}};
+                                                {"mixer", 51},       {"energy", 26},  {"stats", 6}};
   ASSERT_EQ(s.digests.size(), expected.size());
-  for (std::size_t i = 0; i < s.digests.size(); ++i) EXPECT_EQ(s.samples[i], expected[s.digests[i].first]) << s.digests[i].first;
+  for (std::size_t i = 0; i < s.digests.size(); ++i)
+    EXPECT_EQ(s.samples[i], expected[s.digests[i].first]) << s.digests[i].first;
   EXPECT_EQ(s.frames, fedkit::CountFrames({1, 2, 4, 5, 8, 40}, 200));
   EXPECT_EQ(s.frames, 201u);
 }
@@ -59,7 +60,8 @@ TEST(TypeRegistry, EverySampleTypeOfTheBuildIsRegisteredOnce) {
   fedkit::LoadDefaultPlugins();
   std::set<std::string> names;
   for (const TypeOps* t : AllTypes()) EXPECT_TRUE(names.insert(t->name).second) << t->name;
-  for (const char* n : {"avfed::Join", "avfed::Control", "avfed::Progress", "avfed::test::Vector12", "avfed::ImuBodyRate"})
+  for (const char* n :
+       {"avfed::Join", "avfed::Control", "avfed::Progress", "avfed::test::Vector12", "avfed::ImuBodyRate"})
     EXPECT_TRUE(names.count(n)) << n;
   EXPECT_EQ(names.count("avfed::Stamp"), 0u) << "Stamp has no header of its own: not a sample type";
   const TypeOps* v = FindType("avfed::test::Vector12");
@@ -85,8 +87,10 @@ struct TickProbe : fedkit::Core {
 }  // namespace
 
 TEST(InProcess, StepInfoCarriesTheBaseTick) {
-  const auto sc = fedkit::ParseScenario("[run]\nduration = 1\n[federates.a]\nkind = \"probe\"\nrate = 3\n"
-                                        "[federates.b]\nkind = \"noise\"\nrate = 4\n", "tick.toml");
+  const auto sc = fedkit::ParseScenario(
+      "[run]\nduration = 1\n[federates.a]\nkind = \"probe\"\nrate = 3\n"
+      "[federates.b]\nkind = \"noise\"\nrate = 4\n",
+      "tick.toml");
   fedkit::Registry& r = fedkit::Registry::Global();  // the test kinds are linked into this test
   r.Add<TickProbe>("probe");
   ASSERT_TRUE(fedkit::RunInProcess(sc, r).ok);

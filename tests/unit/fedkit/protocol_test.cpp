@@ -79,7 +79,8 @@ std::string WriteScenario(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string Header(const std::string& name, const std::string& timeouts = "join_timeout = 2\nliveness_timeout = 0.5\nstep_timeout = 2") {
+std::string Header(const std::string& name,
+                   const std::string& timeouts = "join_timeout = 2\nliveness_timeout = 0.5\nstep_timeout = 2") {
   return "[run]\nname = \"" + name + "\"\nduration = 1\nseed = 7\nlookahead = 0.25\n" + timeouts + "\n\n";
 }
 
@@ -204,8 +205,9 @@ TEST(MemoryTransport, DurableHistoryReachesLateReadersAndKeepLastKeepsTheNewest)
 // --- Whole runs -------------------------------------------------------------------------------
 
 TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {
-  const std::string text = Header("digest") + Federate("oscillator", "oscillator", 40) + Federate("damper", "damper", 20) +
-                           Federate("sampler", "sampler", 10) + Federate("tally", "tally", 40);
+  const std::string text = Header("digest") + Federate("oscillator", "oscillator", 40) +
+                           Federate("damper", "damper", 20) + Federate("sampler", "sampler", 10) +
+                           Federate("tally", "tally", 40);
   const std::string file = WriteScenario("digest", text);
   const Registry registry = TestRegistry();
   const Scenario sc = LoadScenario(file);
@@ -241,7 +243,8 @@ TEST(MemoryRun, MasterAndRunnersGiveTheInProcessDigest) {
 // More than 32 topics: the catalog, the observer's join and its accept each take two messages.
 TEST(MemoryRun, AnObserverOfMoreThan32Topics) {
   std::string text = Header("catalog");
-  for (int k = 0; k < 34; ++k) text += Federate("n" + std::to_string(k), "noise", 1, "topic = \"n" + std::to_string(k) + "\"");
+  for (int k = 0; k < 34; ++k)
+    text += Federate("n" + std::to_string(k), "noise", 1, "topic = \"n" + std::to_string(k) + "\"");
   text += Federate("tally", "tally", 1, "max_inputs = 40");
   const std::string file = WriteScenario("catalog", text);
   const Registry registry = TestRegistry();
@@ -370,8 +373,9 @@ struct OneFederate {
   explicit OneFederate(const std::string& liveness = "0.5") : liveness_(liveness) {}
   std::string liveness_;
   Registry registry = TestRegistry();
-  std::string file = WriteScenario("one" + liveness_, Header("one", "join_timeout = 1\nliveness_timeout = " + liveness_ + "\nstep_timeout = 1") +
-                                                          Federate("noise", "noise", 8));
+  std::string file = WriteScenario(
+      "one" + liveness_, Header("one", "join_timeout = 1\nliveness_timeout = " + liveness_ + "\nstep_timeout = 1") +
+                             Federate("noise", "noise", 8));
 };
 
 }  // namespace
@@ -404,8 +408,8 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
   other_pid.target_pid = j.pid + 1;
   m.Send(other_pid);
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  EXPECT_FALSE(m.AwaitProgress([](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed > 3; },
-                               0.02));
+  EXPECT_FALSE(m.AwaitProgress(
+      [](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed > 3; }, 0.02));
   EXPECT_EQ(m.max_completed, 3);
   msg::test::Scalar s{};
   Instant last = -1;
@@ -479,7 +483,8 @@ std::string FailureAfterAccept(Spoil spoil) {
 
 TEST(ScriptedMaster, MalformedControlMessagesAreClearErrors) {
   std::string e = FailureAfterAccept([](msg::Control& c) { c.port_count = 1000; });
-  EXPECT_NE(e.find("malformed control message from the master: port_count 1000 is outside 0..32"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed control message from the master: port_count 1000 is outside 0..32"), std::string::npos)
+      << e;
   e = FailureAfterAccept([](msg::Control& c) { c.port_count = -3; });
   EXPECT_NE(e.find("port_count -3"), std::string::npos) << e;
   e = FailureAfterAccept([](msg::Control& c) { c.kind = static_cast<msg::ControlKind>(7); });
@@ -502,10 +507,11 @@ struct TwoFederates {
   explicit TwoFederates(const std::string& join_timeout = "0.5", const std::string& liveness = "0.5")
       : join_timeout_(join_timeout), liveness_(liveness) {}
   std::string join_timeout_, liveness_;
-  std::string file = WriteScenario("two" + join_timeout_ + "_" + liveness_,
-                                   Header("two", "join_timeout = " + join_timeout_ + "\nliveness_timeout = " + liveness_ + "\nstep_timeout = 1") +
-                                              Federate("a", "noise", 8, "topic = \"a\"") +
-                                              Federate("b", "stats", 8, "input = \"a\", output = \"b\", step_delay_ms = 5"));
+  std::string file = WriteScenario(
+      "two" + join_timeout_ + "_" + liveness_,
+      Header("two", "join_timeout = " + join_timeout_ + "\nliveness_timeout = " + liveness_ + "\nstep_timeout = 1") +
+          Federate("a", "noise", 8, "topic = \"a\"") +
+          Federate("b", "stats", 8, "input = \"a\", output = \"b\", step_delay_ms = 5"));
   Scenario sc = LoadScenario(file);
   // A well-formed join of `name` as the runner would send it.
   msg::Join Join(const std::string& name, std::int32_t pid = 4242) const {
@@ -550,7 +556,9 @@ TEST(MasterAdmission, MalformedJoinsAreClearErrorsNamingTheSender) {
   auto bad = two.Join("a");
   bad.port_count = 1000;
   std::string e = MasterErrorAfter(two, {bad});
-  EXPECT_NE(e.find("malformed Join from federate 'a' (pid 4242 on testhost): port_count 1000 is outside 0..32"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed Join from federate 'a' (pid 4242 on testhost): port_count 1000 is outside 0..32"),
+            std::string::npos)
+      << e;
   bad = two.Join("a");
   bad.port_count = -1;
   e = MasterErrorAfter(two, {bad});
@@ -645,7 +653,7 @@ TEST(MasterLiveness, AFederateThatStopsBeatingIsDeclaredDead) {
   bus.JoinAll();
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find("federate 'b' stopped responding"), std::string::npos) << s.error;
-  EXPECT_LT(after, 0.4);  // liveness_timeout 0.1 s
+  EXPECT_LT(after, 0.4);        // liveness_timeout 0.1 s
   EXPECT_EQ(bus.Code("a"), 1);  // aborted by the master
 }
 
@@ -679,9 +687,10 @@ TEST(MasterProgress, AMalformedProgressReportEndsTheRunNamingTheFederate) {
 
 TEST(MasterProgress, AReportOfAnInstantThatIsNotTheFederatesEndsTheRun) {
   // 'a' runs at 8/s; 'c' at 2/s makes the tick 1/8 s, so a's period is 1 and c's 4.
-  const std::string file = WriteScenario("periods", Header("periods", "join_timeout = 0.5\nliveness_timeout = 0.1\nstep_timeout = 1") +
-                                                        Federate("a", "noise", 8, "topic = \"a\"") +
-                                                        Federate("c", "stats", 2, "input = \"a\", output = \"c\", step_delay_ms = 15"));
+  const std::string file =
+      WriteScenario("periods", Header("periods", "join_timeout = 0.5\nliveness_timeout = 0.1\nstep_timeout = 1") +
+                                   Federate("a", "noise", 8, "topic = \"a\"") +
+                                   Federate("c", "stats", 2, "input = \"a\", output = \"c\", step_delay_ms = 15"));
   const Scenario sc = LoadScenario(file);
   const Registry registry = TestRegistry();
   Bus bus;
@@ -702,7 +711,8 @@ TEST(MasterProgress, AReportOfAnInstantThatIsNotTheFederatesEndsTheRun) {
   const RunSummary s = bus.WaitMaster();
   bus.JoinAll();
   EXPECT_FALSE(s.ok);
-  EXPECT_NE(s.error.find("malformed Progress from federate 'c': completed instant 6 is not one of its instants (period 4)"),
-            std::string::npos)
+  EXPECT_NE(
+      s.error.find("malformed Progress from federate 'c': completed instant 6 is not one of its instants (period 4)"),
+      std::string::npos)
       << s.error;
 }

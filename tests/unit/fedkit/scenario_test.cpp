@@ -52,11 +52,14 @@ TEST(Scenario, SyntaxErrorsNameFileLineAndColumn) {
 }
 
 TEST(Scenario, MissingAndMistypedKeysAreNamed) {
-  EXPECT_NE(ErrorOf("[run]\nseed = 1\n[federates.a]\nkind='k'\nrate=1\n").find("key 'run.duration'"), std::string::npos);
-  EXPECT_NE(ErrorOf("[run]\nduration = 'long'\n[federates.a]\nkind='k'\nrate=1\n").find("not an exact number"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nseed = 1\n[federates.a]\nkind='k'\nrate=1\n").find("key 'run.duration'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 'long'\n[federates.a]\nkind='k'\nrate=1\n").find("not an exact number"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("[run]\nduration = 1\n").find("key 'federates'"), std::string::npos);
   EXPECT_NE(ErrorOf("[run]\nduration = 1\n[federates.a]\nrate=1\n").find("key 'federates.a.kind'"), std::string::npos);
-  EXPECT_NE(ErrorOf("[run]\nduration = 1\n[federates.a]\nkind='k'\nrate=-2\n").find("must not be negative"), std::string::npos);
+  EXPECT_NE(ErrorOf("[run]\nduration = 1\n[federates.a]\nkind='k'\nrate=-2\n").find("must not be negative"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("[run]\nduration = 1\ndomain = 999\n[federates.a]\nkind='k'\nrate=1\n").find("key 'run.domain'"),
             std::string::npos);
 }
@@ -68,7 +71,7 @@ TEST(Scenario, UnknownKeysAreRejectedWithTheirLine) {
 }
 
 TEST(Scenario, RegressionInputsFromFuzzingGiveErrorsNotAborts) {
-  // RELIABILITY-NOTES: toml++ 3.3.0 misbehaves on these in some builds.
+  // toml++ 3.3.0 misbehaves on these inputs in some builds: they must still give errors.
   for (const char* text : {"[[\n", "a = \xc3\xa9\n", "\xc3\xa9 = 1\n"}) {
     const auto e = ErrorOf(text);
     EXPECT_EQ(e.rfind("s.toml:", 0), 0u) << e;
@@ -81,8 +84,8 @@ TEST(Config, TypedGettersAndUnknownKeys) {
   EXPECT_EQ(cfg.Number("missing", 7.0), 7.0);
   EXPECT_THROW(cfg.Integer("gain"), ScenarioError);  // 2.5 is not an integer
   EXPECT_NO_THROW(cfg.RejectUnknownKeys());
-  const auto s2 = ParseScenario(std::string(kMinimal) + "\n[federates.x]\nkind='k'\nrate=1\nconfig={ sigma = 1, sigmma = 2 }\n",
-                                "s.toml");
+  const auto s2 = ParseScenario(
+      std::string(kMinimal) + "\n[federates.x]\nkind='k'\nrate=1\nconfig={ sigma = 1, sigmma = 2 }\n", "s.toml");
   const auto& c2 = *s2.Find("x")->config;
   (void)c2.Number("sigma");
   try {
@@ -94,11 +97,43 @@ TEST(Config, TypedGettersAndUnknownKeys) {
 }
 
 TEST(Config, StringArrays) {
-  const auto s = ParseScenario(std::string(kMinimal) + "\n[federates.r]\nkind='k'\nrate=1\nconfig={ include = [\"a*\", \"b\"], bad = [1] }\n",
-                               "s.toml");
+  const auto s = ParseScenario(
+      std::string(kMinimal) + "\n[federates.r]\nkind='k'\nrate=1\nconfig={ include = [\"a*\", \"b\"], bad = [1] }\n",
+      "s.toml");
   const auto& c = *s.Find("r")->config;
   EXPECT_EQ(c.Strings("include"), (std::vector<std::string>{"a*", "b"}));
   EXPECT_EQ(c.Strings("exclude", std::vector<std::string>{}), std::vector<std::string>{});
   EXPECT_THROW(c.Strings("bad"), ScenarioError);
   EXPECT_THROW(c.Strings("missing"), ScenarioError);
+}
+
+TEST(Config, DataFileHelpers) {
+  // The readers of model configs and data files (federates/avionics/config) rely on these.
+  const auto c = avfed::fedkit::ParseConfigText(
+      "[t]\nflags = [true, false]\nrows = [[1, 2.5], [3]]\nnum = 4\narr = [1, 2]\nsub = { a = 1 }\n"
+      "bad_flags = [1]\nbad_rows = [1, 2]\nunread = 1\n",
+      "d.toml");
+  const auto t = c.Table("t");
+  EXPECT_EQ(t.Keys(),
+            (std::vector<std::string>{"arr", "bad_flags", "bad_rows", "flags", "num", "rows", "sub", "unread"}));
+  EXPECT_TRUE(t.IsArray("arr"));
+  EXPECT_FALSE(t.IsArray("num"));
+  EXPECT_FALSE(t.IsArray("missing"));
+  EXPECT_TRUE(t.IsTable("sub"));
+  EXPECT_FALSE(t.IsTable("arr"));
+  EXPECT_EQ(t.Bools("flags"), (std::vector<bool>{true, false}));
+  EXPECT_EQ(t.NumberRows("rows"), (std::vector<std::vector<double>>{{1, 2.5}, {3}}));
+  EXPECT_THROW(t.Bools("bad_flags"), ScenarioError);
+  EXPECT_THROW(t.NumberRows("bad_rows"), ScenarioError);
+  EXPECT_EQ(t.Location("num"), "d.toml:4:7");
+  EXPECT_EQ(t.Where("num"), "d.toml:4:7: key 't.num'");
+  // Keys(), IsArray and IsTable claim nothing: unread keys are still reported.
+  (void)t.Number("num"), (void)t.Numbers("arr"), (void)t.Table("sub").Number("a");
+  try {
+    c.RejectUnknownKeys();
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("d.toml:9:10: key 't.unread'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(avfed::fedkit::ParseConfigText("[t\n", "broken.toml"), ScenarioError);
 }

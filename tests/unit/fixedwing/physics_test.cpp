@@ -185,9 +185,11 @@ TEST_P(FixedwingPhysics, ShortPeriodAndPhugoidMatchTheClassicalApproximations) {
   }
   const double w_factor = std::sqrt(a[0] / a[2]);
   const double z_factor = (a[1] * a[2] - a[0] * a[3]) / (a[2] * a[2]) / (2 * w_factor);
-  std::printf("%s at %.0f m/s: short period %.3f rad/s zeta %.3f (classical %.3f, %.3f); phugoid %.4f rad/s zeta %.4f (quasi-static %.4f, %.4f; factorized %.4f, %.4f; Lanchester %.4f)\n",
-              GetParam().file, V, sp.frequency, sp.damping, w_sp, z_sp, ph.frequency, ph.damping, w_ph, z_ph, w_factor, z_factor,
-              w_lanchester);
+  std::printf(
+      "%s at %.0f m/s: short period %.3f rad/s zeta %.3f (classical %.3f, %.3f); phugoid %.4f rad/s zeta %.4f "
+      "(quasi-static %.4f, %.4f; factorized %.4f, %.4f; Lanchester %.4f)\n",
+      GetParam().file, V, sp.frequency, sp.damping, w_sp, z_sp, ph.frequency, ph.damping, w_ph, z_ph, w_factor,
+      z_factor, w_lanchester);
   EXPECT_NEAR(sp.frequency, w_sp, 0.10 * w_sp);
   EXPECT_NEAR(sp.damping, z_sp, 0.10 * z_sp);
   EXPECT_NEAR(ph.frequency, w_ph, 0.10 * w_ph);
@@ -233,7 +235,10 @@ TEST_P(FixedwingPhysics, TakeOffGroundRollMatchesTheClosedFormEstimate) {
   while (y.true_airspeed < VR) {
     y = model().Step(in, dt, s);
     ASSERT_TRUE(s.on_ground) << "lifted off at " << y.true_airspeed << " m/s";
-    if (!have_07 && y.true_airspeed >= 0.7 * VR) { at_07 = s; have_07 = true; }
+    if (!have_07 && y.true_airspeed >= 0.7 * VR) {
+      at_07 = s;
+      have_07 = true;
+    }
     ASSERT_LT(++steps, 10000);
   }
   const double distance = s.position_ned.x();
@@ -273,7 +278,8 @@ TEST_P(FixedwingPhysics, TakeOffGroundRollMatchesTheClosedFormEstimate) {
   for (int k = 0; k < 20000 && y.true_airspeed > 0.05; ++k) y = model().Step(stop, dt, s);
   const double mu_full = mu + model().config().gear.brake_friction;
   EXPECT_LT(y.true_airspeed, 0.1);
-  EXPECT_LT(s.position_ned.x() - x0, VR * VR / (2 * g() * mu_full * 0.5));  // at least half the weight on the wheels on average
+  EXPECT_LT(s.position_ned.x() - x0,
+            VR * VR / (2 * g() * mu_full * 0.5));  // at least half the weight on the wheels on average
   EXPECT_GT(s.position_ned.x() - x0, VR * VR / (2 * g() * (mu_full + 0.2)));
 }
 
@@ -288,19 +294,33 @@ TEST_P(FixedwingPhysics, StallWarningComesBeforeMaximumLiftAndTheStallIsRecovere
   double max_rate = 0, min_speed = 1e9;
   for (int k = 0; k < 6000; ++k) {
     const double time = k * dt;
-    if (!stalled) in.elevator = t.inputs.elevator - 0.5 * kDeg * time;  // a slow pull
-    else if (s.stalled) in.elevator = t.inputs.elevator + 3 * kDeg;      // stick forward
+    if (!stalled)
+      in.elevator = t.inputs.elevator - 0.5 * kDeg * time;  // a slow pull
+    else if (s.stalled)
+      in.elevator = t.inputs.elevator + 3 * kDeg;  // stick forward
     const fw::Outputs y = model().Step(in, dt, s);
     for (int i = 0; i < 12; ++i) ASSERT_TRUE(std::isfinite(fw::AirplaneModel::Pack(s)(i)));
     max_rate = std::max(max_rate, y.rates_body.cwiseAbs().maxCoeff());
     min_speed = std::min(min_speed, y.true_airspeed);
     if (std::getenv("FWDEBUG") && k % 50 == 0)
-      std::printf("t %.1f V %.1f a %.2f de %.2f CL %.3f st %d warn %d q %.3f h %.0f\n", time, y.true_airspeed, y.alpha / kDeg,
-                  in.elevator / kDeg, y.lift_coefficient, y.stalled, y.stall_warning, y.rates_body.y(), y.altitude_m);
-    if (!stalled && y.stall_warning && std::isnan(warning_alpha)) { warning_alpha = y.alpha; warning_cl = y.lift_coefficient; }
+      std::printf("t %.1f V %.1f a %.2f de %.2f CL %.3f st %d warn %d q %.3f h %.0f\n", time, y.true_airspeed,
+                  y.alpha / kDeg, in.elevator / kDeg, y.lift_coefficient, y.stalled, y.stall_warning, y.rates_body.y(),
+                  y.altitude_m);
+    if (!stalled && y.stall_warning && std::isnan(warning_alpha)) {
+      warning_alpha = y.alpha;
+      warning_cl = y.lift_coefficient;
+    }
     if (!stalled && !y.stalled) max_cl_before_stall = std::max(max_cl_before_stall, y.lift_coefficient);
-    if (!stalled && y.stalled) { stalled = true; stall_alpha = y.alpha; EXPECT_EQ(y.buffet, 1.0); }
-    if (stalled && !y.stalled) { recovered = true; EXPECT_LT(y.lift_coefficient, max_cl_before_stall); break; }
+    if (!stalled && y.stalled) {
+      stalled = true;
+      stall_alpha = y.alpha;
+      EXPECT_EQ(y.buffet, 1.0);
+    }
+    if (stalled && !y.stalled) {
+      recovered = true;
+      EXPECT_LT(y.lift_coefficient, max_cl_before_stall);
+      break;
+    }
   }
   ASSERT_FALSE(std::isnan(warning_alpha)) << "no stall warning";
   ASSERT_TRUE(stalled);
@@ -308,7 +328,7 @@ TEST_P(FixedwingPhysics, StallWarningComesBeforeMaximumLiftAndTheStallIsRecovere
   EXPECT_LT(warning_alpha, stall_alpha - 1 * kDeg);
   EXPECT_LT(warning_cl, max_cl_before_stall - 0.02);
   EXPECT_EQ(s.stalls, 1);
-  EXPECT_LT(max_rate, 2.0);        // no blow-up
+  EXPECT_LT(max_rate, 2.0);  // no blow-up
   EXPECT_GT(min_speed, 0.5 * Vs);
   // After the recovery the airplane flies normally again: 30 s more with the trim controls.
   for (int k = 0; k < 1500; ++k) model().Step(t.inputs, dt, s);
@@ -335,8 +355,8 @@ TEST_P(FixedwingPhysics, GlideTurnsPotentialIntoKineticEnergyLessTheDragWork) {
     power_prev = power;
     vmax = std::max(vmax, y.true_airspeed);
   }
-  EXPECT_GT(vmax, v0 + 1);             // height was traded for speed
-  EXPECT_LT(y.altitude_m, h0 - 50);    // and lost to drag
+  EXPECT_GT(vmax, v0 + 1);           // height was traded for speed
+  EXPECT_LT(y.altitude_m, h0 - 50);  // and lost to drag
   EXPECT_LT(work, 0);
   EXPECT_NEAR(energy(y) - e0, work, 2e-3 * std::abs(work));
 }
@@ -448,7 +468,8 @@ TEST_P(FixedwingPhysics, LandingTouchesDownAndBrakesToAStop) {
 }
 
 TEST_P(FixedwingPhysics, RunsAreBitForBitRepeatable) {
-  const fw::TrimResult t = model().Trim({.airspeed_mps = GetParam().trim_speeds[0], .altitude_m = 500, .bank_rad = 20 * kDeg});
+  const fw::TrimResult t =
+      model().Trim({.airspeed_mps = GetParam().trim_speeds[0], .altitude_m = 500, .bank_rad = 20 * kDeg});
   auto run = [&] {
     fw::State s = t.state;
     fw::Inputs in = t.inputs;
@@ -465,15 +486,17 @@ TEST_P(FixedwingPhysics, RunsAreBitForBitRepeatable) {
 TEST_P(FixedwingPhysics, SteadyWindOnlyCarriesTheAirplaneAlong) {
   // Galilean invariance: in a uniform steady wind the motion relative to the air is the same as in
   // calm air, and the track is displaced by the wind times the time.
-  const fw::TrimResult t = model().Trim({.airspeed_mps = GetParam().trim_speeds[1], .altitude_m = 1500, .bank_rad = 15 * kDeg});
+  const fw::TrimResult t =
+      model().Trim({.airspeed_mps = GetParam().trim_speeds[1], .altitude_m = 1500, .bank_rad = 15 * kDeg});
   const Eigen::Vector3d wind(8, -5, 0);
   fw::State calm = t.state, windy = t.state;
   {  // ground velocity = air velocity + wind, in body axes
-    const double cf = std::cos(t.state.roll), sf = std::sin(t.state.roll), ct = std::cos(t.state.pitch), st = std::sin(t.state.pitch);
+    const double cf = std::cos(t.state.roll), sf = std::sin(t.state.roll), ct = std::cos(t.state.pitch),
+                 st = std::sin(t.state.pitch);
     const double cp = std::cos(t.state.yaw), sp = std::sin(t.state.yaw);
     Eigen::Matrix3d Cnb;
-    Cnb << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp, -st,
-        sf * ct, cf * ct;
+    Cnb << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, ct * sp, sf * st * sp + cf * cp,
+        cf * st * sp - sf * cp, -st, sf * ct, cf * ct;
     windy.velocity_body = t.state.velocity_body + Cnb.transpose() * wind;
   }
   fw::Inputs in_windy = t.inputs;
@@ -549,7 +572,8 @@ TEST_P(FixedwingPhysics, DutchRollMatchesTheClassicalApproximation) {
   const fw::Config& c = model().config();
   auto with_beta = [&](double b) {
     fw::State s = t.state;
-    s.velocity_body = Eigen::Vector3d(V * std::cos(y.alpha) * std::cos(b), V * std::sin(b), V * std::sin(y.alpha) * std::cos(b));
+    s.velocity_body =
+        Eigen::Vector3d(V * std::cos(y.alpha) * std::cos(b), V * std::sin(b), V * std::sin(y.alpha) * std::cos(b));
     return model().Observe(s, t.inputs);
   };
   const double h = 1e-4;
@@ -563,14 +587,14 @@ TEST_P(FixedwingPhysics, DutchRollMatchesTheClassicalApproximation) {
   const double Nr = Cnr * qS * c.span_m * c.span_m / (c.izz * V);
   const double w_dr = std::sqrt(Nb + Yb * Nr / V);
   const double z_dr = -(Yb + V * Nr) / (2 * w_dr * V);
-  std::printf("%s: Dutch roll %.3f rad/s zeta %.3f (approximation %.3f, %.3f)\n", GetParam().file, mode.frequency, mode.damping, w_dr, z_dr);
+  std::printf("%s: Dutch roll %.3f rad/s zeta %.3f (approximation %.3f, %.3f)\n", GetParam().file, mode.frequency,
+              mode.damping, w_dr, z_dr);
   // The approximation leaves out the roll coupling (8-9 % on the frequency with these data).
   EXPECT_NEAR(mode.frequency, w_dr, 0.10 * w_dr);
   EXPECT_NEAR(mode.damping, z_dr, 0.10 * z_dr);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothAirplanes, FixedwingPhysics, ::testing::ValuesIn(kCases),
-                         [](const auto& info) {
-                           const std::string f = info.param.file;
-                           return f.substr(0, f.find('_'));
-                         });
+INSTANTIATE_TEST_SUITE_P(BothAirplanes, FixedwingPhysics, ::testing::ValuesIn(kCases), [](const auto& info) {
+  const std::string f = info.param.file;
+  return f.substr(0, f.find('_'));
+});

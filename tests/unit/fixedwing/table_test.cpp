@@ -42,8 +42,8 @@ TEST(FixedwingTable, FiveDimensionalInterpolationIsExactForMultilinearFunctions)
         for (double d : t.axes[3])
           for (double e : t.axes[4]) t.values.push_back(Multilinear({a, b, c, d, e}));
   ASSERT_NO_THROW(t.Validate("t"));
-  const std::array<std::array<double, 5>, 4> points = {{{0.3, 2.2, -1.1, 0.05, 3.9}, {-0.99, 0.01, 1.99, 0.99, 1.01},
-                                                        {1.7, 1.5, 0.0, 0.4, 2.5}, {0.5, 1, 2, 0.7, 4}}};
+  const std::array<std::array<double, 5>, 4> points = {
+      {{0.3, 2.2, -1.1, 0.05, 3.9}, {-0.99, 0.01, 1.99, 0.99, 1.01}, {1.7, 1.5, 0.0, 0.4, 2.5}, {0.5, 1, 2, 0.7, 4}}};
   for (const auto& p : points) {
     bool clamped = false;
     EXPECT_NEAR(t.Lookup(p, clamped), Multilinear(p), 1e-12);
@@ -121,22 +121,31 @@ TEST(FixedwingData, ErrorsNameTheFileAndTheKey) {
                        "thrust_coefficient = [0, 1]\nvalues = [[[-0.46"),
             "edited.toml: tables.lift_basic.flap: missing axis");
   // Non-monotonic axis.
-  EXPECT_NE(ErrorAfter("advance_ratio = [0, 0.2, 0.4,", "advance_ratio = [0, 0.4, 0.2,")
-                .find("edited.toml: engines[0].thrust_per_power.advance_ratio: axis is not strictly increasing at point 3"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorAfter("advance_ratio = [0, 0.2, 0.4,", "advance_ratio = [0, 0.4, 0.2,")
+          .find("edited.toml: engines[0].thrust_per_power.advance_ratio: axis is not strictly increasing at point 3"),
+      std::string::npos);
   // Wrong lengths.
-  const std::string wrong = ErrorAfter("rudder = [-25, 25]\nvalues = [-0.0815941", "rudder = [-25, 0, 25]\nvalues = [-0.0815941");
-  EXPECT_NE(wrong.find("edited.toml: tables.side_rudder.values: 2 entries where axis 1 has 3 points"), std::string::npos) << wrong;
+  const std::string wrong =
+      ErrorAfter("rudder = [-25, 25]\nvalues = [-0.0815941", "rudder = [-25, 0, 25]\nvalues = [-0.0815941");
+  EXPECT_NE(wrong.find("edited.toml: tables.side_rudder.values: 2 entries where axis 1 has 3 points"),
+            std::string::npos)
+      << wrong;
   // Axis order stated wrongly.
-  const std::string order = ErrorAfter("axes = [\"alpha\", \"flap\", \"thrust_coefficient\"]", "axes = [\"flap\", \"alpha\", \"thrust_coefficient\"]");
-  EXPECT_NE(order.find("tables.lift_basic.axes: must be [alpha, flap, thrust_coefficient]"), std::string::npos) << order;
+  const std::string order = ErrorAfter("axes = [\"alpha\", \"flap\", \"thrust_coefficient\"]",
+                                       "axes = [\"flap\", \"alpha\", \"thrust_coefficient\"]");
+  EXPECT_NE(order.find("tables.lift_basic.axes: must be [alpha, flap, thrust_coefficient]"), std::string::npos)
+      << order;
   // Unknown table and unknown key (a typo must not silently zero a coefficient).
-  EXPECT_NE(ErrorAfter("[tables.lift_elevator]", "[tables.lift_elevatr]").find("edited.toml: tables.lift_elevatr: unknown key"),
+  EXPECT_NE(ErrorAfter("[tables.lift_elevator]", "[tables.lift_elevatr]")
+                .find("edited.toml: tables.lift_elevatr: unknown key"),
             std::string::npos);
-  EXPECT_NE(ErrorAfter("mass_kg = 1043.3", "mass = 1043.3").find("edited.toml: airplane.mass: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorAfter("mass_kg = 1043.3", "mass = 1043.3").find("edited.toml: airplane.mass: unknown key"),
+            std::string::npos);
   // A value that is not a number.
-  EXPECT_NE(ErrorAfter("values = [1.65,", "values = [\"x\",").find("engines[0].thrust_per_power.values[0]: must be a number"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorAfter("values = [1.65,", "values = [\"x\",").find("engines[0].thrust_per_power.values[0]: must be a number"),
+      std::string::npos);
   // Malformed file: the line is named.
   const std::string bad = ErrorAfter("[airplane]", "[airplane");
   EXPECT_NE(bad.find("edited.toml: malformed TOML"), std::string::npos) << bad;

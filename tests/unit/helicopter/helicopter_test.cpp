@@ -8,9 +8,12 @@
 #include <cstdlib>
 
 #include "avfed/models/helicopter/helicopter.hpp"
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
+#include "config_text.hpp"
 
 namespace mh = avfed::models::helicopter;
+namespace mc = avfed::model_config;
 using Eigen::Vector3d;
 
 namespace {
@@ -21,8 +24,8 @@ std::string SourceDir() {
   return s ? s : AVFED_TEST_SOURCE_DIR;
 }
 const mh::HelicopterModel& Model() {
-  static const mh::HelicopterModel m = mh::HelicopterModel::Load(SourceDir() + "/models/helicopter/data/ch47b.toml",
-                                                                 SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  static const mh::HelicopterModel m = mc::LoadHelicopterModel(
+      SourceDir() + "/models/helicopter/data/ch47b.toml", SourceDir() + "/models/helicopter/data/stabder_table.toml");
   return m;
 }
 mh::InitialConditions Start(double speed, double track = 0, double climb = 0) {
@@ -42,8 +45,10 @@ TEST(Actuators, SecondOrderSectionsMatchTheirAnalyticStepResponses) {
   for (int section = 0; section < 2; ++section) {
     mh::ActuatorConfig c;
     // Isolate one section by making the other one very fast.
-    if (section == 0) c.boost_natural_frequency = 1e5, c.boost_damping = 0.7;
-    else c.flapping_natural_frequency = 1e5, c.flapping_damping = 0.7;
+    if (section == 0)
+      c.boost_natural_frequency = 1e5, c.boost_damping = 0.7;
+    else
+      c.flapping_natural_frequency = 1e5, c.flapping_damping = 0.7;
     const auto d = mh::ActuatorDiscretization::Make(c, dt);
     mh::ActuatorChannelState s;
     const double step = 0.001;  // small enough that the rate limit does not act within a frame
@@ -144,7 +149,9 @@ TEST(Kinematics, BallisticFlightConservesEnergyOnTheSphere) {
     f.setZero();
     w.setZero();
   };
-  auto energy = [&](const mh::KinematicState& x) { return 0.5 * x.velocity_ned.squaredNorm() - e.gravity_mps2 * x.altitude_down; };
+  auto energy = [&](const mh::KinematicState& x) {
+    return 0.5 * x.velocity_ned.squaredNorm() - e.gravity_mps2 * x.altitude_down;
+  };
   const double e0 = energy(s);
   for (int k = 0; k < 32 * 15; ++k) s = mh::IntegrateRk4(s, 1.0 / 32, none, e);
   EXPECT_NEAR(energy(s), e0, 1e-9 * e0);
@@ -172,7 +179,8 @@ TEST(Kinematics, GreatCircleAtConstantGroundspeed) {
   for (int k = 0; k < static_cast<int>(T * 32); ++k) s = mh::IntegrateRk4(s, dt, forces, e);
   const double delta = V * T / RH;
   const double L = std::asin(std::sin(L0) * std::cos(delta) + std::cos(L0) * std::sin(delta) * std::cos(track));
-  const double l = l0 + std::atan2(std::sin(track) * std::sin(delta) * std::cos(L0), std::cos(delta) - std::sin(L0) * std::sin(L));
+  const double l =
+      l0 + std::atan2(std::sin(track) * std::sin(delta) * std::cos(L0), std::cos(delta) - std::sin(L0) * std::sin(L));
   EXPECT_NEAR((s.latitude - L) * RH, 0, 0.01);
   EXPECT_NEAR((s.longitude - l) * RH * std::cos(L), 0, 0.01);
   EXPECT_NEAR(s.altitude_down, Z, 1e-4);
@@ -214,8 +222,8 @@ TEST(Kinematics, EulerAnglesAndDirectionCosinesFollowTheConventions) {
   const Eigen::Matrix3d C = mh::BodyToNed(0.3, -0.2, 2.0);
   EXPECT_NEAR((C * C.transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-15);
   EXPECT_NEAR(C.determinant(), 1, 1e-15);
-  EXPECT_LT((mh::BodyToNed(0, 0.1, 0) * Vector3d::UnitX()).z(), 0);   // nose up: nose above the horizon
-  EXPECT_GT((mh::BodyToNed(0.1, 0, 0) * Vector3d::UnitY()).z(), 0);   // right roll: right side down
+  EXPECT_LT((mh::BodyToNed(0, 0.1, 0) * Vector3d::UnitX()).z(), 0);                // nose up: nose above the horizon
+  EXPECT_GT((mh::BodyToNed(0.1, 0, 0) * Vector3d::UnitY()).z(), 0);                // right roll: right side down
   EXPECT_NEAR((mh::BodyToNed(0, 0, M_PI / 2) * Vector3d::UnitX()).y(), 1, 1e-15);  // yaw 90: nose east
   // A pure body roll rate rolls right and changes nothing else (no transport at rest).
   mh::KinematicState s;
@@ -244,7 +252,7 @@ TEST(Helicopter, TrimmedFlightHoldsItsStateFor60Seconds) {
   // 60 kt, +0.83 1/s at 120 kt), so rounding alone grows by e^21..e^50 in 60 s. Open loop we check
   // the equilibrium itself (flat Earth, 5 s); over 60 s on the memo's Earth a weak attitude and
   // rate loop (as the memo's control computer provides) must hold the state.
-  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  auto cfg = mc::ReadHelicopterParameterFile(SourceDir() + "/models/helicopter/data/ch47b.toml");
   cfg.earth.radius_m = 1e12;
   const mh::HelicopterModel flat(cfg, m.Table());
   for (double kt : {60.0, 120.0}) {
@@ -272,8 +280,11 @@ TEST(Helicopter, TrimmedFlightHoldsItsStateFor60Seconds) {
       worst_v = std::max(worst_v, (s.kin.velocity_ned - s0.kin.velocity_ned).norm());
       worst_att = std::max({worst_att, std::abs(s.kin.pitch - s0.kin.pitch), std::abs(s.kin.roll - s0.kin.roll)});
     }
-    std::printf("hold %3.0f kt 60 s with attitude loop: max |dV| %.3g m/s, attitude %.3g rad, altitude %.3g m, op updates %lld\n",
-                kt, worst_v, worst_att, s.kin.altitude_down - s0.kin.altitude_down, static_cast<long long>(s.operating_point_updates));
+    std::printf(
+        "hold %3.0f kt 60 s with attitude loop: max |dV| %.3g m/s, attitude %.3g rad, altitude %.3g m, op updates "
+        "%lld\n",
+        kt, worst_v, worst_att, s.kin.altitude_down - s0.kin.altitude_down,
+        static_cast<long long>(s.operating_point_updates));
     EXPECT_LT(worst_v, 0.5) << kt;
     EXPECT_LT(worst_att, 0.01) << kt;
     EXPECT_LT(std::abs(s.kin.altitude_down - s0.kin.altitude_down), 10.0) << kt;
@@ -297,7 +308,8 @@ TEST(Helicopter, StepIndependenceAtHalfTheFrameInterval) {
     return s.kin;
   };
   const auto a = run(32), b = run(64);
-  std::printf("step independence: q %.6f vs %.6f, pitch %.6f vs %.6f\n", a.rates_body.y(), b.rates_body.y(), a.pitch, b.pitch);
+  std::printf("step independence: q %.6f vs %.6f, pitch %.6f vs %.6f\n", a.rates_body.y(), b.rates_body.y(), a.pitch,
+              b.pitch);
   EXPECT_NEAR(a.pitch, b.pitch, 0.03 * std::abs(b.pitch - 0.0548) + 1e-4);
   EXPECT_NEAR(a.rates_body.y(), b.rates_body.y(), 0.05 * std::abs(b.rates_body.y()) + 1e-4);
   EXPECT_NEAR((a.velocity_ned - b.velocity_ned).norm(), 0, 0.01);
@@ -311,7 +323,7 @@ TEST(Helicopter, OperatingPointFollowsTheMemoLimitsAndRecomputesOnlyOnChange) {
   mh::HelicopterInputs in;
   in.commanded_airspeed_mps = 100 * kKnot;  // far above the actual 40 kt
   in.commanded_descent_rate_mps = -5;       // climb command, far from level
-  m.Step(in, 0, dt, s);                      // not yet due: t < 1 s
+  m.Step(in, 0, dt, s);                     // not yet due: t < 1 s
   EXPECT_EQ(s.operating_point_updates, 1);
   for (int k = 1; k < 32; ++k) m.Step(in, k * dt, dt, s);  // state at t = 1 s
   EXPECT_EQ(s.operating_point_updates, 1);
@@ -356,7 +368,7 @@ TEST(Helicopter, InitializationFromTheFirstWaypointFollowsMemoEquations26And27) 
   const auto s = m.Initialize(ic, wind, 0);
   const double vg = 30.48 + 0.9144, psi0 = 90 * kDeg;
   const double xa = std::sqrt(vg * vg + W * W + 2 * vg * W * std::cos(eta - psi0));  // eq. 26
-  const double psiH = psi0 + std::asin(W * std::sin(eta - psi0) / xa);            // eq. 27
+  const double psiH = psi0 + std::asin(W * std::sin(eta - psi0) / xa);               // eq. 27
   EXPECT_NEAR(s.op.airspeed_mps, xa, 1e-9);
   double crab = 0;
   mh::ZeroSideslipAirVelocity(s.op.airspeed_mps, 0, s.op.pitch, s.op.roll, &crab);
@@ -367,7 +379,7 @@ TEST(Helicopter, InitializationFromTheFirstWaypointFollowsMemoEquations26And27) 
   EXPECT_NEAR(s.kin.velocity_ned.x(), 0, 1e-12);
   const double RH = 6378163.1 + 426.7 - 3.04;
   EXPECT_NEAR((s.kin.longitude - ic.longitude) * RH * std::cos(ic.latitude), -30.48, 1e-6);  // along track: east
-  EXPECT_NEAR((s.kin.latitude - ic.latitude) * RH, -10, 1e-6);                              // cross track: right of east = south
+  EXPECT_NEAR((s.kin.latitude - ic.latitude) * RH, -10, 1e-6);  // cross track: right of east = south
   EXPECT_DOUBLE_EQ(s.kin.altitude_down, -426.7 + 3.04);
   // Equivalent sticks start at the trims, and the first output is self-consistent.
   const auto o = m.Observe(s, mh::HelicopterInputs{.wind_ned = wind}, 0);
@@ -376,7 +388,7 @@ TEST(Helicopter, InitializationFromTheFirstWaypointFollowsMemoEquations26And27) 
 }
 
 TEST(Helicopter, UncoupledBlocksByDefaultAndCouplingOnRequest) {
-  auto cfg = mh::HelicopterConfig::FromParameters(mh::ParameterFile::Load(SourceDir() + "/models/helicopter/data/ch47b.toml"));
+  auto cfg = mc::ReadHelicopterParameterFile(SourceDir() + "/models/helicopter/data/ch47b.toml");
   for (bool coupled : {false, true}) {
     cfg.coupled = coupled;
     const mh::HelicopterModel m(cfg, Model().Table());
@@ -411,45 +423,54 @@ TEST(Helicopter, NonFiniteStateStopsTheRunNamingTheState) {
 }
 
 TEST(Helicopter, MalformedParameterFileNamesTheKey) {
-  const std::string good = "[vehicle]\nixx = { value = 1.0 }\n";
-  const auto f = mh::ParameterFile::Parse(good, "test.toml");
-  EXPECT_DOUBLE_EQ(f.Number("vehicle.ixx"), 1.0);
+  using avfed::fedkit::ParseConfigText;
+  using avfed::fedkit::ScenarioError;
+  const auto f = ParseConfigText("[vehicle]\nixx = { value = 1.0, unit = \"kg m2\" }\n", "test.toml");
+  EXPECT_DOUBLE_EQ(mc::ParameterNumber(f, "vehicle.ixx"), 1.0);
   try {
-    mh::HelicopterConfig::FromParameters(f);
+    mc::ReadHelicopterParameters(f);
     FAIL();
-  } catch (const mh::ParameterError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("vehicle.iyy"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.toml"), std::string::npos) << e.what();
   }
   try {
-    mh::ParameterFile::Parse("[vehicle]\nixx = { value = \"heavy\" }\n", "bad.toml").Number("vehicle.ixx");
+    mc::ParameterNumber(ParseConfigText("[vehicle]\nixx = { value = \"heavy\" }\n", "bad.toml"), "vehicle.ixx");
     FAIL();
-  } catch (const mh::ParameterError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("vehicle.ixx"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.toml:2:"), std::string::npos) << e.what();  // the value's line
   }
-  EXPECT_THROW(mh::ParameterFile::Parse("[vehicle\n", "broken.toml"), mh::ParameterError);
-  EXPECT_THROW(mh::StabderTable::Parse("[header]\nairspeeds_kt = [1.0]\n", "t.toml"), mh::ParameterError);
+  EXPECT_THROW(ParseConfigText("[vehicle\n", "broken.toml"), ScenarioError);
+  EXPECT_THROW(mc::ReadStabderTable(ParseConfigText("[header]\nairspeeds_kt = [1.0]\n", "t.toml")), ScenarioError);
 }
 
 TEST(Helicopter, ScenarioOptionsAndInitialConditionsLoadFromToml) {
-  const auto f = mh::ParameterFile::Parse(
-      "[helicopter]\nrate_hz = 64.0\ncoupled = true\ntable_method = \"raw_linear\"\n"
+  const std::string text =
+      "[helicopter]\ncoupled = true\ntable_method = \"raw_linear\"\n"
       "[helicopter.initial]\nlatitude_deg = 40.64\nlongitude_deg = -74.067\naltitude_down_m = -426.7\n"
-      "groundspeed_mps = 30.48\nalong_track_error_m = -30.48\naltitude_error_m = 3.04\ngroundspeed_error_mps = 0.9144\n",
-      "scenario.toml");
+      "groundspeed_mps = 30.48\nalong_track_error_m = -30.48\naltitude_error_m = 3.04\ngroundspeed_error_mps = "
+      "0.9144\n";
   mh::HelicopterConfig c;
-  c.ApplyScenario(f);
-  EXPECT_DOUBLE_EQ(c.rate_hz, 64);
+  avfed::test::ReadChecked(text, "helicopter", [&](const avfed::fedkit::Config& h) {
+    mc::ReadHelicopterOptions(h, c);
+    return mc::ReadInitialConditions(h.Table("initial"));
+  });
   EXPECT_TRUE(c.coupled);
   EXPECT_EQ(c.table_method, mh::TableMethod::kRawLinear);
-  const auto ic = mh::InitialConditions::FromParameters(f);
+  const auto ic = avfed::test::ReadChecked(text.substr(text.find("[helicopter.initial]")), "helicopter.initial",
+                                           [](const avfed::fedkit::Config& i) { return mc::ReadInitialConditions(i); });
   EXPECT_NEAR(ic.latitude, 40.64 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(ic.along_track_error, -30.48);
   EXPECT_DOUBLE_EQ(ic.heading_error, 0);
-  const auto bad = mh::ParameterFile::Parse("[helicopter]\ntable_method = \"spline\"\n", "s.toml");
   try {
-    c.ApplyScenario(bad);
+    avfed::test::ReadChecked("[helicopter]\ntable_method = \"spline\"\n", "helicopter",
+                             [&](const avfed::fedkit::Config& h) {
+                               mc::ReadHelicopterOptions(h, c);
+                               return 0;
+                             });
     FAIL();
-  } catch (const mh::ParameterError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("helicopter.table_method"), std::string::npos);
   }
 }
@@ -472,7 +493,8 @@ TEST(Helicopter, OutputsAreConsistentWithTheStateAndEachOther) {
     EXPECT_NEAR(std::tan(o.angle_of_attack), o.airspeed_body.z() / o.airspeed_body.x(), 1e-12);
     // Euler rates integrate to the Euler angles (trapezoid over a frame).
     EXPECT_NEAR(o.kin.roll - prev.kin.roll, 0.5 * dt * (o.euler_rates.x() + prev.euler_rates.x()), 2e-6);
-    EXPECT_NEAR(o.kin.altitude_down - prev.kin.altitude_down, 0.5 * dt * (o.kin.velocity_ned.z() + prev.kin.velocity_ned.z()), 1e-6);
+    EXPECT_NEAR(o.kin.altitude_down - prev.kin.altitude_down,
+                0.5 * dt * (o.kin.velocity_ned.z() + prev.kin.velocity_ned.z()), 1e-6);
     prev = o;
   }
   EXPECT_GT(s.kin.rates_body.x(), 0);  // right stick: rolling right
@@ -481,7 +503,7 @@ TEST(Helicopter, OutputsAreConsistentWithTheStateAndEachOther) {
 #include "avfed/models/winds/winds.hpp"
 
 TEST(Helicopter, MemoExampleRunInitializesNearThePrintoutTrim) {
-  // SYSTEM.md section 4: waypoint 1, initial errors, wind model 2 shear; 20 s with a weak attitude loop.
+  // The memo's example run: waypoint 1, initial errors, wind model 2 shear; 20 s with a weak attitude loop.
   namespace mw = avfed::models::winds;
   const auto& m = Model();
   mw::WindConfig wc;
@@ -496,11 +518,13 @@ TEST(Helicopter, MemoExampleRunInitializesNearThePrintoutTrim) {
   const double dt = 1.0 / 32;
   auto w0 = winds.Step({ic.altitude_down + ic.altitude_error, 31.39}, 0, dt, ws);
   auto s = m.Initialize(ic, w0.wind_ned, 0);
-  std::printf("memo example t = 0: airspeed %.2f ft/s, trim pitch %.3f deg, roll %.3f deg (printout 84.4 ft/s, 3.756, -0.33)\n",
-              s.op.airspeed_mps / 0.3048, s.op.pitch / kDeg, s.op.roll / kDeg);
+  std::printf(
+      "memo example t = 0: airspeed %.2f ft/s, trim pitch %.3f deg, roll %.3f deg (printout 84.4 ft/s, 3.756, -0.33)\n",
+      s.op.airspeed_mps / 0.3048, s.op.pitch / kDeg, s.op.roll / kDeg);
   EXPECT_NEAR(s.op.pitch / kDeg, 3.756, 1.5);
   for (int k = 0; k < 32 * 20; ++k) {
-    const auto w = winds.Step({s.kin.altitude_down, std::hypot(s.kin.velocity_ned.x(), s.kin.velocity_ned.y())}, k + 1, dt, ws);
+    const auto w =
+        winds.Step({s.kin.altitude_down, std::hypot(s.kin.velocity_ned.x(), s.kin.velocity_ned.y())}, k + 1, dt, ws);
     mh::HelicopterInputs in;
     in.wind_ned = w.wind_ned;
     in.stick_valid = true;

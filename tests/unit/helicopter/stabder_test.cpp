@@ -10,7 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/helicopter/stabder_table.hpp"
 #include "avfed/stabder/report.hpp"
 #include "avfed/stabder/trim.hpp"
@@ -29,8 +31,8 @@ std::string SourceDir() {
 }
 std::string ParamPath() { return SourceDir() + "/models/helicopter/data/ch47b.toml"; }
 
-const mh::ParameterFile& Params() {
-  static const mh::ParameterFile f = mh::ParameterFile::Load(ParamPath());
+const avfed::fedkit::Config& Params() {
+  static const avfed::fedkit::Config f = avfed::fedkit::LoadConfigFile(ParamPath());
   return f;
 }
 const st::TandemModel& Model() {
@@ -39,7 +41,9 @@ const st::TandemModel& Model() {
 }
 // The whole table, built once for all tests (about 10 s).
 const st::Table& FullTable() {
-  static const st::Table t = st::BuildTable(Model(), Params().Numbers("stabder.airspeeds_kt"), Params().Numbers("stabder.descent_rates"));
+  static const st::Table t =
+      st::BuildTable(Model(), avfed::model_config::ParameterNumbers(Params(), "stabder.airspeeds_kt"),
+                     avfed::model_config::ParameterNumbers(Params(), "stabder.descent_rates"));
   return t;
 }
 const st::TablePoint& Level(double kt) {
@@ -110,7 +114,8 @@ std::vector<double> Doublet(const st::TablePoint& tp, int ch, double amp, bool l
       loads(x, tt, F, M);
       return Rates(x, F, M, p);
     };
-    const Body k1 = f(b, t), k2 = f(Add(b, k1, dt / 2), t + dt / 2), k3 = f(Add(b, k2, dt / 2), t + dt / 2), k4 = f(Add(b, k3, dt), t + dt);
+    const Body k1 = f(b, t), k2 = f(Add(b, k1, dt / 2), t + dt / 2), k3 = f(Add(b, k2, dt / 2), t + dt / 2),
+               k4 = f(Add(b, k3, dt), t + dt);
     b = Add(Add(Add(Add(b, k1, dt / 6), k2, dt / 3), k3, dt / 3), k4, dt / 6);
     const double vals[9] = {b.v.x(), b.v.y(), b.v.z(), b.w.x(), b.w.y(), b.w.z(), b.roll, b.pitch, b.yaw};
     out.push_back(vals[pick]);
@@ -125,12 +130,14 @@ TEST(StabderTierA, EveryGridPointTrimsWithinA1Tolerances) {
   ASSERT_EQ(t.points.size(), 99u);
   double worst_f = 0, worst_m = 0;
   for (const auto& p : t.points) {
-    EXPECT_TRUE(p.trim.converged) << p.condition.airspeed_mps << " m/s, " << p.condition.descent_rate_mps << " m/s down";
+    EXPECT_TRUE(p.trim.converged) << p.condition.airspeed_mps << " m/s, " << p.condition.descent_rate_mps
+                                  << " m/s down";
     worst_f = std::max(worst_f, p.trim.residual_force_n.cwiseAbs().maxCoeff());
     worst_m = std::max(worst_m, p.trim.residual_moment_nm.cwiseAbs().maxCoeff());
     EXPECT_LT(p.trim.loads.flap_inflow_residual, 1e-9);
   }
-  std::printf("A1: max residual force %.3g N, moment %.3g N m; generation %.2f s\n", worst_f, worst_m, t.generation_seconds);
+  std::printf("A1: max residual force %.3g N, moment %.3g N m; generation %.2f s\n", worst_f, worst_m,
+              t.generation_seconds);
   EXPECT_LT(worst_f, 0.5 * kLb);
   EXPECT_LT(worst_m, 5 * kLb * kFt);
 }
@@ -162,15 +169,17 @@ TEST(StabderTierA, LinearAndNonlinearDoubletsAgreeWithinTenPercent) {
         const double amp = (kt == 120 && ch == 1 ? 0.1 : 0.25) * kInch;
         const auto nl = Doublet(tp, ch, amp, false, pick);
         const auto li = Doublet(tp, ch, amp, true, pick);
-        const double base = pick >= 6 ? (pick == 6 ? tp.trim.roll : tp.trim.pitch) : (pick < 3 ? tp.trim.air_velocity_body(pick) : 0.0);
+        const double base =
+            pick >= 6 ? (pick == 6 ? tp.trim.roll : tp.trim.pitch) : (pick < 3 ? tp.trim.air_velocity_body(pick) : 0.0);
         double peak_nl = 0, peak_li = 0;
         for (std::size_t k = 0; k < nl.size(); ++k) {
           if (std::abs(nl[k] - base) > std::abs(peak_nl)) peak_nl = nl[k] - base;
           if (std::abs(li[k] - base) > std::abs(peak_li)) peak_li = li[k] - base;
         }
         const double end_nl = nl.back() - base, end_li = li.back() - base;
-        std::printf("A3 %3.0f kt control %d state %d: peak nonlinear %.5g linear %.5g (%.2f %%), 3 s %.5g vs %.5g\n", kt, ch, pick,
-                    peak_nl, peak_li, 100 * std::abs(peak_li - peak_nl) / std::abs(peak_nl), end_nl, end_li);
+        std::printf("A3 %3.0f kt control %d state %d: peak nonlinear %.5g linear %.5g (%.2f %%), 3 s %.5g vs %.5g\n",
+                    kt, ch, pick, peak_nl, peak_li, 100 * std::abs(peak_li - peak_nl) / std::abs(peak_nl), end_nl,
+                    end_li);
         EXPECT_NEAR(peak_li, peak_nl, 0.10 * std::abs(peak_nl)) << kt << " kt, control " << ch << ", state " << pick;
         EXPECT_NEAR(end_li, end_nl, 0.10 * std::abs(peak_nl)) << kt << " kt, control " << ch << ", state " << pick;
       }
@@ -191,7 +200,7 @@ TEST(StabderTierA, CubicFitsAreReportedAndTheFitIsExactForCubics) {
 }
 
 TEST(StabderTierA, InterpolatedTableIsContinuousAcrossTheOperatingRange) {
-  const auto table = mh::StabderTable::Load(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  const auto table = avfed::model_config::ReadStabderTable(SourceDir() + "/models/helicopter/data/stabder_table.toml");
   // A5: step the operating point in 0.1 kt and 0.05 m/s; no item may jump by > 1 % of its range.
   for (int item = 0; item < mh::kItemCount; ++item) {
     double lo = 1e300, hi = -1e300;
@@ -231,12 +240,21 @@ TEST(StabderTierA, InterpolatedTableIsContinuousAcrossTheOperatingRange) {
 
 TEST(StabderTierA, CrossDerivativesAreSmallInSymmetricFlight) {
   // A6 (report): lateral -> longitudinal couplings relative to the direct terms, level flight.
+  // The airframe is mirror-symmetric and the two rotors turn in opposite senses, so each rotor's
+  // off-axis flapping response to a roll or pitch rate is cancelled by the other's: what remains
+  // comes only from their differences (hub heights, shaft tilts, the aft rotor in the forward
+  // rotor's wake). That residual must stay well below the direct damping: at most half of M_q for
+  // M_p and M_r (0.31 at hover, 0.15-0.19 in forward flight when written), a quarter of L_p for L_q
+  // (0.06-0.11).
   for (double kt : {0.0, 60.0, 120.0}) {
     const auto& D = Level(kt).derivatives;
-    const double direct = std::abs(D(4, 4));   // M_q
+    const double direct = std::abs(D(4, 4));                              // M_q
     const double cross = std::max(std::abs(D(4, 3)), std::abs(D(4, 5)));  // M_p, M_r
+    const double roll_cross = std::abs(D(3, 4)) / std::abs(D(3, 3));      // L_q / L_p
     std::printf("A6 %3.0f kt: max(|M_p|, |M_r|) / |M_q| = %.3f; |L_q| / |L_p| = %.3f\n", kt, cross / direct,
-                std::abs(D(3, 4)) / std::abs(D(3, 3)));
+                roll_cross);
+    EXPECT_LT(cross, 0.5 * direct) << kt << " kt";
+    EXPECT_LT(roll_cross, 0.25) << kt << " kt";
   }
 }
 
@@ -266,12 +284,12 @@ TEST(StabderTierB, MemoPrintoutTrimPointB1) {
 
 TEST(StabderTierB, InputsPowerAndRollSubsidence) {
   const auto& p = Model().Parameters();
-  EXPECT_NEAR(p.drag_area_x / (kFt * kFt), 43.2, 0.01);                       // B2
-  EXPECT_NEAR(p.omega * p.radius / kFt, 738, 1.0);                            // B3
+  EXPECT_NEAR(p.drag_area_x / (kFt * kFt), 43.2, 0.01);  // B2
+  EXPECT_NEAR(p.omega * p.radius / kFt, 738, 1.0);       // B3
   const auto& hover = Level(0);
   const double hp = (hover.trim.loads.rotor[0].power_w + hover.trim.loads.rotor[1].power_w) / 745.699872;
   std::printf("B4: hover power %.0f hp, installed 5700 shp\n", hp);
-  EXPECT_LT(hp, 0.8 * 2 * 2850);                                             // B4
+  EXPECT_LT(hp, 0.8 * 2 * 2850);  // B4
   // B5: the roll subsidence root of the hover lateral model, about -1.1 1/s +-50 %.
   Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> es(st::OpenLoopMatrix(p, hover, false));
   double roll_root = 0;
@@ -299,7 +317,8 @@ TEST(StabderTierC, HoverOrderOfMagnitudeGates) {
   for (int j = 0; j < 2; ++j) {
     const double ct = r.loads.rotor[j].thrust_n / (rho * A * OmR * OmR);
     const double vi = r.loads.rotor[j].induced_velocity_mps;
-    std::printf("C1 rotor %d: CT %.5f CT/sigma %.4f lambda_i %.4f v_i %.2f ft/s\n", j, ct, ct / sigma, vi / OmR, vi / kFt);
+    std::printf("C1 rotor %d: CT %.5f CT/sigma %.4f lambda_i %.4f v_i %.2f ft/s\n", j, ct, ct / sigma, vi / OmR,
+                vi / kFt);
     ct_mean += ct / 2;
     vi_mean += vi / 2;
   }
@@ -315,8 +334,9 @@ TEST(StabderTierC, HoverOrderOfMagnitudeGates) {
   // C4: -0.60 1/s from differential thrust alone; our model adds the flapping lag term
   // 16 / (gamma Omega) * T * h / Iyy (about -0.14 1/s at h ~ 3.2 m, gamma = 8.0), so the gate is
   // centred on -0.74 with the same +-40 %.
-  const double gamma = rho * p.lift_slope * p.chord * std::pow(p.radius, 4) /
-                       (p.blade_mass / (p.radius * (1 - p.hinge_offset)) * std::pow(p.radius * (1 - p.hinge_offset), 3) / 3);
+  const double gamma =
+      rho * p.lift_slope * p.chord * std::pow(p.radius, 4) /
+      (p.blade_mass / (p.radius * (1 - p.hinge_offset)) * std::pow(p.radius * (1 - p.hinge_offset), 3) / 3);
   const double flap_term = -16 / (gamma * p.omega) * p.mass_kg * p.gravity * 3.2 / p.iyy;
   std::printf("C4 flap lag term %.3f (gamma %.2f)\n", flap_term, gamma);
   EXPECT_NEAR(D(4, 4), -0.60 + flap_term, 0.4 * std::abs(-0.60 + flap_term));
@@ -348,7 +368,7 @@ TEST(StabderTierD, TrendsAcrossTheEnvelope) {
 TEST(StabderTierA, FittedTableReproducesTheOpenLoopRootsOfTheRawTable) {
   // The memo: "the third-order curves have approximately the same dynamic responses as those
   // obtained by using all of the derivatives". Report the roots of both at the level-flight points.
-  const auto table = mh::StabderTable::Load(SourceDir() + "/models/helicopter/data/stabder_table.toml");
+  const auto table = avfed::model_config::ReadStabderTable(SourceDir() + "/models/helicopter/data/stabder_table.toml");
   for (double kt : {0.0, 60.0, 120.0}) {
     const auto& raw = Level(kt);
     st::TablePoint fit = raw;
@@ -364,7 +384,8 @@ TEST(StabderTierA, FittedTableReproducesTheOpenLoopRootsOfTheRawTable) {
       Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> es(st::OpenLoopMatrix(Model().Parameters(), *tp, false));
       std::printf("%s %3.0f kt roots:", tp == &raw ? "raw" : "fit", kt);
       for (int k = 0; k < 8; ++k)
-        if (es.eigenvalues()(k).imag() >= 0) std::printf(" %.3f%+.3fi", es.eigenvalues()(k).real(), es.eigenvalues()(k).imag());
+        if (es.eigenvalues()(k).imag() >= 0)
+          std::printf(" %.3f%+.3fi", es.eigenvalues()(k).real(), es.eigenvalues()(k).imag());
       std::printf("\n");
     }
   }

@@ -5,7 +5,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/model_config/winds_config.hpp"
+#include "config_text.hpp"
 #include "avfed/models/winds/winds.hpp"
 
 namespace mw = avfed::models::winds;
@@ -19,7 +20,8 @@ bool BitEqual(const mw::WindSample& a, const mw::WindSample& b) {
          std::memcmp(&a.vertical_speed_mps, &b.vertical_speed_mps, sizeof(double)) == 0;
 }
 mw::WindConfig MemoShear(int model) {
-  // The memo's example run: 0 m from 180 deg, 304.8 m from 235 deg (speeds 3.05, 6.10 m/s: SYSTEM.md 4).
+  // The memo's example run: 0 m from 180 deg, 304.8 m from 235 deg (speeds 3.05, 6.10 m/s: the memo's are illegible in
+  // our copy).
   mw::WindConfig c;
   c.model = model;
   c.shear = {{0, 3.05, 180 * kDeg}, {304.8, 6.10, 235 * kDeg}};
@@ -57,7 +59,8 @@ TEST(Winds, ModelThreeWithNoDataEqualsModelOne) {
   three.model = 3;
   const mw::WindModel a(mw::WindConfig{}), b(three);
   mw::WindState sa, sb;
-  for (int k = 0; k < 50; ++k) EXPECT_TRUE(BitEqual(a.Step({-100, 20}, k, 1.0 / 32, sa), b.Step({-100, 20}, k, 1.0 / 32, sb)));
+  for (int k = 0; k < 50; ++k)
+    EXPECT_TRUE(BitEqual(a.Step({-100, 20}, k, 1.0 / 32, sa), b.Step({-100, 20}, k, 1.0 / 32, sb)));
 }
 
 TEST(Winds, ShearIsInterpolatedLinearlyAndHeldOutside) {
@@ -87,8 +90,8 @@ TEST(Winds, CorrelatedWindsHaveTheirSigmaAndCorrelationTime) {
   mw::WindConfig c;
   c.model = 3;
   c.seed = 7;
-  c.horizontal_speed = {2.0, 300};   // tau = 300 / 30 = 10 s
-  c.vertical_speed = {0.5, 150};     // tau = 5 s
+  c.horizontal_speed = {2.0, 300};  // tau = 300 / 30 = 10 s
+  c.vertical_speed = {0.5, 150};    // tau = 5 s
   c.gust_sigma_horizontal = 0;
   const mw::WindModel m(c);
   mw::WindState s;
@@ -158,18 +161,23 @@ TEST(Winds, ConfigurationErrorsNameTheProblem) {
   c.shear.push_back({500, 1, 0});
   c.shear.push_back({600, 1, 0});
   EXPECT_THROW(mw::WindModel{c}, std::invalid_argument);  // 5 points
-  const auto f = avfed::models::helicopter::ParameterFile::Parse(
-      "[winds]\nmodel = 3\nshear_heights_m = [0.0, 100.0]\nshear_speeds_mps = [1.0]\nshear_directions_deg = [0.0, 10.0]\n", "w.toml");
+  auto read = [](const std::string& text) {
+    return avfed::test::ReadChecked(text, "winds", [](const avfed::fedkit::Config& c) {
+      return avfed::model_config::ReadWindConfig(c, 4, "winds");
+    });
+  };
   try {
-    mw::WindConfig::FromParameters(f);
+    read(
+        "[winds]\nmodel = 3\nshear_heights_m = [0.0, 100.0]\nshear_speeds_mps = [1.0]\nshear_directions_deg = [0.0, "
+        "10.0]\n");
     FAIL();
-  } catch (const avfed::models::helicopter::ParameterError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("winds.shear"), std::string::npos) << e.what();
   }
-  const auto g = avfed::models::helicopter::ParameterFile::Parse(
-      "[winds]\nmodel = 3\nseed = 4\nsigma_speed_mps = 1.5\nshear_heights_m = [0.0]\nshear_speeds_mps = [3.0]\nshear_directions_deg = [90.0]\n",
-      "w.toml");
-  const auto cfg = mw::WindConfig::FromParameters(g);
+  EXPECT_THROW(read("[winds]\nmodel = 3\nsigma_speeed_mps = 1.5\n"), avfed::fedkit::ScenarioError);  // unknown key
+  const auto cfg = read(
+      "[winds]\nmodel = 3\nsigma_speed_mps = 1.5\nshear_heights_m = [0.0]\nshear_speeds_mps = "
+      "[3.0]\nshear_directions_deg = [90.0]\n");
   EXPECT_EQ(cfg.model, 3);
   EXPECT_EQ(cfg.seed, 4u);
   EXPECT_DOUBLE_EQ(cfg.horizontal_speed.sigma, 1.5);

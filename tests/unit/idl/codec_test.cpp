@@ -3,7 +3,6 @@
 // catches drift between tools/idlgen.py and either vendor's generator.
 #include <gtest/gtest.h>
 
-
 #include "avfed/clock.hpp"
 #include "avfed/stamp.hpp"
 // Vendor-generated code (build tree only; no model includes these).
@@ -13,7 +12,6 @@
 #include "wire_conformance.hpp"
 
 using avfed::testing::CheckType;
-
 
 TEST(WireConformance, EveryClockTypeMatchesBothVendors) {
   CheckType<avfed::msg::Stamp, avfed::Stamp, avfed::StampPubSubType>();

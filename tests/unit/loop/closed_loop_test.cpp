@@ -1,6 +1,6 @@
 // The loop closed in one process on the helicopter model of the heli branch (the nonlinear
 // kinematics with the STABDER derivatives and the actuator/rotor section): memo waypoints,
-// initial errors and the shear's top wind (SYSTEM.md 4), perfect estimator (model 1) and sensors,
+// initial errors and the shear's top wind, perfect estimator (model 1) and sensors,
 // guidance pair 1 and the LQI control computer at 32 Hz. Checks that the control law tracks
 // the guidance commands on the model it was designed for, without stick saturation.
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/cockpit.hpp"
 #include "avfed/models/control.hpp"
 #include "avfed/models/guidance.hpp"
@@ -30,14 +31,14 @@ constexpr double kD2r = std::numbers::pi / 180.0;
 TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
   const std::string params = Src() + "/models/helicopter/data/ch47b.toml";
   const std::string table = Src() + "/models/helicopter/data/stabder_table.toml";
-  const mh::HelicopterModel heli = mh::HelicopterModel::Load(params, table);
+  const mh::HelicopterModel heli = avfed::model_config::LoadHelicopterModel(params, table);
   guidance::GuidanceConfig gc;
   gc.waypoints = {{40.64 * kD2r, -74.067 * kD2r, -426.7, 30.48},
                   {40.64 * kD2r, -74.04 * kD2r, -335.3, 24.38},
                   {40.66 * kD2r, -74.025 * kD2r, -243.8, 19.8}};
   const guidance::Guidance guid(gc);
   control::ControlConfig cc;
-  cc.table_path = table;
+  cc.table = std::make_shared<const mh::StabderTable>(avfed::model_config::ReadStabderTable(table));
   const control::ControlComputer ctl(cc);
 
   // Wind of the shear's top point (6.10 m/s from 235 deg; held above 304.8 m): air-mass velocity.
@@ -132,21 +133,26 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
       }
     }
     if (std::getenv("AVFED_LOOP_TRACE") && k % 16 == 0 && t > 60)
-      std::printf("t %6.2f leg %d turn %d vg %.2f/%.2f trk %.1f/%.1f hdg %.1f/%.1f bank %.1f/%.1f z %.1f/%.1f dstick %+.3f %+.3f %+.3f %+.3f\n", t,
-                  g.leg_index, gs.turning, vg, g.groundspeed_mps, track / kD2r, g.track_rad / kD2r, y.kin.yaw / kD2r,
-                  g.heading_rad / kD2r, y.kin.roll / kD2r, g.bank_rad / kD2r, y.kin.altitude_down, g.altitude_down_m,
-                  c.perturbation_m[0], c.perturbation_m[1], c.perturbation_m[2], c.perturbation_m[3]);
+      std::printf(
+          "t %6.2f leg %d turn %d vg %.2f/%.2f trk %.1f/%.1f hdg %.1f/%.1f bank %.1f/%.1f z %.1f/%.1f dstick %+.3f "
+          "%+.3f %+.3f %+.3f\n",
+          t, g.leg_index, gs.turning, vg, g.groundspeed_mps, track / kD2r, g.track_rad / kD2r, y.kin.yaw / kD2r,
+          g.heading_rad / kD2r, y.kin.roll / kD2r, g.bank_rad / kD2r, y.kin.altitude_down, g.altitude_down_m,
+          c.perturbation_m[0], c.perturbation_m[1], c.perturbation_m[2], c.perturbation_m[3]);
     hin.stick_m = c.stick_m;
     hin.stick_valid = true;
     hin.commanded_airspeed_mps = g.airspeed_mps;
     hin.commanded_descent_rate_mps = -g.climb_rate_mps;
     y = heli.Step(hin, t, dt, hs);
   }
-  std::printf("20-150 s (with the 61 deg turn at waypoint 2): max |groundspeed error| %.3f m/s, max |altitude "
-              "error| %.2f m, max |track error| %.2f deg, max stick perturbation %.4f m, legs flown %d\n",
-              max_v_err, max_z_err, max_track_err / kD2r, max_stick, legs + 1);
-  std::printf("steady legs (20-85 s, 120-150 s): max |groundspeed error| %.3f m/s, max |altitude error| %.2f m, "
-              "max |track error| %.2f deg\n", leg_v_err, leg_z_err, leg_track_err / kD2r);
+  std::printf(
+      "20-150 s (with the 61 deg turn at waypoint 2): max |groundspeed error| %.3f m/s, max |altitude "
+      "error| %.2f m, max |track error| %.2f deg, max stick perturbation %.4f m, legs flown %d\n",
+      max_v_err, max_z_err, max_track_err / kD2r, max_stick, legs + 1);
+  std::printf(
+      "steady legs (20-85 s, 120-150 s): max |groundspeed error| %.3f m/s, max |altitude error| %.2f m, "
+      "max |track error| %.2f deg\n",
+      leg_v_err, leg_z_err, leg_track_err / kD2r);
   std::printf("cockpit: max |ball bank| %.3f deg with up to %.1f deg of bank in the turn\n", max_ball / kD2r,
               max_bank_in_turn / kD2r);
   EXPECT_LT(max_ball, 2.0 * kD2r);  // the law flies coordinated turns
@@ -169,7 +175,7 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
 TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
   const std::string params = Src() + "/models/helicopter/data/ch47b.toml";
   const std::string table = Src() + "/models/helicopter/data/stabder_table.toml";
-  const mh::HelicopterModel heli = mh::HelicopterModel::Load(params, table);
+  const mh::HelicopterModel heli = avfed::model_config::LoadHelicopterModel(params, table);
   guidance::GuidanceConfig gc;
   gc.model = guidance::GuidanceModel::kSpiralDescent;
   gc.waypoints = {{40.64 * kD2r, -74.067 * kD2r, -426.7, 30.48},
@@ -182,7 +188,7 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
   gc.spiral.pad_altitude_down_m = 0.0;
   const guidance::Guidance guid(gc);
   control::ControlConfig cc;
-  cc.table_path = table;
+  cc.table = std::make_shared<const mh::StabderTable>(avfed::model_config::ReadStabderTable(table));
   const control::ControlComputer ctl(cc);
   const double from = 235.0 * kD2r, ws = 6.10;
   const Eigen::Vector3d wind(-ws * std::cos(from), -ws * std::sin(from), 0.0);
@@ -260,11 +266,12 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
     hin.commanded_descent_rate_mps = -g.climb_rate_mps;
     y = heli.Step(hin, t, dt, hs);
   }
-  std::printf("approach: %.0f s in the spiral, radius error <= %.1f m and altitude error <= %.2f m after 20 s in it, "
-              "final approach %s, phase at 420 s %d, max stick perturbation %.4f m (enroute and spiral), "
-              "saturation in the final approach: %s\n",
-              spiral_time, spiral_r_err, spiral_z_err, final_seen ? "reached" : "not reached",
-              static_cast<int>(g.phase), max_stick, final_saturated ? "yes" : "no");
+  std::printf(
+      "approach: %.0f s in the spiral, radius error <= %.1f m and altitude error <= %.2f m after 20 s in it, "
+      "final approach %s, phase at 420 s %d, max stick perturbation %.4f m (enroute and spiral), "
+      "saturation in the final approach: %s\n",
+      spiral_time, spiral_r_err, spiral_z_err, final_seen ? "reached" : "not reached", static_cast<int>(g.phase),
+      max_stick, final_saturated ? "yes" : "no");
   EXPECT_FALSE(saturated);
   EXPECT_GT(spiral_time, 60.0);
   EXPECT_LT(spiral_r_err, 30.0);

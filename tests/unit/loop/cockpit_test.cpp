@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "avfed/model_config/cockpit_config.hpp"
 #include "avfed/models/cockpit.hpp"
+#include "config_text.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 using namespace avfed::models::cockpit;
@@ -35,12 +37,12 @@ TEST(Cockpit, EachEquationAgainstHandComputedValues) {
   // (50) 30 sin5 - 1 cos5 sin10 - 2 cos5 cos10 = 2.614672 - 0.172987 - 1.962121 = 0.479564
   EXPECT_NEAR(o.rate_of_climb_mps, 0.479564, 2e-6);
   EXPECT_DOUBLE_EQ(o.altimeter_m, 1000.0);
-  EXPECT_DOUBLE_EQ(o.pitch_bar_rad, 5.0 * kD2r);                   // (52)
+  EXPECT_DOUBLE_EQ(o.pitch_bar_rad, 5.0 * kD2r);                            // (52)
   EXPECT_NEAR(o.horizon_bank_rad, std::asin(0.9961947 * 0.1736482), 1e-7);  // (53) 9.962 deg
   EXPECT_NEAR(o.horizon_bank_rad / kD2r, 9.9619, 1e-3);
-  EXPECT_DOUBLE_EQ(o.rate_of_turn_radps, 0.05);                    // (54)
-  EXPECT_NEAR(o.ball_bank_rad / kD2r, 1.77155, 1e-4);              // (55) atan(0.3 / 9.7)
-  EXPECT_NEAR(o.compass_heading_rad / kD2r, 330.0, 1e-9);          // (56) wrapped to [0, 360)
+  EXPECT_DOUBLE_EQ(o.rate_of_turn_radps, 0.05);            // (54)
+  EXPECT_NEAR(o.ball_bank_rad / kD2r, 1.77155, 1e-4);      // (55) atan(0.3 / 9.7)
+  EXPECT_NEAR(o.compass_heading_rad / kD2r, 330.0, 1e-9);  // (56) wrapped to [0, 360)
   // (51): a second step integrates the rate of climb (trapezoid).
   in.velocity_body_mps = {30.0, 1.0, 0.0};
   const CockpitOutput o2 = ck.Step(in, 0.5, 0.5, s);
@@ -67,11 +69,16 @@ TEST(Cockpit, BallCentredInCoordinatedTurn) {
 
 TEST(Cockpit, BadInputNamesTheKey) {
   try {
-    (void)LoadCockpitConfig(toml::parse("[cockpit]\nsea_level_density_kgpm3 = -1\n")["cockpit"].ref<toml::table>());
+    (void)avfed::test::ReadChecked("[cockpit]\nsea_level_density_kgpm3 = -1\n", "cockpit",
+                                   avfed::model_config::ReadCockpitConfig);
     FAIL();
-  } catch (const avfed::models::ConfigError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("cockpit.sea_level_density_kgpm3"), std::string::npos);
   }
-  EXPECT_THROW((void)LoadCockpitConfig(toml::parse("[cockpit]\nairspeed = 1\n")["cockpit"].ref<toml::table>()),
-               avfed::models::ConfigError);
+  EXPECT_THROW(
+      (void)avfed::test::ReadChecked("[cockpit]\nairspeed = 1\n", "cockpit", avfed::model_config::ReadCockpitConfig),
+      avfed::fedkit::ScenarioError);
+  CockpitConfig c;
+  c.sea_level_density_kgpm3 = 0;
+  EXPECT_THROW(Cockpit{c}, avfed::models::ConfigError);  // the model checks its plain struct too
 }

@@ -1,6 +1,6 @@
 // Estimator models 1-3. Model 3 (error-state Kalman filter aiding the seven-state navigator with
 // DME and MLS) over Monte Carlo seeds with the memo example's sensor errors (rate-gyro scale
-// factor 2 %, accelerometer bias 0.003048 m/s^2, north misalignment 1 urad; SYSTEM.md 4) on a
+// factor 2 %, accelerometer bias 0.003048 m/s^2, north misalignment 1 urad) on a
 // kinematic truth trajectory (straight, a 90 deg turn, straight), driving the sensor, navaid and
 // navigator models of models/ exactly as the federate wrappers do.
 #include <gtest/gtest.h>
@@ -17,7 +17,9 @@
 #include "avfed/models/imu.hpp"
 #include "avfed/models/navaid.hpp"
 #include "avfed/models/navigator.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
+#include "avfed/model_config/estimator_config.hpp"
+#include "config_text.hpp"
 
 using namespace avfed::models;
 using estimator::Estimator;
@@ -62,8 +64,8 @@ navaid::GeoPoint Geo(double lat_deg, double lon_deg, double h) { return {lat_deg
 navaid::DmeConfig DmeSet(double noise) {
   navaid::DmeConfig d;
   d.rate_hz = 1.0;
-  for (auto [name, lat, lon] : {std::tuple{"JFK", 40.78, -74.00}, std::tuple{"SBJ", 40.58, -73.90},
-                                std::tuple{"TEB", 40.50, -74.12}}) {
+  for (auto [name, lat, lon] :
+       {std::tuple{"JFK", 40.78, -74.00}, std::tuple{"SBJ", 40.58, -73.90}, std::tuple{"TEB", 40.50, -74.12}}) {
     navaid::DmeStation s;
     s.name = name;
     s.position = Geo(lat, lon, 5.0);
@@ -90,7 +92,7 @@ navaid::RangeDifferenceConfig LoranSet() {
   navaid::RangeDifferenceConfig c;
   c.rate_hz = 1.0;
   c.model = navaid::NavaidModel::kWithNominal;
-  c.master.position = Geo(41.25, -69.98, 0.0);   // Loran-C 9960 chain stations (approximate)
+  c.master.position = Geo(41.25, -69.98, 0.0);  // Loran-C 9960 chain stations (approximate)
   c.slaves[0].position = Geo(46.81, -67.93, 0.0);
   c.slaves[1].position = Geo(41.25, -72.28, 0.0);
   c.master.estimated = c.master.position;
@@ -101,7 +103,7 @@ navaid::RangeDifferenceConfig LoranSet() {
 }
 
 struct RunResult {
-  std::vector<double> nees;     // per estimator sample
+  std::vector<double> nees;           // per estimator sample
   double nav_err2 = 0, est_err2 = 0;  // summed squared horizontal position errors (last half)
   long n = 0;
   double max_pos_err = 0, max_vel_err = 0;
@@ -134,7 +136,7 @@ RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise,
     // Initial navigator errors drawn from the filter's initial covariance (a consistency test needs
     // truth distributed as P0): tilts sigma 1 urad (the memo's north misalignment as the scale),
     // position sigma 1 m, velocity sigma 0.01 m/s.
-    const RandomStream rs(seed, "estimator_test", "initial");
+    const avfed::base::RandomStream rs(seed, "estimator_test", "initial");
     const double r = kRe - kZ, cl = std::cos(kLat0);
     nc.initial_tilt_rad = {1e-6 * rs.Gaussian(0), 1e-6 * rs.Gaussian(1), 1e-6 * rs.Gaussian(2)};
     nc.initial_position_error = {1.0 / r * rs.Gaussian(3), 1.0 / (r * cl) * rs.Gaussian(4), 0.0};
@@ -249,9 +251,9 @@ RunResult Fly(std::uint64_t seed, double seconds, bool errors, double dme_noise,
       ++r.n;
     }
     r.max_pos_err = std::max(r.max_pos_err, std::hypot(est_n, est_e) + std::fabs(eo.z_m - p.z));
-    r.max_vel_err = std::max(r.max_vel_err, std::fabs(eo.velocity_ned_mps[0] - p.vn) +
-                                                std::fabs(eo.velocity_ned_mps[1] - p.ve) +
-                                                std::fabs(eo.velocity_ned_mps[2]));
+    r.max_vel_err =
+        std::max(r.max_vel_err, std::fabs(eo.velocity_ned_mps[0] - p.vn) + std::fabs(eo.velocity_ned_mps[1] - p.ve) +
+                                    std::fabs(eo.velocity_ned_mps[2]));
   }
   return r;
 }
@@ -315,7 +317,8 @@ TEST(Estimator, MonteCarloNeesConsistentAndBeatsTheNavigator) {
   for (int run = 0; run < kRuns; ++run) {
     const RunResult r = Fly(1000 + static_cast<std::uint64_t>(run), kSeconds, true, 30.0, 3e-4);
     if (mean.empty()) mean.assign(r.nees.size(), 0.0);
-    if (std::getenv("AVFED_NEES_TRACE")) std::printf("run %d NEES at 300 s %.2f, at the end %.2f\n", run, r.nees[3000], r.nees.back());
+    if (std::getenv("AVFED_NEES_TRACE"))
+      std::printf("run %d NEES at 300 s %.2f, at the end %.2f\n", run, r.nees[3000], r.nees.back());
     for (std::size_t k = 0; k < r.nees.size(); ++k) mean[k] += r.nees[k] / kRuns;
     nav2 += r.nav_err2;
     nis += r.nis;
@@ -362,9 +365,11 @@ TEST(Estimator, LoranWithNominalMeasurementsBeatsTheNavigator) {
 TEST(Estimator, BadInputNamesTheKey) {
   auto expect_key = [](const std::string& text, const std::string& key) {
     try {
-      (void)estimator::LoadEstimatorConfig(toml::parse(text)["estimator"].ref<toml::table>(), {}, {});
+      (void)avfed::test::ReadChecked(text, "estimator", [](const avfed::fedkit::Config& c) {
+        return avfed::model_config::ReadEstimatorConfig(c, {}, {});
+      });
       ADD_FAILURE() << key;
-    } catch (const ConfigError& e) {
+    } catch (const avfed::fedkit::ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };

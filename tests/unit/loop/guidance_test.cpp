@@ -6,7 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "avfed/model_config/guidance_config.hpp"
 #include "avfed/models/guidance.hpp"
+#include "config_text.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 using namespace avfed::models::guidance;
@@ -156,12 +158,12 @@ TEST(Guidance, SpiralGeometryMatchesClosedForm) {
     if (o.phase == Phase::kFinal) final_seen = true;
     p.Fly(o, dt);
   }
-  EXPECT_LT(r_dev, 0.5);                 // radius R
-  EXPECT_LT(bank_dev, 0.2 * kD2r);       // bank atan(V^2 / (g R))
-  EXPECT_LT(zrate_dev, 0.01);            // descent rate
-  EXPECT_GT(turned, 0.0);                // clockwise (right) seen from above
-  EXPECT_TRUE(final_seen);               // reached final_height above the pad
-  EXPECT_TRUE(landed);                   // final approach and vertical descent onto the pad
+  EXPECT_LT(r_dev, 0.5);            // radius R
+  EXPECT_LT(bank_dev, 0.2 * kD2r);  // bank atan(V^2 / (g R))
+  EXPECT_LT(zrate_dev, 0.01);       // descent rate
+  EXPECT_GT(turned, 0.0);           // clockwise (right) seen from above
+  EXPECT_TRUE(final_seen);          // reached final_height above the pad
+  EXPECT_TRUE(landed);              // final approach and vertical descent onto the pad
   EXPECT_LT(landed_dist, 3.0);
   EXPECT_NEAR(landed_z, 0.0, 0.5);
   // Time to descend 270 m at 2.54 m/s: the angle turned is V/R per second.
@@ -209,7 +211,7 @@ TEST(Guidance, OverridePriorityPilotOverAtc) {
   EXPECT_EQ(o.source[2], Source::kAtc);
   EXPECT_NEAR(o.groundspeed_mps, 35.0, 1e-9);  // pilot wins, reached at the bounded rate
   EXPECT_DOUBLE_EQ(o.altitude_down_m, -500.0);
-  EXPECT_NEAR(o.climb_rate_mps, 3.0, 1e-12);   // 73 m below the ATC altitude: climb at the bound
+  EXPECT_NEAR(o.climb_rate_mps, 3.0, 1e-12);  // 73 m below the ATC altitude: climb at the bound
   in.pilot.climb_rate_set = true;
   in.pilot.climb_rate_mps = -1.0;
   o = g.Step(in, 31.0, 1.0 / 32.0, s);
@@ -218,10 +220,14 @@ TEST(Guidance, OverridePriorityPilotOverAtc) {
 }
 
 TEST(Guidance, OverrideScriptsAndSources) {
-  const auto t = toml::parse(
+  auto commands = [](const std::string& text) {
+    return avfed::test::ReadChecked(text, "atc", [](const avfed::fedkit::Config& c) {
+      return avfed::model_config::ReadOverrideScript(c, "commands");
+    });
+  };
+  const OverrideScript s = commands(
       "[atc]\n[[atc.commands]]\nstart_s=10\nend_s=20\ngroundspeed_mps=25\n"
       "[[atc.commands]]\nstart_s=15\nend_s=30\naltitude_m=-500\ntrack_deg=45\n");
-  const OverrideScript s = LoadOverrideScript(t["atc"].ref<toml::table>(), "atc", "commands");
   EXPECT_FALSE(s.At(5.0).groundspeed_set);
   EXPECT_TRUE(s.At(12.0).groundspeed_set);
   EXPECT_FALSE(s.At(12.0).altitude_set);
@@ -230,12 +236,12 @@ TEST(Guidance, OverrideScriptsAndSources) {
   EXPECT_NEAR(o.track_rad, std::numbers::pi / 4, 1e-15);
   EXPECT_FALSE(s.At(20.0).groundspeed_set);
   try {
-    (void)LoadOverrideScript(toml::parse("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=2\n")["atc"].ref<toml::table>(),
-                             "atc", "commands");
+    (void)commands("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=2\n");
     ADD_FAILURE();
-  } catch (const avfed::models::ConfigError& e) {
+  } catch (const avfed::fedkit::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("atc.commands[0].end_s"), std::string::npos) << e.what();
   }
+  EXPECT_THROW(commands("[atc]\n[[atc.commands]]\nstart_s=3\nend_s=4\nspeed=3\n"), avfed::fedkit::ScenarioError);
   // Pilot override without a pilot federate.
   GuidanceConfig c = MemoWaypoints();
   c.accept_pilot_overrides = true;
@@ -269,9 +275,9 @@ TEST(Guidance, VelocityPerturbationRotatedToBody) {
 TEST(Guidance, BadInputNamesTheKey) {
   auto expect_key = [](const std::string& text, const std::string& key) {
     try {
-      (void)LoadGuidanceConfig(toml::parse(text)["guidance"].ref<toml::table>());
+      (void)avfed::test::ReadChecked(text, "guidance", avfed::model_config::ReadGuidanceConfig);
       ADD_FAILURE() << "no error for " << key;
-    } catch (const avfed::models::ConfigError& e) {
+    } catch (const avfed::fedkit::ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -281,19 +287,23 @@ TEST(Guidance, BadInputNamesTheKey) {
     many += "[[guidance.waypoints]]\nlatitude_deg=" + std::to_string(40.0 + 0.05 * k) +
             "\nlongitude_deg=-74\naltitude_m=-300\nvelocity_mps=30\n";
   expect_key(many, "guidance.waypoints");
-  expect_key("[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\naltitude_m=-300\nvelocity_mps=30\n"
-             "[[guidance.waypoints]]\nlatitude_deg=40.0005\nlongitude_deg=-74\naltitude_m=-300\nvelocity_mps=30\n",
-             "guidance.waypoints[1]");
+  expect_key(
+      "[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\naltitude_m=-300\nvelocity_mps=30\n"
+      "[[guidance.waypoints]]\nlatitude_deg=40.0005\nlongitude_deg=-74\naltitude_m=-300\nvelocity_mps=30\n",
+      "guidance.waypoints[1]");
   expect_key("[guidance]\nmodel='zigzag'\n", "guidance.model");
-  expect_key("[guidance]\nmodel='spiral_descent'\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\n"
-             "altitude_m=-300\nvelocity_mps=30\n[guidance.spiral]\nradius_m=20\n",
-             "guidance.spiral.radius_m");
-  expect_key("[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\naltitude_m=-300\n", "velocity_mps");
+  expect_key(
+      "[guidance]\nmodel='spiral_descent'\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\n"
+      "altitude_m=-300\nvelocity_mps=30\n[guidance.spiral]\nradius_m=20\n",
+      "guidance.spiral.radius_m");
+  expect_key("[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40\nlongitude_deg=-74\naltitude_m=-300\n",
+             "velocity_mps");
   // The memo's three waypoints load.
-  const auto ok = LoadGuidanceConfig(toml::parse(
-      "[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40.64\nlongitude_deg=-74.067\naltitude_m=-426.7\nvelocity_mps=30.48\n"
+  const auto ok = avfed::test::ReadChecked(
+      "[guidance]\n[[guidance.waypoints]]\nlatitude_deg=40.64\nlongitude_deg=-74.067\naltitude_m=-426.7\nvelocity_mps="
+      "30.48\n"
       "[[guidance.waypoints]]\nlatitude_deg=40.64\nlongitude_deg=-74.04\naltitude_m=-335.3\nvelocity_mps=24.38\n"
-      "[[guidance.waypoints]]\nlatitude_deg=40.66\nlongitude_deg=-74.025\naltitude_m=-243.8\nvelocity_mps=19.8\n")["guidance"]
-                                     .ref<toml::table>());
+      "[[guidance.waypoints]]\nlatitude_deg=40.66\nlongitude_deg=-74.025\naltitude_m=-243.8\nvelocity_mps=19.8\n",
+      "guidance", avfed::model_config::ReadGuidanceConfig);
   EXPECT_EQ(ok.waypoints.size(), 3u);
 }

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <type_traits>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/clock.hpp"
 #include "avfed/mcap/cdr_idl.hpp"
 #include "avfed/stamp.hpp"
@@ -13,7 +13,9 @@ namespace avfed::mcap {
 namespace {
 
 template <class T>
-concept Bounded = requires { T::kBound; };
+concept Bounded = requires {
+  T::kBound;
+};
 
 // Flattens a generated struct through VisitFields, with the decoder's naming and text rules.
 struct Flatten {
@@ -90,7 +92,7 @@ struct LeafCounter {
 };
 
 TEST(CdrIdl, GeneratedTypesDecodeToTheirOwnValues) {
-  const avfed::models::RandomStream stream(7, "cdr_idl", "mutations");
+  const avfed::base::RandomStream stream(7, "cdr_idl", "mutations");
   std::uint64_t draw = 0;
   auto rng = [&] { return stream.Bits(draw++); };
   msg::Stamp stamp{-123456789012345ll, 7, 42};
@@ -144,8 +146,8 @@ TEST(CdrIdl, SubsetFeaturesAndEncodings) {
       struct Pose : Base { Vec3 position; float yaw; boolean ok; int16 q[2][2]; string name; char c; };
     };)";
   const CdrSchema s = CdrSchema::Parse(idl2, "::geo::Pose");
-  const std::vector<std::string> names = {"id", "position[0]", "position[1]", "position[2]", "yaw", "ok",
-                                          "q[0][0]", "q[0][1]", "q[1][0]", "q[1][1]", "name", "c"};
+  const std::vector<std::string> names = {"id",      "position[0]", "position[1]", "position[2]", "yaw",  "ok",
+                                          "q[0][0]", "q[0][1]",     "q[1][0]",     "q[1][1]",     "name", "c"};
   EXPECT_EQ(s.column_names(), names);
 
   // Hand-built little-endian XCDR1: id@0, pad to 8, three doubles, float, bool, int16 x4, string, char.
@@ -155,7 +157,9 @@ TEST(CdrIdl, SubsetFeaturesAndEncodings) {
   };
   auto build = [&](bool big, bool xcdr2) {
     std::vector<std::uint8_t> b = {0x00, static_cast<std::uint8_t>(big ? (xcdr2 ? 6 : 0) : (xcdr2 ? 7 : 1)), 0, 0};
-    auto align = [&](std::size_t a) { while ((b.size() - 4) % a) b.push_back(0); };
+    auto align = [&](std::size_t a) {
+      while ((b.size() - 4) % a) b.push_back(0);
+    };
     b.push_back(9);
     const double d[3] = {1.5, -0.1, 1e300};
     for (double x : d) {
@@ -178,7 +182,8 @@ TEST(CdrIdl, SubsetFeaturesAndEncodings) {
     b.push_back('Z');
     return b;
   };
-  const std::vector<std::string> want = {"9", "1.5", "-0.1", "1e+300", "0.1", "1", "-1", "2", "300", "-32768", "abc", "Z"};
+  const std::vector<std::string> want = {"9",  "1.5", "-0.1", "1e+300", "0.1", "1",
+                                         "-1", "2",   "300",  "-32768", "abc", "Z"};
   for (bool big : {false, true})
     for (bool xcdr2 : {false, true}) {
       std::vector<std::string> out;
@@ -209,7 +214,7 @@ TEST(CdrIdl, RefusalsNameTheLine) {
   EXPECT_EQ(line_of("module a { union U switch (long) { case 1: long x; }; };", "a::U"), 1);
   EXPECT_EQ(line_of("struct S { long v[65536]; long w[2]; };", "S"), 0);  // too many columns
   // Fuzz-style garbage never escapes as anything but IdlError.
-  const avfed::models::RandomStream stream(3, "cdr_idl", "mutations");
+  const avfed::base::RandomStream stream(3, "cdr_idl", "mutations");
   std::uint64_t draw = 0;
   auto rng = [&] { return stream.Bits(draw++); };
   const std::string alphabet = "module struct enum {}[]<>;:,@()0123 abc long string typedef const = \n";

@@ -19,8 +19,8 @@ namespace avfed::mcap {
 namespace {
 
 struct Shared {
-  std::atomic<std::uint64_t> written{0};   // messages handed to WriteMessage
-  std::atomic<std::uint64_t> on_disk{0};   // Writer::messages_on_disk() after the last write
+  std::atomic<std::uint64_t> written{0};  // messages handed to WriteMessage
+  std::atomic<std::uint64_t> on_disk{0};  // Writer::messages_on_disk() after the last write
 };
 
 [[noreturn]] void RecordForever(const std::filesystem::path& path, Shared* shared, Compression compression,

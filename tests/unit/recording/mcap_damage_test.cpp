@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/mcap/reader.hpp"
 #include "avfed/mcap/tools.hpp"
 #include "avfed/mcap/writer.hpp"
@@ -67,7 +67,8 @@ TEST_P(Truncation, EveryCutPointYieldsExactlyTheCompleteChunks) {
   const Summary summary = ReadSummary(full);
   ASSERT_GE(summary.chunk_indexes.size(), 3u);
   std::map<std::uint64_t, std::uint64_t> chunk_end;  // chunk offset -> end of its record
-  for (const ChunkIndex& c : summary.chunk_indexes) chunk_end[c.chunk_start_offset] = c.chunk_start_offset + c.chunk_length;
+  for (const ChunkIndex& c : summary.chunk_indexes)
+    chunk_end[c.chunk_start_offset] = c.chunk_start_offset + c.chunk_length;
   std::vector<std::uint64_t> message_chunk;  // per message in file order: its chunk's end
   ScanFile(full, [&](const MessageView& m) { message_chunk.push_back(chunk_end.at(m.chunk_offset)); });
   ASSERT_EQ(message_chunk.size(), 300u);
@@ -75,7 +76,8 @@ TEST_P(Truncation, EveryCutPointYieldsExactlyTheCompleteChunks) {
   std::vector<std::uint64_t> cuts;
   for (std::uint64_t n = 0; n < full.size(); n += 13) cuts.push_back(n);
   for (const auto& [start, end] : chunk_end)
-    for (std::int64_t d = -2; d <= 2; ++d) cuts.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(end) + d));
+    for (std::int64_t d = -2; d <= 2; ++d)
+      cuts.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(end) + d));
   for (std::uint64_t k = 1; k <= 40; ++k) cuts.push_back(full.size() - k);  // footer and magic
 
   std::size_t checked = 0;
@@ -221,7 +223,9 @@ TEST(Damage, AbsurdLengthsNameTheRecordAndOffset) {
   }
 
   g = f;  // unknown compression name
-  ASSERT_EQ(std::string(g.begin() + static_cast<long>(chunk.offset + 9 + 32), g.begin() + static_cast<long>(chunk.offset + 9 + 36)), "zstd");
+  ASSERT_EQ(std::string(g.begin() + static_cast<long>(chunk.offset + 9 + 32),
+                        g.begin() + static_cast<long>(chunk.offset + 9 + 36)),
+            "zstd");
   g[chunk.offset + 9 + 35] = 'x';
   try {
     ScanFile(g);
@@ -255,7 +259,7 @@ TEST(Damage, ValidateFileChecksEveryMessageIndexEntry) {
   PutLe(&f[data_end.offset + 9], 0, 4);  // data CRC "not available", so the index check is what fires
   EXPECT_NO_THROW(ValidateFile(f));
   f[index.offset + 9 + 2 + 4 + 8] ^= 0x01;  // first entry's message offset
-  EXPECT_NO_THROW(ScanFile(f));            // a linear scan does not use the index
+  EXPECT_NO_THROW(ScanFile(f));             // a linear scan does not use the index
   try {
     ValidateFile(f);
     FAIL() << "bad MessageIndex entry accepted";
@@ -274,7 +278,8 @@ TEST(Damage, CorruptionReportModeKeepsWhatCameBefore) {
   ScanOptions options;
   options.report_corruption = true;
   std::uint64_t got = 0;
-  const ScanReport r = ScanFile(f, [&](const MessageView&) { ++got; }, options);
+  const ScanReport r = ScanFile(
+      f, [&](const MessageView&) { ++got; }, options);
   EXPECT_TRUE(r.corrupt);
   EXPECT_EQ(r.corrupt_at, third.chunk_start_offset);
   EXPECT_GT(got, 0u);
@@ -287,7 +292,7 @@ TEST(Damage, CorruptionReportModeKeepsWhatCameBefore) {
 TEST(Damage, RandomMutationsGiveResultsOrMcapErrors) {
   const std::vector<std::uint8_t> base = MakeFile(Compression::kZstd, 1024, 120, "mutate.mcap");
   const std::vector<std::uint8_t> plain = MakeFile(Compression::kNone, 1024, 120, "mutate_plain.mcap");
-  const avfed::models::RandomStream stream(20261212, "mcap_damage", "mutations");
+  const avfed::base::RandomStream stream(20261212, "mcap_damage", "mutations");
   std::uint64_t draw = 0;
   auto rng = [&] { return stream.Bits(draw++); };
   int errors = 0, successes = 0;
@@ -297,10 +302,18 @@ TEST(Damage, RandomMutationsGiveResultsOrMcapErrors) {
     for (int e = 0; e < edits; ++e) {
       const std::size_t at = rng() % f.size();
       switch (rng() % 4) {
-        case 0: f[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
-        case 1: f[at] = static_cast<std::uint8_t>(rng()); break;
-        case 2: f.resize(at); break;
-        case 3: if (at + 8 <= f.size()) PutLe(&f[at], rng() >> (rng() % 64), 8); break;
+        case 0:
+          f[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+          break;
+        case 1:
+          f[at] = static_cast<std::uint8_t>(rng());
+          break;
+        case 2:
+          f.resize(at);
+          break;
+        case 3:
+          if (at + 8 <= f.size()) PutLe(&f[at], rng() >> (rng() % 64), 8);
+          break;
       }
       if (f.empty()) break;
     }

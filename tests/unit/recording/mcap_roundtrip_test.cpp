@@ -93,7 +93,8 @@ TEST_P(RoundTrip, EveryMessageComesBackEqualThroughScanAndIndex) {
   EXPECT_EQ(summary.statistics->message_end_time, written.back().log_time);
   for (const ChunkIndex& c : summary.chunk_indexes) {
     EXPECT_EQ(c.compression, std::string(CompressionName(GetParam().compression)));
-    EXPECT_LE(c.message_end_time - c.message_start_time, GetParam().chunk_duration_ns ? GetParam().chunk_duration_ns : ~0ull);
+    EXPECT_LE(c.message_end_time - c.message_start_time,
+              GetParam().chunk_duration_ns ? GetParam().chunk_duration_ns : ~0ull);
   }
   std::vector<ExpectedMessage> indexed;
   ReadIndexedMessages(file.bytes(), summary, [&](const MessageView& m) {
@@ -227,7 +228,8 @@ TEST(Writer, OutOfOrderLogTimesKeepTheIndexedReadSorted) {
   window.start_time = 15;
   window.end_time = 40;
   order.clear();
-  ReadIndexedMessages(file.bytes(), s, [&](const MessageView& m) { order.push_back(m.log_time); }, window);
+  ReadIndexedMessages(
+      file.bytes(), s, [&](const MessageView& m) { order.push_back(m.log_time); }, window);
   EXPECT_EQ(order, (std::vector<std::uint64_t>{15, 20, 30, 40}));
 }
 

@@ -29,11 +29,14 @@ std::filesystem::path WriteTypedRun(const std::string& name, int instants, bool 
   auto w = std::make_unique<Writer>(path, options);
   const auto stamp_schema = w->AddSchemaFor<msg::Stamp>();
   const auto progress_schema = w->AddSchemaFor<msg::Progress>();
-  const auto stamps = w->AddDdsChannel(stamp_schema, {"avfed/stamp", TypeTraits<msg::Stamp>::kName,
-                                                      TypeTraits<msg::Stamp>::kHash, "reliable", "clock", {}});
-  const auto progress = w->AddDdsChannel(progress_schema, {"avfed/progress", TypeTraits<msg::Progress>::kName,
-                                                           TypeTraits<msg::Progress>::kHash, "reliable", "heli", {}});
-  w->AddDdsChannel(stamp_schema, {"avfed/silent", TypeTraits<msg::Stamp>::kName, TypeTraits<msg::Stamp>::kHash, "", "", {}});
+  const auto stamps = w->AddDdsChannel(
+      stamp_schema,
+      {"avfed/stamp", TypeTraits<msg::Stamp>::kName, TypeTraits<msg::Stamp>::kHash, "reliable", "clock", {}});
+  const auto progress = w->AddDdsChannel(
+      progress_schema,
+      {"avfed/progress", TypeTraits<msg::Progress>::kName, TypeTraits<msg::Progress>::kHash, "reliable", "heli", {}});
+  w->AddDdsChannel(stamp_schema,
+                   {"avfed/silent", TypeTraits<msg::Stamp>::kName, TypeTraits<msg::Stamp>::kHash, "", "", {}});
   std::vector<std::uint8_t> bytes;
   for (int i = 0; i < instants; ++i) {
     const std::uint64_t t = static_cast<std::uint64_t>(i) * 20'000'000ull;  // 50 Hz
@@ -52,8 +55,9 @@ std::filesystem::path WriteTypedRun(const std::string& name, int instants, bool 
       w->WriteMessage(progress, static_cast<std::uint32_t>(i / 5), t, t, bytes);
     }
   }
-  w->WriteMetadata("avfed.run", {{"scenario", "example.toml"}, {"seeds", "1,2,3"}, {"digest", "0xabcdef"},
-                                 {"vendors", "cyclone,fastdds"}});
+  w->WriteMetadata(
+      "avfed.run",
+      {{"scenario", "example.toml"}, {"seeds", "1,2,3"}, {"digest", "0xabcdef"}, {"vendors", "cyclone,fastdds"}});
   if (close) {
     w->Close();
   } else {

@@ -1,4 +1,4 @@
-// `avfed play`'s logic without DDS (issue 6, item 2): pacing for a rate factor, start/end
+// `avfed play`'s logic without DDS: pacing for a rate factor, start/end
 // selection, loop order, step while paused, rate changes that keep the logical position
 // continuous, command parsing, and the plan loaded from an MCAP file (type guard, range errors).
 #include <gtest/gtest.h>
@@ -262,7 +262,8 @@ using avfed::msg::test::OscillatorState;
 using avfed::msg::test::Scalar;
 
 std::string TempFile(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("avfed-playback-" + std::to_string(getpid()) + "-" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("avfed-playback-" + std::to_string(getpid()) + "-" + name))
+      .string();
 }
 
 // oscillator at 10/s over [0, 2] s, noise at 4/s, with the avfed channel metadata.
@@ -271,9 +272,14 @@ std::string WriteRecording(const std::string& name, std::uint64_t noise_hash = a
   mcap::Writer w(path);
   const auto osc_schema = w.AddSchemaFor<OscillatorState>();
   const auto scalar_schema = w.AddSchemaFor<Scalar>();
-  const auto osc = w.AddDdsChannel(osc_schema, {"oscillator", avfed::TypeTraits<OscillatorState>::kName,
-                                                avfed::TypeTraits<OscillatorState>::kHash, "", "oscillator", {}});
-  const auto noise = w.AddDdsChannel(scalar_schema, {"noise", avfed::TypeTraits<Scalar>::kName, noise_hash, "", "noise", {}});
+  const auto osc = w.AddDdsChannel(osc_schema, {"oscillator",
+                                                avfed::TypeTraits<OscillatorState>::kName,
+                                                avfed::TypeTraits<OscillatorState>::kHash,
+                                                "",
+                                                "oscillator",
+                                                {}});
+  const auto noise =
+      w.AddDdsChannel(scalar_schema, {"noise", avfed::TypeTraits<Scalar>::kName, noise_hash, "", "noise", {}});
   for (int i = 0; i <= 20; ++i) {
     const std::uint64_t t = static_cast<std::uint64_t>(i) * kSec / 10;
     OscillatorState s{};
@@ -338,7 +344,8 @@ TEST(PlayPlanTest, RefusesBadRangesTopicsTypesAndFiles) {
   };
   rp::PlanOptions late;
   late.start_s = 2.5;
-  EXPECT_NE(error(late).find("--start 2.5 is outside the recording's time range [0, 2] s of " + file), std::string::npos)
+  EXPECT_NE(error(late).find("--start 2.5 is outside the recording's time range [0, 2] s of " + file),
+            std::string::npos)
       << error(late);
   rp::PlanOptions beyond;
   beyond.end_s = 9;

@@ -1,4 +1,4 @@
-// The memo's example run (TM X-3491 pp. 26-29; SYSTEM.md 4), sensor side only: rate-gyro scale
+// The memo's example run (TM X-3491 pp. 26-29), sensor side only: rate-gyro scale
 // factor 2 %, linear-accelerometer bias 0.003048 m/s^2, seven-state navigator with a 1 urad north
 // misalignment, 20 s at 32 Hz, straight level flight north-east at 30.48 m/s. The IMU errors feed
 // the navigator as a wrapper would (measured - true, body axes).
@@ -50,10 +50,11 @@ TEST(MemoExample, ImuErrorsDriveTheSevenStateNavigator) {
     ASSERT_TRUE(std::isfinite(o.lat_rad) && std::isfinite(o.v_east_mps) && std::isfinite(o.tilt_down_rad));
   }
   const double north_m = o.error(3) * re, east_m = o.error(4) * re * std::cos(lat0);
-  std::printf("memo example after 20 s: position error N %.4f m E %.4f m, tilts %.3g %.3g %.3g rad, "
-              "accel biases %.5f %.5f m/s^2, gyro scales %.4f %.4f %.4f\n",
-              north_m, east_m, o.tilt_north_rad, o.tilt_east_rad, o.tilt_down_rad, as.bias[0], as.bias[1],
-              gs.scale[0], gs.scale[1], gs.scale[2]);
+  std::printf(
+      "memo example after 20 s: position error N %.4f m E %.4f m, tilts %.3g %.3g %.3g rad, "
+      "accel biases %.5f %.5f m/s^2, gyro scales %.4f %.4f %.4f\n",
+      north_m, east_m, o.tilt_north_rad, o.tilt_east_rad, o.tilt_down_rad, as.bias[0], as.bias[1], gs.scale[0],
+      gs.scale[1], gs.scale[2]);
   // Over 20 s (<< Schuler period) the bias gives about b t^2 / 2 along its direction.
   const Eigen::Vector3d b_n = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                               Eigen::Vector3d(as.bias[0], as.bias[1], 0);

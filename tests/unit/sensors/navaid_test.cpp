@@ -1,6 +1,6 @@
 // Navaids: DME range against GeographicLib, line-of-sight and range cut-offs, station switching,
 // MLS angles against hand-computed cases, range difference against great-circle distances,
-// correlated-error statistics, Omega cycle, configuration errors (issue 4 acceptance).
+// correlated-error statistics, Omega cycle, configuration errors.
 #include <gtest/gtest.h>
 
 #include <GeographicLib/Geocentric.hpp>
@@ -12,11 +12,36 @@
 #include <vector>
 
 #include "avfed/models/navaid.hpp"
-#include "avfed/models/navaid_toml.hpp"
+#include "avfed/model_config/navaid_config.hpp"
+#include "config_text.hpp"
 #include "stats.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::navaid;
+using avfed::fedkit::ScenarioError;
+using avfed::model_config::ReadDmeConfig;
+using avfed::model_config::ReadMlsConfig;
+using avfed::model_config::ReadNavaidModules;
+using avfed::model_config::ReadRangeDifferenceConfig;
+
+namespace {
+// `text` (top-level keys and inline tables) as the table `table`, read by `read`.
+template <class Read>
+auto ReadAs(const std::string& text, const std::string& table, Read read) {
+  return avfed::test::ReadChecked("[" + table + "]\n" + text, table, read);
+}
+// A navaid section whose module tables are written [name] in `text`.
+std::vector<NavaidModuleConfig> Modules(const std::string& text) {
+  std::string section;
+  bool line_start = true;
+  for (char ch : text) {
+    section += ch;
+    if (ch == '[' && line_start) section += "navaid.";
+    line_start = ch == '\n' || (line_start && (ch == ' ' || ch == '\t'));
+  }
+  return avfed::test::ReadChecked(section, "navaid", ReadNavaidModules);
+}
+}  // namespace
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -50,12 +75,14 @@ DmeStation Station(double lat, double lon, double h, double start = 0, double en
 }  // namespace
 
 TEST(Dme, RangeMatchesGeographicLibAtSeveralGeometries) {
-  struct Case { double slat, slon, sh, azi, dist, h; };
+  struct Case {
+    double slat, slon, sh, azi, dist, h;
+  };
   const std::vector<Case> cases = {
-      {40.64, -74.067, 10, 0, 1000, 300},       {40.64, -74.067, 10, 45, 25000, 1500},
-      {40.64, -74.067, 10, 137, 120000, 3000},  {40.64, -74.067, 10, 260, 180000, 6000},
-      {-33.9, 151.2, 50, 300, 90000, 2500},     {0.0, 179.9, 0, 90, 60000, 1200},  // across 180
-      {89.5, 10.0, 0, 170, 150000, 5000},       {10.0, -5.0, 500, 10, 40000, 400}};
+      {40.64, -74.067, 10, 0, 1000, 300},      {40.64, -74.067, 10, 45, 25000, 1500},
+      {40.64, -74.067, 10, 137, 120000, 3000}, {40.64, -74.067, 10, 260, 180000, 6000},
+      {-33.9, 151.2, 50, 300, 90000, 2500},    {0.0, 179.9, 0, 90, 60000, 1200},  // across 180
+      {89.5, 10.0, 0, 170, 150000, 5000},      {10.0, -5.0, 500, 10, 40000, 400}};
   double worst = 0;
   for (const auto& c : cases) {
     double lat2, lon2;
@@ -105,7 +132,8 @@ TEST(Dme, MaximumRangeCutOffIsSettable) {
     double lo = 0, hi = 5.0 * kDeg;
     for (int i = 0; i < 200; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (SlantRange(cfg.stations[0].position, {40.0 * kDeg, -74.0 * kDeg + mid, 15000}, kEarthRadiusM) < r ? lo : hi) = mid;
+      (SlantRange(cfg.stations[0].position, {40.0 * kDeg, -74.0 * kDeg + mid, 15000}, kEarthRadiusM) < r ? lo : hi) =
+          mid;
     }
     return At({40.0 * kDeg, -74.0 * kDeg + lo, 15000});
   };
@@ -191,30 +219,34 @@ TEST(Dme, BiasConstantPerStationAndNoiseStatistics) {
 TEST(Dme, BadInputNamesTheKey) {
   auto expect_error = [](const char* text, const std::string& key) {
     try {
-      LoadDmeConfig(toml::parse(text), "navaid.dme");
+      ReadAs((text), "navaid.dme", ReadDmeConfig);
       ADD_FAILURE() << "no error for " << key;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
   expect_error("model = \"actual\"", "navaid.dme.stations");
   expect_error("stations = []", "navaid.dme.stations");
   std::string eleven = "stations = [";
-  for (int i = 0; i < 11; ++i) eleven += "{lat_deg = 40, lon_deg = -74, start_s = " + std::to_string(10 * i) + ", end_s = " + std::to_string(10 * i + 5) + "},";
+  for (int i = 0; i < 11; ++i)
+    eleven += "{lat_deg = 40, lon_deg = -74, start_s = " + std::to_string(10 * i) +
+              ", end_s = " + std::to_string(10 * i + 5) + "},";
   expect_error((eleven + "]").c_str(), "navaid.dme.stations");
-  expect_error("stations = [{lat_deg=1, lon_deg=1},{lat_deg=2, lon_deg=1},{lat_deg=3, lon_deg=1},{lat_deg=4, lon_deg=1, start_s=5}]",
-               "navaid.dme.stations");
+  expect_error(
+      "stations = [{lat_deg=1, lon_deg=1},{lat_deg=2, lon_deg=1},{lat_deg=3, lon_deg=1},{lat_deg=4, lon_deg=1, "
+      "start_s=5}]",
+      "navaid.dme.stations");
   expect_error("noise_sigma_m = -1\nstations = [{lat_deg=1, lon_deg=1}]", "navaid.dme.noise_sigma_m");
   expect_error("stations = [{lat_deg=1, lon_deg=1, bias_sigma_m=-2}]", "navaid.dme.stations[0].bias_sigma_m");
   expect_error("model = \"tacan\"\nstations = [{lat_deg=1, lon_deg=1}]", "navaid.dme.model");
   expect_error("stations = [{lat_deg=1}]", "navaid.dme.stations[0].lat_deg");
-  const auto ok = LoadDmeConfig(toml::parse(R"(
+  const auto ok = ReadAs((R"(
       model = "with_nominal"
       max_range_m = 300000
       noise_sigma_m = 5
       stations = [{name = "JFK", lat_deg = 40.63, lon_deg = -73.77, alt_m = 4, end_s = 100},
                   {lat_deg = 40.7, lon_deg = -74.1, est_lat_deg = 40.71, start_s = 50}])"),
-                                "navaid.dme");
+                         "navaid.dme", ReadDmeConfig);
   EXPECT_EQ(ok.stations.size(), 2u);
   EXPECT_EQ(ok.stations[0].name, "JFK");
   EXPECT_EQ(ok.stations[1].noise_sigma_m, 5.0);
@@ -228,8 +260,7 @@ namespace {
 struct MlsFixture {
   MlsConfig cfg;
   GeographicLib::LocalCartesian local;
-  MlsFixture(double centerline_deg, std::array<double, 3> offset)
-      : local(40.777, -73.872, 6.0, kSphere) {
+  MlsFixture(double centerline_deg, std::array<double, 3> offset) : local(40.777, -73.872, 6.0, kSphere) {
     cfg.station.azimuth_antenna = cfg.station.estimated_azimuth_antenna = Deg(40.777, -73.872, 6.0);
     cfg.station.centerline_rad = centerline_deg * kDeg;
     cfg.station.elevation_offset_m = offset;
@@ -249,7 +280,9 @@ TEST(Mls, AnglesMatchHandComputedCasesOnAllFourSidesOfTheCenterline) {
   MlsFixture fx(31.0, {2500.0, 120.0, 3.0});
   MlsModel m(fx.cfg, {1, "mls"});
   auto s = m.InitialState();
-  struct Case { double f, r, u; };
+  struct Case {
+    double f, r, u;
+  };
   for (const Case c : {Case{10000, 2000, 1200}, Case{10000, -2000, 1200}, Case{9000, 1500, 400}, Case{9000, -1500, 400},
                        Case{20000, 100, 2000}, Case{4000, -3000, 600}}) {
     const auto o = m.Step(fx.At(c.f, c.r, c.u), 0, 1, s);
@@ -328,17 +361,16 @@ TEST(Mls, ErrorsAndNominalAnglesAndBadInput) {
   }
   EXPECT_NEAR(avfed::testing::MomentsOf(e).sigma, 2e-3, avfed::testing::SigmaTol(2e-3, e.size()));
   try {
-    LoadMlsConfig(toml::parse("model = \"actual\""), "navaid.mls");
+    ReadAs(("model = \"actual\""), "navaid.mls", ReadMlsConfig);
     ADD_FAILURE();
-  } catch (const ConfigError& ex) {
+  } catch (const ScenarioError& ex) {
     EXPECT_NE(std::string(ex.what()).find("navaid.mls.station"), std::string::npos) << ex.what();
   }
-  EXPECT_THROW(LoadMlsConfig(toml::parse("azimuth_noise_sigma_rad = -1\nstation = {lat_deg=1, lon_deg=2}"), "navaid.mls"),
-               ConfigError);
-  const auto c = LoadMlsConfig(
-      toml::parse("azimuth_limit_deg = 40\nstation = {lat_deg=40.7, lon_deg=-73.9, centerline_deg = 220, "
-                  "elevation_offset_m = [2500, 120, 3]}"),
-      "navaid.mls");
+  EXPECT_THROW(ReadAs(("azimuth_noise_sigma_rad = -1\nstation = {lat_deg=1, lon_deg=2}"), "navaid.mls", ReadMlsConfig),
+               ScenarioError);
+  const auto c = ReadAs(("azimuth_limit_deg = 40\nstation = {lat_deg=40.7, lon_deg=-73.9, centerline_deg = 220, "
+                         "elevation_offset_m = [2500, 120, 3]}"),
+                        "navaid.mls", ReadMlsConfig);
   EXPECT_DOUBLE_EQ(c.azimuth_limit_rad, 40 * kDeg);
   EXPECT_EQ(c.station.elevation_offset_m[1], 120.0);
 }
@@ -364,7 +396,8 @@ TEST(RangeDifference, MatchesGreatCircleDistances) {
   RangeDifferenceModel m(c, {1, "rd"});
   auto s = m.InitialState();
   double worst = 0;
-  for (auto [lat, lon] : {std::pair{40.64, -74.067}, {40.66, -74.025}, {35.0, -70.0}, {45.0, -60.0}, {41.0, -66.0001}}) {
+  for (auto [lat, lon] :
+       {std::pair{40.64, -74.067}, {40.66, -74.025}, {35.0, -70.0}, {45.0, -60.0}, {41.0, -66.0001}}) {
     const auto o = m.Step(At(Deg(lat, lon, 500)), 0, 1, s);
     for (int i = 0; i < 2; ++i) {
       const double ref = GreatCircle(c.master.position, lat, lon) - GreatCircle(c.slaves[i].position, lat, lon);
@@ -437,7 +470,10 @@ TEST(RangeDifference, OmegaCycleTimeLagsValidityAndWindow) {
     if (t < 103) {
       EXPECT_FALSE(o.valid[0]) << t;
     }
-    if (o.updated[0]) { up0.push_back(t); held0 = o.delta_range_m[0]; }
+    if (o.updated[0]) {
+      up0.push_back(t);
+      held0 = o.delta_range_m[0];
+    }
     if (o.updated[1]) up1.push_back(t);
     if (o.valid[0]) {
       EXPECT_EQ(o.delta_range_m[0], held0);  // held between transmissions
@@ -452,27 +488,32 @@ TEST(RangeDifference, OmegaCycleTimeLagsValidityAndWindow) {
 TEST(RangeDifference, BadInputNamesTheKey) {
   auto expect_error = [](const char* text, const std::string& key) {
     try {
-      LoadRangeDifferenceConfig(toml::parse(text), "navaid.omega");
+      ReadAs((text), "navaid.omega", ReadRangeDifferenceConfig);
       ADD_FAILURE() << "no error for " << key;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
-  const std::string stations = "master = {lat_deg = 41, lon_deg = -66}\nslaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = -82.2}]\n";
+  const std::string stations =
+      "master = {lat_deg = 41, lon_deg = -66}\nslaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = "
+      "-82.2}]\n";
   expect_error("slaves = []", "navaid.omega.master");
-  expect_error("master = {lat_deg = 41, lon_deg = -66}\nslaves = [{lat_deg = 32, lon_deg = -64.8}]", "navaid.omega.slaves");
+  expect_error("master = {lat_deg = 41, lon_deg = -66}\nslaves = [{lat_deg = 32, lon_deg = -64.8}]",
+               "navaid.omega.slaves");
   expect_error((stations + "correlated_sigma_m = -3").c_str(), "navaid.omega.correlated_sigma_m");
   expect_error((stations + "correlated_sigma_m = 3").c_str(), "navaid.omega.correlated_tau_s");
   expect_error((stations + "model = \"decca\"").c_str(), "navaid.omega.model");
   expect_error((stations + "cycle_s = 10\nslave_lag_s = [3, 12]").c_str(), "navaid.omega.slave_lag_s");
-  const auto ok = LoadRangeDifferenceConfig(toml::parse(stations + "cycle_s = 10\nslave_lag_s = [3, 6]\ncorrelated_sigma_m = 300\ncorrelated_tau_s = 600"), "navaid.omega");
+  const auto ok =
+      ReadAs((stations + "cycle_s = 10\nslave_lag_s = [3, 6]\ncorrelated_sigma_m = 300\ncorrelated_tau_s = 600"),
+             "navaid.omega", ReadRangeDifferenceConfig);
   EXPECT_EQ(ok.cycle_s, 10.0);
   EXPECT_EQ(ok.slave_lag_s[1], 6.0);
   EXPECT_DOUBLE_EQ(ok.slaves[1].position.lon_rad, -82.2 * kDeg);
 }
 
 TEST(Navaids, ModuleSectionLoadsAnyCombinationUpToNine) {
-  const auto mods = LoadNavaidModules(toml::parse(R"(
+  const auto mods = Modules((R"(
       [dme_a]
       kind = "dme"
       stations = [{lat_deg = 40.6, lon_deg = -74.0}]
@@ -483,24 +524,24 @@ TEST(Navaids, ModuleSectionLoadsAnyCombinationUpToNine) {
       [loran]
       kind = "range_difference"
       master = {lat_deg = 41, lon_deg = -66}
-      slaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = -82.2}])"),
-                                      "navaid");
+      slaves = [{lat_deg = 32, lon_deg = -64.8}, {lat_deg = 46.8, lon_deg = -82.2}])"));
   ASSERT_EQ(mods.size(), 3u);
   EXPECT_TRUE(std::holds_alternative<DmeConfig>(mods[0].config) || std::holds_alternative<DmeConfig>(mods[1].config) ||
               std::holds_alternative<DmeConfig>(mods[2].config));
   try {
-    LoadNavaidModules(toml::parse("[x]\nkind = \"vor\""), "navaid");
+    Modules(("[x]\nkind = \"vor\""));
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("navaid.x.kind"), std::string::npos) << e.what();
   }
   std::string ten;
-  for (int i = 0; i < 10; ++i) ten += "[d" + std::to_string(i) + "]\nkind = \"dme\"\nstations = [{lat_deg = 1, lon_deg = 2}]\n";
-  EXPECT_THROW(LoadNavaidModules(toml::parse(ten), "navaid"), ConfigError);
+  for (int i = 0; i < 10; ++i)
+    ten += "[d" + std::to_string(i) + "]\nkind = \"dme\"\nstations = [{lat_deg = 1, lon_deg = 2}]\n";
+  EXPECT_THROW(Modules((ten)), ScenarioError);
   try {
-    LoadNavaidModules(toml::parse("[d]\nkind = \"dme\""), "navaid");
+    Modules(("[d]\nkind = \"dme\""));
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("navaid.d.stations"), std::string::npos) << e.what();
   }
 }

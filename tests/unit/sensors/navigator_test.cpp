@@ -1,6 +1,6 @@
 // Navigation computer: perfect model, Schuler period, closed-form responses to an accelerometer
 // bias and a gyro drift, the vertical-channel divergence, seven- vs nine-state agreement, zero
-// errors bit for bit, configuration errors (issue 4 acceptance).
+// errors bit for bit, configuration errors.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -10,10 +10,18 @@
 #include <vector>
 
 #include "avfed/models/navigator.hpp"
-#include "avfed/models/navigator_toml.hpp"
+#include "avfed/model_config/navigator_config.hpp"
+#include "config_text.hpp"
 
 using namespace avfed::models;
 using namespace avfed::models::navigator;
+using avfed::fedkit::ScenarioError;
+
+namespace {
+NavigatorConfig Read(const std::string& text) {
+  return avfed::test::ReadChecked("[navigator]\n" + text, "navigator", avfed::model_config::ReadNavigatorConfig);
+}
+}  // namespace
 
 namespace {
 constexpr double kRe = 6378163.1, kG = 9.80665;
@@ -88,8 +96,8 @@ TEST(Navigator, SchulerPeriodForAnInitialTilt) {
     ASSERT_GE(up_crossings.size(), 3u);
     const double period = (up_crossings.back() - up_crossings.front()) / static_cast<double>(up_crossings.size() - 1);
     std::printf("%s: Schuler period %.4f min (2 pi sqrt(R/g) = %.4f min); max |tilt - closed form| = %.2g rad\n",
-                m == NavModel::kNineState ? "nine_state" : "seven_state", period / 60.0, 2 * std::numbers::pi / kWs / 60.0,
-                worst);
+                m == NavModel::kNineState ? "nine_state" : "seven_state", period / 60.0,
+                2 * std::numbers::pi / kWs / 60.0, worst);
     EXPECT_NEAR(period / 60.0, 84.4, 0.844);
     EXPECT_LT(worst, 1e-12);
   }
@@ -194,18 +202,17 @@ TEST(Navigator, FAndGHaveTheSchulerStructure) {
 }
 
 TEST(Navigator, TomlConfigAndBadInput) {
-  const auto c = LoadNavigatorConfig(toml::parse(R"(
+  const auto c = Read(R"(
       model = "seven_state"
       rate_hz = 32
-      initial_tilt_rad = [1e-6, 0, 0])"),
-                                     "navigator");
+      initial_tilt_rad = [1e-6, 0, 0])");
   EXPECT_EQ(c.model, NavModel::kSevenState);
   EXPECT_EQ(c.initial_tilt_rad[0], 1e-6);
   auto expect_error = [](const char* text, const std::string& key) {
     try {
-      LoadNavigatorConfig(toml::parse(text), "navigator");
+      Read(text);
       ADD_FAILURE() << key;
-    } catch (const ConfigError& e) {
+    } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -248,8 +255,8 @@ TEST(Navigator, FEqualsTheJacobianOfTheNonlinearNavigationEquations) {
   // y = [eps, dp, dv] -> d/dt y (nonlinear), and x(y) = [eps, dp, rate errors].
   auto ydot = [&](const V9& y) {
     const Eigen::Vector3d eps = y.segment<3>(0), p = p0 + y.segment<3>(3), v = v0 + y.segment<3>(6);
-    const Eigen::Matrix3d rot = Eigen::AngleAxisd(-eps.norm(), eps.norm() > 0 ? eps.normalized() : Eigen::Vector3d::UnitX())
-                                    .toRotationMatrix();
+    const Eigen::Matrix3d rot =
+        Eigen::AngleAxisd(-eps.norm(), eps.norm() > 0 ? eps.normalized() : Eigen::Vector3d::UnitX()).toRotationMatrix();
     V9 d;
     d.segment<3>(0) = w_in(p, v) - w_in(p0, v0) - w_in(p0, v0).cross(eps);
     d.segment<3>(3) = rates(p, v) - rates(p0, v0);

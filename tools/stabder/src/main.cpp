@@ -7,13 +7,16 @@
 #include <iostream>
 #include <sstream>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 #include "avfed/models/helicopter/stabder_table.hpp"
 #include "avfed/stabder/report.hpp"
 #include "avfed/stabder/trim.hpp"
 
 namespace mh = avfed::models::helicopter;
 namespace st = avfed::stabder;
+namespace mc = avfed::model_config;
 
 int main(int argc, char** argv) {
   CLI::App app{"avfed-stabder: CH-47B trim-and-linearize tool for the STABDER table (NASA TM X-3491)"};
@@ -32,20 +35,21 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   trim_only = trim_opt->count() > 0;
   try {
-    const auto pf = mh::ParameterFile::Load(params);
+    const auto pf = avfed::fedkit::LoadConfigFile(params);
     const st::TandemModel model(st::TandemParameters::FromFile(pf));
     if (trim_only) {
       const auto r = st::Trim(model, {trim_kt * st::kKnot, trim_descent});
-      std::printf("converged %d iterations %d pitch %.4f deg roll %.4f deg heading %.4f deg\n", r.converged, r.iterations,
-                  r.pitch * 180 / M_PI, r.roll * 180 / M_PI, r.heading * 180 / M_PI);
-      std::printf("sticks B %.5f C %.5f S %.5f R %.5f m\n", r.sticks.longitudinal, r.sticks.collective, r.sticks.lateral,
-                  r.sticks.directional);
-      std::printf("residual force %.3g N moment %.3g N m\n", r.residual_force_n.cwiseAbs().maxCoeff(), r.residual_moment_nm.cwiseAbs().maxCoeff());
+      std::printf("converged %d iterations %d pitch %.4f deg roll %.4f deg heading %.4f deg\n", r.converged,
+                  r.iterations, r.pitch * 180 / M_PI, r.roll * 180 / M_PI, r.heading * 180 / M_PI);
+      std::printf("sticks B %.5f C %.5f S %.5f R %.5f m\n", r.sticks.longitudinal, r.sticks.collective,
+                  r.sticks.lateral, r.sticks.directional);
+      std::printf("residual force %.3g N moment %.3g N m\n", r.residual_force_n.cwiseAbs().maxCoeff(),
+                  r.residual_moment_nm.cwiseAbs().maxCoeff());
       for (int j = 0; j < 2; ++j) {
         const auto& rr = r.loads.rotor[j];
-        std::printf("rotor %d: T %.0f N P %.0f kW vi %.2f m/s k %.3f a0 %.3f bc %.4f bs %.4f mu %.3f vrs %.3f\n", j, rr.thrust_n,
-                    rr.power_w / 1000, rr.induced_velocity_mps, rr.interference_ratio, rr.coning, rr.flap_cos, rr.flap_sin,
-                    rr.advance_ratio, rr.vrs_factor);
+        std::printf("rotor %d: T %.0f N P %.0f kW vi %.2f m/s k %.3f a0 %.3f bc %.4f bs %.4f mu %.3f vrs %.3f\n", j,
+                    rr.thrust_n, rr.power_w / 1000, rr.induced_velocity_mps, rr.interference_ratio, rr.coning,
+                    rr.flap_cos, rr.flap_sin, rr.advance_ratio, rr.vrs_factor);
       }
       const auto D = st::Linearize(model, r, step_scale);
       std::cout << "derivatives (rows X/m Y/m Z/m L/Ixx M/Iyy N/Izz; cols u v w p q r dB dC dS dR):\n" << D << "\n";
@@ -53,9 +57,10 @@ int main(int argc, char** argv) {
     }
     // The h/2 step check (A2) only feeds the diagnostics section, which --check does not compare.
     const bool step_check = write || summary || !check;
-    st::Table t = st::BuildTable(model, pf.Numbers("stabder.airspeeds_kt"), pf.Numbers("stabder.descent_rates"), step_check);
+    st::Table t = st::BuildTable(model, mc::ParameterNumbers(pf, "stabder.airspeeds_kt"),
+                                 mc::ParameterNumbers(pf, "stabder.descent_rates"), step_check);
     t.parameter_file = "models/helicopter/data/ch47b.toml";
-    t.parameter_hash = pf.Hash();
+    t.parameter_hash = mc::FileHash(params);
     const std::string text = st::WriteTable(t);
     if (summary || (!check && !write)) std::cout << st::Summarize(model, t);
     if (write) {
@@ -65,8 +70,8 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << table << "\n";
     }
     if (check) {
-      const auto fresh = mh::StabderTable::Parse(text, "regenerated");
-      const auto committed = mh::StabderTable::Load(table);
+      const auto fresh = mc::ReadStabderTable(avfed::fedkit::ParseConfigText(text, "regenerated"));
+      const auto committed = mc::ReadStabderTable(table);
       int bad = 0;
       if (fresh.ParameterHash() != committed.ParameterHash()) {
         std::cerr << "parameter hash differs: committed " << committed.ParameterHash() << ", parameter file "
@@ -100,7 +105,8 @@ int main(int argc, char** argv) {
           }
         }
       }
-      std::printf("check: %d mismatches; worst difference %.3g of tolerance; generation %.2f s\n", bad, worst, t.generation_seconds);
+      std::printf("check: %d mismatches; worst difference %.3g of tolerance; generation %.2f s\n", bad, worst,
+                  t.generation_seconds);
       return bad == 0 ? 0 : 1;
     }
   } catch (const std::exception& e) {

@@ -72,11 +72,14 @@ std::string Summarize(const TandemModel& m, const Table& t) {
     if (!tp.vortex_ring && tp.step_halving_change > 0.01) ++step_fail;
   }
   std::snprintf(buf, sizeof buf,
-                "A1 trims: %zu points, %d not converged; max residual force %.3g N (tol 2.22 N), moment %.3g N m (tol 6.78 N m)\n",
+                "A1 trims: %zu points, %d not converged; max residual force %.3g N (tol 2.22 N), moment %.3g N m (tol "
+                "6.78 N m)\n",
                 t.points.size(), unconverged, worst_f, worst_m);
   os << buf;
-  std::snprintf(buf, sizeof buf, "A2 step halving: max relative change %.3g outside the vortex ring (%d points flagged VRS, %d over 1 %%)\n",
-                worst_step, vrs, step_fail);
+  std::snprintf(
+      buf, sizeof buf,
+      "A2 step halving: max relative change %.3g outside the vortex ring (%d points flagged VRS, %d over 1 %%)\n",
+      worst_step, vrs, step_fail);
   os << buf;
   // A4 fit residuals.
   std::vector<double> xs;
@@ -95,7 +98,8 @@ std::string Summarize(const TandemModel& m, const Table& t) {
       std::vector<double> y;
       for (std::size_t v = 0; v < t.airspeeds_kt.size(); ++v) y.push_back(ItemValue(t.At(d, v), i));
       const auto c = mh::FitCubic(xs, y);
-      for (std::size_t v = 0; v < y.size(); ++v) worst = std::max(worst, std::abs(mh::EvalCubic(c, xs[v]) - y[v]) / range);
+      for (std::size_t v = 0; v < y.size(); ++v)
+        worst = std::max(worst, std::abs(mh::EvalCubic(c, xs[v]) - y[v]) / range);
     }
     worst_fit = std::max(worst_fit, worst);
     sum_fit += worst;
@@ -105,8 +109,8 @@ std::string Summarize(const TandemModel& m, const Table& t) {
       ++over;
     }
   }
-  std::snprintf(buf, sizeof buf, "\n    %d of %d items over 5 %%; worst %.1f %%, mean of item maxima %.1f %%\n", over, mh::kItemCount,
-                100 * worst_fit, 100 * sum_fit / mh::kItemCount);
+  std::snprintf(buf, sizeof buf, "\n    %d of %d items over 5 %%; worst %.1f %%, mean of item maxima %.1f %%\n", over,
+                mh::kItemCount, 100 * worst_fit, 100 * sum_fit / mh::kItemCount);
   os << buf;
   // Eigenvalues at hover and cruise, level flight.
   auto col = [&](double kt) {
@@ -122,8 +126,8 @@ std::string Summarize(const TandemModel& m, const Table& t) {
     const auto& tp = t.At(d0, col(kt));
     for (bool coupled : {false, true}) {
       Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> es(OpenLoopMatrix(p, tp, coupled));
-      std::snprintf(buf, sizeof buf, "eigenvalues %s at %.0f kt level (trim pitch %.2f deg, roll %.2f deg):", coupled ? "coupled  " : "uncoupled",
-                    kt, tp.trim.pitch * 180 / M_PI, tp.trim.roll * 180 / M_PI);
+      std::snprintf(buf, sizeof buf, "eigenvalues %s at %.0f kt level (trim pitch %.2f deg, roll %.2f deg):",
+                    coupled ? "coupled  " : "uncoupled", kt, tp.trim.pitch * 180 / M_PI, tp.trim.roll * 180 / M_PI);
       os << buf;
       for (int k = 0; k < 8; ++k) {
         const auto e = es.eigenvalues()(k);

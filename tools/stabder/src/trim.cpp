@@ -1,6 +1,7 @@
 #include "avfed/stabder/trim.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -23,7 +24,8 @@ Vector3d TrimAirVelocity(const FlightCondition& fc, double th, double ph, double
 Eigen::Matrix<double, 6, 1> NormalizedLoads(const TandemModel& m, const Loads& l) {
   const auto& p = m.Parameters();
   Eigen::Matrix<double, 6, 1> a;
-  a << l.force_body_n / p.mass_kg, l.moment_body_nm.x() / p.ixx, l.moment_body_nm.y() / p.iyy, l.moment_body_nm.z() / p.izz;
+  a << l.force_body_n / p.mass_kg, l.moment_body_nm.x() / p.ixx, l.moment_body_nm.y() / p.iyy,
+      l.moment_body_nm.z() / p.izz;
   return a;
 }
 
@@ -115,13 +117,17 @@ TrimResult Trim(const TandemModel& m, const FlightCondition& fc, const TrimResul
 DerivativeMatrix Linearize(const TandemModel& m, const TrimResult& trim, double step_scale) {
   DerivativeMatrix D;
   const double ft = 0.3048, inch = 0.0254;
-  const double steps[kDerivativeColumns] = {ft, ft, ft, 0.01, 0.01, 0.01, 0.1 * inch, 0.1 * inch, 0.1 * inch, 0.1 * inch};
+  const double steps[kDerivativeColumns] = {ft,   ft,         ft,         0.01,       0.01,
+                                            0.01, 0.1 * inch, 0.1 * inch, 0.1 * inch, 0.1 * inch};
   auto eval = [&](int col, double delta) {
     Vector3d v = trim.air_velocity_body, w = Vector3d::Zero();
     Sticks s = trim.sticks;
-    if (col < 3) v(col) += delta;
-    else if (col < 6) w(col - 3) += delta;
-    else s[col - 6] += delta;
+    if (col < 3)
+      v(col) += delta;
+    else if (col < 6)
+      w(col - 3) += delta;
+    else
+      s[col - 6] += delta;
     RotorStates r = trim.rotor;  // same warm start for every evaluation: deterministic
     return NormalizedLoads(m, m.Evaluate(v, w, s, r));
   };
@@ -181,6 +187,11 @@ Table BuildTable(const TandemModel& m, const std::vector<double>& vkt, const std
 }
 
 namespace {
+std::string HashHex(std::uint64_t h) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 void Num(std::ostringstream& os, double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -201,10 +212,17 @@ void Row(std::ostringstream& os, const std::vector<double>& v) {
 double ItemValue(const TablePoint& p, int item) {
   if (item < mh::kTrimItemCount) {
     switch (item) {
-      case 0: return p.trim.pitch;
-      case 1: return p.trim.roll;
-      case 2: case 3: case 4: case 5: return p.trim.sticks[item - 2];
-      default: return p.trim.air_velocity_body(item - 6);
+      case 0:
+        return p.trim.pitch;
+      case 1:
+        return p.trim.roll;
+      case 2:
+      case 3:
+      case 4:
+      case 5:
+        return p.trim.sticks[item - 2];
+      default:
+        return p.trim.air_velocity_body(item - 6);
     }
   }
   const int k = item - mh::kTrimItemCount;
@@ -231,7 +249,7 @@ std::string WriteTable(const Table& t) {
         "# fit.<item>: 9 rows of cubic coefficients c0..c3 in x = airspeed_kt / 100 (least squares).\n\n";
   os << "[header]\nformat = \"avfed-stabder-table-1\"\n";
   os << "parameter_file = \"" << t.parameter_file << "\"\n";
-  os << "parameter_hash = \"fnv1a64:" << mh::HashHex(t.parameter_hash) << "\"\n";
+  os << "parameter_hash = \"fnv1a64:" << HashHex(t.parameter_hash) << "\"\n";
   os << "airspeeds_kt = ";
   Row(os, t.airspeeds_kt);
   os << "\ndescent_rates_mps = ";
@@ -282,7 +300,8 @@ std::string WriteTable(const Table& t) {
   diag("residual_moment_nm", [](const TablePoint& p) { return p.trim.residual_moment_nm.cwiseAbs().maxCoeff(); });
   diag("step_halving_change", [](const TablePoint& p) { return p.step_halving_change; });
   diag("vortex_ring", [](const TablePoint& p) { return p.vortex_ring ? 1.0 : 0.0; });
-  diag("power_kw", [](const TablePoint& p) { return (p.trim.loads.rotor[0].power_w + p.trim.loads.rotor[1].power_w) / 1000; });
+  diag("power_kw",
+       [](const TablePoint& p) { return (p.trim.loads.rotor[0].power_w + p.trim.loads.rotor[1].power_w) / 1000; });
   diag("thrust_forward_n", [](const TablePoint& p) { return p.trim.loads.rotor[0].thrust_n; });
   diag("thrust_aft_n", [](const TablePoint& p) { return p.trim.loads.rotor[1].thrust_n; });
   diag("interference_aft", [](const TablePoint& p) { return p.trim.loads.rotor[1].interference_ratio; });

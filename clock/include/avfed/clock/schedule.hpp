@@ -33,7 +33,7 @@ struct ScheduledFederate {
   struct Input {
     std::string topic;
     Timing timing;
-    int producer = -1;               // schedule index of the producer, -1 if none is active
+    int producer = -1;  // schedule index of the producer, -1 if none is active
     std::int64_t producer_period = 0;
   };
   std::vector<Input> inputs;

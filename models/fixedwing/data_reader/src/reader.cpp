@@ -67,14 +67,16 @@ class Reader {
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::node& e = *a->get(i);
       auto v = e.value<double>();
-      if (!v || !(e.is_floating_point() || e.is_integer())) Fail(key + "[" + std::to_string(i) + "]", "must be a number");
+      if (!v || !(e.is_floating_point() || e.is_integer()))
+        Fail(key + "[" + std::to_string(i) + "]", "must be a number");
       out.push_back(*v);
     }
     return out;
   }
 
   template <std::size_t N>
-  void ReadTable(const toml::table& t, const std::string& where, const std::array<fw::Variable, 5>& axes, fw::Table<N>& out) const {
+  void ReadTable(const toml::table& t, const std::string& where, const std::array<fw::Variable, 5>& axes,
+                 fw::Table<N>& out) const {
     std::set<std::string> allowed = {"axes", "values", "source", "confidence"};
     for (std::size_t d = 0; d < N; ++d) allowed.insert(std::string(fw::VariableName(axes[d])));
     OnlyKeys(t, where, allowed);
@@ -136,8 +138,9 @@ class Reader {
     fw::Config c;
     OnlyKeys(root, "file", {"airplane", "gear", "stall", "feel", "constants", "manual", "engines", "tables"});
     const toml::table& ap = Section(root, "airplane", true);
-    OnlyKeys(ap, "airplane", {"name", "description", "mass_kg", "wing_area_m2", "span_m", "chord_m", "ixx_kgm2", "iyy_kgm2",
-                              "izz_kgm2", "cg_from_reference_m", "field_elevation_m"});
+    OnlyKeys(ap, "airplane",
+             {"name", "description", "mass_kg", "wing_area_m2", "span_m", "chord_m", "ixx_kgm2", "iyy_kgm2", "izz_kgm2",
+              "cg_from_reference_m", "field_elevation_m"});
     c.name = ap["name"].value_or(std::string(file_));
     c.mass_kg = Required(ap, "airplane", "mass_kg");
     c.wing_area_m2 = Required(ap, "airplane", "wing_area_m2");
@@ -154,8 +157,9 @@ class Reader {
     }
 
     const toml::table& gear = Section(root, "gear", true);
-    OnlyKeys(gear, "gear", {"main_x_m", "main_z_m", "tread_m", "rolling_friction", "brake_friction", "pitch_min_deg",
-                            "pitch_max_deg", "ground_yaw_damping"});
+    OnlyKeys(gear, "gear",
+             {"main_x_m", "main_z_m", "tread_m", "rolling_friction", "brake_friction", "pitch_min_deg", "pitch_max_deg",
+              "ground_yaw_damping"});
     c.gear.main_x_m = Required(gear, "gear", "main_x_m");
     c.gear.main_z_m = Required(gear, "gear", "main_z_m");
     c.gear.tread_m = Required(gear, "gear", "tread_m");
@@ -166,8 +170,9 @@ class Reader {
     c.gear.ground_yaw_damping = Optional(gear, "gear", "ground_yaw_damping", 0);
 
     const toml::table& st = Section(root, "stall", false);
-    OnlyKeys(st, "stall", {"lift_drop", "aileron_effectiveness", "pitch_increment", "yaw_increment", "increment_duration_s",
-                           "warning_margin_deg"});
+    OnlyKeys(st, "stall",
+             {"lift_drop", "aileron_effectiveness", "pitch_increment", "yaw_increment", "increment_duration_s",
+              "warning_margin_deg"});
     c.stall.lift_drop = Optional(st, "stall", "lift_drop", c.stall.lift_drop);
     c.stall.aileron_effectiveness = Optional(st, "stall", "aileron_effectiveness", c.stall.aileron_effectiveness);
     c.stall.pitch_increment = Optional(st, "stall", "pitch_increment", c.stall.pitch_increment);
@@ -176,8 +181,9 @@ class Reader {
     c.stall.warning_margin_rad = Optional(st, "stall", "warning_margin_deg", c.stall.warning_margin_rad / kDeg) * kDeg;
 
     const toml::table& fe = Section(root, "feel", false);
-    OnlyKeys(fe, "feel", {"elevator_area_chord_m3", "rudder_area_chord_m3", "aileron_area_chord_m3", "elevator_gearing_rad_per_m",
-                          "rudder_gearing_rad_per_m", "aileron_gearing_rad_per_m"});
+    OnlyKeys(fe, "feel",
+             {"elevator_area_chord_m3", "rudder_area_chord_m3", "aileron_area_chord_m3", "elevator_gearing_rad_per_m",
+              "rudder_gearing_rad_per_m", "aileron_gearing_rad_per_m"});
     c.feel.elevator_area_chord_m3 = Optional(fe, "feel", "elevator_area_chord_m3", 0);
     c.feel.rudder_area_chord_m3 = Optional(fe, "feel", "rudder_area_chord_m3", 0);
     c.feel.aileron_area_chord_m3 = Optional(fe, "feel", "aileron_area_chord_m3", 0);
@@ -187,18 +193,27 @@ class Reader {
 
     const toml::table& k = Section(root, "constants", false);
     fw::Constants& K = c.aero.k;
-    struct Field { const char* key; double* value; };
-    const Field fields[] = {
-        {"lift_elevator_thrust", &K.lift_elevator_thrust}, {"side_sideslip_alpha", &K.side_sideslip_alpha},
-        {"side_sideslip_flap", &K.side_sideslip_flap}, {"pitch_elevator_tab", &K.pitch_elevator_tab},
-        {"pitch_gear", &K.pitch_gear}, {"yaw_rudder_tab", &K.yaw_rudder_tab},
-        {"aileron_divergence_speed", &K.aileron_divergence_speed}, {"aileron_reversal_exponent", &K.aileron_reversal_exponent},
-        {"roll_aileron_left_tab", &K.roll_aileron_left_tab}, {"roll_aileron_right_tab", &K.roll_aileron_right_tab},
-        {"yaw_damping_thrust", &K.yaw_damping_thrust}, {"structural_pitch_reduction", &K.structural_pitch_reduction},
-        {"structural_yaw_reduction", &K.structural_yaw_reduction},
-        {"aileron_left_hinge_roll_rate", &K.aileron_left_hinge_roll_rate},
-        {"aileron_right_hinge_roll_rate", &K.aileron_right_hinge_roll_rate}, {"drag_gear", &K.drag_gear},
-        {"thrust_coefficient_max", &K.thrust_coefficient_max}};
+    struct Field {
+      const char* key;
+      double* value;
+    };
+    const Field fields[] = {{"lift_elevator_thrust", &K.lift_elevator_thrust},
+                            {"side_sideslip_alpha", &K.side_sideslip_alpha},
+                            {"side_sideslip_flap", &K.side_sideslip_flap},
+                            {"pitch_elevator_tab", &K.pitch_elevator_tab},
+                            {"pitch_gear", &K.pitch_gear},
+                            {"yaw_rudder_tab", &K.yaw_rudder_tab},
+                            {"aileron_divergence_speed", &K.aileron_divergence_speed},
+                            {"aileron_reversal_exponent", &K.aileron_reversal_exponent},
+                            {"roll_aileron_left_tab", &K.roll_aileron_left_tab},
+                            {"roll_aileron_right_tab", &K.roll_aileron_right_tab},
+                            {"yaw_damping_thrust", &K.yaw_damping_thrust},
+                            {"structural_pitch_reduction", &K.structural_pitch_reduction},
+                            {"structural_yaw_reduction", &K.structural_yaw_reduction},
+                            {"aileron_left_hinge_roll_rate", &K.aileron_left_hinge_roll_rate},
+                            {"aileron_right_hinge_roll_rate", &K.aileron_right_hinge_roll_rate},
+                            {"drag_gear", &K.drag_gear},
+                            {"thrust_coefficient_max", &K.thrust_coefficient_max}};
     std::set<std::string> constant_keys = {"tail_pitch", "tail_yaw"};
     for (const Field& f : fields) {
       constant_keys.insert(f.key);
@@ -208,7 +223,8 @@ class Reader {
     auto fixed = [&](const char* key, auto& arr) {
       if (const toml::node* n = k.get(key)) {
         const auto v = Numbers(*n, std::string("constants.") + key);
-        if (v.size() != arr.size()) Fail(std::string("constants.") + key, "must have " + std::to_string(arr.size()) + " numbers");
+        if (v.size() != arr.size())
+          Fail(std::string("constants.") + key, "must have " + std::to_string(arr.size()) + " numbers");
         std::copy(v.begin(), v.end(), arr.begin());
       }
     };
@@ -231,9 +247,10 @@ class Reader {
       for (std::size_t i = 0; i < engines->size(); ++i) {
         const toml::table& e = *engines->get(i)->as_table();
         const std::string where = "engines[" + std::to_string(i) + "]";
-        OnlyKeys(e, where, {"name", "lateral_position_m", "max_power_w", "propeller_rps", "propeller_diameter_m",
-                            "propeller_angular_momentum", "side_force", "rudder_side_force", "pitching_moment",
-                            "rolling_moment", "rolling_moment_sideslip", "yaw_damping", "thrust_per_power"});
+        OnlyKeys(e, where,
+                 {"name", "lateral_position_m", "max_power_w", "propeller_rps", "propeller_diameter_m",
+                  "propeller_angular_momentum", "side_force", "rudder_side_force", "pitching_moment", "rolling_moment",
+                  "rolling_moment_sideslip", "yaw_damping", "thrust_per_power"});
         fw::EngineConfig en;
         en.lateral_position_m = Required(e, where, "lateral_position_m");
         en.max_power_w = Required(e, where, "max_power_w");

@@ -32,13 +32,26 @@ class IdlError : public std::runtime_error {
 };
 
 enum class CdrLeafKind : std::uint8_t {
-  kBool, kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64, kFloat, kDouble, kChar, kString, kEnum
+  kBool,
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat,
+  kDouble,
+  kChar,
+  kString,
+  kEnum
 };
 
 struct CdrLeaf {
   CdrLeafKind kind = CdrLeafKind::kInt32;
-  std::uint32_t string_bound = 0;   // kString: 0 = unbounded
-  std::uint32_t enum_count = 0;     // kEnum: number of enumerators
+  std::uint32_t string_bound = 0;  // kString: 0 = unbounded
+  std::uint32_t enum_count = 0;    // kEnum: number of enumerators
 };
 
 class CdrSchema {

@@ -37,7 +37,7 @@ struct DdsChannelInfo {
 };
 
 StringMap DdsChannelMetadata(const DdsChannelInfo& info);
-std::string FormatTypeHash(std::uint64_t hash);                   // "0x00ab…" (16 hex digits)
+std::string FormatTypeHash(std::uint64_t hash);                     // "0x00ab…" (16 hex digits)
 std::optional<std::uint64_t> ParseTypeHash(std::string_view text);  // inverse; nullopt if malformed
 
 // The replayer's guard: throws McapError (record "Channel") unless the channel records

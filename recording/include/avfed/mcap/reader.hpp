@@ -77,7 +77,7 @@ struct ScanReport {
   std::uint64_t message_start_time = 0;  // 0 when there are no messages
   std::uint64_t message_end_time = 0;
   bool data_end_seen = false;
-  bool footer_seen = false;       // footer + trailing magic, i.e. the file is complete
+  bool footer_seen = false;  // footer + trailing magic, i.e. the file is complete
   bool truncated = false;
   std::uint64_t truncated_at = 0;  // bytes [0, truncated_at) were read; the rest is lost
   std::string truncation;          // what was cut off, e.g. "the Chunk record at byte 4242 needs …"
@@ -108,9 +108,9 @@ Summary ReadSummary(std::span<const std::uint8_t> file);
 std::vector<MetadataRecord> ReadIndexedMetadata(std::span<const std::uint8_t> file, const Summary& summary);
 
 struct IndexedReadOptions {
-  std::uint64_t start_time = 0;                       // inclusive
-  std::uint64_t end_time = ~std::uint64_t{0};         // inclusive
-  std::vector<std::uint16_t> channel_ids;             // empty = all
+  std::uint64_t start_time = 0;                // inclusive
+  std::uint64_t end_time = ~std::uint64_t{0};  // inclusive
+  std::vector<std::uint16_t> channel_ids;      // empty = all
   std::uint64_t max_chunk_uncompressed_bytes = 1ull << 30;
 };
 // Messages in log_time order (ties: file order), through the chunk indexes.

@@ -9,11 +9,11 @@
 namespace avfed::mcap {
 
 struct ReportOptions {
-  std::string title;                  // default: "avfed recording"
-  std::size_t max_points = 600;       // per line (evenly strided; the last sample is always kept)
+  std::string title;             // default: "avfed recording"
+  std::size_t max_points = 600;  // per line (evenly strided; the last sample is always kept)
   std::size_t max_lines_per_plot = 6;
   std::size_t max_plots_per_topic = 8;
-  std::size_t max_plots = 60;         // over the whole page
+  std::size_t max_plots = 60;  // over the whole page
 };
 
 struct ReportResult {

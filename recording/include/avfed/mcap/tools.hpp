@@ -19,7 +19,7 @@ struct ChannelInfo {
   std::uint16_t channel_id = 0;
   std::string topic;
   std::string message_encoding;
-  std::string schema_name;      // "" when the channel has no schema
+  std::string schema_name;  // "" when the channel has no schema
   std::string schema_encoding;
   std::uint64_t message_count = 0;
   StringMap metadata;
@@ -37,12 +37,12 @@ struct InfoReport {
   std::uint64_t uncompressed_chunk_bytes = 0;
   std::uint64_t message_start_time = 0;
   std::uint64_t message_end_time = 0;
-  bool from_summary = false;   // true: read through the footer/summary; false: linear scan
-  bool complete = false;       // footer and trailing magic present
-  bool cut_short = false;      // the file ends early (crash): readable up to truncated_at
+  bool from_summary = false;  // true: read through the footer/summary; false: linear scan
+  bool complete = false;      // footer and trailing magic present
+  bool cut_short = false;     // the file ends early (crash): readable up to truncated_at
   std::uint64_t readable_bytes = 0;
   std::string cut_short_reason;
-  bool corrupt = false;        // the scan stopped at damage
+  bool corrupt = false;  // the scan stopped at damage
   std::string error;
 };
 
@@ -68,7 +68,7 @@ struct CsvFileWritten {
 
 struct CsvExportResult {
   std::vector<CsvFileWritten> files;
-  bool cut_short = false;        // the input ends early; every complete chunk was exported
+  bool cut_short = false;  // the input ends early; every complete chunk was exported
   std::uint64_t readable_bytes = 0;
   std::string cut_short_reason;
 };
@@ -84,11 +84,11 @@ CsvExportResult ExportCsv(std::span<const std::uint8_t> file, const std::filesys
                           const CsvExportOptions& options = {});
 
 struct RecoverResult {
-  std::uint64_t messages = 0;          // written to the output
+  std::uint64_t messages = 0;  // written to the output
   std::uint64_t metadata_records = 0;
-  bool lossy = false;                  // the input was cut short or damaged: data beyond readable_bytes is lost
+  bool lossy = false;  // the input was cut short or damaged: data beyond readable_bytes is lost
   std::uint64_t readable_bytes = 0;
-  std::string reason;                  // why it was lossy
+  std::string reason;  // why it was lossy
 };
 
 // Rewrites everything readable in `file` (every message of every complete chunk, every schema,

@@ -40,9 +40,9 @@ struct WriterOptions {
   std::string library = "avfed-mcap 0.1";
   Compression compression = Compression::kZstd;
   int zstd_level = 1;  // level 3 measured 2x slower for ~4 % smaller chunks (bench/mcap_writer_bench)
-  std::uint64_t chunk_size_bytes = 1u << 20;         // uncompressed records per chunk
-  std::uint64_t chunk_duration_ns = 1'000'000'000;   // logical time per chunk (0 = no limit)
-  bool fsync_each_chunk = false;                     // also survive a power cut, at a cost
+  std::uint64_t chunk_size_bytes = 1u << 20;        // uncompressed records per chunk
+  std::uint64_t chunk_duration_ns = 1'000'000'000;  // logical time per chunk (0 = no limit)
+  bool fsync_each_chunk = false;                    // also survive a power cut, at a cost
   // true: compression and write(2) run on a writer-owned thread, so the caller only serializes
   // messages into the open chunk. At most max_queued_chunks sealed chunks (and records) wait
   // for that thread; beyond that the caller blocks. A crash then loses the open chunk plus
@@ -99,9 +99,10 @@ class Writer {
   WriterTotals Close();
 
   bool is_open() const;
-  std::uint64_t bytes_written() const;       // bytes handed to the OS so far
-  std::uint64_t messages_on_disk() const;    // messages in chunks already written (survive a crash)
-  std::uint64_t messages_pending() const;    // messages not yet written: open chunk + I/O queue (lost if the process dies now)
+  std::uint64_t bytes_written() const;     // bytes handed to the OS so far
+  std::uint64_t messages_on_disk() const;  // messages in chunks already written (survive a crash)
+  std::uint64_t messages_pending()
+      const;  // messages not yet written: open chunk + I/O queue (lost if the process dies now)
 
  private:
   struct State;

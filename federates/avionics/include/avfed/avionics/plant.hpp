@@ -1,4 +1,4 @@
-// Helicopter and winds federates (issue 3).
+// Helicopter and winds federates.
 #pragma once
 #include <optional>
 

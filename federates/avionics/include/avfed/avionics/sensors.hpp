@@ -1,6 +1,6 @@
-// IMU, onboard sensors, navaids and navigation computer federates (issue 4). Each reads the
+// IMU, onboard sensors, navaids and navigation computer federates. Each reads the
 // helicopter output of the same instant (topic "helicopter"); config keys are the models'
-// (see the models' *_toml.hpp), plus `topic` and `helicopter_topic`.
+// (see federates/avionics/config), plus `topic` and `helicopter_topic`.
 #pragma once
 #include <optional>
 
@@ -36,23 +36,25 @@ class Imu : public fedkit::Core {
 };
 
 // A sensor federate: the model, its state, the helicopter truth input, any extra members, the output.
-#define AVFED_SENSOR_FEDERATE(Name, Model, State, Msg, ...)         \
-  class Name : public fedkit::Core {                                \
-   public:                                                          \
-    explicit Name(fedkit::Context& ctx);                            \
-    void Step(const fedkit::StepInfo& s) override;                  \
-                                                                    \
-   private:                                                         \
-    Model model_;                                                   \
-    State state_;                                                   \
-    fedkit::Input<msg::HelicopterOutput> truth_;                    \
-    __VA_ARGS__                                                     \
-    fedkit::Output<msg::Msg> out_;                                  \
+#define AVFED_SENSOR_FEDERATE(Name, Model, State, Msg, ...) \
+  class Name : public fedkit::Core {                        \
+   public:                                                  \
+    explicit Name(fedkit::Context& ctx);                    \
+    void Step(const fedkit::StepInfo& s) override;          \
+                                                            \
+   private:                                                 \
+    Model model_;                                           \
+    State state_;                                           \
+    fedkit::Input<msg::HelicopterOutput> truth_;            \
+    __VA_ARGS__                                             \
+    fedkit::Output<msg::Msg> out_;                          \
   };
 
 AVFED_SENSOR_FEDERATE(AirData, models::sensors::AirDataSensor, models::sensors::AirDataState, AirData)
-AVFED_SENSOR_FEDERATE(Groundspeed, models::sensors::GroundspeedSensor, models::sensors::GroundspeedState, GroundVelocity)
-AVFED_SENSOR_FEDERATE(HeadingReference, models::sensors::HeadingReferenceSensor, models::sensors::HeadingState, HeadingReference)
+AVFED_SENSOR_FEDERATE(Groundspeed, models::sensors::GroundspeedSensor, models::sensors::GroundspeedState,
+                      GroundVelocity)
+AVFED_SENSOR_FEDERATE(HeadingReference, models::sensors::HeadingReferenceSensor, models::sensors::HeadingState,
+                      HeadingReference)
 // Navaids also read the guidance's nominal position (previous instant: guidance runs after the
 // estimator that reads the navaids) as the "desired" position of model-2 nominal measurements;
 // without a guidance sample (first instant, no guidance federate) the actual position stands in.

@@ -22,7 +22,7 @@
 #include "avfed/clock/schedule.hpp"
 #include "avfed/fedkit/scenario.hpp"
 #include "avfed/type_ops.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
 namespace avfed::fedkit {
 
@@ -30,9 +30,9 @@ using clock::Instant;
 using clock::Timing;
 
 struct StepInfo {
-  Instant instant = 0;   // ticks
-  double time_s = 0;     // seconds of this instant (computed from the integer instant, never summed)
-  double dt_s = 0;       // this federate's period in seconds
+  Instant instant = 0;     // ticks
+  double time_s = 0;       // seconds of this instant (computed from the integer instant, never summed)
+  double dt_s = 0;         // this federate's period in seconds
   std::uint64_t step = 0;  // how many steps this federate has taken before this one
   // Seconds per tick of the run's base tick: a sample's header instant times this is its exact
   // logical time (the recorder's MCAP log time; time_s is rounded).
@@ -131,7 +131,8 @@ class RawOutput {
   // `sample` is a plain struct of the port's type.
   void Write(const void* sample) {
     if (slot_->written) throw std::logic_error("output '" + slot_->topic + "' written twice in one step");
-    slot_->staged.assign(static_cast<const std::uint8_t*>(sample), static_cast<const std::uint8_t*>(sample) + slot_->type->size);
+    slot_->staged.assign(static_cast<const std::uint8_t*>(sample),
+                         static_cast<const std::uint8_t*>(sample) + slot_->type->size);
     slot_->written = true;
   }
   const TypeOps& type() const { return *slot_->type; }
@@ -143,8 +144,8 @@ class RawOutput {
 
 class Context {
  public:
-  Context(const Scenario& scenario, const FederateSpec& spec, PortSet& ports, const std::vector<PublishedTopic>* topics = nullptr,
-          const std::string* run_digest = nullptr)
+  Context(const Scenario& scenario, const FederateSpec& spec, PortSet& ports,
+          const std::vector<PublishedTopic>* topics = nullptr, const std::string* run_digest = nullptr)
       : scenario_(scenario), spec_(spec), ports_(ports), topics_(topics), run_digest_(run_digest) {}
   const std::string& name() const { return spec_.name; }
   const Scenario& scenario() const { return scenario_; }
@@ -153,7 +154,7 @@ class Context {
   const clock::Rational& rate() const { return spec_.rate; }
   double period_s() const { return 1.0 / spec_.rate.ToDouble(); }
   // An independent random stream for one error source of this federate.
-  models::RandomStream Random(std::string_view stream) const { return {scenario_.seed, spec_.name, stream}; }
+  base::RandomStream Random(std::string_view stream) const { return {scenario_.seed, spec_.name, stream}; }
 
   template <class T>
   Input<T> In(std::string topic, Timing timing = Timing::kSameInstant) {
@@ -166,7 +167,9 @@ class Context {
   RawInput InRaw(std::string topic, const TypeOps& type, Timing timing = Timing::kSameInstant) {
     return RawInput(ports_.AddInput(std::move(topic), type, timing));
   }
-  RawOutput OutRaw(std::string topic, const TypeOps& type) { return RawOutput(ports_.AddOutput(std::move(topic), type)); }
+  RawOutput OutRaw(std::string topic, const TypeOps& type) {
+    return RawOutput(ports_.AddOutput(std::move(topic), type));
+  }
 
   // Observer kinds only: every topic the run's other federates publish (empty for other kinds).
   const std::vector<PublishedTopic>& Topics() const {
@@ -220,7 +223,8 @@ class Registry {
   // in its Join; the master hands it the topic list.
   template <class C>
   void AddObserver(const std::string& kind) {
-    Add(kind, [](Context& ctx) { return std::make_unique<C>(ctx); }, true);
+    Add(
+        kind, [](Context& ctx) { return std::make_unique<C>(ctx); }, true);
   }
   bool IsObserver(const std::string& kind) const { return observers_.count(kind) > 0; }
   const CoreFactory* Find(const std::string& kind) const;
@@ -242,7 +246,7 @@ struct KindRegistrar {
 
 #define AVFED_REGISTRAR_NAME2(a, b) a##b
 #define AVFED_REGISTRAR_NAME(a, b) AVFED_REGISTRAR_NAME2(a, b)
-#define AVFED_REGISTER_KIND_(CoreClass, kind, observer)                                                  \
+#define AVFED_REGISTER_KIND_(CoreClass, kind, observer)                                                 \
   static const ::avfed::fedkit::KindRegistrar AVFED_REGISTRAR_NAME(avfed_kind_registrar_, __COUNTER__)( \
       kind, [](::avfed::fedkit::Context& ctx) { return std::make_unique<CoreClass>(ctx); }, observer)
 #define AVFED_REGISTER_FEDERATE(CoreClass, kind) AVFED_REGISTER_KIND_(CoreClass, kind, false)

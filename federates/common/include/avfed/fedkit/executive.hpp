@@ -15,7 +15,7 @@ namespace avfed::fedkit {
 
 struct RunSummary {
   bool ok = false;
-  std::string error;  // names the federate and the logical instant when !ok
+  std::string error;                                           // names the federate and the logical instant when !ok
   std::vector<std::pair<std::string, std::uint64_t>> digests;  // schedule order
   std::vector<std::uint64_t> samples;
   std::uint64_t run_digest = 0;

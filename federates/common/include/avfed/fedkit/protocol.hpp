@@ -1,6 +1,7 @@
 // Topic names, QoS and small helpers of the clock protocol (docs/time-protocol.md).
 #pragma once
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <thread>
 
@@ -21,6 +22,12 @@ inline EndpointQos Stream() { return {false, true, 1}; }
 inline EndpointQos Latest() { return {false, false, 1}; }
 
 inline std::string Partition(const std::string& run_id) { return "avfed." + run_id; }
+
+// A Join's scenario_hash: the scenario file's hash mixed with the run's seed (times the 64-bit
+// golden ratio), so a federate started with another seed is refused like one with another file.
+inline std::uint64_t ScenarioFingerprint(std::uint64_t file_hash, std::uint64_t seed) {
+  return file_hash ^ (seed * 0x9E3779B97F4A7C15ull);
+}
 
 // Polls `done` until it returns true or `timeout_s` passes. Every wait in avfed has a timeout.
 template <class Pred>

@@ -33,25 +33,36 @@ class Config {
   std::vector<double> Numbers(const std::string& key, std::optional<std::vector<double>> fallback = std::nullopt) const;
   std::vector<std::string> Strings(const std::string& key,
                                    std::optional<std::vector<std::string>> fallback = std::nullopt) const;
+  std::vector<bool> Bools(const std::string& key, std::optional<std::vector<bool>> fallback = std::nullopt) const;
+  // An array of arrays of numbers (a table's rows); rows may differ in length.
+  std::vector<std::vector<double>> NumberRows(const std::string& key) const;
   clock::Rational Exact(const std::string& key, std::optional<clock::Rational> fallback = std::nullopt) const;
   bool Has(const std::string& key) const;
+  bool IsArray(const std::string& key) const;  // present and an array (for "a number or an array" keys)
+  bool IsTable(const std::string& key) const;
+  std::vector<std::string> Keys() const;                            // the table's keys, sorted (claims none)
   void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else
   // The whole table, for a model's own loader that checks its keys itself (every key is claimed).
   const toml::table& Raw() const;
   // A path relative to the scenario file's directory (absolute paths pass through).
   std::string Path(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
-  Config Table(const std::string& key) const;  // an empty view when absent
+  Config Table(const std::string& key) const;                // an empty view when absent
   std::vector<Config> Tables(const std::string& key) const;  // array of tables
 
   // Throws ScenarioError for every key that exists but was never read.
   void RejectUnknownKeys() const;
   // "file:line:col: key 'a.b.c'" prefix for errors about this table or one of its keys.
   std::string Where(const std::string& key = "") const;
+  // Just the "file:line:col" of a key (of the table itself when absent or empty).
+  std::string Location(const std::string& key = "") const;
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
   const std::string& path() const { return path_; }
 
  private:
   const toml::node* Find(const std::string& key) const;
+  // The node of `key`, marked as read; nullptr when absent and a fallback exists (absent without
+  // one is an error saying what the key must be).
+  const toml::node* Require(const std::string& key, bool has_fallback, const char* what) const;
   std::string file_;
   std::string path_;
   std::shared_ptr<const toml::table> root_;
@@ -65,7 +76,7 @@ struct FederateSpec {
   std::string kind;     // which core (registry key)
   std::string program;  // executable beside bin/avfed; empty: the one that hosts the kind
   clock::Rational rate;
-  std::string host;     // informational: where `avfed run --only` expects it
+  std::string host;  // informational: where `avfed run --only` expects it
   std::shared_ptr<Config> config;
 };
 
@@ -75,10 +86,10 @@ struct Scenario {
   clock::Rational duration;
   std::uint64_t seed = 1;
   int domain = 42;
-  clock::Rational lookahead{1, 4};   // seconds of logical time granted at once in batch mode
+  clock::Rational lookahead{1, 4};  // seconds of logical time granted at once in batch mode
   double join_timeout_s = 30;
-  double step_timeout_s = 30;        // no federate advanced for this long: abort
-  double liveness_timeout_s = 1.0;   // no heartbeat for this long: the peer is gone
+  double step_timeout_s = 30;       // no federate advanced for this long: abort
+  double liveness_timeout_s = 1.0;  // no heartbeat for this long: the peer is gone
   // Federates compute inside the DDS receive callback instead of on their own thread: about 1.3x
   // the frame rate of an all-to-all lockstep, at the price of publishing from the receive thread
   // (docs/time-protocol.md, "Where a federate computes").
@@ -87,14 +98,14 @@ struct Scenario {
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
   std::vector<FederateSpec> federates;
-  std::uint64_t hash = 0;            // of the file's bytes: every process must load the same file
+  std::uint64_t hash = 0;  // of the file's bytes: every process must load the same file
   std::shared_ptr<const toml::table> root;
   // Run-time settings given on the command line (`avfed run --realtime F --units us`), handed to
   // every federate process by its own command line. They never change what is computed: the
   // real-time factor paces the master and lets devices (a joystick) be read; the units change
   // what printer federates print.
-  double realtime_factor = 0;        // 0: batch
-  std::string print_units;           // "" (each printer's own `units`), "si" or "us"
+  double realtime_factor = 0;  // 0: batch
+  std::string print_units;     // "" (each printer's own `units`), "si" or "us"
 
   const FederateSpec* Find(const std::string& name) const;
 };
@@ -103,6 +114,8 @@ Scenario LoadScenario(const std::string& file);
 // A TOML data file (a model's parameters, a table) read as one key-checked Config: the same reader
 // and the same file:line:col errors as the scenario. The returned view owns the parsed document.
 Config LoadConfigFile(const std::string& file);
+// The same for TOML text already in memory (`file_name` names it in errors).
+Config ParseConfigText(const std::string& text, const std::string& file_name);
 Scenario ParseScenario(const std::string& text, const std::string& file_name);
 
 }  // namespace avfed::fedkit

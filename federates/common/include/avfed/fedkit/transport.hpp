@@ -19,8 +19,8 @@ class TransportError : public std::runtime_error {
 struct ParticipantConfig {
   std::string vendor = "cyclone";  // cyclone | fastdds
   int domain = 42;
-  std::string partition;           // one per run: two runs on one network never mix
-  std::string name;                // participant name, for diagnostics
+  std::string partition;  // one per run: two runs on one network never mix
+  std::string name;       // participant name, for diagnostics
   // Network: with no peers everything stays on loopback (no multicast). With peers, unicast
   // discovery to exactly those addresses on the given interface address; never multicast.
   std::vector<std::string> peers;
@@ -55,7 +55,8 @@ class Reader {
 class Transport {
  public:
   virtual ~Transport() = default;
-  virtual std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& qos) = 0;
+  virtual std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type,
+                                               const EndpointQos& qos) = 0;
   // on_data is called from a middleware thread whenever samples may be available.
   virtual std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
                                                std::function<void()> on_data) = 0;
@@ -72,7 +73,7 @@ std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config)
 std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config);
 std::unique_ptr<Transport> MakeTransport(const ParticipantConfig& config);
 
-// The Cyclone XML configuration the participant uses (exposed for tests and `avfed doctor`).
+// The Cyclone XML configuration the participant uses (exposed for tests).
 std::string CycloneConfigXml(const ParticipantConfig& config);
 
 }  // namespace avfed::fedkit

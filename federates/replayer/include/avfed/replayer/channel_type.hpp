@@ -24,7 +24,8 @@ inline const TypeOps& LiveTypeOf(const mcap::Channel& ch) {
     throw std::runtime_error("channel '" + ch.topic + "' has no avfed 'type' metadata (not recorded by avfed?)");
   const TypeOps* live = FindType(type_name);
   if (!live)
-    throw std::runtime_error("channel '" + ch.topic + "' has type '" + type_name + "', which this program was not built with");
+    throw std::runtime_error("channel '" + ch.topic + "' has type '" + type_name +
+                             "', which this program was not built with");
   mcap::RequireChannelType(ch, live->name, live->hash);
   return *live;
 }

@@ -33,21 +33,21 @@ struct PlayTopic {
 
 struct PlaySample {
   std::uint64_t log_time_ns = 0;
-  std::size_t topic = 0;             // index into PlayPlan::topics
-  std::vector<std::uint8_t> plain;   // the decoded struct, type->size bytes
+  std::size_t topic = 0;            // index into PlayPlan::topics
+  std::vector<std::uint8_t> plain;  // the decoded struct, type->size bytes
 };
 
 struct PlayPlan {
   std::vector<PlayTopic> topics;
-  std::vector<PlaySample> samples;      // by log time, ties in file order
-  std::vector<InstantRange> instants;   // ranges of `samples`
-  std::uint64_t file_start_ns = 0;      // the file's message time range (all channels)
+  std::vector<PlaySample> samples;     // by log time, ties in file order
+  std::vector<InstantRange> instants;  // ranges of `samples`
+  std::uint64_t file_start_ns = 0;     // the file's message time range (all channels)
   std::uint64_t file_end_ns = 0;
-  std::uint64_t start_ns = 0;           // the selected range
+  std::uint64_t start_ns = 0;  // the selected range
   std::uint64_t end_ns = 0;
   bool cut_short = false;
   std::string cut_short_reason;
-  std::vector<std::string> warnings;    // e.g. a topic pattern that matches nothing
+  std::vector<std::string> warnings;  // e.g. a topic pattern that matches nothing
   std::vector<std::uint64_t> InstantTimes() const;
 };
 

@@ -1,4 +1,4 @@
-// The wall-clock-paced player behind `avfed play` (issue 6, item 2), without any DDS: which
+// The wall-clock-paced player behind `avfed play`, without any DDS: which
 // recorded instants to play, when each is due, and the pause / step / loop / rate state machine
 // driven by operator commands. Viewing only: the exact replay under the logical-time master is the
 // replayer federate (replayer.hpp).

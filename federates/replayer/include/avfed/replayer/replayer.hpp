@@ -14,6 +14,4 @@
 #pragma once
 #include "avfed/fedkit/core.hpp"
 
-namespace avfed::replayer {
-
-}  // namespace avfed::replayer
+namespace avfed::replayer {}  // namespace avfed::replayer

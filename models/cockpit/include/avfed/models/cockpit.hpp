@@ -1,5 +1,5 @@
 // Cockpit instruments (MIT Project Whirlwind Summary Report 1, 1946, appendix "Instrument
-// equations", eqs. (49)-(56); SYSTEM.md 7). Pure model: no DDS, no wall clock.
+// equations", eqs. (49)-(56)). Pure model: no DDS, no wall clock.
 //
 //   (49) airspeed indicator: the report reads the meter from the indicated airspeed and altitude
 //        (V_c = f55(I.A.S., h)); we publish the equivalent airspeed V_i = V_true sqrt(rho / rho0)
@@ -19,8 +19,6 @@
 #include <array>
 #include <string_view>
 
-#include <toml++/toml.h>
-
 namespace avfed::models::cockpit {
 
 struct CockpitConfig {
@@ -35,9 +33,9 @@ struct CockpitConfig {
 struct CockpitInputs {
   std::array<double, 3> velocity_body_mps{};  // ground velocity, body axes (u, v, w)
   double true_airspeed_mps = 0.0;
-  double height_m = 0.0;                       // height above the datum (= -Z), for density and start
+  double height_m = 0.0;  // height above the datum (= -Z), for density and start
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
-  double yaw_rate_radps = 0.0;                 // Euler heading rate psi-dot
+  double yaw_rate_radps = 0.0;  // Euler heading rate psi-dot
   std::array<double, 3> specific_force_body_mps2{0.0, 0.0, -9.80665};
 };
 
@@ -66,9 +64,5 @@ class Cockpit {
  private:
   CockpitConfig c_;
 };
-
-// Keys of [cockpit]: enabled, rate_hz, sea_level_density_kgpm3, standard_atmosphere,
-// altimeter_offset_m, compass_variation_deg.
-CockpitConfig LoadCockpitConfig(const toml::table& t, std::string_view path = "cockpit");
 
 }  // namespace avfed::models::cockpit

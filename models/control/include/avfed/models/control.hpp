@@ -1,4 +1,4 @@
-// Control computer (NASA TM X-3491, "Control Computer"; SYSTEM.md 3.9): the default velocity
+// Control computer (NASA TM X-3491, "Control Computer"): the default velocity
 // control law, its linear design model from the STABDER table, and pilot stick inputs.
 //
 // Design model (small perturbations about the STABDER trim at the operating point; body axes):
@@ -36,8 +36,6 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
-
 #include "avfed/models/helicopter/stabder_table.hpp"
 
 namespace avfed::models::control {
@@ -63,8 +61,9 @@ LinearModel Linearize(const helicopter::StabderPoint& p, const Inertia& in, bool
 
 struct ControlConfig {
   bool enabled = true;
-  double rate_hz = 32.0;          // design sample rate (the federate's rate)
-  std::string table_path;         // STABDER table (models/helicopter/data/stabder_table.toml)
+  double rate_hz = 32.0;  // design sample rate (the federate's rate)
+  // The STABDER table the gains are designed on (models/helicopter/data/stabder_table.toml).
+  std::shared_ptr<const helicopter::StabderTable> table;
   Inertia inertia;
   bool coupled = false;
   // Bryson weights: largest acceptable error per state and stick displacement per channel.
@@ -75,7 +74,7 @@ struct ControlConfig {
   std::array<double, 3> max_integral_m{2.0, 2.0, 2.0};
   std::array<double, 4> max_stick_m{0.02, 0.02, 0.02, 0.01};
   std::array<double, 4> stick_limit_m{0.127, 0.127, 0.127, 0.0762};  // full throw (ch47b.toml)
-  double max_integral_abs_m = 30.0;  // integrator clamp (anti-windup)
+  double max_integral_abs_m = 30.0;                                  // integrator clamp (anti-windup)
 };
 
 // Gains at every grid point of the table.
@@ -97,17 +96,17 @@ struct PilotInput {
 };
 
 struct ControlInputs {
-  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;   // measured attitude
-  std::array<double, 3> rates_radps{};               // measured body rates p q r
-  std::array<double, 3> velocity_error_body_mps{};   // guidance: commanded - estimated, body
+  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // measured attitude
+  std::array<double, 3> rates_radps{};              // measured body rates p q r
+  std::array<double, 3> velocity_error_body_mps{};  // guidance: commanded - estimated, body
   double bank_cmd_rad = 0, heading_cmd_rad = 0, turn_rate_cmd_radps = 0;
-  double schedule_airspeed_mps = 0;                  // commanded airspeed (guidance)
-  double schedule_descent_rate_mps = 0;              // commanded descent rate, positive down
+  double schedule_airspeed_mps = 0;      // commanded airspeed (guidance)
+  double schedule_descent_rate_mps = 0;  // commanded descent rate, positive down
   PilotInput pilot;
 };
 
 struct ControlOutput {
-  std::array<double, 4> stick_m{};       // total stick commands dB dC dS dR (StickCommand)
+  std::array<double, 4> stick_m{};  // total stick commands dB dC dS dR (StickCommand)
   std::array<double, 4> trim_stick_m{};
   std::array<double, 4> perturbation_m{};
   std::array<bool, 4> saturated{};
@@ -120,7 +119,8 @@ struct ControlState {
 
 class ControlComputer {
  public:
-  // Loads the table, designs the gain schedule (throws ConfigError "control.<key>").
+  // Designs the gain schedule on c.table (throws ConfigError "control.<key>"); the second form
+  // uses `table` instead of c.table.
   explicit ControlComputer(const ControlConfig& c);
   ControlComputer(const ControlConfig& c, std::shared_ptr<const helicopter::StabderTable> table);
   const ControlConfig& config() const { return c_; }
@@ -136,10 +136,5 @@ class ControlComputer {
   std::shared_ptr<const helicopter::StabderTable> table_;
   GainSchedule schedule_;
 };
-
-// [control]: enabled, rate_hz, model ("velocity"), table (path, relative paths resolved by the
-// caller), coupled, max_velocity_error_mps[3], max_rate_radps[3], max_attitude_rad[3],
-// max_integral_m[3], max_stick_m[4], stick_limit_m[4], inertia_kgm2 = [ixx, iyy, izz, ixz].
-ControlConfig LoadControlConfig(const toml::table& t, std::string_view path = "control");
 
 }  // namespace avfed::models::control

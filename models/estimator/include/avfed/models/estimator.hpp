@@ -1,4 +1,4 @@
-// Estimator (NASA TM X-3491, "Estimator"; SYSTEM.md 3.7). Pure model: no DDS.
+// Estimator (NASA TM X-3491, "Estimator"). Pure model: no DDS.
 //
 // Model 1 "perfect": position, velocity and wind from the truth (memo default).
 // Model 2 "pass_through": the outputs of the selected error models fed back: position, velocity,
@@ -38,10 +38,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
-
 #include "avfed/models/navaid.hpp"
-#include "avfed/models/navaid_toml.hpp"
 #include "avfed/models/navigator.hpp"
 
 namespace avfed::models::estimator {
@@ -64,15 +61,15 @@ struct KalmanConfig {
   navigator::NavigatorConfig navigator;
   // Initial standard deviations.
   std::array<double, 3> tilt_sigma_rad{1e-5, 1e-5, 1e-5};
-  double position_sigma_m = 10.0;   // north, east, down
+  double position_sigma_m = 10.0;  // north, east, down
   double velocity_sigma_mps = 0.1;
   std::array<double, 3> accel_bias_sigma_mps2{0.003048, 0.003048, 0.003048};
   std::array<double, 3> gyro_scale_sigma{0.02, 0.02, 0.02};
   // White-noise PSDs and random walks.
-  double accel_noise_psd = 1e-6;        // (m/s^2)^2 / Hz
-  double gyro_noise_psd = 1e-12;        // (rad/s)^2 / Hz
-  double accel_bias_walk_psd = 1e-12;   // (m/s^2)^2 / s
-  double gyro_scale_walk_psd = 1e-12;   // 1 / s
+  double accel_noise_psd = 1e-6;       // (m/s^2)^2 / Hz
+  double gyro_noise_psd = 1e-12;       // (rad/s)^2 / Hz
+  double accel_bias_walk_psd = 1e-12;  // (m/s^2)^2 / s
+  double gyro_scale_walk_psd = 1e-12;  // 1 / s
   // Measurement standard deviations (default: the navaid configs' bias and noise in quadrature).
   double dme_sigma_m = -1.0;
   double mls_azimuth_sigma_rad = -1.0, mls_elevation_sigma_rad = -1.0;
@@ -99,9 +96,9 @@ struct Truth {
 };
 
 struct EstimatorInputs {
-  Truth truth;                                 // model 1 (helicopter output)
-  navigator::NavigatorOutput navigator;        // models 2 and 3
-  std::array<double, 3> wind_ned_mps{};        // wind estimate source (truth wind: no wind error model)
+  Truth truth;                                       // model 1 (helicopter output)
+  navigator::NavigatorOutput navigator;              // models 2 and 3
+  std::array<double, 3> wind_ned_mps{};              // wind estimate source (truth wind: no wind error model)
   std::optional<Eigen::Vector3d> air_velocity_body;  // air-data sensor u, v, w airspeed (wind = "air_data")
   // Model 3 process model: measured attitude (direction cosines body -> NED), specific force and
   // body rates (IMU outputs).
@@ -162,16 +159,5 @@ class Estimator {
   EstimatorConfig c_;
   double dme_sigma_, mls_az_sigma_, mls_el_sigma_, rd_sigma_;
 };
-
-// [estimator]: enabled, rate_hz, model ("perfect" | "pass_through" | "kalman"), wind ("input" |
-// "air_data"); [estimator.kalman]:
-// tilt_sigma_rad[3], position_sigma_m, velocity_sigma_mps, accel_bias_sigma_mps2[3],
-// gyro_scale_sigma[3], accel_noise_psd, gyro_noise_psd, accel_bias_walk_psd, gyro_scale_walk_psd,
-// dme_sigma_m, mls_azimuth_sigma_rad, mls_elevation_sigma_rad, rd_sigma_m, gate_nis,
-// linearize ("estimate" | "nominal"). The navigator and navaid configurations are passed in (the
-// scenario's [navigator] and [navaid] sections, loaded by their own loaders).
-EstimatorConfig LoadEstimatorConfig(const toml::table& t, const navigator::NavigatorConfig& nav,
-                                    const std::vector<navaid::NavaidModuleConfig>& navaids,
-                                    std::string_view path = "estimator");
 
 }  // namespace avfed::models::estimator

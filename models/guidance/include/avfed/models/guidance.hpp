@@ -1,4 +1,4 @@
-// Guidance system (NASA TM X-3491, "Guidance System"; SYSTEM.md 3.8 and 4). Pure model: no DDS.
+// Guidance system (NASA TM X-3491, "Guidance System"). Pure model: no DDS.
 //
 // Model pairs (nominal trajectory + steering laws):
 //   "enroute" (pair 1, default): up to 10 waypoints. Submodules as in the memo:
@@ -7,7 +7,7 @@
 //              waypoint's velocity, plus the roll-in anticipation 0.5 V phi_max / roll_rate_limit
 //              (0 at the last waypoint: switch when it is passed).
 //     VELCOM   commanded groundspeed moves from the leg's start velocity to the end waypoint's
-//              velocity at a bounded rate (acceleration_limit, default 0.3 m/s^2, SYSTEM.md 4).
+//              velocity at a bounded rate (acceleration_limit, default 0.3 m/s^2).
 //     CLIMB    nominal altitude linear in along-track distance between the waypoints' altitudes,
 //              over the straight part of the leg (held through the fly-by turns);
 //              nominal altitude rate = that gradient x commanded groundspeed.
@@ -43,8 +43,6 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
-
 namespace avfed::models::guidance {
 
 inline constexpr std::size_t kMaxWaypoints = 10;
@@ -56,20 +54,20 @@ enum class Source { kAuto = 0, kAtc = 1, kPilot = 2 };
 
 struct Waypoint {
   double lat_rad = 0, lon_rad = 0;
-  double altitude_down_m = 0;     // Z positive down (memo sign: negative = above)
-  double velocity_mps = 0;        // desired groundspeed
-  double descent_rate_mps = kNaN; // optional (stored; not used by the present laws, as in the memo)
-  double time_s = kNaN;           // optional nominal time (idem)
+  double altitude_down_m = 0;      // Z positive down (memo sign: negative = above)
+  double velocity_mps = 0;         // desired groundspeed
+  double descent_rate_mps = kNaN;  // optional (stored; not used by the present laws, as in the memo)
+  double time_s = kNaN;            // optional nominal time (idem)
 };
 
 struct SpiralConfig {
   double pad_lat_rad = 0, pad_lon_rad = 0, pad_altitude_down_m = 0;
   double centre_lat_rad = kNaN, centre_lon_rad = kNaN;  // default: the pad
-  double airspeed_mps = 20.0;       // default ~39 kt
-  double radius_m = 400.0;          // default
-  int direction = 1;                // +1 right (clockwise from above), -1 left; default right
-  double descent_rate_mps = 2.54;   // 500 ft/min, positive down
-  double final_height_m = 30.0;     // height above the pad where the spiral ends
+  double airspeed_mps = 20.0;                           // default ~39 kt
+  double radius_m = 400.0;                              // default
+  int direction = 1;                                    // +1 right (clockwise from above), -1 left; default right
+  double descent_rate_mps = 2.54;                       // 500 ft/min, positive down
+  double final_height_m = 30.0;                         // height above the pad where the spiral ends
 };
 
 struct GuidanceConfig {
@@ -83,8 +81,8 @@ struct GuidanceConfig {
   double altitude_gain_per_s = 0.2;
   double lookahead_m = 300.0;
   double max_intercept_rad = 30.0 * std::numbers::pi / 180.0;
-  double roll_rate_limit_rad_s = 5.0 * std::numbers::pi / 180.0;  // bank command rate limit
-  double track_gain_per_s = 0.5;                                    // track error -> track rate
+  double roll_rate_limit_rad_s = 5.0 * std::numbers::pi / 180.0;      // bank command rate limit
+  double track_gain_per_s = 0.5;                                      // track error -> track rate
   double heading_rate_limit_rad_s = 10.0 * std::numbers::pi / 180.0;  // heading command rate limit
   double gravity_mps2 = 9.80665;
   double earth_radius_m = 6378163.1;
@@ -110,9 +108,6 @@ struct OverrideScript {
   std::vector<OverrideSegment> segments;
   Override At(double time_s) const;
 };
-// Array `key` of tables {start_s, end_s, groundspeed_mps?, track_deg?, altitude_m?, climb_rate_mps?}
-// in `t` (e.g. [[atc.commands]] or [[pilot.guidance]]); errors name "<path>.<key>[i].<field>".
-OverrideScript LoadOverrideScript(const toml::table& t, std::string_view path, std::string_view key);
 // Scenario check: overrides accepted from a source that has no federate in the run.
 // Throws ConfigError "guidance.accept_pilot_overrides: ..." / "guidance.accept_atc_overrides: ...".
 void ValidateOverrideSources(const GuidanceConfig& c, bool atc_federate_present, bool pilot_federate_present,
@@ -154,9 +149,9 @@ struct GuidanceState {
 
 // Fly-by turn geometry used by LEGSWCH and the validation.
 double TurnRadius(const GuidanceConfig& c, double speed_mps);
-double LegCourse(const GuidanceConfig& c, std::size_t from);   // rad
-double LegLength(const GuidanceConfig& c, std::size_t from);   // m
-double TurnLead(const GuidanceConfig& c, std::size_t at);      // m, 0 at the first and last waypoints
+double LegCourse(const GuidanceConfig& c, std::size_t from);  // rad
+double LegLength(const GuidanceConfig& c, std::size_t from);  // m
+double TurnLead(const GuidanceConfig& c, std::size_t at);     // m, 0 at the first and last waypoints
 // LEGSWCH's switch distance: the turn lead plus the roll-in anticipation 0.5 V phi_max / roll_rate.
 double SwitchDistance(const GuidanceConfig& c, std::size_t at);
 
@@ -176,15 +171,6 @@ class Guidance {
   GuidanceConfig c_;
   double centre_lat_, centre_lon_;
 };
-
-// [guidance]: enabled, rate_hz, model ("enroute" | "spiral_descent"), max_bank_deg,
-// acceleration_limit_mps2, climb_rate_limit_mps, altitude_gain_per_s, lookahead_m,
-// max_intercept_deg, roll_rate_limit_deg_s, track_gain_per_s, heading_rate_limit_deg_s, accept_atc_overrides,
-// accept_pilot_overrides; [[guidance.waypoints]]: latitude_deg, longitude_deg, altitude_m (Z, positive
-// down), velocity_mps, descent_rate_mps (opt.), time_s (opt.); [guidance.spiral]:
-// pad_latitude_deg, pad_longitude_deg, pad_altitude_m, centre_latitude_deg, centre_longitude_deg,
-// airspeed_mps, radius_m, direction ("right" | "left"), descent_rate_mps, final_height_m.
-GuidanceConfig LoadGuidanceConfig(const toml::table& t, std::string_view path = "guidance");
 
 double WrapPi(double a);
 

@@ -1,5 +1,5 @@
 // Inertial measuring unit: four modules with three measurements each (NASA TM X-3491,
-// "Inertial Measuring Unit (IMU) Modules"; SYSTEM.md 3.3). Perfect model: output = input.
+// "Inertial Measuring Unit (IMU) Modules"). Perfect model: output = input.
 // Error model: y = S x + bias + noise with E = sigma N (memo eq. (1)); gyros (attitude and rate)
 // also have S = 0.01 sigma_S N + 1 (memo eq. (2)). All sigma default to zero => bit-identical to
 // the perfect model. The error scheme is avfed/models/sensor_errors.hpp.
@@ -25,8 +25,8 @@ std::string_view TableName(Kind k);
 
 struct ImuConfig {
   Kind kind = Kind::kRateGyro;
-  bool enabled = true;   // angular accelerometers default to false (memo: frequency 0)
-  double rate_hz = 0.0;  // for the wrapper; 0 = the scenario's default rate
+  bool enabled = true;           // angular accelerometers default to false (memo: frequency 0)
+  double rate_hz = 0.0;          // for the wrapper; 0 = the scenario's default rate
   ChannelErrorConfig<3> errors;  // scale_sigma_pct only for kAttitude and kRateGyro
 };
 
@@ -59,10 +59,10 @@ class ImuModule {
 
 // Convenience: the perfect signals of all four modules, as the helicopter publishes them.
 struct ImuTruth {
-  std::array<double, 3> euler_rad{};            // pitch, roll, heading
-  std::array<double, 3> body_rate_rad_s{};      // p, q, r (inertial)
-  std::array<double, 3> specific_force_mps2{};  // x, y, z (down) body
-  std::array<double, 3> angular_accel_rad_s2{}; // p_dot, q_dot, r_dot
+  std::array<double, 3> euler_rad{};             // pitch, roll, heading
+  std::array<double, 3> body_rate_rad_s{};       // p, q, r (inertial)
+  std::array<double, 3> specific_force_mps2{};   // x, y, z (down) body
+  std::array<double, 3> angular_accel_rad_s2{};  // p_dot, q_dot, r_dot
 };
 ImuInputs InputsFor(Kind k, const ImuTruth& t);
 

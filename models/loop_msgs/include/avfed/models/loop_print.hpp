@@ -1,4 +1,4 @@
-// Memo-style print lines (NASA TM X-3491 "Print and plot"; SYSTEM.md 3.10) for the loop models:
+// Memo-style print lines (NASA TM X-3491 "Print and plot") for the loop models:
 // one labelled line per module per print instant, SI or US customary units (ft, ft/s, deg, in),
 // plus the trajectory section of the initialization listing. Plain text, no I/O.
 #pragma once

@@ -1,10 +1,10 @@
-// External navaids (NASA TM X-3491, "External Navaids", eqs. (4)-(9); SYSTEM.md 3.5): DME, MLS and
+// External navaids (NASA TM X-3491, "External Navaids", eqs. (4)-(9)): DME, MLS and
 // range difference (Loran / Omega), two models each. Model 1 ("actual") computes the measurement
 // from the actual station and aircraft coordinates plus errors; model 2 ("with_nominal") also
 // computes the nominal measurement from the estimated station coordinates and the desired
 // aircraft position (no errors), for a filter linearized about a nominal path.
 //
-// Error draws (avfed/models/random.hpp) are pure functions of (seed, federate, stream, index):
+// Error draws (avfed/base/random.hpp) are pure functions of (seed, federate, stream, index):
 // biases are drawn once (index = station / measurement number), random errors with index = the
 // call count kept in the State, so the result never depends on call order.
 #pragma once
@@ -13,10 +13,11 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "avfed/models/navaid_geometry.hpp"
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 #include "avfed/models/sensor_errors.hpp"
 
 namespace avfed::models::navaid {
@@ -40,8 +41,8 @@ inline constexpr std::size_t kDmeChannels = 3;      // stations measured at once
 
 struct DmeStation {
   std::string name;
-  GeoPoint position;   // actual coordinates (height positive up)
-  GeoPoint estimated;  // estimated coordinates used for the nominal range (model 2)
+  GeoPoint position;                       // actual coordinates (height positive up)
+  GeoPoint estimated;                      // estimated coordinates used for the nominal range (model 2)
   double start_s = 0.0, end_s = kForever;  // the station is measured for start_s <= t <= end_s
   double bias_sigma_m = 0.0, noise_sigma_m = 0.0;
 };
@@ -53,13 +54,13 @@ struct DmeConfig {
   ErrorModel errors = ErrorModel::kError;  // sigma default 0 => exact ranges
   double max_range_m = 370000.0;           // 200 n.mi. (memo), settable
   double earth_radius_m = kEarthRadiusM;
-  std::vector<DmeStation> stations;        // 1 .. 10, at most 3 scheduled at any time
+  std::vector<DmeStation> stations;  // 1 .. 10, at most 3 scheduled at any time
 };
 
 struct DmeChannel {
-  int station_index = -1;  // index in DmeConfig::stations; -1 = channel unused
-  bool valid = false;      // in the time window, in line of sight and within max range
-  double range_m = 0.0;    // measured slant range (0 when not valid)
+  int station_index = -1;           // index in DmeConfig::stations; -1 = channel unused
+  bool valid = false;               // in the time window, in line of sight and within max range
+  double range_m = 0.0;             // measured slant range (0 when not valid)
   double nominal_range_m = 0.0;     // model 2: estimated station to desired position
   double last_valid_time_s = -1.0;  // time of the station's last valid measurement (-1: never)
 };
@@ -86,13 +87,13 @@ class DmeModel {
 
  private:
   DmeConfig c_;
-  RandomStream bias_;
-  std::vector<RandomStream> noise_;
+  base::RandomStream bias_;
+  std::vector<base::RandomStream> noise_;
 };
 
 // ============================ MLS (conical angles, eqs. (5)-(6)) =================================
 struct MlsStation {
-  GeoPoint azimuth_antenna;  // origin of the MLS frame
+  GeoPoint azimuth_antenna;     // origin of the MLS frame
   double centerline_rad = 0.0;  // true bearing of the approach centerline, from the antenna outward
   // Elevation antenna relative to the azimuth antenna, along (centerline, right of it, up), m.
   std::array<double, 3> elevation_offset_m{};
@@ -149,7 +150,7 @@ class MlsModel {
 
  private:
   MlsConfig c_;
-  RandomStream bias_, az_noise_, el_noise_;
+  base::RandomStream bias_, az_noise_, el_noise_;
 };
 
 // ===================== Range difference (Loran / Omega, eqs. (7)-(9)) ============================
@@ -178,8 +179,8 @@ struct RangeDifferenceConfig {
 
 struct RangeDifferenceOutput {
   std::array<bool, 2> valid{};
-  std::array<bool, 2> updated{};        // refreshed at this call
-  std::array<double, 2> delta_range_m{};  // rho_master - rho_slave_i + errors (held between updates)
+  std::array<bool, 2> updated{};                  // refreshed at this call
+  std::array<double, 2> delta_range_m{};          // rho_master - rho_slave_i + errors (held between updates)
   std::array<double, 2> nominal_delta_range_m{};  // model 2
   std::array<double, 2> last_valid_time_s{-1.0, -1.0};
 };
@@ -187,9 +188,9 @@ struct RangeDifferenceState {
   std::uint64_t step = 0;
   std::array<std::int64_t, 2> next_cycle{};  // Omega: next transmission number per slave
   std::array<bool, 2> have_correlated{};
-  std::array<double, 2> correlated_m{};      // Gauss-Markov error at the last update
-  std::array<double, 2> last_update_s{};     // time of the last update
-  RangeDifferenceOutput held;                // measurement held between Omega updates
+  std::array<double, 2> correlated_m{};   // Gauss-Markov error at the last update
+  std::array<double, 2> last_update_s{};  // time of the last update
+  RangeDifferenceOutput held;             // measurement held between Omega updates
 };
 
 void Validate(const RangeDifferenceConfig& c, std::string_view path);
@@ -206,7 +207,15 @@ class RangeDifferenceModel {
 
  private:
   RangeDifferenceConfig c_;
-  std::array<RandomStream, 2> noise_, corr_;
+  std::array<base::RandomStream, 2> noise_, corr_;
+};
+
+// One navaid module of a run, by name (its federate or its key in a navaid section). At most 9
+// modules (memo).
+inline constexpr std::size_t kMaxNavaidModules = 9;
+struct NavaidModuleConfig {
+  std::string name;
+  std::variant<DmeConfig, MlsConfig, RangeDifferenceConfig> config;
 };
 
 }  // namespace avfed::models::navaid

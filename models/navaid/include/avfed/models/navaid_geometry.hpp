@@ -1,11 +1,11 @@
-// Spherical-Earth geometry for the navaid models (TM X-3491, "External Navaids"; SYSTEM.md 3.5):
+// Spherical-Earth geometry for the navaid models (TM X-3491, "External Navaids"):
 // Earth radius Re = 6378.1631 km, latitude positive north, longitude positive east (negative west).
 #pragma once
 #include <Eigen/Dense>
 
 namespace avfed::models::navaid {
 
-inline constexpr double kEarthRadiusM = 6378163.1;  // TM X-3491 / SYSTEM.md 3.1
+inline constexpr double kEarthRadiusM = 6378163.1;  // TM X-3491 / the memo's Earth model
 
 // A point over the sphere: height positive up above the sphere (an aircraft's height is -Z).
 struct GeoPoint {

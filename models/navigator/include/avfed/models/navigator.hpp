@@ -1,4 +1,4 @@
-// Navigation computer (NASA TM X-3491, "Navigation Computer", eqs. (10)-(11); SYSTEM.md 3.6).
+// Navigation computer (NASA TM X-3491, "Navigation Computer", eqs. (10)-(11)).
 //
 // Model 1 "perfect" (default): outputs = the helicopter's position, velocity, zero tilts.
 // Model 3 "nine_state": local-level (north-pointing) INS error model  dx' = F dx + G q  with
@@ -47,12 +47,12 @@ struct NavigatorConfig {
   double rate_hz = 0.0;
   NavModel model = NavModel::kPerfect;
   double earth_radius_m = 6378163.1;
-  // The helicopter flies over a non-rotating Earth (SYSTEM.md 3.1), so the default is 0; set
+  // The helicopter flies over a non-rotating Earth, so the default is 0; set
   // 7.292115e-5 rad/s for a rotating-Earth INS error model.
   double earth_rate_rad_s = 0.0;
   double gravity_mps2 = 9.80665;  // g at the surface for dg = 2 g / R dZ
   // Nine initial errors (memo), default zero.
-  std::array<double, 3> initial_tilt_rad{};       // eps_N, eps_E, eps_D
+  std::array<double, 3> initial_tilt_rad{};        // eps_N, eps_E, eps_D
   std::array<double, 3> initial_position_error{};  // dL rad, dlambda rad, dZ m
   std::array<double, 3> initial_rate_error{};      // dL' rad/s, dlambda' rad/s, dZ' m/s
 };
@@ -60,12 +60,12 @@ struct NavigatorConfig {
 // Truth from the helicopter plus the IMU errors (measured - true, body axes). With perfect IMUs
 // the wrapper leaves the errors at zero.
 struct NavigatorInputs {
-  double lat_rad = 0, lon_rad = 0, z_m = 0;             // position, Z positive down
-  double v_north_mps = 0, v_east_mps = 0, v_down_mps = 0;  // geographic-frame velocity
-  Eigen::Matrix3d c_b_n = Eigen::Matrix3d::Identity();  // direction cosines body -> local level
+  double lat_rad = 0, lon_rad = 0, z_m = 0;                            // position, Z positive down
+  double v_north_mps = 0, v_east_mps = 0, v_down_mps = 0;              // geographic-frame velocity
+  Eigen::Matrix3d c_b_n = Eigen::Matrix3d::Identity();                 // direction cosines body -> local level
   Eigen::Vector3d specific_force_b = Eigen::Vector3d(0, 0, -9.80665);  // body specific force, m/s^2
-  Eigen::Vector3d gyro_error_b = Eigen::Vector3d::Zero();   // rate-gyro error, rad/s
-  Eigen::Vector3d accel_error_b = Eigen::Vector3d::Zero();  // accelerometer error, m/s^2
+  Eigen::Vector3d gyro_error_b = Eigen::Vector3d::Zero();              // rate-gyro error, rad/s
+  Eigen::Vector3d accel_error_b = Eigen::Vector3d::Zero();             // accelerometer error, m/s^2
 };
 
 struct NavigatorOutput {

@@ -6,7 +6,7 @@
 // sigma_S in percent. A measurement is y = S * x + bias + noise. A zero sigma leaves its term out
 // entirely, so an all-zero error model returns its input bit for bit (also for -0.0).
 //
-// Random draws are counter based (avfed::models::RandomStream): the bias and scale of channel c
+// Random draws are counter based (avfed::base::RandomStream): the bias and scale of channel c
 // are draw c of the streams "<source>.bias" and "<source>.scale"; the noise of channel c at call
 // k (k = 0, 1, ... counted in the State) is draw k of "<source>.noise.<channel>". Results are a
 // pure function of (seed, federate, source, channel, k), never of call order between federates.
@@ -20,7 +20,7 @@
 #include <string_view>
 #include <utility>
 
-#include "avfed/models/random.hpp"
+#include "avfed/base/random.hpp"
 
 namespace avfed::models {
 
@@ -30,6 +30,17 @@ class ConfigError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+// "<path>.<key>" (either may be empty), the key a validation error names.
+inline std::string ConfigKey(std::string_view path, std::string_view key) {
+  if (path.empty()) return std::string(key);
+  if (key.empty()) return std::string(path);
+  return std::string(path) + "." + std::string(key);
+}
+// Throws ConfigError "<path>.<key>: <what>".
+[[noreturn]] inline void ConfigFail(std::string_view path, std::string_view key, std::string_view what) {
+  throw ConfigError(ConfigKey(path, key) + ": " + std::string(what));
+}
 
 // Which run and federate the random streams belong to (set by the federate wrapper).
 struct RandomContext {
@@ -68,7 +79,8 @@ class ChannelErrors {
   // channel_names name the noise streams; wrap[c] wraps channel c to (-pi, pi] after an error.
   ChannelErrors(const ChannelErrorConfig<N>& cfg, const RandomContext& rc, std::string_view source,
                 const std::array<std::string_view, N>& channel_names, std::array<bool, N> wrap = {})
-      : cfg_(cfg), wrap_(wrap),
+      : cfg_(cfg),
+        wrap_(wrap),
         bias_(rc.seed, rc.federate, std::string(source) + ".bias"),
         scale_(rc.seed, rc.federate, std::string(source) + ".scale"),
         noise_{MakeNoise(rc, source, channel_names, std::make_index_sequence<N>{})} {}
@@ -91,9 +103,18 @@ class ChannelErrors {
     if (cfg_.model == ErrorModel::kError) {
       for (std::size_t c = 0; c < N; ++c) {
         bool touched = false;
-        if (Active(cfg_.scale_sigma_pct[c])) { y[c] = s.scale[c] * y[c]; touched = true; }
-        if (Active(cfg_.bias_sigma[c])) { y[c] = y[c] + s.bias[c]; touched = true; }
-        if (Active(cfg_.noise_sigma[c])) { y[c] = y[c] + cfg_.noise_sigma[c] * noise_[c].Gaussian(s.step); touched = true; }
+        if (Active(cfg_.scale_sigma_pct[c])) {
+          y[c] = s.scale[c] * y[c];
+          touched = true;
+        }
+        if (Active(cfg_.bias_sigma[c])) {
+          y[c] = y[c] + s.bias[c];
+          touched = true;
+        }
+        if (Active(cfg_.noise_sigma[c])) {
+          y[c] = y[c] + cfg_.noise_sigma[c] * noise_[c].Gaussian(s.step);
+          touched = true;
+        }
         if (touched && wrap_[c]) y[c] = WrapPi(y[c]);
       }
     }
@@ -104,17 +125,17 @@ class ChannelErrors {
  private:
   bool Active(double sigma) const { return cfg_.model == ErrorModel::kError && sigma != 0.0; }
   template <std::size_t... I>
-  static std::array<RandomStream, N> MakeNoise(const RandomContext& rc, std::string_view source,
-                                               const std::array<std::string_view, N>& names,
-                                               std::index_sequence<I...>) {
-    return {RandomStream(rc.seed, rc.federate, std::string(source) + ".noise." + std::string(names[I]))...};
+  static std::array<base::RandomStream, N> MakeNoise(const RandomContext& rc, std::string_view source,
+                                                     const std::array<std::string_view, N>& names,
+                                                     std::index_sequence<I...>) {
+    return {base::RandomStream(rc.seed, rc.federate, std::string(source) + ".noise." + std::string(names[I]))...};
   }
 
   ChannelErrorConfig<N> cfg_;
   std::array<bool, N> wrap_;
-  RandomStream bias_;
-  RandomStream scale_;
-  std::array<RandomStream, N> noise_;
+  base::RandomStream bias_;
+  base::RandomStream scale_;
+  std::array<base::RandomStream, N> noise_;
 };
 
 }  // namespace avfed::models

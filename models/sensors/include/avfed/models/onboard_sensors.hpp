@@ -1,4 +1,4 @@
-// Other onboard sensors (NASA TM X-3491, "Other Onboard Sensors"; SYSTEM.md 3.4): air data,
+// Other onboard sensors (NASA TM X-3491, "Other Onboard Sensors"): air data,
 // groundspeed, heading reference and absolute altitude. The memo gives perfect models only; each
 // here also has the IMU's error scheme (y = S x + bias + noise, avfed/models/sensor_errors.hpp),
 // all sigma default 0 => bit-identical to perfect. All modules are off by default (rate 0).
@@ -35,6 +35,7 @@ class AirDataSensor {
   AirDataState InitialState() const { return e_.InitialState(); }
   AirDataOutput Step(const AirDataInputs& in, double time_s, double dt_s, AirDataState& s) const;
   const AirDataConfig& config() const { return c_; }
+
  private:
   AirDataConfig c_;
   ChannelErrors<6> e_;
@@ -55,6 +56,7 @@ class GroundspeedSensor {
   GroundspeedState InitialState() const { return e_.InitialState(); }
   GroundspeedOutput Step(const GroundspeedInputs& in, double time_s, double dt_s, GroundspeedState& s) const;
   const GroundspeedConfig& config() const { return c_; }
+
  private:
   GroundspeedConfig c_;
   ChannelErrors<3> e_;
@@ -75,6 +77,7 @@ class HeadingReferenceSensor {
   HeadingState InitialState() const { return e_.InitialState(); }
   HeadingOutput Step(const HeadingInputs& in, double time_s, double dt_s, HeadingState& s) const;
   const HeadingConfig& config() const { return c_; }
+
  private:
   HeadingConfig c_;
   ChannelErrors<1> e_;
@@ -97,6 +100,7 @@ class AbsoluteAltitudeSensor {
   AbsoluteAltitudeOutput Step(const AbsoluteAltitudeInputs& in, double time_s, double dt_s,
                               AbsoluteAltitudeState& s) const;
   const AbsoluteAltitudeConfig& config() const { return c_; }
+
  private:
   AbsoluteAltitudeConfig c_;
   ChannelErrors<1> e_;

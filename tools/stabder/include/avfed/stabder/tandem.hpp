@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "avfed/models/helicopter/params.hpp"
+#include "avfed/fedkit/scenario.hpp"
 
 namespace avfed::stabder {
 
 struct RotorGeometry {
-  Eigen::Vector3d hub_body_m;   // relative to the CG, body axes
+  Eigen::Vector3d hub_body_m;  // relative to the CG, body axes
   double shaft_tilt_forward_rad = 0;
-  double rotation_sense = 1;    // +1 counter-clockwise seen from above, -1 clockwise
+  double rotation_sense = 1;  // +1 counter-clockwise seen from above, -1 clockwise
 };
 
 struct TandemParameters {
@@ -44,14 +44,17 @@ struct TandemParameters {
   std::array<std::vector<double>, 2> lct_tilt;
   double LongitudinalCyclicTrim(int rotor, double forward_airspeed) const;
 
-  static TandemParameters FromFile(const avfed::models::helicopter::ParameterFile& f);
+  // From the parameter file (models/helicopter/data/ch47b.toml); errors name file, line and key.
+  static TandemParameters FromFile(const avfed::fedkit::Config& parameter_file);
 };
 
 // Stick positions, metres from mid travel. Positive: forward stick, up collective, right stick, right pedal.
 struct Sticks {
   double longitudinal = 0, collective = 0, lateral = 0, directional = 0;
   double& operator[](int i) { return i == 0 ? longitudinal : i == 1 ? collective : i == 2 ? lateral : directional; }
-  double operator[](int i) const { return i == 0 ? longitudinal : i == 1 ? collective : i == 2 ? lateral : directional; }
+  double operator[](int i) const {
+    return i == 0 ? longitudinal : i == 1 ? collective : i == 2 ? lateral : directional;
+  }
 };
 
 // Rotor equilibrium unknowns per rotor: coning, cosine and sine flapping (rad), induced inflow ratio.
@@ -66,10 +69,10 @@ struct RotorReport {
 };
 
 struct Loads {
-  Eigen::Vector3d force_body_n = Eigen::Vector3d::Zero();   // aerodynamic, no gravity
-  Eigen::Vector3d moment_body_nm = Eigen::Vector3d::Zero(); // about the CG
+  Eigen::Vector3d force_body_n = Eigen::Vector3d::Zero();    // aerodynamic, no gravity
+  Eigen::Vector3d moment_body_nm = Eigen::Vector3d::Zero();  // about the CG
   std::array<RotorReport, 2> rotor;
-  double flap_inflow_residual = 0;                           // of the inner solve, max abs
+  double flap_inflow_residual = 0;  // of the inner solve, max abs
   int inner_iterations = 0;
 };
 
@@ -80,14 +83,14 @@ class TandemModel {
 
   // Aerodynamic loads for the air-relative body velocity (m/s) and body rates (rad/s) at these
   // sticks. `guess` warm-starts the rotor equilibrium and receives the converged states.
-  Loads Evaluate(const Eigen::Vector3d& air_velocity_body, const Eigen::Vector3d& rates_body,
-                 const Sticks& sticks, RotorStates& guess) const;
+  Loads Evaluate(const Eigen::Vector3d& air_velocity_body, const Eigen::Vector3d& rates_body, const Sticks& sticks,
+                 RotorStates& guess) const;
 
  private:
   struct RotorInput;
   // Blade-element pass of one rotor in its own counter-clockwise shaft frame.
-  void RotorPass(const RotorInput& in, const std::array<double, 4>& x, Eigen::Vector3d& force,
-                 Eigen::Vector3d& moment, std::array<double, 3>& flap_residual) const;
+  void RotorPass(const RotorInput& in, const std::array<double, 4>& x, Eigen::Vector3d& force, Eigen::Vector3d& moment,
+                 std::array<double, 3>& flap_residual) const;
   void Residual(const std::array<RotorInput, 2>& in, const RotorStates& s, std::array<double, 8>& r,
                 Loads* loads) const;
 

@@ -35,14 +35,18 @@ struct Table {
       const auto& a = axes[d];
       if (a.empty()) throw TableError(name + ": axis " + std::to_string(d + 1) + " has no points");
       for (std::size_t i = 0; i < a.size(); ++i) {
-        if (!std::isfinite(a[i])) throw TableError(name + ": axis " + std::to_string(d + 1) + " point " + std::to_string(i + 1) + " is not finite");
+        if (!std::isfinite(a[i]))
+          throw TableError(name + ": axis " + std::to_string(d + 1) + " point " + std::to_string(i + 1) +
+                           " is not finite");
         if (i > 0 && !(a[i] > a[i - 1]))
-          throw TableError(name + ": axis " + std::to_string(d + 1) + " is not strictly increasing at point " + std::to_string(i + 1));
+          throw TableError(name + ": axis " + std::to_string(d + 1) + " is not strictly increasing at point " +
+                           std::to_string(i + 1));
       }
       count *= a.size();
     }
     if (values.size() != count)
-      throw TableError(name + ": " + std::to_string(values.size()) + " values for " + std::to_string(count) + " grid points");
+      throw TableError(name + ": " + std::to_string(values.size()) + " values for " + std::to_string(count) +
+                       " grid points");
     for (double v : values)
       if (!std::isfinite(v)) throw TableError(name + ": a value is not finite");
   }
@@ -61,13 +65,22 @@ struct Table {
         continue;
       }
       double v = x[d];
-      if (!(v >= a.front())) { v = a.front(); clamped = true; }  // also catches NaN: lands on the end
-      else if (v > a.back()) { v = a.back(); clamped = true; }
+      if (!(v >= a.front())) {
+        v = a.front();
+        clamped = true;
+      }  // also catches NaN: lands on the end
+      else if (v > a.back()) {
+        v = a.back();
+        clamped = true;
+      }
       // Binary search for the interval [a[i], a[i+1]] holding v.
       std::size_t i = 0, j = n - 1;
       while (j - i > 1) {
         const std::size_t m = (i + j) / 2;
-        if (a[m] <= v) i = m; else j = m;
+        if (a[m] <= v)
+          i = m;
+        else
+          j = m;
       }
       lo[d] = i;
       frac[d] = (v - a[i]) / (a[i + 1] - a[i]);
@@ -81,7 +94,10 @@ struct Table {
       std::size_t index = 0;
       for (std::size_t d = 0; d < N; ++d) {
         const bool up = (corner >> d) & 1u;
-        if (up && axes[d].size() == 1) { w = 0; break; }
+        if (up && axes[d].size() == 1) {
+          w = 0;
+          break;
+        }
         w *= up ? frac[d] : 1 - frac[d];
         index += (lo[d] + (up ? 1 : 0)) * stride[d];
       }

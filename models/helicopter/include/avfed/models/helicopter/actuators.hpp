@@ -9,17 +9,17 @@
 namespace avfed::models::helicopter {
 
 struct ActuatorConfig {
-  std::array<double, 4> gain{1, 1, 1, 1};  // actuator metres per stick metre, dB dC dS dR
-  double position_limit_m = 0.0508;         // memo: +-5.08 cm (ref. 6)
-  double rate_limit_mps = 0.0762;           // memo: 7.62 cm/s (ref. 6)
+  std::array<double, 4> gain{1, 1, 1, 1};                          // actuator metres per stick metre, dB dC dS dR
+  double position_limit_m = 0.0508;                                // memo: +-5.08 cm (ref. 6)
+  double rate_limit_mps = 0.0762;                                  // memo: 7.62 cm/s (ref. 6)
   double boost_damping = 0.55, boost_natural_frequency = 50;       // upper boost (memo, ref. 6)
   double flapping_damping = 0.6, flapping_natural_frequency = 24;  // rotor flapping (memo)
 };
 
 struct ActuatorChannelState {
-  double actuator_m = 0;           // electrohydraulic actuator position
-  double boost = 0, boost_rate = 0; // upper boost output and its rate (actuator metres)
-  double flap = 0, flap_rate = 0;   // rotor flapping output and its rate (actuator metres)
+  double actuator_m = 0;             // electrohydraulic actuator position
+  double boost = 0, boost_rate = 0;  // upper boost output and its rate (actuator metres)
+  double flap = 0, flap_rate = 0;    // rotor flapping output and its rate (actuator metres)
 };
 
 // Exact discrete-time transition of the boost + flapping cascade over one interval dt.

@@ -15,11 +15,11 @@ constexpr int kTrimItemCount = 9;
 constexpr int kDerivativeRows = 6, kDerivativeCols = 10;
 constexpr int kItemCount = kTrimItemCount + kDerivativeRows * kDerivativeCols;
 inline constexpr std::array<const char*, kTrimItemCount> kTrimItemNames = {
-    "pitch", "roll", "stick_longitudinal", "stick_collective", "stick_lateral", "stick_directional",
-    "u_air", "v_air", "w_air"};
+    "pitch", "roll", "stick_longitudinal", "stick_collective", "stick_lateral", "stick_directional", "u_air",
+    "v_air", "w_air"};
 inline constexpr std::array<const char*, kDerivativeRows> kForceNames = {"X", "Y", "Z", "L", "M", "N"};
-inline constexpr std::array<const char*, kDerivativeCols> kVariableNames = {"u", "v", "w", "p", "q", "r",
-                                                                            "dB", "dC", "dS", "dR"};
+inline constexpr std::array<const char*, kDerivativeCols> kVariableNames = {"u", "v",  "w",  "p",  "q",
+                                                                            "r", "dB", "dC", "dS", "dR"};
 std::string ItemName(int item);
 std::string ItemUnit(int item);
 
@@ -30,15 +30,16 @@ inline double EvalCubic(const std::array<double, 4>& c, double x) { return c[0] 
 // Body air velocity for horizontal airspeed V (signed), descent rate (down) and attitude, with the
 // heading crabbed so that sideslip is zero (the table's trim convention); crab = that heading
 // relative to the air track. Shared by the tool and the run-time model.
-Eigen::Vector3d ZeroSideslipAirVelocity(double airspeed, double descent_rate, double pitch, double roll, double* crab = nullptr);
+Eigen::Vector3d ZeroSideslipAirVelocity(double airspeed, double descent_rate, double pitch, double roll,
+                                        double* crab = nullptr);
 
 using DerivativeMatrix = Eigen::Matrix<double, kDerivativeRows, kDerivativeCols>;
 
 // Trims and derivatives at one operating point.
 struct StabderPoint {
-  double airspeed_mps = 0, descent_rate_mps = 0;  // the operating point actually evaluated (clamped)
-  double pitch = 0, roll = 0;                     // trim attitude, rad
-  std::array<double, 4> sticks{};                 // trim sticks dB dC dS dR, m
+  double airspeed_mps = 0, descent_rate_mps = 0;                // the operating point actually evaluated (clamped)
+  double pitch = 0, roll = 0;                                   // trim attitude, rad
+  std::array<double, 4> sticks{};                               // trim sticks dB dC dS dR, m
   Eigen::Vector3d air_velocity_body = Eigen::Vector3d::Zero();  // trim u_aN v_aN w_aN, m/s
   // Rows X/m Y/m Z/m L/Ixx M/Iyy N/Izz; columns u v w p q r dB dC dS dR (SI).
   DerivativeMatrix derivatives = DerivativeMatrix::Zero();
@@ -52,12 +53,16 @@ enum class TableMethod { kCubicFit, kRawLinear };
 
 class StabderTable {
  public:
-  static StabderTable Load(const std::string& path);
-  static StabderTable Parse(const std::string& text, const std::string& name);
+  // raw[(item * descent_rates.size() + d) * airspeeds_kt.size() + v] and
+  // fit[(item * descent_rates.size() + d) * 4 + k] (the file's order). Throws std::invalid_argument
+  // for a grid smaller than 4 airspeeds x 2 descent rates or arrays of the wrong size.
+  StabderTable(std::vector<double> airspeeds_kt, std::vector<double> descent_rates, std::vector<double> raw,
+               std::vector<double> fit, std::string parameter_hash);
 
   // Cubic in airspeed for the two bracketing descent-rate columns, linear in descent rate;
   // operating points outside the grid are clamped to it (flagged).
-  StabderPoint Evaluate(double airspeed_mps, double descent_rate_mps, TableMethod method = TableMethod::kCubicFit) const;
+  StabderPoint Evaluate(double airspeed_mps, double descent_rate_mps,
+                        TableMethod method = TableMethod::kCubicFit) const;
   // The raw grid value (no fit), for validation.
   double Raw(int item, std::size_t descent_index, std::size_t airspeed_index) const;
   double Fit(int item, std::size_t descent_index, int power) const;

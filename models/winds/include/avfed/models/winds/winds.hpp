@@ -13,21 +13,17 @@
 #include <string>
 #include <vector>
 
-namespace avfed::models::helicopter {
-class ParameterFile;
-}
-
 namespace avfed::models::winds {
 
 struct ShearPoint {
-  double height_m = 0;               // height above the surface (= -Z), m
+  double height_m = 0;  // height above the surface (= -Z), m
   double speed_mps = 0;
   double direction_from_north_rad = 0;  // to the tail of the vector: the direction the wind comes from
 };
 
 struct CorrelatedChannel {
-  double sigma = 0;                  // m/s, or rad for the direction channel
-  double correlation_distance_m = 0; // dW
+  double sigma = 0;                   // m/s, or rad for the direction channel
+  double correlation_distance_m = 0;  // dW
 };
 
 struct WindConfig {
@@ -39,11 +35,8 @@ struct WindConfig {
   std::uint64_t seed = 0;
   std::string federate_name = "winds";  // random-stream key
 
-  // Reads <section>.model, .seed, .shear_heights_m, .shear_speeds_mps, .shear_directions_deg,
-  // .sigma_speed_mps, .sigma_direction_deg, .sigma_vertical_mps, .correlation_distance_speed_m,
-  // .correlation_distance_direction_m, .correlation_distance_vertical_m, .gust_sigma_horizontal_mps,
-  // .gust_sigma_vertical_mps (all optional; missing = default). Errors name the key.
-  static WindConfig FromParameters(const avfed::models::helicopter::ParameterFile& f, const std::string& section = "winds");
+  // Throws std::invalid_argument for a model outside 1..3, more than 4 or unordered shear points,
+  // negative sigmas or non-positive correlation distances.
   void Validate() const;
 };
 
@@ -57,7 +50,7 @@ struct WindInputs {
 };
 
 struct WindSample {
-  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();  // velocity of the air mass
+  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();                                     // velocity of the air mass
   double horizontal_speed_mps = 0, direction_from_north_rad = 0, vertical_speed_mps = 0;  // vertical positive down
 };
 

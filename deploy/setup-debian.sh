@@ -6,7 +6,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libgtest-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev libxxhash-dev libzstd-dev
+  libtomlplusplus-dev libcli11-dev libspdlog-dev libxxhash-dev libzstd-dev
   libgeographiclib-dev
   iproute2 iptables libnetfilter-queue-dev procps
   nodejs

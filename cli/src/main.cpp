@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
 #include "avfed/fedkit/runner.hpp"
 #include "avfed/replayer/play_commands.hpp"
@@ -44,6 +45,12 @@ int FederateCommand(int argc, char** argv) {
 int main(int argc, char** argv) {
   CLI::App app{"avfed: co-simulation federation of avionics models over DDS, in logical time"};
   app.set_version_flag("--version", "avfed " AVFED_VERSION);
+  bool quiet = false;
+  std::string log_level = "info";
+  app.add_flag("-q,--quiet", quiet, "errors only (same as --log-level error)");
+  app.add_option("--log-level", log_level, "messages on stderr from this level up: debug, info, warning, error")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}))
+      ->capture_default_str();
   app.require_subcommand(1);
   avfed::cli::RunOptions run;
   avfed::cli::AddRunCommand(app, run);
@@ -83,6 +90,8 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   }
+  avfed::log::SetLevel(quiet ? avfed::log::Level::kError : avfed::log::ParseLevel(log_level));
+  if (run.verbose) avfed::log::SetLevel(avfed::log::Level::kDebug);
   try {
     if (*mcap) return run_mcap();
     // Everything else may meet federate kinds and types: load the installation's plugins first
@@ -94,7 +103,7 @@ int main(int argc, char** argv) {
     for (auto& f : forwarded)
       if (*f.app) return Forward(*f.app, f.self, f.main);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "avfed: error: %s\n", e.what());
+    avfed::log::Error("avfed", e.what());
     return 1;
   }
   return 0;

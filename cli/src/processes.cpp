@@ -1,5 +1,7 @@
 #include "processes.hpp"
 
+#include "avfed/fedkit/log.hpp"
+
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -100,8 +102,8 @@ void ChildProcesses::ReapAll(double timeout_s) {
   }
   for (auto& c : children_)
     if (!c.exited) {
-      std::fprintf(stderr, "avfed: federate '%s' (pid %d) did not exit within %.0f s; killing it\n", c.name.c_str(),
-                   c.pid, timeout_s);
+      log::Warning("avfed", "federate '" + c.name + "' (pid " + std::to_string(c.pid) + ") did not exit within " +
+                                std::to_string(static_cast<int>(timeout_s)) + " s; killing it");
       kill(c.pid, SIGKILL);
       waitpid(c.pid, &c.status, 0);
       c.exited = true;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
 #include "avfed/base/random.hpp"
 #include "avfed/recorder/recording_scenario.hpp"
@@ -181,6 +182,7 @@ int RunCommand(RunOptions o) {
     if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
     if (o.realtime > 0) args.insert(args.end(), {"--realtime", std::to_string(o.realtime)});
     if (!o.units.empty()) args.insert(args.end(), {"--units", o.units});
+    args.insert(args.end(), {"--log-level", log::LevelName(log::GetLevel())});
     if (o.max_start_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(o.max_start_delay_s * perturb.Uniform(draw++)));
     children.Start(f.name, args);
@@ -195,7 +197,6 @@ int RunCommand(RunOptions o) {
     mo.run_id = run_id;
     mo.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
     mo.realtime_factor = o.realtime;
-    mo.verbose = o.verbose;
     mo.interface_address = o.interface_address;
     mo.external_failure = [&children] { return children.PollFailure(); };
     const fedkit::RunSummary s = fedkit::RunMaster(sc, mo, [&](const fedkit::RunSummary& summary) {
@@ -206,7 +207,7 @@ int RunCommand(RunOptions o) {
     children.ReapAll(s.ok ? 10.0 : 3.0);
   }
   for (const auto& failure : children.Failures()) {
-    if (rc == 0) std::fprintf(stderr, "avfed: %s\n", failure.c_str());
+    if (rc == 0) log::Error("avfed", failure);
     rc = 1;
   }
   return rc;

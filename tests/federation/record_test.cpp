@@ -252,6 +252,11 @@ TEST(BadInput, AFilterMatchingNothingIsAWarningAndALowRateIsAnError) {
   EXPECT_EQ(RunDigestOf(r.output), Golden());
   EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matches none"), std::string::npos) << r.output;
+  // -q: errors only; the warning goes, the summary stays (it is the run's result, on stdout).
+  const auto quiet = Avfed({"-q", "run", s, "--executive", "inprocess"});
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("warning"), std::string::npos) << quiet.output;
+  EXPECT_EQ(RunDigestOf(quiet.output), Golden());
 
   const std::string slow = WriteTemp("slow.toml", ReadFile(Source("tests/data/multirate.toml")));
   std::ofstream(slow, std::ios::app) << "\n[federates.rec]\nkind = \"recorder\"\nrate = 10\nconfig = { file = \"" << f

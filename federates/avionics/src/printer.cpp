@@ -2,6 +2,7 @@
 // instant, then every selected topic's fields at the printer's own rate (0.1/s in the memo).
 // An observer: it reads whatever topics the run publishes, decoded from their IDL text.
 #include "avfed/avionics/printer.hpp"
+#include "avfed/fedkit/log.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -50,9 +51,7 @@ Printer::Printer(fedkit::Context& ctx) : scenario_(ctx.scenario()), name_(ctx.na
     columns_.push_back(std::move(col));
   }
   if (columns_.empty())
-    std::fprintf(stderr,
-                 "avfed printer '%s': warning: no topic matches its `topics`; it prints the initialization only\n",
-                 name_.c_str());
+    log::Warning("avfed printer '" + name_ + "'", "no topic matches its `topics`; it prints the initialization only");
 }
 
 void Printer::PrintInitialization() {

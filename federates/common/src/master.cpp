@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/protocol.hpp"
 #include "master_admission.hpp"
 #include "wire_checks.hpp"
@@ -166,7 +167,7 @@ class Master {
       throw MasterError(sc_.file + ": " + e.what());
     }
     summary.schedule = schedule_.Describe();
-    if (opt_.verbose) std::fprintf(stderr, "avfed master: schedule\n%s", summary.schedule.c_str());
+    log::Debug("avfed master", "schedule\n" + summary.schedule);
     // Grant windows of `lookahead` seconds (at least one tick): federates step freely inside a
     // window, reading inputs by stamp, and report at each window boundary.
     const clock::Rational w = sc_.lookahead / schedule_.ticks().tick();
@@ -409,8 +410,7 @@ class Master {
         },
         5.0);
     if (!all)
-      std::fprintf(stderr, "avfed master: warning: %s did not confirm the stop\n",
-                   admission_.Missing(&Member::stopped).c_str());
+      log::Warning("avfed master", admission_.Missing(&Member::stopped) + " did not confirm the stop");
   }
 
   void Abort(const std::string& why) {

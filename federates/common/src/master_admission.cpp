@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "avfed/fedkit/protocol.hpp"
+#include "avfed/fedkit/log.hpp"
 #include "wire_checks.hpp"
 
 namespace avfed::fedkit {
@@ -92,10 +93,8 @@ void Admission::HandleJoin(const msg::Join& j) {
     m.joined = m.declared_count == m.ports.size();
     if (!m.joined) return;
   }
-  if (opt_.verbose)
-    std::fprintf(stderr, "avfed master: '%s' %s (%s, %s)\n", name.c_str(),
-                 j.awaiting_topics ? "asks for the topic catalog" : "joined", wire::Printable(j.vendor).c_str(),
-                 sender.c_str());
+  log::Debug("avfed master", "'" + name + "' " + (j.awaiting_topics ? "asks for the topic catalog" : "joined") + " (" +
+                                 wire::Printable(j.vendor) + ", " + sender + ")");
 }
 
 std::vector<msg::CatalogEntry> Admission::Catalog() const {

@@ -1,4 +1,5 @@
 #include "avfed/fedkit/runner.hpp"
+#include "avfed/fedkit/log.hpp"
 
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -206,7 +207,7 @@ int RunFederate(const Registry& registry, const FederateOptions& options) {
     runner = std::make_unique<FederateRunner>(registry, options);
     return runner->Run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "avfed federate '%s': error: %s\n", options.name.c_str(), e.what());
+    log::Error("avfed federate '" + options.name + "'", e.what());
     if (runner) runner->ReportFailure(e.what());
     return 1;
   }
@@ -227,6 +228,9 @@ int FederateMain(const Registry& registry, int argc, char** argv, const Transpor
   app.add_option("--realtime", o.realtime_factor, "the run's real-time factor (0 = batch), as given to avfed run");
   app.add_option("--units", o.print_units, "printout units of printer federates (si, us), as given to avfed run")
       ->check(CLI::IsMember({"si", "us"}));
+  std::string log_level;
+  app.add_option("--log-level", log_level, "messages from this level up (debug, info, warning, error), as given to avfed run")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -234,6 +238,7 @@ int FederateMain(const Registry& registry, int argc, char** argv, const Transpor
   }
   if (domain >= 0) o.domain = domain;
   if (seed >= 0) o.seed = static_cast<std::uint64_t>(seed);
+  if (!log_level.empty()) log::SetLevel(log::ParseLevel(log_level));
   o.decorate_transport = decorate_transport;
   return RunFederate(registry, o);
 }

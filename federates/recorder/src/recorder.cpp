@@ -1,4 +1,5 @@
 #include "avfed/recorder/recorder.hpp"
+#include "avfed/fedkit/log.hpp"
 
 #include <xxhash.h>
 
@@ -59,10 +60,9 @@ class Recorder : public Core {
       if (!MatchesAny(include, t.topic) || MatchesAny(exclude, t.topic)) continue;
       if (!t.type) {
         // Another build's type: there is no IDL text or codec for it here.
-        std::fprintf(stderr,
-                     "avfed-recorder: warning: federate '%s': topic '%s' of '%s' has type %s, which this recorder was "
-                     "not built with; not recorded\n",
-                     ctx.name().c_str(), t.topic.c_str(), t.producer.c_str(), t.type_name.c_str());
+        log::Warning("avfed-recorder", "federate '" + ctx.name() + "': topic '" + t.topic + "' of '" + t.producer +
+                                           "' has type " + t.type_name +
+                                           ", which no library loaded here provides (load its plugin); not recorded");
         continue;
       }
       if (const fedkit::FederateSpec* p = ctx.scenario().Find(t.producer); p && ctx.rate() < p->rate)
@@ -74,10 +74,9 @@ class Recorder : public Core {
       chosen.push_back(&t);
     }
     if (chosen.empty())
-      std::fprintf(stderr,
-                   "avfed-recorder: warning: federate '%s': include/exclude filter matches none of the %zu topic(s) of "
-                   "the run; %s will hold no messages\n",
-                   ctx.name().c_str(), ctx.Topics().size(), file.string().c_str());
+      log::Warning("avfed-recorder", "federate '" + ctx.name() + "': include/exclude filter matches none of the " +
+                                         std::to_string(ctx.Topics().size()) + " topic(s) of the run; " + file.string() +
+                                         " will hold no messages");
 
     file_ = file.string();
     writer_options_ = wo;
@@ -158,9 +157,9 @@ class Recorder : public Core {
     end["messages"] = std::to_string(total);
     writer_->WriteMetadata(mcap::kRunEndMetadata, end);
     const mcap::WriterTotals t = writer_->Close();
-    std::fprintf(stderr, "avfed-recorder: %s: %llu messages on %zu channel(s), %llu chunk(s), %llu bytes\n",
-                 file_.c_str(), static_cast<unsigned long long>(t.message_count), recorded_channels_,
-                 static_cast<unsigned long long>(t.chunk_count), static_cast<unsigned long long>(t.file_bytes));
+    log::Info("avfed-recorder", file_ + ": " + std::to_string(t.message_count) + " messages on " +
+                                    std::to_string(recorded_channels_) + " channel(s), " + std::to_string(t.chunk_count) +
+                                    " chunk(s), " + std::to_string(t.file_bytes) + " bytes");
   }
 
  private:

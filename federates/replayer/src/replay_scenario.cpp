@@ -1,4 +1,5 @@
 #include "avfed/replayer/replay_scenario.hpp"
+#include "avfed/fedkit/log.hpp"
 
 #include <fnmatch.h>
 #include <toml++/toml.h>
@@ -36,8 +37,7 @@ std::string WriteReplayScenario(const fedkit::Registry& registry, const std::str
     }
     for (const auto& pattern : topics)
       if (!patterns_used.count(pattern))
-        std::fprintf(stderr, "avfed replay: warning: --topics pattern '%s' matches no recorded topic of %s\n",
-                     pattern.c_str(), file.string().c_str());
+        log::Warning("avfed replay", "--topics pattern '" + pattern + "' matches no recorded topic of " + file.string());
     for (const auto& [producer, list] : by_producer) {
       std::string matched, unmatched;
       for (const auto& [topic, m] : list) {

@@ -1,4 +1,5 @@
 #include "avfed/replayer/replayer.hpp"
+#include "avfed/fedkit/log.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -73,9 +74,8 @@ class Replayer : public Core {
       throw std::runtime_error(where + e.what());
     }
     if (report.truncated)
-      std::fprintf(stderr,
-                   "avfed-replayer: warning: %sthe file was cut short (%s); it replays to its last complete chunk\n",
-                   where.c_str(), report.truncation.c_str());
+      log::Warning("avfed-replayer",
+                   where + "the file was cut short (" + report.truncation + "); it replays to its last complete chunk");
   }
 
   void Step(const StepInfo& s) override {

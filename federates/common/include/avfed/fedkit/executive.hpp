@@ -42,7 +42,6 @@ struct MasterOptions {
   std::optional<int> domain;
   std::optional<std::uint64_t> seed;
   double realtime_factor = 0;  // 0: batch (as fast as federates answer); 1: wall-clock pace
-  bool verbose = false;
   std::string interface_address;
   // Polled while the master waits: a non-empty answer (a federate process that died before it
   // could say so, e.g. at construction) ends the run at once with that message.

@@ -15,6 +15,23 @@ std::string Loc(const std::string& file, const toml::source_region& r) {
   return file + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
 }
 
+// TOML text parsed, a syntax error named by file:line:col.
+std::shared_ptr<const toml::table> ParseToml(const std::string& text, const std::string& file) {
+  try {
+    return std::make_shared<const toml::table>(toml::parse(text, file));
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
+  }
+}
+
+std::string ReadWholeFile(const std::string& file, const char* what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file + ": cannot open the " + what);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 }  // namespace
 
 Config::Config(std::string file, std::string path, std::shared_ptr<const toml::table> root, const toml::table* table)
@@ -232,13 +249,7 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   Scenario s;
   s.file = file;
   s.hash = XXH3_64bits(text.data(), text.size());
-  toml::table parsed;
-  try {
-    parsed = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
-  }
-  auto root = std::make_shared<const toml::table>(std::move(parsed));
+  const auto root = ParseToml(text, file);
   s.root = root;
   Config top(file, "", root, root.get());
   const Config run = top.Table("run");
@@ -304,30 +315,12 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   return s;
 }
 
-Scenario LoadScenario(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file + ": cannot open the scenario file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScenario(ss.str(), file);
-}
+Scenario LoadScenario(const std::string& file) { return ParseScenario(ReadWholeFile(file, "scenario file"), file); }
 
-Config LoadConfigFile(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file + ": cannot open the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseConfigText(ss.str(), file);
-}
+Config LoadConfigFile(const std::string& file) { return ParseConfigText(ReadWholeFile(file, "file"), file); }
 
 Config ParseConfigText(const std::string& text, const std::string& file) {
-  toml::table parsed;
-  try {
-    parsed = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(Loc(file, e.source()) + ": " + std::string(e.description()));
-  }
-  auto root = std::make_shared<const toml::table>(std::move(parsed));
+  const auto root = ParseToml(text, file);
   return Config(file, "", root, root.get());
 }
 

@@ -31,6 +31,8 @@ void OnSignal(int sig) {
   _exit(128 + sig);
 }
 
+bool ExitedCleanly(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
 }  // namespace
 
 std::string DescribeWaitStatus(int status) {
@@ -84,7 +86,7 @@ bool ChildProcesses::Poll(Child& c) {
 std::string ChildProcesses::PollFailure() {
   for (auto& c : children_) {
     if (c.exited || !Poll(c)) continue;
-    if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0))
+    if (!ExitedCleanly(c.status))
       return "federate '" + c.name + "' (pid " + std::to_string(c.pid) + ") " + DescribeWaitStatus(c.status) +
              " before the run started";
   }
@@ -113,7 +115,7 @@ void ChildProcesses::ReapAll(double timeout_s) {
 std::vector<std::string> ChildProcesses::Failures() const {
   std::vector<std::string> out;
   for (const auto& c : children_)
-    if (c.exited && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0))
+    if (c.exited && !ExitedCleanly(c.status))
       out.push_back("federate '" + c.name + "' (pid " + std::to_string(c.pid) + ") " + DescribeWaitStatus(c.status));
   return out;
 }

@@ -196,7 +196,10 @@ const toml::table& Config::Raw() const {
 }
 
 std::string Config::Path(const std::string& key, std::optional<std::string> fallback) const {
-  const std::string p = String(key, std::move(fallback));
+  return Resolve(String(key, std::move(fallback)));
+}
+
+std::string Config::Resolve(const std::string& p) const {
   if (p.empty() || p.front() == '/') return p;
   const auto slash = file_.rfind('/');
   return slash == std::string::npos ? p : file_.substr(0, slash + 1) + p;
@@ -271,9 +274,7 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   s.callback_stepping = run.Bool("callback_stepping", false);
   for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
     if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");
-    const auto slash = file.rfind('/');
-    s.plugins.push_back(plugin.front() == '/' || slash == std::string::npos ? plugin
-                                                                            : file.substr(0, slash + 1) + plugin);
+    s.plugins.push_back(run.Resolve(plugin));
   }
 
   const Config net = top.Table("network");

@@ -59,6 +59,17 @@ Eigen::Matrix<double, 12, 12> Linearize(const fw::AirplaneModel& m, const fw::St
   return A;
 }
 
+// The 4x4 block of A on these states: the decoupled longitudinal (u, w, q, theta) or lateral
+// (v, p, r, phi) linearization.
+constexpr int kLongitudinal[4] = {0, 2, 4, 7};
+constexpr int kLateral[4] = {1, 3, 5, 6};
+Eigen::Matrix4d Block(const Eigen::Matrix<double, 12, 12>& A, const int (&states)[4]) {
+  Eigen::Matrix4d block;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) block(i, j) = A(states[i], states[j]);
+  return block;
+}
+
 struct Mode {
   double frequency = 0, damping = 0;  // undamped natural frequency (rad/s), damping ratio
 };
@@ -100,11 +111,7 @@ TEST_P(FixedwingPhysics, ShortPeriodAndPhugoidMatchTheClassicalApproximations) {
   const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
   const fw::Outputs y = model().Observe(t.state, t.inputs);
   const auto A = Linearize(model(), t.state, t.inputs);
-  // Longitudinal block: u, w, q, theta.
-  const int idx[4] = {0, 2, 4, 7};
-  Eigen::Matrix4d Alon;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) Alon(i, j) = A(idx[i], idx[j]);
+  const Eigen::Matrix4d Alon = Block(A, kLongitudinal);
   const Eigen::Vector4cd roots = Alon.eigenvalues();
   std::vector<std::complex<double>> upper;
   for (int i = 0; i < 4; ++i)
@@ -366,11 +373,7 @@ TEST_P(FixedwingPhysics, RollSubsidenceMatchesTheOneDegreeOfFreedomApproximation
   const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
   const fw::Outputs y = model().Observe(t.state, t.inputs);
   const auto A = Linearize(model(), t.state, t.inputs);
-  const int idx[4] = {1, 3, 5, 6};  // v, p, r, phi
-  Eigen::Matrix4d Alat;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) Alat(i, j) = A(idx[i], idx[j]);
-  const Eigen::Vector4cd roots = Alat.eigenvalues();
+  const Eigen::Vector4cd roots = Block(A, kLateral).eigenvalues();
   double roll_root = 0;
   for (int i = 0; i < 4; ++i)
     if (std::abs(roots(i).imag()) < 1e-9 && roots(i).real() < roll_root) roll_root = roots(i).real();
@@ -556,11 +559,7 @@ TEST_P(FixedwingPhysics, DutchRollMatchesTheClassicalApproximation) {
   const fw::TrimResult t = model().Trim({.airspeed_mps = V, .altitude_m = 1000});
   const fw::Outputs y = model().Observe(t.state, t.inputs);
   const auto A = Linearize(model(), t.state, t.inputs);
-  const int idx[4] = {1, 3, 5, 6};  // v, p, r, phi
-  Eigen::Matrix4d Alat;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) Alat(i, j) = A(idx[i], idx[j]);
-  const Eigen::Vector4cd roots = Alat.eigenvalues();
+  const Eigen::Vector4cd roots = Block(A, kLateral).eigenvalues();
   std::complex<double> dr = 0;
   for (int i = 0; i < 4; ++i)
     if (roots(i).imag() > 1e-6) dr = roots(i);

@@ -32,11 +32,4 @@ int RunFederate(const Registry& registry, const FederateOptions& options);
 // `decorate_transport` wraps the federate's participant (see FederateOptions).
 int FederateMain(const Registry& registry, int argc, char** argv, const TransportDecorator& decorate_transport = {});
 
-template <class C>
-int FederateMain(const std::string& kind, int argc, char** argv) {
-  Registry r;
-  r.Add<C>(kind);
-  return FederateMain(r, argc, argv);
-}
-
 }  // namespace avfed::fedkit

@@ -46,6 +46,8 @@ class Config {
   const toml::table& Raw() const;
   // A path relative to the scenario file's directory (absolute paths pass through).
   std::string Path(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
+  // `path` relative to the directory of this view's file (absolute and empty paths pass through).
+  std::string Resolve(const std::string& path) const;
   Config Table(const std::string& key) const;                // an empty view when absent
   std::vector<Config> Tables(const std::string& key) const;  // array of tables
 

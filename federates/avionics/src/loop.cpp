@@ -160,7 +160,8 @@ Guidance::Guidance(Context& ctx)
       atc_(ctx.In<msg::GuidanceOverride>(topics::kAtcOverride)),
       pilot_(ctx.In<msg::GuidanceOverride>(topics::kPilotOverride)),
       out_(ctx.Out<msg::GuidanceCommand>(ctx.config().String("topic", topics::kGuidance))) {
-  const auto cfg = mc::ReadGuidanceConfig(ctx.config());
+  // The STABDER table bounds the waypoints' own descent rates (read only when they are used).
+  const auto cfg = mc::ReadGuidanceConfig(ctx.config(), fedkit::DataFile("helicopter/stabder_table.toml"));
   mc::CheckedBy(ctx.config(), [&] {
     m::guidance::ValidateOverrideSources(cfg, HasActiveKind(ctx, "atc"), HasActiveKind(ctx, "pilot"),
                                          ctx.config().path());

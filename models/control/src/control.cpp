@@ -173,9 +173,32 @@ Gain ControlComputer::ScheduledGain(double airspeed_mps, double descent_rate_mps
   return (1 - fy) * ((1 - fx) * k00 + fx * k01) + fy * ((1 - fx) * k10 + fx * k11);
 }
 
+SideslipTrim SideslipFeedForward(const LinearModel& m, double va) {
+  // v' = Y_v va + Y_dS dS + Y_dR dR + g cos(th0) cos(ph0) phi = 0 (the gravity term is A(v, phi)),
+  // p' = Lp_v va + Lp_dS dS + Lp_dR dR = 0, r' = Nr_v va + ... = 0 (the I1/I2/I3 rows of Linearize).
+  Eigen::Matrix3d a;
+  Eigen::Vector3d b;
+  const int rows[3] = {kV, kP, kR};
+  for (int i = 0; i < 3; ++i) {
+    a(i, 0) = m.b(rows[i], 2);
+    a(i, 1) = m.b(rows[i], 3);
+    a(i, 2) = m.a(rows[i], kPhi);
+    b(i) = -m.a(rows[i], kV) * va;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(a);
+  if (!lu.isInvertible()) return {};
+  const Eigen::Vector3d x = lu.solve(b);
+  return {x(0), x(1), x(2)};
+}
+
 ControlOutput ControlComputer::Step(const ControlInputs& in, double /*time_s*/, double dt_s, ControlState& s) const {
   ControlOutput o;
   const helicopter::StabderPoint trim = table_->Evaluate(in.schedule_airspeed_mps, in.schedule_descent_rate_mps);
+  const SideslipTrim ff = in.lateral_airspeed_mps == 0.0
+                              ? SideslipTrim{}
+                              : SideslipFeedForward(Linearize(trim, c_.inertia, c_.coupled), in.lateral_airspeed_mps);
+  const std::array<double, 4> trim_stick = {trim.sticks[0], trim.sticks[1], trim.sticks[2] + ff.lateral_m,
+                                            trim.sticks[3] + ff.directional_m};
   const Gain k = ScheduledGain(in.schedule_airspeed_mps, in.schedule_descent_rate_mps);
   Eigen::Matrix<double, kNz, 1> z;
   for (int i = 0; i < 3; ++i) z(i) = -in.velocity_error_body_mps[i];
@@ -184,16 +207,16 @@ ControlOutput ControlComputer::Step(const ControlInputs& in, double /*time_s*/, 
   z(kP) = in.rates_radps[0];
   z(kQ) = in.rates_radps[1] - in.turn_rate_cmd_radps * std::sin(in.roll_rad) * cth;
   z(kR) = in.rates_radps[2] - in.turn_rate_cmd_radps * std::cos(in.roll_rad) * cth;
-  z(kPhi) = WrapPi(in.roll_rad - (trim.roll + in.bank_cmd_rad));
+  z(kPhi) = WrapPi(in.roll_rad - (trim.roll + ff.roll_rad + in.bank_cmd_rad));
   z(kTheta) = WrapPi(in.pitch_rad - trim.pitch);
   z(kPsi) = WrapPi(in.yaw_rad - in.heading_cmd_rad);
   for (int i = 0; i < 3; ++i) z(9 + i) = s.integral_m[i];
   const Eigen::Vector4d d = -k * z;
   bool hold = false;
   for (int i = 0; i < 4; ++i) {
-    o.trim_stick_m[i] = trim.sticks[i];
+    o.trim_stick_m[i] = trim_stick[i];
     const double pilot = in.pilot.displacement_m[i];
-    double stick = in.pilot.engaged[i] ? trim.sticks[i] + pilot : trim.sticks[i] + d(i) + pilot;
+    double stick = in.pilot.engaged[i] ? trim_stick[i] + pilot : trim_stick[i] + d(i) + pilot;
     const double lim = c_.stick_limit_m[i];
     if (std::fabs(stick) > lim) {
       stick = std::clamp(stick, -lim, lim);
@@ -202,7 +225,7 @@ ControlOutput ControlComputer::Step(const ControlInputs& in, double /*time_s*/, 
     }
     if (in.pilot.engaged[i]) hold = true;
     o.stick_m[i] = stick;
-    o.perturbation_m[i] = stick - trim.sticks[i];
+    o.perturbation_m[i] = stick - trim_stick[i];
   }
   if (!hold) {
     for (int i = 0; i < 3; ++i)

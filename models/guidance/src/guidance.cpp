@@ -13,6 +13,11 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kTurnDoneRad = 0.5 * kPi / 180.0;  // the fly-by turn ends within 0.5 deg of the course
 constexpr double kMinTurnSpeed = 5.0;               // below: no bank dynamics (hover, final)
 constexpr double kMinHeadingAirspeed = 5.0;         // below: the heading command is held
+constexpr double kMinTrackHeadingSpeed = 5.0;       // below: "track" puts the nose into the relative wind
+constexpr double kCalmWindMps = 1.0;                // below: the final approach starts anywhere on the circle
+constexpr double kFinalUpwindRad = 30.0 * kPi / 180.0;  // final approach within this of the upwind direction
+constexpr double kHoverCaptureM = 5.0;              // hover phase within this of the pad
+constexpr double kBrakingMargin = 1.25;              // the speed command's rate limit over the braking curve's
 
 struct Ne {
   double n = 0, e = 0;
@@ -66,6 +71,11 @@ double LegLength(const GuidanceConfig& c, std::size_t from) {
   return std::hypot(d.n, d.e);
 }
 
+double LegClimbRate(const GuidanceConfig& c, std::size_t from) {
+  const double own = c.waypoints[from].descent_rate_mps;
+  return c.waypoint_descent_rates && !std::isnan(own) ? std::fabs(own) : c.climb_rate_mps;
+}
+
 double SwitchDistance(const GuidanceConfig& c, std::size_t at) {
   if (at == 0 || at + 1 >= c.waypoints.size()) return 0.0;
   // Roll-in anticipation: half the time to roll to the turn's bank (the bank limit) at the roll
@@ -89,6 +99,10 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
   if (!(c.acceleration_limit_mps2 > 0.0)) ConfigFail(path, "acceleration_limit_mps2", "must be > 0");
   if (!(c.climb_rate_limit_mps > 0.0)) ConfigFail(path, "climb_rate_limit_mps", "must be > 0");
   if (!(c.altitude_gain_per_s >= 0.0)) ConfigFail(path, "altitude_gain_per_s", "must be >= 0");
+  if (!(c.climb_rate_mps > 0.0 && c.climb_rate_mps <= c.climb_rate_limit_mps))
+    ConfigFail(path, "climb_rate_mps", "must be in (0, climb_rate_limit_mps]");
+  if (!(c.altitude_capture_gain_per_s > 0.0)) ConfigFail(path, "altitude_capture_gain_per_s", "must be > 0");
+  if (!(c.climb_acceleration_mps2 > 0.0)) ConfigFail(path, "climb_acceleration_mps2", "must be > 0");
   if (!(c.lookahead_m > 0.0)) ConfigFail(path, "lookahead_m", "must be > 0");
   if (!(c.roll_rate_limit_rad_s > 0.0)) ConfigFail(path, "roll_rate_limit_deg_s", "must be > 0");
   if (!(c.track_gain_per_s > 0.0)) ConfigFail(path, "track_gain_per_s", "must be > 0");
@@ -98,6 +112,9 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
     const Waypoint& w = c.waypoints[k];
     if (!(w.velocity_mps > 0.0)) ConfigFail(path, key + ".velocity_mps", "must be > 0");
     if (!(std::fabs(w.lat_rad) < 1.4)) ConfigFail(path, key + ".latitude_deg", "must be within +-80 deg");
+    if (c.waypoint_descent_rates && !std::isnan(w.descent_rate_mps) &&
+        !(w.descent_rate_mps != 0.0 && std::fabs(w.descent_rate_mps) <= c.climb_rate_limit_mps))
+      ConfigFail(path, key + ".descent_rate_mps", "must be non-zero and within climb_rate_limit_mps");
   }
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double len = LegLength(c, k);
@@ -120,6 +137,12 @@ void Validate(const GuidanceConfig& c, std::string_view path) {
     if (!(s.descent_rate_mps > 0.0 && s.descent_rate_mps <= c.climb_rate_limit_mps))
       ConfigFail(sp, "descent_rate_mps", "must be in (0, climb_rate_limit_mps]");
     if (!(s.final_height_m >= 0.0)) ConfigFail(sp, "final_height_m", "must be >= 0");
+    if (!(s.hover_height_m >= 0.0 && s.hover_height_m <= s.final_height_m))
+      ConfigFail(sp, "hover_height_m", "must be in [0, final_height_m]");
+    if (!(s.final_descent_rate_mps > 0.0 && s.final_descent_rate_mps <= c.climb_rate_limit_mps))
+      ConfigFail(sp, "final_descent_rate_mps", "must be in (0, climb_rate_limit_mps]");
+    if (!(s.approach_gain_per_s > 0.0)) ConfigFail(sp, "approach_gain_per_s", "must be > 0");
+    if (!(s.approach_deceleration_mps2 > 0.0)) ConfigFail(sp, "approach_deceleration_mps2", "must be > 0");
   }
 }
 
@@ -148,6 +171,7 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
     } else {
       s.phase = Phase::kEnroute;
       s.track_ref_rad = LegCourse(c_, 0);
+      s.z_ref_m = wp[0].altitude_down_m;  // the nominal trajectory starts at the first waypoint
     }
   }
 
@@ -164,16 +188,18 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
       s.turning = true;
       continue;
     }
-    if (last && along >= len) {
-      if (c_.model == GuidanceModel::kSpiralDescent) {
-        s.phase = Phase::kSpiral;
-        s.z_ref_m = wp[n - 1].altitude_down_m;
-      } else {
-        s.phase = Phase::kComplete;
-      }
-    }
+    if (last && along >= len) s.phase = c_.model == GuidanceModel::kSpiralDescent ? Phase::kSpiral : Phase::kComplete;
     break;
   }
+
+  // CLIMB: the reference altitude moves toward `target` at `rate`, captured exponentially.
+  auto climb_toward = [&](double target, double rate) {
+    const double togo = target - s.z_ref_m;
+    const double wanted = std::copysign(std::min(rate, c_.altitude_capture_gain_per_s * std::fabs(togo)), togo);
+    s.zdot_ref_mps += Clamp(wanted - s.zdot_ref_mps, c_.climb_acceleration_mps2 * dt_s);
+    s.z_ref_m += s.zdot_ref_mps * dt_s;
+    return s.zdot_ref_mps;
+  };
 
   double v_target = 0, chi_target = s.track_ref_rad, z_nom = in.altitude_down_m, zdot_nom = 0, omega_ff = 0;
   Ne nominal_local;
@@ -186,15 +212,9 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
     const Ne p = ToLocal(a.lat_rad, a.lon_rad, in.lat_rad, in.lon_rad, re);
     const double along = p.n * std::cos(chi) + p.e * std::sin(chi);
     const double cross = -p.n * std::sin(chi) + p.e * std::cos(chi);
-    // CLIMB: the altitude changes between the end of the turn onto the leg and the start of the
-    // turn off it, and is held through the fly-by turns (continuous at the leg switch).
-    const double lead_a = TurnLead(c_, k), lead_b = TurnLead(c_, k + 1);
-    const double span = len - lead_a - lead_b;
-    const double frac = std::clamp((along - lead_a) / span, 0.0, 1.0);
     v_target = b.velocity_mps;  // VELCOM
-    z_nom = a.altitude_down_m + (b.altitude_down_m - a.altitude_down_m) * frac;
-    if (s.phase == Phase::kEnroute && frac > 0.0 && frac < 1.0)
-      zdot_nom = (b.altitude_down_m - a.altitude_down_m) / span * s.groundspeed_cmd_mps;
+    zdot_nom = climb_toward(b.altitude_down_m, LegClimbRate(c_, k));
+    z_nom = s.z_ref_m;
     // LATTURN: during the fly-by turn the track moves at the turn rate alone; then the
     // cross-track correction holds the aircraft on the leg.
     if (s.turning && std::fabs(WrapPi(chi - s.track_ref_rad)) < kTurnDoneRad) s.turning = false;
@@ -208,11 +228,18 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
     const Ne pc = ToLocal(centre_lat_, centre_lon_, in.lat_rad, in.lon_rad, re);
     const Ne pp = ToLocal(sp.pad_lat_rad, sp.pad_lon_rad, in.lat_rad, in.lon_rad, re);
     const double z_final = sp.pad_altitude_down_m - sp.final_height_m;
+    const double z_hover = sp.pad_altitude_down_m - sp.hover_height_m;
     const double dist_pad = std::hypot(pp.n, pp.e);
-    if (s.phase == Phase::kSpiral && s.z_ref_m >= z_final && std::fabs(in.altitude_down_m - z_final) < 5.0)
+    const double bearing_pad = std::atan2(-pp.e, -pp.n);
+    const double wind_h = std::hypot(in.wind_ned_mps[0], in.wind_ned_mps[1]);
+    const double upwind = std::atan2(-in.wind_ned_mps[1], -in.wind_ned_mps[0]);
+    const bool into_wind = wind_h <= kCalmWindMps || std::fabs(WrapPi(bearing_pad - upwind)) < kFinalUpwindRad;
+    if (s.phase == Phase::kSpiral && std::fabs(s.z_ref_m - z_final) < 0.5 &&
+        std::fabs(in.altitude_down_m - z_final) < 5.0 && into_wind)
       s.phase = Phase::kFinal;
-    if (s.phase == Phase::kFinal && dist_pad < 3.0 && in.altitude_down_m >= sp.pad_altitude_down_m - 0.3)
-      s.phase = Phase::kLanded;
+    if (s.phase == Phase::kFinal && dist_pad < kHoverCaptureM && vgh < 1.0 &&
+        std::fabs(in.altitude_down_m - z_hover) < 2.0)
+      s.phase = Phase::kHover;
     if (s.phase == Phase::kSpiral) {
       const double r = std::hypot(pc.n, pc.e);
       const double beta = std::atan2(pc.e, pc.n);
@@ -224,25 +251,19 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
       const double wn = -in.wind_ned_mps[0] * std::sin(chi_target) + in.wind_ned_mps[1] * std::cos(chi_target);
       v_target = std::max(0.0, wt + std::sqrt(std::max(0.0, sp.airspeed_mps * sp.airspeed_mps - wn * wn)));
       omega_ff = d * s.groundspeed_cmd_mps / sp.radius_m;  // the circle's turn rate (feed-forward)
-      if (s.z_ref_m < z_final) {
-        s.z_ref_m = std::min(z_final, s.z_ref_m + sp.descent_rate_mps * dt_s);
-        zdot_nom = sp.descent_rate_mps;
-      }
+      zdot_nom = climb_toward(z_final, sp.descent_rate_mps);
       z_nom = s.z_ref_m;
       nom_lat0 = centre_lat_;
       nom_lon0 = centre_lon_;
       nominal_local = {sp.radius_m * std::cos(beta), sp.radius_m * std::sin(beta)};
       o.cross_track_m = d * (sp.radius_m - r);  // positive right of the circle's direction of travel
-      o.along_track_to_go_m = (s.z_ref_m < z_final) ? (z_final - s.z_ref_m) / sp.descent_rate_mps * v_target : 0.0;
+      o.along_track_to_go_m = std::fabs(z_final - s.z_ref_m) / sp.descent_rate_mps * v_target;
     } else {
-      // Final approach to the pad, then vertical descent.
-      if (dist_pad > 1.0) chi_target = std::atan2(-pp.e, -pp.n);
-      v_target = (s.phase == Phase::kLanded) ? 0.0 : std::min(sp.airspeed_mps, 0.1 * dist_pad);
-      if (s.phase == Phase::kFinal && dist_pad < 20.0 && s.z_ref_m < sp.pad_altitude_down_m) {
-        constexpr double kTouchdownRate = 0.5;
-        s.z_ref_m = std::min(sp.pad_altitude_down_m, s.z_ref_m + kTouchdownRate * dt_s);
-        zdot_nom = kTouchdownRate;
-      }
+      // Final approach to the pad on a braking curve, then the hover over it.
+      if (dist_pad > 1.0) chi_target = bearing_pad;
+      const double braking = std::sqrt(2.0 * sp.approach_deceleration_mps2 * dist_pad);
+      v_target = std::min({sp.airspeed_mps, braking, sp.approach_gain_per_s * dist_pad});
+      zdot_nom = climb_toward(z_hover, sp.final_descent_rate_mps);
       z_nom = s.z_ref_m;
       nom_lat0 = sp.pad_lat_rad;
       nom_lon0 = sp.pad_lon_rad;
@@ -274,9 +295,12 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   pick(in.pilot.climb_rate_set, in.pilot.climb_rate_mps, in.atc.climb_rate_set, in.atc.climb_rate_mps, climb_override,
        o.source[3]);
 
-  // Bounded rates.
+  // Bounded rates (near the pad: enough to follow the braking curve).
+  const bool near_pad = s.phase == Phase::kFinal || s.phase == Phase::kHover;
+  const double accel_limit = near_pad ? std::max(c_.acceleration_limit_mps2, kBrakingMargin * sp.approach_deceleration_mps2)
+                                      : c_.acceleration_limit_mps2;
   const double dv = std::max(0.0, v_target) - s.groundspeed_cmd_mps;
-  s.groundspeed_cmd_mps += Clamp(dv, c_.acceleration_limit_mps2 * dt_s);
+  s.groundspeed_cmd_mps += Clamp(dv, accel_limit * dt_s);
   const double vg = s.groundspeed_cmd_mps;
   // LATTURN: desired track rate = feed-forward + track_gain x track error, at most the fly-by
   // arc's rate (radius of the waypoint's velocity, the lead LEGSWCH used) or the bank limit; the
@@ -291,16 +315,22 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
     const double bank_d = std::atan(vg * omega_d / c_.gravity_mps2);
     s.bank_cmd_rad += Clamp(bank_d - s.bank_cmd_rad, c_.roll_rate_limit_rad_s * dt_s);
     omega = c_.gravity_mps2 * std::tan(s.bank_cmd_rad) / vg;
+    s.track_ref_rad = WrapPi(s.track_ref_rad + omega * dt_s);
+  } else if (near_pad) {
+    // Slow over the pad the helicopter translates in any direction: the velocity command points
+    // at the pad, with no turn (the bank command returns to level at the roll-rate limit).
+    omega = 0.0;
+    s.bank_cmd_rad += Clamp(-s.bank_cmd_rad, c_.roll_rate_limit_rad_s * dt_s);
+    s.track_ref_rad = WrapPi(chi_target);
   } else {
     s.bank_cmd_rad = std::atan(vg * omega / c_.gravity_mps2);
+    s.track_ref_rad = WrapPi(s.track_ref_rad + omega * dt_s);
   }
-  s.track_ref_rad = WrapPi(s.track_ref_rad + omega * dt_s);
   o.turn_rate_radps = omega;
   double zdot_cmd = (o.source[3] != Source::kAuto)
                         ? -climb_override
                         : zdot_nom + c_.altitude_gain_per_s * (z_nom - in.altitude_down_m);  // ALTHOLD
   zdot_cmd = Clamp(zdot_cmd, c_.climb_rate_limit_mps);
-  if (s.phase == Phase::kLanded && o.source[3] == Source::kAuto) zdot_cmd = 0.0;
 
   o.groundspeed_mps = vg;
   o.track_rad = s.track_ref_rad;
@@ -309,20 +339,26 @@ GuidanceOutput Guidance::Step(const GuidanceInputs& in, double /*time_s*/, doubl
   o.bank_rad = s.bank_cmd_rad;
   o.velocity_ned_mps = {vg * std::cos(o.track_rad), vg * std::sin(o.track_rad), zdot_cmd};
   const double an = o.velocity_ned_mps[0] - in.wind_ned_mps[0], ae = o.velocity_ned_mps[1] - in.wind_ned_mps[1];
-  // Heading: along the commanded air velocity; held below kMinHeadingAirspeed (the air vector's
-  // direction is undefined near hover) and moved at most at heading_rate_limit.
+  // Heading: "track" along the commanded track; "crab" (and near the pad or slow) along the
+  // commanded air velocity, held below kMinHeadingAirspeed (the air vector's direction is
+  // undefined near hover); moved at most at heading_rate_limit.
   const double air_h = std::hypot(an, ae);
+  const bool on_track = c_.heading_mode == HeadingMode::kTrack && !near_pad && vg >= kMinTrackHeadingSpeed;
+  // Near the pad the relative wind is the wind itself once slow: into it down to a light breeze.
+  const bool has_target = on_track || air_h > (near_pad ? kCalmWindMps : kMinHeadingAirspeed);
+  const double target = on_track ? o.track_rad : std::atan2(ae, an);
   if (!s.heading_started) {
     s.heading_started = true;
-    s.heading_cmd_rad = air_h > kMinHeadingAirspeed ? std::atan2(ae, an) : in.yaw_rad;
+    s.heading_cmd_rad = has_target ? target : in.yaw_rad;
   }
-  const double heading_target = air_h > kMinHeadingAirspeed ? std::atan2(ae, an) : s.heading_cmd_rad;
+  const double heading_target = has_target ? target : s.heading_cmd_rad;
   s.heading_cmd_rad =
       WrapPi(s.heading_cmd_rad + Clamp(WrapPi(heading_target - s.heading_cmd_rad), c_.heading_rate_limit_rad_s * dt_s));
   o.heading_rad = s.heading_cmd_rad;
   // Commanded horizontal airspeed along the commanded heading, signed (negative = rearward flight):
   // the STABDER operating point and the control computer's gain schedule.
   o.airspeed_mps = an * std::cos(o.heading_rad) + ae * std::sin(o.heading_rad);
+  o.lateral_airspeed_mps = -an * std::sin(o.heading_rad) + ae * std::cos(o.heading_rad);
   const std::array<double, 3> dvn = {o.velocity_ned_mps[0] - in.velocity_ned_mps[0],
                                      o.velocity_ned_mps[1] - in.velocity_ned_mps[1],
                                      o.velocity_ned_mps[2] - in.velocity_ned_mps[2]};

@@ -40,6 +40,7 @@ avfed::msg::GuidanceCommand ToMsg(const guidance::GuidanceOutput& o, const avfed
   m.cross_track_m = o.cross_track_m;
   m.along_track_to_go_m = o.along_track_to_go_m;
   m.airspeed_mps = o.airspeed_mps;
+  m.lateral_airspeed_mps = o.lateral_airspeed_mps;
   m.leg_index = o.leg_index;
   m.phase = static_cast<std::int32_t>(o.phase);
   for (int i = 0; i < 4; ++i) m.command_source[i] = static_cast<std::int32_t>(o.source[i]);
@@ -90,6 +91,7 @@ void FromMsg(const avfed::msg::GuidanceCommand& g, control::ControlInputs& in) {
   in.heading_cmd_rad = g.heading_rad;
   in.turn_rate_cmd_radps = g.turn_rate_radps;
   in.schedule_airspeed_mps = g.airspeed_mps;
+  in.lateral_airspeed_mps = g.lateral_airspeed_mps;
   in.schedule_descent_rate_mps = -g.climb_rate_mps;
 }
 

@@ -92,6 +92,7 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
     ci.heading_cmd_rad = g.heading_rad;
     ci.turn_rate_cmd_radps = g.turn_rate_radps;
     ci.schedule_airspeed_mps = g.airspeed_mps;
+    ci.lateral_airspeed_mps = g.lateral_airspeed_mps;
     ci.schedule_descent_rate_mps = -g.climb_rate_mps;
     const control::ControlOutput c = ctl.Step(ci, t, dt, cs);
     for (int i = 0; i < 4; ++i) {
@@ -170,8 +171,9 @@ TEST(ClosedLoop, MemoWaypointsTrackedOnTheHelicopterModel) {
   EXPECT_LT(std::fabs(z_err_20), 5.0);
 }
 
-// The approach variant: the three waypoints, then the spiral descent to a pad near waypoint 3 and
-// the final approach, on the helicopter model (perfect estimator, the same wind).
+// The approach variant: the three waypoints, then the spiral descent to a pad near waypoint 3, the
+// final approach into the wind and the hover over the pad, on the helicopter model (perfect
+// estimator, the same wind), without a stick at its limit on the way.
 TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
   const std::string params = Src() + "/models/helicopter/data/ch47b.toml";
   const std::string table = Src() + "/models/helicopter/data/stabder_table.toml";
@@ -205,11 +207,11 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
   mh::HelicopterInputs hin;
   hin.wind_ned = wind;
   mh::HelicopterOutputs y = heli.Observe(hs, hin, 0.0);
-  bool saturated = false, final_seen = false, final_saturated = false;
+  bool saturated = false, final_seen = false, hover_seen = false;
   double spiral_r_err = 0, spiral_z_err = 0, spiral_time = 0, max_stick = 0;
   const double lat_c = gc.spiral.pad_lat_rad, lon_c = gc.spiral.pad_lon_rad, re = 6378163.1;
   guidance::GuidanceOutput g;
-  const long steps = 32L * 420;
+  const long steps = 32L * 560;
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
     guidance::GuidanceInputs gi;
@@ -232,20 +234,15 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
     ci.heading_cmd_rad = g.heading_rad;
     ci.turn_rate_cmd_radps = g.turn_rate_radps;
     ci.schedule_airspeed_mps = g.airspeed_mps;
+    ci.lateral_airspeed_mps = g.lateral_airspeed_mps;
     ci.schedule_descent_rate_mps = -g.climb_rate_mps;
     const control::ControlOutput c = ctl.Step(ci, t, dt, cs);
     for (int i = 0; i < 4; ++i) {
       if (c.saturated[i] && !saturated && std::getenv("AVFED_LOOP_TRACE"))
         std::printf("saturated channel %d at %.2f s (phase %d, vg cmd %.2f, heading cmd %.1f deg)\n", i, t,
                     static_cast<int>(g.phase), g.groundspeed_mps, g.heading_rad / kD2r);
-      // Known limit: the low-speed end of the final approach (below ~8 m/s toward the pad, downwind)
-      // can still saturate the pedals; the check covers the enroute legs and the spiral.
-      if (g.phase == guidance::Phase::kEnroute || g.phase == guidance::Phase::kSpiral) {
-        saturated = saturated || c.saturated[i];
-        max_stick = std::max(max_stick, std::fabs(c.perturbation_m[i]));
-      } else if (c.saturated[i]) {
-        final_saturated = true;
-      }
+      saturated = saturated || c.saturated[i];
+      max_stick = std::max(max_stick, std::fabs(c.perturbation_m[i]));
     }
     if (g.phase == guidance::Phase::kSpiral) {
       spiral_time += dt;
@@ -256,6 +253,7 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
       }
     }
     if (g.phase == guidance::Phase::kFinal) final_seen = true;
+    if (g.phase == guidance::Phase::kHover) hover_seen = true;
     if (std::getenv("AVFED_LOOP_TRACE") && k % 320 == 0)
       std::printf("t %6.1f phase %d leg %d Z %8.2f/%8.2f vg %6.2f/%6.2f xtk %7.2f\n", t, static_cast<int>(g.phase),
                   g.leg_index, y.kin.altitude_down, g.altitude_down_m,
@@ -266,15 +264,24 @@ TEST(ClosedLoop, ApproachSpiralDescentOnTheHelicopterModel) {
     hin.commanded_descent_rate_mps = -g.climb_rate_mps;
     y = heli.Step(hin, t, dt, hs);
   }
+  const double n = (y.kin.latitude - lat_c) * re, e = (y.kin.longitude - lon_c) * re * std::cos(lat_c);
+  const double pad_dist = std::hypot(n, e);
+  const double height = gc.spiral.pad_altitude_down_m - y.kin.altitude_down;
+  const double vg_end = std::hypot(y.kin.velocity_ned.x(), y.kin.velocity_ned.y());
   std::printf(
       "approach: %.0f s in the spiral, radius error <= %.1f m and altitude error <= %.2f m after 20 s in it, "
-      "final approach %s, phase at 420 s %d, max stick perturbation %.4f m (enroute and spiral), "
-      "saturation in the final approach: %s\n",
-      spiral_time, spiral_r_err, spiral_z_err, final_seen ? "reached" : "not reached", static_cast<int>(g.phase),
-      max_stick, final_saturated ? "yes" : "no");
+      "phase at 560 s %d, %.2f m from the pad at %.2f m (hover height %.1f m), groundspeed %.3f m/s, max stick "
+      "perturbation %.4f m, saturation: %s\n",
+      spiral_time, spiral_r_err, spiral_z_err, static_cast<int>(g.phase), pad_dist, height, gc.spiral.hover_height_m,
+      vg_end, max_stick, saturated ? "yes" : "no");
   EXPECT_FALSE(saturated);
   EXPECT_GT(spiral_time, 60.0);
   EXPECT_LT(spiral_r_err, 30.0);
   EXPECT_LT(spiral_z_err, 3.0);
   EXPECT_TRUE(final_seen);
+  EXPECT_TRUE(hover_seen);
+  EXPECT_EQ(g.phase, guidance::Phase::kHover);
+  EXPECT_LT(pad_dist, 15.0);
+  EXPECT_NEAR(height, gc.spiral.hover_height_m, 3.0);
+  EXPECT_LT(vg_end, 1.0);
 }

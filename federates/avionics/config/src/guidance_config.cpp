@@ -1,8 +1,14 @@
 #include "avfed/model_config/guidance_config.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <optional>
+#include <utility>
 
+#include "avfed/fedkit/log.hpp"  // namespace avfed::log
 #include "avfed/model_config/common.hpp"
+#include "avfed/model_config/helicopter_config.hpp"
 
 namespace avfed::model_config {
 
@@ -12,7 +18,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
-gd::GuidanceConfig ReadGuidanceConfig(const fedkit::Config& c) {
+gd::GuidanceConfig ReadGuidanceConfig(const fedkit::Config& c, const std::string& stabder_table) {
   gd::GuidanceConfig out;
   out.enabled = c.Bool("enabled", out.enabled);
   out.rate_hz = NonNegative(c, "rate_hz", out.rate_hz);
@@ -24,7 +30,19 @@ gd::GuidanceConfig ReadGuidanceConfig(const fedkit::Config& c) {
   } else {
     c.Fail("model", "unknown model \"" + model + "\" (enroute, spiral_descent)");
   }
+  const std::string heading = c.String("heading_mode", "track");
+  if (heading == "track") {
+    out.heading_mode = gd::HeadingMode::kTrack;
+  } else if (heading == "crab") {
+    out.heading_mode = gd::HeadingMode::kCrab;
+  } else {
+    c.Fail("heading_mode", "unknown heading mode \"" + heading + "\" (track, crab)");
+  }
   out.max_bank_rad = c.Number("max_bank_deg", 20.0) * kDeg;
+  out.climb_rate_mps = c.Number("climb_rate_mps", out.climb_rate_mps);
+  out.waypoint_descent_rates = c.Bool("waypoint_descent_rates", out.waypoint_descent_rates);
+  out.altitude_capture_gain_per_s = c.Number("altitude_capture_gain_per_s", out.altitude_capture_gain_per_s);
+  out.climb_acceleration_mps2 = c.Number("climb_acceleration_mps2", out.climb_acceleration_mps2);
   out.acceleration_limit_mps2 = c.Number("acceleration_limit_mps2", out.acceleration_limit_mps2);
   out.climb_rate_limit_mps = c.Number("climb_rate_limit_mps", out.climb_rate_limit_mps);
   out.altitude_gain_per_s = c.Number("altitude_gain_per_s", out.altitude_gain_per_s);
@@ -35,6 +53,7 @@ gd::GuidanceConfig ReadGuidanceConfig(const fedkit::Config& c) {
   out.heading_rate_limit_rad_s = c.Number("heading_rate_limit_deg_s", 10.0) * kDeg;
   out.accept_atc_overrides = c.Bool("accept_atc_overrides", false);
   out.accept_pilot_overrides = c.Bool("accept_pilot_overrides", false);
+  std::optional<std::pair<double, double>> descent_range;
   for (const fedkit::Config& w : c.Tables("waypoints")) {
     for (const char* req : {"latitude_deg", "longitude_deg", "altitude_m", "velocity_mps"})
       if (!w.Has(req)) w.Fail(req, "required");
@@ -44,6 +63,24 @@ gd::GuidanceConfig ReadGuidanceConfig(const fedkit::Config& c) {
     wp.altitude_down_m = w.Number("altitude_m");
     wp.velocity_mps = w.Number("velocity_mps");
     wp.descent_rate_mps = w.Number("descent_rate_mps", gd::kNaN);
+    if (out.waypoint_descent_rates && !std::isnan(wp.descent_rate_mps)) {
+      // The operating point (and the control computer's gain schedule) exists only on the
+      // STABDER table's descent-rate grid: beyond it the table would be extrapolated.
+      if (stabder_table.empty()) c.Fail("waypoint_descent_rates", "no STABDER table to check the rates against");
+      if (!descent_range) {
+        const auto table = ReadStabderTable(stabder_table);
+        descent_range = {table.DescentRates().front(), table.DescentRates().back()};
+      }
+      const double clamped = std::clamp(wp.descent_rate_mps, descent_range->first, descent_range->second);
+      if (clamped != wp.descent_rate_mps) {
+        log::Warning(w.Where("descent_rate_mps"), std::to_string(wp.descent_rate_mps) +
+                                           " m/s is outside the STABDER table's descent rates [" +
+                                           std::to_string(descent_range->first) + ", " +
+                                           std::to_string(descent_range->second) + "] m/s: clamped to " +
+                                           std::to_string(clamped));
+        wp.descent_rate_mps = clamped;
+      }
+    }
     wp.time_s = w.Number("time_s", gd::kNaN);
     out.waypoints.push_back(wp);
   }
@@ -67,6 +104,10 @@ gd::GuidanceConfig ReadGuidanceConfig(const fedkit::Config& c) {
     }
     sc.descent_rate_mps = s.Number("descent_rate_mps", sc.descent_rate_mps);
     sc.final_height_m = s.Number("final_height_m", sc.final_height_m);
+    sc.hover_height_m = s.Number("hover_height_m", sc.hover_height_m);
+    sc.final_descent_rate_mps = s.Number("final_descent_rate_mps", sc.final_descent_rate_mps);
+    sc.approach_gain_per_s = s.Number("approach_gain_per_s", sc.approach_gain_per_s);
+    sc.approach_deceleration_mps2 = s.Number("approach_deceleration_mps2", sc.approach_deceleration_mps2);
   } else if (out.model == gd::GuidanceModel::kSpiralDescent) {
     c.Fail("spiral", "the spiral_descent model needs a [spiral] table (landing pad)");
   }

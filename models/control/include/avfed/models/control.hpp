@@ -26,6 +26,11 @@
 //   x errors: u v w = -(velocity perturbation command, body), p q r - (0, q_ref, r_ref) with the
 //   coordinated-turn rates of the commanded turn rate, phi - (trim roll + commanded bank),
 //   theta - trim pitch, psi - commanded heading.
+// Sideslip trim (feed-forward): with the nose held off the air velocity (heading mode "track" in a
+// crosswind) the table's zero-sideslip trim no longer balances; the lateral steady state of the
+// design model for the commanded sideslip velocity v_a (rows v' p' r' = 0, unknowns dS dR phi)
+// gives the lateral cyclic, pedal and bank that hold the track by bank, d_ff and phi_ff:
+//   stick = trim_stick(op) + d_ff + d,  phi error about trim roll + commanded bank + phi_ff.
 // Pilot: an engaged channel outputs trim + pilot displacement; otherwise the displacement adds to
 // the automatic command. Integrators hold while any channel is engaged or a stick is at its limit.
 #pragma once
@@ -69,7 +74,7 @@ struct ControlConfig {
   // Bryson weights: largest acceptable error per state and stick displacement per channel.
   // Defaults tuned on the table so that every closed-loop mode has zeta >= 0.5 (models/LOOP.md).
   std::array<double, 3> max_velocity_error_mps{0.7, 0.7, 0.7};
-  std::array<double, 3> max_rate_radps{0.05, 0.05, 0.05};
+  std::array<double, 3> max_rate_radps{0.05, 0.05, 0.025};  // r: yaw damping for the heading held off the wind
   std::array<double, 3> max_attitude_rad{0.2, 0.2, 0.05};  // phi, theta, psi
   std::array<double, 3> max_integral_m{2.0, 2.0, 2.0};
   std::array<double, 4> max_stick_m{0.02, 0.02, 0.02, 0.01};
@@ -102,8 +107,15 @@ struct ControlInputs {
   double bank_cmd_rad = 0, heading_cmd_rad = 0, turn_rate_cmd_radps = 0;
   double schedule_airspeed_mps = 0;      // commanded airspeed (guidance)
   double schedule_descent_rate_mps = 0;  // commanded descent rate, positive down
+  double lateral_airspeed_mps = 0;       // commanded sideslip velocity (air, body y), positive right
   PilotInput pilot;
 };
+
+// The lateral steady state for sideslip velocity v_a (see the header comment): dS, dR (m), phi (rad).
+struct SideslipTrim {
+  double lateral_m = 0, directional_m = 0, roll_rad = 0;
+};
+SideslipTrim SideslipFeedForward(const LinearModel& m, double lateral_airspeed_mps);
 
 struct ControlOutput {
   std::array<double, 4> stick_m{};  // total stick commands dB dC dS dR (StickCommand)

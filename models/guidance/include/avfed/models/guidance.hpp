@@ -8,10 +8,14 @@
 //              (0 at the last waypoint: switch when it is passed).
 //     VELCOM   commanded groundspeed moves from the leg's start velocity to the end waypoint's
 //              velocity at a bounded rate (acceleration_limit, default 0.3 m/s^2).
-//     CLIMB    nominal altitude linear in along-track distance between the waypoints' altitudes,
-//              over the straight part of the leg (held through the fly-by turns);
-//              nominal altitude rate = that gradient x commanded groundspeed.
-//     ALTHOLD  altitude-hold steering: zdot_cmd = zdot_nom + k_h (z_nom - z), |zdot_cmd| <= 3 m/s.
+//     CLIMB    "descend now, then level off": from the start of the leg the reference altitude moves
+//              toward the leg's end-waypoint altitude at the nominal rate (climb_rate_mps, 10 ft/s
+//              in the memo's run; with waypoint_descent_rates, the start waypoint's own rate), and
+//              captures it exponentially (altitude_capture_gain_per_s); the nominal rate moves at
+//              most at climb_acceleration_mps2, so the rate command is continuous:
+//              zdot_nom -> sign(dz) min(rate, k_c |dz|), dz = z_next - z_ref.
+//     ALTHOLD  altitude-hold steering: zdot_cmd = zdot_nom + k_h (z_ref - z),
+//              |zdot_cmd| <= climb_rate_limit_mps.
 //     LATTURN  target track = leg course + cross-track correction -atan(y / lookahead) (at most
 //              max_intercept; off during the fly-by turn). Desired track rate = track_gain x
 //              track error (+ the spiral's V/R feed-forward), at most V/R (fly-by arc) or
@@ -23,14 +27,21 @@
 //     one waypoint) a descending circle about the spiral centre: groundspeed from the wind triangle
 //     for the commanded airspeed along the circle's tangent, track = tangent + radial correction
 //     atan((r - R) / lookahead) toward the circle, nominal turn rate V/R (bank atan(V^2/(g R))),
-//     descent at descent_rate from the entry altitude to final_height above the pad; then a final
-//     approach straight to the pad (groundspeed min(V, 0.1 d)) and a vertical descent to it.
+//     descent at descent_rate from the entry altitude to final_height above the pad; at that height
+//     the circle is held until the pad lies within 30 deg of the upwind direction (with a wind of
+//     more than 1 m/s), so the final approach is flown into the wind; then straight to the pad on
+//     a braking curve (groundspeed min(V, sqrt(2 a d), k d), a = approach_deceleration, k =
+//     approach_gain_per_s) descending to hover_height at final_descent_rate, and a hover over the
+//     pad (position held by the same law, heading into the wind).
 //     Ref.: Hoffman & Hollister, "A Spiral Guidance Approach Concept for Commercial VTOL
 //     Operations", NASA CR-132651, 1975 (memo ref. 5).
 // Overrides: ATC then pilot commands replace the automatic targets channel by channel (pilot
 // highest); they still obey the acceleration, turn-rate and climb-rate bounds.
-// Heading command: the direction of the commanded air velocity (track corrected for the wind),
-// rate limited (10 deg/s) and held when the commanded airspeed is below 5 m/s (near hover).
+// Heading command (heading_mode): "track" (the memo's, default): the commanded ground track; the
+// crosswind is held by sideslip and bank. "crab": the direction of the commanded air velocity
+// (track corrected for the wind). Both rate limited (10 deg/s). In the final approach and the
+// hover, and below 5 m/s of commanded groundspeed, the nose is put into the relative wind (the
+// crab law), held when the commanded airspeed is below 5 m/s.
 // Velocity perturbation commands: dV_n = V_cmd - V_est (geographic), dV_b = C_n^b dV_n with the
 // estimated attitude (memo "Guidance System").
 // Geometry: each leg is flown in the local north-east plane of its start waypoint (flat-Earth
@@ -49,14 +60,16 @@ inline constexpr std::size_t kMaxWaypoints = 10;
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum class GuidanceModel { kEnroute = 1, kSpiralDescent = 2 };
-enum class Phase { kEnroute = 0, kSpiral = 1, kFinal = 2, kLanded = 3, kComplete = 4 };
+enum class Phase { kEnroute = 0, kSpiral = 1, kFinal = 2, kHover = 3, kComplete = 4 };
+enum class HeadingMode { kTrack = 0, kCrab = 1 };
 enum class Source { kAuto = 0, kAtc = 1, kPilot = 2 };
 
 struct Waypoint {
   double lat_rad = 0, lon_rad = 0;
   double altitude_down_m = 0;      // Z positive down (memo sign: negative = above)
   double velocity_mps = 0;         // desired groundspeed
-  double descent_rate_mps = kNaN;  // optional (stored; not used by the present laws, as in the memo)
+  double descent_rate_mps = kNaN;  // optional, positive down: the CLIMB rate of the leg starting here,
+                                   // used with GuidanceConfig::waypoint_descent_rates (its magnitude)
   double time_s = kNaN;            // optional nominal time (idem)
 };
 
@@ -68,6 +81,10 @@ struct SpiralConfig {
   int direction = 1;                                    // +1 right (clockwise from above), -1 left; default right
   double descent_rate_mps = 2.54;                       // 500 ft/min, positive down
   double final_height_m = 30.0;                         // height above the pad where the spiral ends
+  double hover_height_m = 10.0;         // the hover over the pad (out of ground effect: the model has none)
+  double final_descent_rate_mps = 1.0;  // final approach: final_height -> hover_height
+  double approach_gain_per_s = 0.1;     // final approach and hover: groundspeed k x distance near the pad
+  double approach_deceleration_mps2 = 0.5;  // final approach braking curve sqrt(2 a d)
 };
 
 struct GuidanceConfig {
@@ -77,8 +94,13 @@ struct GuidanceConfig {
   std::vector<Waypoint> waypoints;
   double max_bank_rad = 20.0 * std::numbers::pi / 180.0;
   double acceleration_limit_mps2 = 0.3;
-  double climb_rate_limit_mps = 3.0;
-  double altitude_gain_per_s = 0.2;
+  double climb_rate_mps = 3.048;              // CLIMB nominal rate (10 ft/s, the memo's run)
+  bool waypoint_descent_rates = false;        // fly each leg at its start waypoint's descent_rate_mps
+  double altitude_capture_gain_per_s = 0.15;  // CLIMB: capture of the next altitude (k r <= the onset)
+  double climb_acceleration_mps2 = 0.5;       // CLIMB: onset of the nominal rate (0.05 g)
+  double climb_rate_limit_mps = 5.08;         // 1000 ft/min (inside the STABDER table's +-10.16 m/s)
+  double altitude_gain_per_s = 0.2;           // ALTHOLD
+  HeadingMode heading_mode = HeadingMode::kTrack;
   double lookahead_m = 300.0;
   double max_intercept_rad = 30.0 * std::numbers::pi / 180.0;
   double roll_rate_limit_rad_s = 5.0 * std::numbers::pi / 180.0;      // bank command rate limit
@@ -129,6 +151,7 @@ struct GuidanceOutput {
   double nominal_lat_rad = 0, nominal_lon_rad = 0, nominal_altitude_down_m = 0;
   double cross_track_m = 0, along_track_to_go_m = 0;
   double airspeed_mps = 0;  // commanded horizontal airspeed along the heading, signed (schedule)
+  double lateral_airspeed_mps = 0;  // commanded air velocity across the heading, positive right (sideslip)
   int leg_index = 0;
   Phase phase = Phase::kEnroute;
   std::array<Source, 4> source{};  // groundspeed, track, altitude, climb rate
@@ -144,9 +167,12 @@ struct GuidanceState {
   double bank_cmd_rad = 0;
   bool heading_started = false;
   double heading_cmd_rad = 0;
-  double z_ref_m = 0;  // spiral: reference altitude (descends at descent_rate)
+  double z_ref_m = 0;     // CLIMB / spiral: the reference altitude (ZGSC)
+  double zdot_ref_mps = 0;  // its rate (positive down)
 };
 
+// CLIMB's rate (magnitude) on the leg starting at waypoint `from`.
+double LegClimbRate(const GuidanceConfig& c, std::size_t from);
 // Fly-by turn geometry used by LEGSWCH and the validation.
 double TurnRadius(const GuidanceConfig& c, double speed_mps);
 double LegCourse(const GuidanceConfig& c, std::size_t from);  // rad

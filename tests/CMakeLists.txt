@@ -166,6 +166,10 @@ avfed_add_test(NAME federation_loop_test SOURCES federation/loop_test.cpp
   LABELS "federation;loop" TIMEOUT 900)
 target_include_directories(federation_loop_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
 add_dependencies(federation_loop_test avfed_test_programs)
+# The memo's way of flying: the example's figures, the approach to the hover, the memo printout.
+avfed_add_test(NAME federation_memo_flight_test SOURCES federation/memo_flight_test.cpp
+  LIBS avfed_test_support avfed_mcap avfed_types_loop avfed_types_helicopter LABELS "federation;loop" TIMEOUT 600)
+add_dependencies(federation_memo_flight_test avfed_test_programs)
 # The SDK: install to a temporary prefix, build examples/energy_monitor against it with
 # find_package(avfed), run it with the installed federates (in-process and federated, recorded).
 add_test(NAME sdk_install_test

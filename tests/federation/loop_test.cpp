@@ -49,12 +49,6 @@ TEST(MemoExample, FliesWithTheSameDigestInProcessOnCycloneAndOnFastdds) {
   }
 }
 
-TEST(MemoExample, PrintsInFeetWithUnitsUs) {
-  const auto r = Avfed({"run", Example(), "--executive", "inprocess", "--units", "us"});
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("altitude_down[ft]"), std::string::npos);
-}
-
 TEST(MemoExample, BadLoopInputsNameTheKey) {
   EXPECT_NE(ErrorOf("l1.toml", {{"waypoints = \\[[^\\]]*\\]", "waypoints = []"}}).find("federates.guidance.config"),
             std::string::npos);

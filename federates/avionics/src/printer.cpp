@@ -241,7 +241,8 @@ void Printer::PrintMemo(const Column& c, const std::vector<std::string>& values,
         unit = us ? "IN" : "M";
         break;
     }
-    std::snprintf(buf, sizeof buf, "  %-7s = %13.5f %-5s", m.name.c_str(), v, unit);
+    const bool last_on_line = on_line == 3 || &m == &c.memo.back();
+    std::snprintf(buf, sizeof buf, last_on_line ? "  %-7s = %13.5f %s" : "  %-7s = %13.5f %-5s", m.name.c_str(), v, unit);
     o << buf;
     if (++on_line == 4) {
       o << "\n";

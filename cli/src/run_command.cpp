@@ -11,6 +11,7 @@
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
+#include "avfed/fedkit/rendezvous.hpp"
 #include "avfed/base/random.hpp"
 #include "avfed/recorder/recording_scenario.hpp"
 #include "avfed/replayer/replay_scenario.hpp"
@@ -68,6 +69,9 @@ void AddRunCommand(CLI::App& app, RunOptions& o) {
   auto* run = app.add_subcommand("run", "run a scenario (master + federates on this host, or in-process)");
   run->add_option("scenario", o.scenario, "scenario TOML file")->required();
   AddExecutionOptions(run, o);
+  run->add_option("--host", o.host,
+                  "this machine's name in [hosts]: start its federates (and the master if it is the master's "
+                  "host), DDS on its address, the run id from the master");
   run->add_option("--only", o.only, "comma-separated federates to start here (the rest run elsewhere)");
   run->add_flag("--no-master", o.no_master, "start federates only; the master runs on another host");
   run->add_flag("--master-only", o.master_only, "start only the master; every federate runs elsewhere");
@@ -123,6 +127,43 @@ int RunCommand(RunOptions o) {
     const fedkit::RunSummary s = fedkit::RunInProcess(sc, registry);
     fedkit::PrintSummary(s, "inprocess");
     return s.ok ? 0 : 1;
+  }
+  bool announce = false;
+  if (!o.host.empty()) {
+    // Everything per-host comes from [hosts]: which federates, the master or not, the address,
+    // the vendor, and the run id (announced by the master's host, awaited by the others).
+    if (sc.hosts.empty()) throw ScenarioError(sc.file + ": --host needs [hosts] in the scenario (or [run] hosts = FILE)");
+    const fedkit::HostSpec* h = sc.FindHost(o.host);
+    if (!h) {
+      std::string names;
+      for (const auto& x : sc.hosts) names += (names.empty() ? "" : ", ") + x.name;
+      throw ScenarioError(sc.hosts_file + ": --host '" + o.host + "' is not in [hosts] (" + names + ")");
+    }
+    if (!o.only.empty() || o.no_master || o.master_only || !o.interface_address.empty() || !o.run_id.empty())
+      throw std::runtime_error("--host takes --only, --no-master, --master-only, --interface and --run-id from [hosts]: "
+                               "give none of them");
+    for (const auto& f : sc.federates)
+      if (f.host == o.host && !f.rate.IsZero()) o.only += (o.only.empty() ? "" : ",") + f.name;
+    const bool master_here = sc.master_host == o.host;
+    if (o.only.empty() && !master_here)
+      throw ScenarioError(sc.hosts_file + ": host '" + o.host + "' runs neither a federate nor the master");
+    o.master_only = master_here && o.only.empty();
+    o.no_master = !master_here;
+    o.interface_address = h->address;
+    if (!h->dds.empty()) o.dds = h->dds;
+    if (master_here) {
+      o.run_id = NewRunId();
+      announce = true;
+    } else {
+      fedkit::ParticipantConfig pc;
+      pc.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
+      pc.domain = sc.domain;
+      pc.peers = sc.peers;
+      pc.interface_address = h->address;
+      o.run_id = fedkit::AwaitRunId(sc, pc, o.host, sc.join_timeout_s);
+      log::Info("avfed", "host '" + o.host + "': joining run " + o.run_id + " of the master on host '" +
+                             sc.master_host + "'");
+    }
   }
   const auto only = SplitNames(o.only);
   for (const auto& n : only)
@@ -198,6 +239,7 @@ int RunCommand(RunOptions o) {
     mo.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
     mo.realtime_factor = o.realtime;
     mo.interface_address = o.interface_address;
+    mo.announce = announce;
     mo.external_failure = [&children] { return children.PollFailure(); };
     const fedkit::RunSummary s = fedkit::RunMaster(sc, mo, [&](const fedkit::RunSummary& summary) {
       std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());

@@ -25,6 +25,7 @@ struct RunOptions {
   double max_start_delay_s = 0;
   bool verbose = false;
   std::string interface_address;
+  std::string host;    // --host NAME: this machine's part of a [hosts] run
   std::string units;   // printout units for printer federates: si | us
   std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };

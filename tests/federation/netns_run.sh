@@ -2,9 +2,11 @@
 # Three hosts in network namespaces made here (bridge + veth, own addresses 10.231.0.1-3), lossy
 # and delayed links, unicast DDS peers only. Runs the multi-rate federation split over the hosts
 # and prints the master's summary. Everything it creates is deleted on exit.
-# usage: netns_run.sh BIN_DIR SCENARIO VENDOR LOSS_PROBABILITY DELAY_US
+# usage: netns_run.sh BIN_DIR SCENARIO VENDOR LOSS_PROBABILITY DELAY_US [hosts]
+# With "hosts" the scenario's [hosts] a, b, c (10.231.0.1-3) place everything: each namespace runs
+# `avfed run SCENARIO --host NAME` and nothing else (VENDOR is then only a label).
 set -euo pipefail
-BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5
+BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5 MODE=${6:-flags}
 TAG=$(( $$ % 100000 ))
 NS=(avf${TAG}a avf${TAG}b avf${TAG}c)
 BR=avf${TAG}br
@@ -38,6 +40,17 @@ for i in 0 1 2; do
     ip netns exec "$n" "$BIN/nfq_delay" 0 "$DELAY" 300 & PIDS+=($!)
   fi
 done
+if [[ "$MODE" == hosts ]]; then
+  ip netns exec "${NS[1]}" "$BIN/avfed" run "$SCENARIO" --host b > "/tmp/$RUN_ID.b.log" 2>&1 & PIDS+=($!)
+  ip netns exec "${NS[2]}" "$BIN/avfed" run "$SCENARIO" --host c > "/tmp/$RUN_ID.c.log" 2>&1 & PIDS+=($!)
+  set +e
+  ip netns exec "${NS[0]}" "$BIN/avfed" run "$SCENARIO" --host a
+  rc=$?
+  wait "${PIDS[-2]}" "${PIDS[-1]}" 2>/dev/null
+  echo "--- host b"; cat "/tmp/$RUN_ID.b.log"; echo "--- host c"; cat "/tmp/$RUN_ID.c.log"
+  rm -f "/tmp/$RUN_ID".?.log
+  exit $rc
+fi
 # Vendors per host: mixed puts Fast DDS on host b.
 V=("$VENDOR" "$VENDOR" "$VENDOR")
 [[ "$VENDOR" == mixed ]] && V=(cyclone fastdds cyclone)

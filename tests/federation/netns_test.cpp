@@ -23,4 +23,30 @@ TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
   EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
 }
 
+// One hosts table, `avfed run S --host NAME` in each namespace and no other flag: each host's
+// federates, the master on host a, DDS on the host's address, peers and run id derived.
+TEST_P(ThreeHosts, OneHostsTableAndHostNameOnlyGiveTheInProcessDigest) {
+  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  const std::string vendor = GetParam();
+  const std::string dds_b = vendor == "cyclone" ? "cyclone" : "fastdds";
+  const std::string dds_ac = vendor == "fastdds" ? "fastdds" : "cyclone";
+  const std::string hosts = "[hosts.a]\naddress = \"10.231.0.1\"\ndds = \"" + dds_ac +
+                            "\"\n[hosts.b]\naddress = \"10.231.0.2\"\ndds = \"" + dds_b +
+                            "\"\n[hosts.c]\naddress = \"10.231.0.3\"\ndds = \"" + dds_ac + "\"\n\n";
+  std::vector<std::pair<std::string, std::string>> edits = {
+      {"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3\nmaster_host = \"a\""},
+      {"\\[federates\\.oscillator\\]", hosts + "[federates.oscillator]"}};
+  for (const auto& [fed, host] : std::vector<std::pair<std::string, std::string>>{
+           {"oscillator", "a"}, {"damper", "a"}, {"sampler", "b"}, {"noise", "b"}, {"mixer", "b"},
+           {"stats", "c"}, {"energy", "c"}, {"spare_noise", "c"}})
+    edits.push_back({"\\[federates\\." + fed + "\\]\n", "[federates." + fed + "]\nhost = \"" + host + "\"\n"});
+  const std::string s = MultirateWith("netns-hosts-" + vendor + ".toml", edits);
+  const auto r = RunProcess(
+      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0.05", "2000", "hosts"}, 240);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
+  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, ThreeHosts, ::testing::Values("cyclone", "fastdds", "mixed"));

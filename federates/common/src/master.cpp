@@ -12,6 +12,7 @@
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/protocol.hpp"
+#include "avfed/fedkit/rendezvous.hpp"
 #include "master_admission.hpp"
 #include "wire_checks.hpp"
 
@@ -40,6 +41,7 @@ class Master {
     control_w_.reset();
     topics_w_.reset();
     beat_w_.reset();
+    announcer_.reset();
     transport_.reset();
   }
 
@@ -84,6 +86,7 @@ class Master {
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
+    if (opt_.announce) announcer_ = std::make_unique<RunAnnouncer>(sc_, pc, opt_.run_id, opt_.make_transport);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ =
         transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
@@ -445,6 +448,7 @@ class Master {
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
   std::unique_ptr<Writer> control_w_, topics_w_, beat_w_;
+  std::unique_ptr<RunAnnouncer> announcer_;
   std::thread beat_;
   std::mutex beat_mu_;
   std::condition_variable beat_cv_;

@@ -2,7 +2,10 @@
 
 #include <xxhash.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -248,6 +251,69 @@ const FederateSpec* Scenario::Find(const std::string& n) const {
   return nullptr;
 }
 
+namespace {
+
+// [hosts.NAME] { address, dds } and the master's host, inline ([run] master_host) or in the file
+// [run] hosts names (its own [hosts.NAME], `master`, and [placement] FEDERATE = "HOST" overriding the
+// federates' `host`). With hosts, the unicast peers are every host's address.
+void ReadHosts(Scenario& s, const Config& top, const Config& run) {
+  const bool inline_hosts = top.Has("hosts");
+  if (run.Has("hosts") && inline_hosts) run.Fail("hosts", "give the hosts either in [hosts] or in a hosts file, not both");
+  std::optional<Config> file_view;
+  Config hosts = top.Table("hosts");
+  std::string master;
+  std::map<std::string, std::string> placement;
+  if (run.Has("hosts")) {
+    s.hosts_file = run.Path("hosts");
+    try {
+      file_view = LoadConfigFile(s.hosts_file);
+    } catch (const ScenarioError& e) {
+      run.Fail("hosts", e.what());
+    }
+    hosts = file_view->Table("hosts");
+    if (!file_view->Has("hosts")) file_view->Fail("hosts", "a hosts file needs [hosts.NAME] tables");
+    master = file_view->String("master");
+    const Config place = file_view->Table("placement");
+    for (const auto& fed : place.Keys()) {
+      if (!s.Find(fed)) place.Fail(fed, "no federate '" + fed + "' in the scenario " + s.file);
+      placement[fed] = place.String(fed);
+    }
+  } else if (inline_hosts) {
+    s.hosts_file = s.file;
+    master = run.String("master_host");
+  } else {
+    return;
+  }
+  const Config& where = file_view ? *file_view : top;
+  for (const auto& name : hosts.Keys()) {
+    if (!hosts.IsTable(name)) hosts.Fail(name, "must be a table { address = \"...\" }");
+    const Config h = hosts.Table(name);
+    HostSpec spec{name, h.String("address"), h.String("dds", "")};
+    if (spec.address.empty()) h.Fail("address", "must not be empty");
+    if (!spec.dds.empty() && spec.dds != "cyclone" && spec.dds != "fastdds")
+      h.Fail("dds", "must be \"cyclone\" or \"fastdds\"");
+    s.hosts.push_back(spec);
+    if (std::find(s.peers.begin(), s.peers.end(), spec.address) == s.peers.end()) s.peers.push_back(spec.address);
+  }
+  if (s.hosts.empty()) where.Fail("hosts", "names no host");
+  if (!s.FindHost(master))
+    (file_view ? *file_view : run).Fail(file_view ? "master" : "master_host", "names no host of [hosts]: '" + master + "'");
+  s.master_host = master;
+  for (auto& f : s.federates) {
+    if (auto p = placement.find(f.name); p != placement.end()) f.host = p->second;
+    if (f.rate.IsZero()) continue;
+    if (f.host.empty())
+      throw ScenarioError(s.file + ": key 'federates." + f.name + ".host': every federate needs a host of [hosts] (" +
+                          s.hosts_file + ")");
+    if (!s.FindHost(f.host))
+      throw ScenarioError(s.file + ": key 'federates." + f.name + ".host': no host '" + f.host + "' in [hosts] (" +
+                          s.hosts_file + ")");
+  }
+  if (file_view) file_view->RejectUnknownKeys();
+}
+
+}  // namespace
+
 Scenario ParseScenario(const std::string& text, const std::string& file) {
   Scenario s;
   s.file = file;
@@ -312,8 +378,17 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
         std::make_shared<Config>(file, "federates." + name + ".config", root, cfg ? cfg->as_table() : nullptr);
     s.federates.push_back(std::move(spec));
   }
+  if (!s.peers.empty() && (top.Has("hosts") || run.Has("hosts")))
+    net.Fail("peers", "with [hosts] the peers are the hosts' addresses: remove [network] peers");
+  ReadHosts(s, top, run);
   top.RejectUnknownKeys();
   return s;
+}
+
+const HostSpec* Scenario::FindHost(const std::string& host) const {
+  for (const auto& h : hosts)
+    if (h.name == host) return &h;
+  return nullptr;
 }
 
 Scenario LoadScenario(const std::string& file) { return ParseScenario(ReadWholeFile(file, "scenario file"), file); }

@@ -137,3 +137,57 @@ TEST(Config, DataFileHelpers) {
   }
   EXPECT_THROW(avfed::fedkit::ParseConfigText("[t\n", "broken.toml"), ScenarioError);
 }
+
+namespace {
+const char* kHosts = R"([run]
+duration = 1
+master_host = "a"
+
+[hosts.a]
+address = "10.0.0.1"
+[hosts.b]
+address = "10.0.0.2"
+dds = "fastdds"
+
+[federates.heli]
+kind = "helicopter"
+rate = 32
+host = "a"
+
+[federates.printer]
+kind = "printer"
+rate = 0.1
+host = "b"
+
+[federates.off]
+kind = "printer"
+rate = 0
+)";
+}  // namespace
+
+TEST(Scenario, HostsGivePlacementAddressesAndPeers) {
+  const auto s = ParseScenario(kHosts, "s.toml");
+  ASSERT_EQ(s.hosts.size(), 2u);
+  EXPECT_EQ(s.master_host, "a");
+  EXPECT_EQ(s.FindHost("b")->address, "10.0.0.2");
+  EXPECT_EQ(s.FindHost("b")->dds, "fastdds");
+  EXPECT_EQ(s.peers, (std::vector<std::string>{"10.0.0.1", "10.0.0.2"}));
+  EXPECT_EQ(s.Find("printer")->host, "b");
+  EXPECT_EQ(s.hosts_file, "s.toml");
+}
+
+TEST(Scenario, BadHostsNameTheKey) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string t = kHosts;
+    t.replace(t.find(from), from.size(), to);
+    return ErrorOf(t);
+  };
+  EXPECT_NE(with("host = \"b\"", "host = \"z\"").find("federates.printer.host': no host 'z'"), std::string::npos);
+  EXPECT_NE(with("host = \"b\"\n", "").find("federates.printer.host': every federate needs a host"), std::string::npos);
+  EXPECT_NE(with("master_host = \"a\"", "master_host = \"q\"").find("master_host"), std::string::npos);
+  EXPECT_NE(with("dds = \"fastdds\"", "dds = \"opendds\"").find("hosts.b.dds"), std::string::npos);
+  EXPECT_NE(with("address = \"10.0.0.1\"", "adress = \"10.0.0.1\"").find("hosts.a"), std::string::npos);
+  EXPECT_NE(with("[hosts.a]", "[network]\npeers = [\"10.0.0.9\"]\n[hosts.a]").find("network.peers"), std::string::npos);
+  // A federate that is off (rate 0) needs no host.
+  EXPECT_EQ(with("[federates.off]", "[federates.off]"), "");
+}

@@ -43,6 +43,9 @@ struct MasterOptions {
   std::optional<std::uint64_t> seed;
   double realtime_factor = 0;  // 0: batch (as fast as federates answer); 1: wall-clock pace
   std::string interface_address;
+  // Multi-host runs ([hosts]): publish the run's RunOffer so that `avfed run --host NAME` on the
+  // other hosts finds the run id (rendezvous.hpp).
+  bool announce = false;
   // Polled while the master waits: a non-empty answer (a federate process that died before it
   // could say so, e.g. at construction) ends the run at once with that message.
   std::function<std::string()> external_failure;

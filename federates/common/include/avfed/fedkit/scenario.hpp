@@ -78,8 +78,15 @@ struct FederateSpec {
   std::string kind;     // which core (registry key)
   std::string program;  // executable beside bin/avfed; empty: the one that hosts the kind
   clock::Rational rate;
-  std::string host;  // informational: where `avfed run --only` expects it
+  std::string host;  // [hosts] name: where `avfed run --host NAME` starts it
   std::shared_ptr<Config> config;
+};
+
+// One machine of a multi-host run ([hosts.NAME] in the scenario or in its hosts file).
+struct HostSpec {
+  std::string name;
+  std::string address;  // its DDS interface address; every host's address is a unicast peer
+  std::string dds;      // "cyclone" | "fastdds" | "" (the command line's --dds)
 };
 
 struct Scenario {
@@ -100,6 +107,11 @@ struct Scenario {
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
   std::vector<FederateSpec> federates;
+  // Multi-host runs: the hosts (from [hosts] or the file [run] hosts names) and the one that runs
+  // the master. With hosts, every active federate names its host and `peers` lists every address.
+  std::vector<HostSpec> hosts;
+  std::string master_host;
+  std::string hosts_file;  // the file the hosts came from (the scenario itself when inline)
   std::uint64_t hash = 0;  // of the file's bytes: every process must load the same file
   std::shared_ptr<const toml::table> root;
   // Run-time settings given on the command line (`avfed run --realtime F --units us`), handed to
@@ -110,6 +122,7 @@ struct Scenario {
   std::string print_units;     // "" (each printer's own `units`), "si" or "us"
 
   const FederateSpec* Find(const std::string& name) const;
+  const HostSpec* FindHost(const std::string& name) const;
 };
 
 Scenario LoadScenario(const std::string& file);

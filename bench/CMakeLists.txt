@@ -26,4 +26,4 @@ target_link_libraries(loop_bench PRIVATE avfed_models_estimator avfed_models_gui
 # Fixed-wing airplane: step cost per frame for both data sets, trim time.
 add_executable(fixedwing_bench fixedwing_bench.cpp)
 target_compile_definitions(fixedwing_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
-target_link_libraries(fixedwing_bench PRIVATE avfed_fixedwing_data avfed_models_fixedwing benchmark::benchmark)
+target_link_libraries(fixedwing_bench PRIVATE avfed_model_config avfed_models_fixedwing benchmark::benchmark)

@@ -4,7 +4,8 @@
 
 #include <string>
 
-#include "avfed/fixedwing_data/reader.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/fixedwing_config.hpp"
 #include "avfed/models/fixedwing/airplane.hpp"
 
 namespace fw = avfed::models::fixedwing;
@@ -13,7 +14,7 @@ namespace {
 const std::string kData = std::string(AVFED_BENCH_SOURCE_DIR) + "/models/fixedwing/data/";
 
 void StepAt(benchmark::State& state, const char* file, double speed, double rate_hz) {
-  const fw::AirplaneModel m(avfed::fixedwing_data::LoadAirplane(kData + file));
+  const fw::AirplaneModel m(avfed::model_config::LoadAirplaneFile(kData + file));
   const fw::TrimResult t = m.Trim({.airspeed_mps = speed, .altitude_m = 1000, .bank_rad = 0.3});
   fw::State s = t.state;
   fw::Inputs in = t.inputs;
@@ -34,7 +35,7 @@ static void BM_FixedwingStepTwin32Hz(benchmark::State& state) { StepAt(state, "d
 BENCHMARK(BM_FixedwingStepTwin32Hz);
 
 static void BM_FixedwingTrimTwin(benchmark::State& state) {
-  const fw::AirplaneModel m(avfed::fixedwing_data::LoadAirplane(kData + "dc3_class.toml"));
+  const fw::AirplaneModel m(avfed::model_config::LoadAirplaneFile(kData + "dc3_class.toml"));
   for (auto _ : state) benchmark::DoNotOptimize(m.Trim({.airspeed_mps = 70, .altitude_m = 1000}));
 }
 BENCHMARK(BM_FixedwingTrimTwin)->Unit(benchmark::kMillisecond);

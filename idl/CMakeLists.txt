@@ -36,3 +36,5 @@ avfed_tree_idl(NAME avfed_types_sensors
 avfed_tree_idl(NAME avfed_types_helicopter FILES avfed/helicopter.idl avfed/winds.idl DEPENDS avfed::types_core)
 # Estimator, guidance, pilot and cockpit instruments; stick commands reuse StickCommand.
 avfed_tree_idl(NAME avfed_types_loop FILES avfed/loop.idl DEPENDS avfed::types_core)
+# Fixed-wing airplane: surface commands, control feel, airplane status.
+avfed_tree_idl(NAME avfed_types_fixedwing FILES avfed/fixedwing.idl DEPENDS avfed::types_core)

@@ -172,9 +172,10 @@ add_test(NAME sdk_install_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${AVFED_SOURCE_DIR}
           $<TARGET_FILE:mcap_node_fixture> ${NODE_EXECUTABLE})
 set_tests_properties(sdk_install_test PROPERTIES LABELS "sdk;federation" TIMEOUT 600)
-# Fixed-wing airplane : tables, data reader and physics against independent truths.
+# Fixed-wing airplane : tables, data reader and physics against independent truths; the autopilot.
 avfed_add_test(NAME fixedwing_test SOURCES unit/fixedwing/table_test.cpp unit/fixedwing/physics_test.cpp
-  LIBS avfed_fixedwing_data avfed_models_fixedwing LABELS fixedwing)
+  unit/fixedwing/autopilot_test.cpp LIBS avfed_model_config avfed_models_fixedwing avfed_models_fixedwing_autopilot
+  LABELS fixedwing)
 target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 # The data files are the output of their generator (where each number's source is written).
 add_test(NAME fixedwing_data_generated COMMAND ${Python3_EXECUTABLE} ${AVFED_SOURCE_DIR}/models/fixedwing/data/generate.py --check)

@@ -3,7 +3,16 @@ add_library(avfed_models_fixedwing STATIC src/airplane.cpp src/atmosphere.cpp sr
 target_include_directories(avfed_models_fixedwing PUBLIC include)
 target_link_libraries(avfed_models_fixedwing PUBLIC Eigen3::Eigen)
 
-# Reader of the coefficient data files (models/fixedwing/data/*.toml) into the model's Config.
-add_library(avfed_fixedwing_data STATIC data_reader/src/reader.cpp)
-target_include_directories(avfed_fixedwing_data PUBLIC data_reader/include)
-target_link_libraries(avfed_fixedwing_data PUBLIC avfed_models_fixedwing PRIVATE tomlplusplus::tomlplusplus)
+# The coefficient data files (data/*.toml) are read by federates/avionics/config
+# (avfed_model_config: model_config::LoadAirplaneFile), the one room where model settings are read.
+
+# The fixed-wing automatic pilot (altitude / heading / airspeed hold, waypoints, take-off, landing).
+add_library(avfed_models_fixedwing_autopilot STATIC autopilot/src/autopilot.cpp)
+target_include_directories(avfed_models_fixedwing_autopilot PUBLIC autopilot/include)
+
+# The coefficient sets are data of the installation (share/avfed/fixedwing), laid out the same way
+# in the build tree (the airplane federate's `airplane = "c172_class"` finds them there).
+foreach(f c172_class.toml dc3_class.toml)
+  configure_file(data/${f} ${AVFED_DATA_BUILD_DIR}/fixedwing/${f} COPYONLY)
+endforeach()
+install(FILES data/c172_class.toml data/dc3_class.toml DESTINATION ${CMAKE_INSTALL_DATADIR}/avfed/fixedwing)

@@ -188,6 +188,29 @@ clock::Rational Config::Exact(const std::string& key, std::optional<clock::Ratio
   Fail(key, "must be a number such as 32, 0.1 or \"1/3\"");
 }
 
+std::vector<double> Config::NestedNumbers(const std::string& key, const std::vector<std::size_t>& shape) const {
+  const toml::node* n = Require(key, false, "nested arrays of numbers");
+  std::vector<double> out;
+  // Depth-first over the nesting; `at` is the index path so far, for the message.
+  auto walk = [&](auto& self, const toml::node& node, std::size_t depth, const std::string& at) -> void {
+    if (depth == shape.size()) {
+      auto v = node.value<double>();
+      if (!v || !(node.is_floating_point() || node.is_integer())) Fail(key, at + ": must be a number");
+      out.push_back(*v);
+      return;
+    }
+    const toml::array* a = node.as_array();
+    if (!a) Fail(key, (at.empty() ? std::string() : at + ": ") + "must be an array nested " +
+                          std::to_string(shape.size() - depth) + " deep");
+    if (a->size() != shape[depth])
+      Fail(key, (at.empty() ? std::string() : at + ": ") + std::to_string(a->size()) + " entries where axis " +
+                    std::to_string(depth + 1) + " has " + std::to_string(shape[depth]) + " points");
+    for (std::size_t i = 0; i < a->size(); ++i) self(self, *a->get(i), depth + 1, at + "[" + std::to_string(i) + "]");
+  };
+  walk(walk, *n, 0, "");
+  return out;
+}
+
 const toml::table& Config::Raw() const {
   static const toml::table empty;
   if (!table_) return empty;

@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "avfed/fixedwing_data/reader.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/fixedwing_config.hpp"
 #include "avfed/models/fixedwing/airplane.hpp"
 
 namespace fw = avfed::models::fixedwing;
-namespace fd = avfed::fixedwing_data;
+namespace mc = avfed::model_config;
 
 namespace {
 
@@ -35,7 +36,7 @@ const Case kCases[] = {
 
 class FixedwingPhysics : public ::testing::TestWithParam<Case> {
  protected:
-  void SetUp() override { model_ = std::make_unique<fw::AirplaneModel>(fd::LoadAirplane(kData + GetParam().file)); }
+  void SetUp() override { model_ = std::make_unique<fw::AirplaneModel>(mc::LoadAirplaneFile(kData + GetParam().file)); }
   const fw::AirplaneModel& model() const { return *model_; }
   double g() const { return model().config().gravity_mps2; }
   double weight() const { return model().config().mass_kg * g(); }

@@ -3,15 +3,17 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
-#include "avfed/fixedwing_data/reader.hpp"
+#include "avfed/fedkit/scenario.hpp"
+#include "avfed/model_config/fixedwing_config.hpp"
 #include "avfed/models/fixedwing/airplane.hpp"
 #include "avfed/models/fixedwing/table.hpp"
 
 namespace fw = avfed::models::fixedwing;
-namespace fd = avfed::fixedwing_data;
+namespace mc = avfed::model_config;
 
 namespace {
 
@@ -86,13 +88,13 @@ TEST(FixedwingTable, ValidateRejectsBadShapes) {
 
 TEST(FixedwingData, BothDataSetsLoad) {
   for (const char* f : {"c172_class.toml", "dc3_class.toml"}) {
-    const fw::Config c = fd::LoadAirplane(kData + f);
+    const fw::Config c = mc::LoadAirplaneFile(kData + f);
     EXPECT_GT(c.mass_kg, 0) << f;
     EXPECT_TRUE(c.aero.lift_basic.Present()) << f;
     EXPECT_TRUE(c.aero.elevator_hinge.Present()) << f;  // the five-variable table f38
     EXPECT_NO_THROW(fw::AirplaneModel{c}) << f;
   }
-  const fw::Config twin = fd::LoadAirplane(kData + "dc3_class.toml");
+  const fw::Config twin = mc::LoadAirplaneFile(kData + "dc3_class.toml");
   EXPECT_EQ(twin.engines.size(), 2u);
   // Angle axes are degrees in the file and radians in the model.
   EXPECT_NEAR(twin.aero.lift_basic.axes[0].back(), 30 * M_PI / 180, 1e-12);
@@ -106,8 +108,8 @@ std::string ErrorAfter(const std::string& from, const std::string& to) {
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
   try {
-    fd::ParseAirplane(text, "edited.toml");
-  } catch (const fd::DataError& e) {
+    mc::ParseAirplaneText(text, "edited.toml");
+  } catch (const avfed::fedkit::ScenarioError& e) {
     return e.what();
   }
   ADD_FAILURE() << "no error after replacing '" << from << "'";
@@ -116,48 +118,43 @@ std::string ErrorAfter(const std::string& from, const std::string& to) {
 }  // namespace
 
 TEST(FixedwingData, ErrorsNameTheFileAndTheKey) {
+  // Every message starts with the file and the key's line and column, then names the key.
+  auto expect = [](const std::string& message, const std::string& what) {
+    EXPECT_TRUE(std::regex_search(message, std::regex("^edited\\.toml:[0-9]+:[0-9]+: "))) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  };
   // Missing axis.
-  EXPECT_EQ(ErrorAfter("flap = [0, 10, 20, 30]\nthrust_coefficient = [0, 1]\nvalues = [[[-0.46",
-                       "thrust_coefficient = [0, 1]\nvalues = [[[-0.46"),
-            "edited.toml: tables.lift_basic.flap: missing axis");
+  expect(ErrorAfter("flap = [0, 10, 20, 30]\nthrust_coefficient = [0, 1]\nvalues = [[[-0.46",
+                    "thrust_coefficient = [0, 1]\nvalues = [[[-0.46"),
+         "key 'tables.lift_basic.flap': missing axis");
   // Non-monotonic axis.
-  EXPECT_NE(
-      ErrorAfter("advance_ratio = [0, 0.2, 0.4,", "advance_ratio = [0, 0.4, 0.2,")
-          .find("edited.toml: engines[0].thrust_per_power.advance_ratio: axis is not strictly increasing at point 3"),
-      std::string::npos);
+  expect(ErrorAfter("advance_ratio = [0, 0.2, 0.4,", "advance_ratio = [0, 0.4, 0.2,"),
+         "key 'engines[0].thrust_per_power.advance_ratio': axis is not strictly increasing at point 3");
   // Wrong lengths.
-  const std::string wrong =
-      ErrorAfter("rudder = [-25, 25]\nvalues = [-0.0815941", "rudder = [-25, 0, 25]\nvalues = [-0.0815941");
-  EXPECT_NE(wrong.find("edited.toml: tables.side_rudder.values: 2 entries where axis 1 has 3 points"),
-            std::string::npos)
-      << wrong;
+  expect(ErrorAfter("rudder = [-25, 25]\nvalues = [-0.0815941", "rudder = [-25, 0, 25]\nvalues = [-0.0815941"),
+         "key 'tables.side_rudder.values': 2 entries where axis 1 has 3 points");
   // Axis order stated wrongly.
-  const std::string order = ErrorAfter("axes = [\"alpha\", \"flap\", \"thrust_coefficient\"]",
-                                       "axes = [\"flap\", \"alpha\", \"thrust_coefficient\"]");
-  EXPECT_NE(order.find("tables.lift_basic.axes: must be [alpha, flap, thrust_coefficient]"), std::string::npos)
-      << order;
+  expect(ErrorAfter("axes = [\"alpha\", \"flap\", \"thrust_coefficient\"]",
+                    "axes = [\"flap\", \"alpha\", \"thrust_coefficient\"]"),
+         "key 'tables.lift_basic.axes': must be [alpha, flap, thrust_coefficient]");
   // Unknown table and unknown key (a typo must not silently zero a coefficient).
-  EXPECT_NE(ErrorAfter("[tables.lift_elevator]", "[tables.lift_elevatr]")
-                .find("edited.toml: tables.lift_elevatr: unknown key"),
-            std::string::npos);
-  EXPECT_NE(ErrorAfter("mass_kg = 1043.3", "mass = 1043.3").find("edited.toml: airplane.mass: unknown key"),
-            std::string::npos);
+  expect(ErrorAfter("[tables.lift_elevator]", "[tables.lift_elevatr]"),
+         "key 'tables.lift_elevatr': is not a known setting here");
+  expect(ErrorAfter("mass_kg = 1043.3", "mass_kg = 1043.3\nwing_aera_m2 = 16"),
+         "key 'airplane.wing_aera_m2': is not a known setting here");
+  expect(ErrorAfter("mass_kg = 1043.3", "mass = 1043.3"), "key 'airplane.mass_kg': is required");
   // A value that is not a number.
-  EXPECT_NE(
-      ErrorAfter("values = [1.65,", "values = [\"x\",").find("engines[0].thrust_per_power.values[0]: must be a number"),
-      std::string::npos);
-  // Malformed file: the line is named.
-  const std::string bad = ErrorAfter("[airplane]", "[airplane");
-  EXPECT_NE(bad.find("edited.toml: malformed TOML"), std::string::npos) << bad;
-  EXPECT_NE(bad.find("line"), std::string::npos) << bad;
+  expect(ErrorAfter("values = [1.65,", "values = [\"x\","),
+         "key 'engines[0].thrust_per_power.values': [0]: must be a number");
+  // Malformed file: the line and column are named.
+  expect(ErrorAfter("[airplane]", "[airplane"), "");
   // A missing required table.
-  const std::string req = ErrorAfter("[tables.pitch_basic]", "[tables.pitch_mach_unused]");
-  EXPECT_NE(req.find("edited.toml"), std::string::npos) << req;
-  EXPECT_THROW(fd::LoadAirplane(kData + "no-such-file.toml"), fd::DataError);
+  expect(ErrorAfter("[tables.pitch_basic]", "[tables.pitch_mach_unused]"), "pitch_mach_unused");
+  EXPECT_THROW(mc::LoadAirplaneFile(kData + "no-such-file.toml"), avfed::fedkit::ScenarioError);
 }
 
 TEST(FixedwingData, OutOfRangeLookupsAreCountedPerTable) {
-  fw::AirplaneModel model(fd::LoadAirplane(kData + "c172_class.toml"));
+  fw::AirplaneModel model(mc::LoadAirplaneFile(kData + "c172_class.toml"));
   auto trim = model.Trim({.airspeed_mps = 50, .altitude_m = 1000});
   fw::State s = trim.state;
   fw::Outputs y = model.Step(trim.inputs, 0.02, s);
@@ -175,7 +172,7 @@ TEST(FixedwingData, OutOfRangeLookupsAreCountedPerTable) {
 }
 
 TEST(FixedwingModel, ANonFiniteStateIsAnErrorNamingTheStateAndTime) {
-  fw::AirplaneModel model(fd::LoadAirplane(kData + "dc3_class.toml"));
+  fw::AirplaneModel model(mc::LoadAirplaneFile(kData + "dc3_class.toml"));
   auto trim = model.Trim({.airspeed_mps = 60, .altitude_m = 1000});
   fw::State s = trim.state;
   fw::Inputs bad = trim.inputs;
@@ -191,7 +188,7 @@ TEST(FixedwingModel, ANonFiniteStateIsAnErrorNamingTheStateAndTime) {
 }
 
 TEST(FixedwingModel, ConfigurationErrorsNameTheField) {
-  fw::Config c = fd::LoadAirplane(kData + "c172_class.toml");
+  fw::Config c = mc::LoadAirplaneFile(kData + "c172_class.toml");
   c.mass_kg = 0;
   try {
     fw::AirplaneModel m(c);
@@ -199,7 +196,7 @@ TEST(FixedwingModel, ConfigurationErrorsNameTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("mass_kg must be positive"), std::string::npos) << e.what();
   }
-  c = fd::LoadAirplane(kData + "c172_class.toml");
+  c = mc::LoadAirplaneFile(kData + "c172_class.toml");
   c.engines.resize(5, c.engines[0]);
   EXPECT_THROW(fw::AirplaneModel{c}, std::invalid_argument);
 }

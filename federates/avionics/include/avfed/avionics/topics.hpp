@@ -5,7 +5,9 @@
 
 namespace avfed::avionics::topics {
 
+// The vehicle interface (docs/vehicle-interface.md): the helicopter's or the airplane's state.
 inline constexpr const char* kHelicopter = "helicopter";
+inline constexpr const char* kVehicle = kHelicopter;
 inline constexpr const char* kWind = "wind";
 inline constexpr const char* kImuAttitude = "imu_attitude";
 inline constexpr const char* kImuRateGyro = "imu_rate_gyro";
@@ -23,5 +25,9 @@ inline constexpr const char* kPilotSticks = "pilot_sticks";
 inline constexpr const char* kPilotOverride = "pilot_override";
 inline constexpr const char* kAtcOverride = "atc_override";
 inline constexpr const char* kCockpit = "cockpit";
+// The fixed-wing airplane's own topics.
+inline constexpr const char* kSurfaceCommands = "surface_commands";
+inline constexpr const char* kAirplaneStatus = "airplane";
+inline constexpr const char* kControlFeel = "control_feel";
 
 }  // namespace avfed::avionics::topics

@@ -36,6 +36,9 @@ class Config {
   std::vector<bool> Bools(const std::string& key, std::optional<std::vector<bool>> fallback = std::nullopt) const;
   // An array of arrays of numbers (a table's rows); rows may differ in length.
   std::vector<std::vector<double>> NumberRows(const std::string& key) const;
+  // Numbers nested as deep as `shape` has entries, shape[d] at depth d (a table over several
+  // axes), flattened with the last index fastest; a wrong length or element names its index.
+  std::vector<double> NestedNumbers(const std::string& key, const std::vector<std::size_t>& shape) const;
   clock::Rational Exact(const std::string& key, std::optional<clock::Rational> fallback = std::nullopt) const;
   bool Has(const std::string& key) const;
   bool IsArray(const std::string& key) const;  // present and an array (for "a number or an array" keys)

@@ -89,6 +89,9 @@ void FixedWing::Step(const StepInfo& s) {
       state_.time_s = s.time_s;
       held_ = trim_inputs_;
       if (const auto* w = wind_.Get()) held_.wind_ned = Eigen::Vector3d(w->wind_ned_mps[0], w->wind_ned_mps[1], w->wind_ned_mps[2]);
+      // The trim is air-relative: in the air the airplane starts moving with the air mass.
+      if (!state_.on_ground)
+        state_.velocity_body += BodyToNed(state_.roll, state_.pitch, state_.yaw).transpose() * held_.wind_ned;
       y = model_.Observe(state_, held_);
     } else {
       // The commands held over the last frame; the wind of the frame's start (as the helicopter).
@@ -210,6 +213,17 @@ void FixedWing::Step(const StepInfo& s) {
       max_alpha_rad_ = std::max(max_alpha_rad_, y.alpha);
     }
     if (y.stall_warning && s.step > 0) stall_warning_s_ += s.dt_s;
+    // The last lift-off and the last touchdown (a skip after rotation counts as a touchdown).
+    if (s.step > 0 && was_on_ground_ && !y.on_ground) {
+      liftoff_time_s_ = s.time_s;
+      liftoff_distance_m_ = (y.position_ned - trim_.position_ned).head<2>().norm();
+    }
+    if (s.step > 0 && !was_on_ground_ && y.on_ground) {
+      touchdown_time_s_ = s.time_s;
+      ++touchdowns_;
+    }
+    was_on_ground_ = y.on_ground;
+    final_groundspeed_mps_ = v.groundspeed_mps;
     if (y.clamped_lookups > 0 && !warned_clamp_) {
       warned_clamp_ = true;
       log::Warning("avfed fixedwing '" + name_ + "'",
@@ -232,19 +246,27 @@ void FixedWing::Finish() {
                   "stalls %lld, stall warning %.2f s, on ground at end %s, last touchdown sink rate %.2f m/s",
                   min_height_m_, max_height_m_, min_airspeed_mps_, max_alpha_rad_ * kDeg,
                   static_cast<long long>(state_.stalls), stall_warning_s_, state_.on_ground ? "yes" : "no",
-                  state_.last_touchdown_sink_rate);
+                  state_.last_touchdown_sink_rate == 0 ? 0.0 : state_.last_touchdown_sink_rate);
   } else {
     std::snprintf(line, sizeof line, "summary: never airborne, stalls %lld, on ground at end yes",
                   static_cast<long long>(state_.stalls));
   }
   log::Info(who, line);
+  if (liftoff_time_s_ >= 0 || touchdown_time_s_ >= 0 || state_.on_ground) {
+    std::snprintf(line, sizeof line,
+                  "ground: last lift-off at %.2f s, %.1f m from the start (-1: none), touchdowns %d, the last at "
+                  "%.2f s, final groundspeed %.2f m/s",
+                  liftoff_time_s_, liftoff_distance_m_, touchdowns_, touchdown_time_s_, final_groundspeed_mps_);
+    log::Info(who, line);
+  }
   const std::string clamped = fw::AirplaneModel::ClampSummary(state_.clamped);
   if (!clamped.empty())
     log::Warning(who, "table lookups out of range, clamped to the tables' ends (steps per table): " + clamped);
 }
 
 FixedWingAutopilot::FixedWingAutopilot(Context& ctx)
-    : vehicle_(ctx.In<msg::HelicopterOutput>(ctx.config().String("vehicle_topic", topics::kVehicle))),
+    : name_(ctx.name()),
+      vehicle_(ctx.In<msg::HelicopterOutput>(ctx.config().String("vehicle_topic", topics::kVehicle))),
       status_(ctx.In<msg::AirplaneStatus>(ctx.config().String("status_topic", topics::kAirplaneStatus))),
       pilot_(ctx.In<msg::PilotStick>(ctx.config().String("pilot_topic", topics::kPilotSticks))),
       out_(ctx.Out<msg::SurfaceCommand>(ctx.config().String("topic", topics::kSurfaceCommands))) {
@@ -277,6 +299,8 @@ void FixedWingAutopilot::Step(const StepInfo& s) {
     for (int k = 0; k < 4; ++k) in.pilot_stick_m[k] = stick[k], in.pilot_engaged[k] = p->engaged[k];
   }
   const fw::AutopilotOutputs o = model_->Step(in, s.time_s, s.dt_s, state_);
+  const std::size_t reached = static_cast<std::size_t>(state_.waypoint) + (state_.waypoints_done ? 1 : 0);
+  while (waypoint_times_s_.size() < reached) waypoint_times_s_.push_back(s.time_s);
   msg::SurfaceCommand c{};
   c.elevator_rad = o.elevator_rad;
   c.aileron_rad = o.aileron_rad;
@@ -288,6 +312,19 @@ void FixedWingAutopilot::Step(const StepInfo& s) {
   c.brake_right = o.brake_right;
   c.valid = true;
   out_.Write(c);
+}
+
+void FixedWingAutopilot::Finish() {
+  const std::size_t n = model_->config().waypoints.size();
+  if (n == 0) return;
+  std::string times;
+  for (double t : waypoint_times_s_) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%.2f", times.empty() ? "" : ", ", t);
+    times += b;
+  }
+  log::Info("avfed fixedwing_autopilot '" + name_ + "'", "waypoints reached " + std::to_string(waypoint_times_s_.size()) +
+                                                         " of " + std::to_string(n) + " (at t = " + times + " s)");
 }
 
 AVFED_REGISTER_FEDERATE(FixedWing, "fixedwing");

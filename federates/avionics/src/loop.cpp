@@ -1,8 +1,13 @@
 // Estimator, guidance, control computer, pilot, ATC and cockpit federates.
 #include "avfed/avionics/loop.hpp"
-#include "avfed/fedkit/plugins.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "avfed/avionics/topics.hpp"
+#include "avfed/fedkit/log.hpp"
+#include "avfed/fedkit/plugins.hpp"
 #include "avfed/model_config/cockpit_config.hpp"
 #include "avfed/model_config/common.hpp"
 #include "avfed/model_config/control_config.hpp"
@@ -213,7 +218,9 @@ Pilot::Pilot(Context& ctx)
       sticks_(ctx.Out<msg::PilotStick>(topics::kPilotSticks)),
       override_(ctx.Out<msg::GuidanceOverride>(topics::kPilotOverride)),
       // "file:line:col: key 'federates.<name>.config.joystick.device'", for the error at Start.
-      joystick_key_(ctx.config().Location("joystick") + ": key '" + ctx.config().path() + ".joystick.device'") {
+      joystick_key_(ctx.config().Location("joystick") + ": key '" + ctx.config().path() + ".joystick.device'"),
+      feel_(ctx.In<msg::ControlFeel>(ctx.config().String("feel_topic", topics::kControlFeel), Timing::kPreviousInstant)),
+      name_(ctx.name()) {
   // A device is read on the wall clock: only a paced run keeps it repeatable to the instant.
   if (model_.RealTimeOnly() && ctx.scenario().realtime_factor <= 0)
     ctx.config().Fail("source", "a joystick needs a real-time run (avfed run --realtime 1); batch runs use the script");
@@ -229,6 +236,23 @@ void Pilot::Step(const StepInfo& s) {
   const m::pilot::StickSample stick = joystick_ ? joystick_->Read() : m::pilot::StickSample{};
   sticks_.Write(m::msgs::ToMsg(model_.Step(s.time_s, s.dt_s, state_, joystick_ ? &stick : nullptr), msg::Stamp{}));
   override_.Write(m::msgs::ToMsg(overrides_.At(s.time_s), 2, msg::Stamp{}));
+  if (const auto* f = feel_.Get()) {
+    ++feel_samples_;
+    peak_column_n_ = std::max(peak_column_n_, std::abs(f->column_force_n));
+    peak_wheel_n_ = std::max(peak_wheel_n_, std::abs(f->wheel_force_n));
+    peak_pedal_n_ = std::max(peak_pedal_n_, std::abs(f->pedal_force_n));
+    peak_buffet_ = std::max(peak_buffet_, f->buffet);
+    if (f->stall_warning) stall_warning_s_ += s.dt_s;
+  }
+}
+
+void Pilot::Finish() {
+  if (feel_samples_ == 0) return;  // no airplane in the run: nothing was felt
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "control feel: peak column %.1f N, wheel %.1f N, pedal %.1f N, buffet %.2f, stall warning felt %.2f s",
+                peak_column_n_, peak_wheel_n_, peak_pedal_n_, peak_buffet_, stall_warning_s_);
+  log::Info("avfed pilot '" + name_ + "'", line);
 }
 
 Atc::Atc(Context& ctx)

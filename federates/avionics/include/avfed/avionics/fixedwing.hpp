@@ -6,6 +6,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "avfed/fedkit/core.hpp"
 #include "avfed/fixedwing.hpp"
@@ -39,6 +40,9 @@ class FixedWing : public fedkit::Core {
   models::fixedwing::Inputs trim_inputs_;
   double max_height_m_ = -1e300, min_height_m_ = 1e300, min_airspeed_mps_ = 1e300, max_alpha_rad_ = -1e300;
   double stall_warning_s_ = 0;
+  double liftoff_time_s_ = -1, liftoff_distance_m_ = 0, touchdown_time_s_ = -1, final_groundspeed_mps_ = 0;
+  int touchdowns_ = 0;
+  bool was_on_ground_ = false;
   bool warned_clamp_ = false;
   fedkit::Input<msg::SurfaceCommand> command_;
   fedkit::Input<msg::WindOutput> wind_;
@@ -56,8 +60,11 @@ class FixedWingAutopilot : public fedkit::Core {
  public:
   explicit FixedWingAutopilot(fedkit::Context& ctx);
   void Step(const fedkit::StepInfo& s) override;
+  void Finish() override;  // reports the waypoints reached and when
 
  private:
+  std::string name_;
+  std::vector<double> waypoint_times_s_;  // when each waypoint was reached
   std::optional<models::fixedwing::Autopilot> model_;
   models::fixedwing::AutopilotState state_;
   double field_height_m_ = 0;

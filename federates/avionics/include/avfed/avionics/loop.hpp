@@ -8,6 +8,7 @@
 
 #include "avfed/fedkit/core.hpp"
 #include "avfed/helicopter.hpp"
+#include "avfed/fixedwing.hpp"
 #include "avfed/imu.hpp"
 #include "avfed/loop.hpp"
 #include "avfed/models/cockpit.hpp"
@@ -93,13 +94,16 @@ class Control : public fedkit::Core {
 // Config: the model's [pilot] keys (source = "script" | "joystick", [[script]], [joystick]) and
 // [[guidance]] override segments. A joystick makes the run real-time only; its device is opened
 // in Start (a path that cannot be opened is an error naming it then). Outputs: pilot_sticks,
-// pilot_override.
+// pilot_override. Input (previous instant, optional): control_feel (`feel_topic`), the airplane's
+// stick, wheel and pedal forces and stall buffet: what a control loader would make the pilot
+// feel; Finish reports the peaks and how long the stall warning was felt.
 class Pilot : public fedkit::Core {
  public:
   explicit Pilot(fedkit::Context& ctx);
   ~Pilot() override;
   void Start() override;
   void Step(const fedkit::StepInfo& s) override;
+  void Finish() override;
 
  private:
   models::pilot::Pilot model_;
@@ -109,6 +113,10 @@ class Pilot : public fedkit::Core {
   fedkit::Output<msg::GuidanceOverride> override_;
   std::string joystick_key_;                 // where the device is configured, for errors
   std::unique_ptr<EvdevJoystick> joystick_;  // opened in Start for the joystick source
+  fedkit::Input<msg::ControlFeel> feel_;
+  std::string name_;
+  std::int64_t feel_samples_ = 0;
+  double peak_column_n_ = 0, peak_wheel_n_ = 0, peak_pedal_n_ = 0, peak_buffet_ = 0, stall_warning_s_ = 0;
 };
 
 // ATC: [[commands]] override segments. Output: atc_override.

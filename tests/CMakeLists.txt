@@ -180,3 +180,8 @@ target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED
 # The data files are the output of their generator (where each number's source is written).
 add_test(NAME fixedwing_data_generated COMMAND ${Python3_EXECUTABLE} ${AVFED_SOURCE_DIR}/models/fixedwing/data/generate.py --check)
 set_tests_properties(fixedwing_data_generated PROPERTIES LABELS fixedwing TIMEOUT 60)
+# The Whirlwind airplane in the federation (scenarios/whirlwind-*.toml): digests against the
+# in-process run on every vendor, physical sanity of each scenario, configuration errors.
+avfed_add_test(NAME fixedwing_federation_test SOURCES federation/fixedwing_test.cpp LIBS avfed_test_support
+  LABELS fixedwing federation TIMEOUT 600)
+add_dependencies(fixedwing_federation_test avfed_test_programs)

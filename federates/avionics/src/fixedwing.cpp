@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "avfed/avionics/topics.hpp"
 #include "avfed/fedkit/log.hpp"
@@ -29,8 +30,18 @@ constexpr double kEarthRadiusM = 6378163.1;
 fw::AirplaneModel LoadAirplane(const Context& ctx) {
   const auto& c = ctx.config();
   if (c.Has("data") && c.Has("airplane")) c.Fail("data", "give either `data` (a file) or `airplane` (a set), not both");
-  const std::string file =
-      c.Has("data") ? c.Path("data") : fedkit::DataFile("fixedwing/" + c.String("airplane", "dc3_class") + ".toml");
+  std::string file;
+  if (c.Has("data")) {
+    file = c.Path("data");
+    if (!std::filesystem::is_regular_file(file)) c.Fail("data", "cannot open the airplane data file " + file);
+  } else {
+    const std::string set = c.String("airplane", "dc3_class");
+    try {
+      file = fedkit::DataFile("fixedwing/" + set + ".toml");
+    } catch (const std::exception& e) {
+      c.Fail("airplane", "no coefficient set '" + set + "' (" + e.what() + ")");
+    }
+  }
   return fw::AirplaneModel(mc::LoadAirplaneFile(file));
 }
 

@@ -177,6 +177,9 @@ avfed_add_test(NAME fixedwing_test SOURCES unit/fixedwing/table_test.cpp unit/fi
   unit/fixedwing/autopilot_test.cpp LIBS avfed_model_config avfed_models_fixedwing avfed_models_fixedwing_autopilot
   LABELS fixedwing)
 target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+avfed_add_test(NAME fixedwing_wire_test SOURCES unit/fixedwing/wire_fixedwing_test.cpp
+  LIBS avfed_types_fixedwing avfed_types_fixedwing_cyclone avfed_types_fixedwing_fastdds LABELS fixedwing)
+target_include_directories(fixedwing_wire_test PRIVATE support)
 # The data files are the output of their generator (where each number's source is written).
 add_test(NAME fixedwing_data_generated COMMAND ${Python3_EXECUTABLE} ${AVFED_SOURCE_DIR}/models/fixedwing/data/generate.py --check)
 set_tests_properties(fixedwing_data_generated PROPERTIES LABELS fixedwing TIMEOUT 60)

@@ -73,7 +73,8 @@ TEST(Whirlwind, CruiseHoldsItsHeightFederatedOnEveryVendorWithTheInProcessDigest
   // The avionics ran unchanged on the airplane: each published (the summary lists its digest).
   for (const char* f : {"imu_rate_gyro", "air_data", "dme", "navigator", "estimator", "cockpit"})
     EXPECT_TRUE(std::regex_search(cyclone.output, std::regex(std::string("federate ") + f + " +digest [0-9a-f]{16}")))
-        << f << "\n" << cyclone.output;
+        << f << "\n"
+        << cyclone.output;
   EXPECT_EQ(RunDigestOf(RunOk(Scenario("cruise"), {"--dds", "fastdds"}).output), ref);
 }
 
@@ -121,7 +122,8 @@ TEST(Whirlwind, LandingTouchesDownGentlyAndStops) {
   EXPECT_LT(s.touchdown_sink, 2.0);  // flared: below the 3 deg approach's 2.4 m/s sink
   EXPECT_EQ(s.stalls, 0);
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex("touchdowns 1, the last at ([0-9.]+) s, final groundspeed ([0-9.]+)")))
+  ASSERT_TRUE(
+      std::regex_search(out, m, std::regex("touchdowns 1, the last at ([0-9.]+) s, final groundspeed ([0-9.]+)")))
       << out;
   EXPECT_LT(std::stod(m[2]), 0.5);
 }
@@ -135,7 +137,8 @@ TEST(Whirlwind, StallWarnsStallsAndRecoversAndThePilotFeelsIt) {
   EXPECT_GT(s.min_height, 300);  // recovered with height to spare
   EXPECT_FALSE(s.on_ground_at_end);
   // The pilot federate read control_feel: the buffet at full intensity while stalled.
-  EXPECT_TRUE(std::regex_search(out, std::regex("avfed pilot 'pilot': control feel: peak column [0-9.]+ N, .*buffet 1\\.00")))
+  EXPECT_TRUE(
+      std::regex_search(out, std::regex("avfed pilot 'pilot': control feel: peak column [0-9.]+ N, .*buffet 1\\.00")))
       << out;
   // Alpha beyond the tables' axes is clamped, counted and reported by the airplane federate.
   EXPECT_NE(out.find("table lookups out of range, clamped to the tables' ends"), std::string::npos) << out;
@@ -159,8 +162,10 @@ TEST(Whirlwind, BadConfigurationNamesTheFileAndKey) {
   const auto set = error("w5.toml", "airplane = \"dc3_class\"", "airplane = \"b52_class\"");
   EXPECT_NE(set.find("key 'federates.airplane.config.airplane': no coefficient set 'b52_class'"), std::string::npos)
       << set;
-  const auto slow = error("w3.toml", "height_m = 450.0, airspeed_mps = 70.0, heading_deg", "height_m = 450.0, airspeed_mps = 5.0, heading_deg");
+  const auto slow = error("w3.toml", "height_m = 450.0, airspeed_mps = 70.0, heading_deg",
+                          "height_m = 450.0, airspeed_mps = 5.0, heading_deg");
   EXPECT_NE(slow.find("federates.airplane.config.initial"), std::string::npos) << slow;
-  const auto typo = error("w4.toml", "heading_deg = 90.0, airspeed_mps = 70.0 }", "heading_deg = 90.0, airspeed_mps = 70.0, hight_m = 1 }");
+  const auto typo = error("w4.toml", "heading_deg = 90.0, airspeed_mps = 70.0 }",
+                          "heading_deg = 90.0, airspeed_mps = 70.0, hight_m = 1 }");
   EXPECT_NE(typo.find("hight_m"), std::string::npos) << typo;
 }

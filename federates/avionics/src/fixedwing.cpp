@@ -99,13 +99,16 @@ void FixedWing::Step(const StepInfo& s) {
       state_ = trim_;
       state_.time_s = s.time_s;
       held_ = trim_inputs_;
-      if (const auto* w = wind_.Get()) held_.wind_ned = Eigen::Vector3d(w->wind_ned_mps[0], w->wind_ned_mps[1], w->wind_ned_mps[2]);
+      if (const auto* w = wind_.Get())
+        held_.wind_ned = Eigen::Vector3d(w->wind_ned_mps[0], w->wind_ned_mps[1], w->wind_ned_mps[2]);
       // The trim is air-relative: in the air the airplane starts moving with the air mass.
       if (!state_.on_ground)
         state_.velocity_body += BodyToNed(state_.roll, state_.pitch, state_.yaw).transpose() * held_.wind_ned;
       y = model_.Observe(state_, held_);
     } else {
-      // The commands held over the last frame; the wind of the frame's start (as the helicopter).
+      // The commands held over the last frame; the wind of this instant (as for the helicopter).
+      if (const auto* w = wind_.Get())
+        held_.wind_ned = Eigen::Vector3d(w->wind_ned_mps[0], w->wind_ned_mps[1], w->wind_ned_mps[2]);
       if (const auto* c = command_.Get(); c && c->valid) {
         held_.elevator = c->elevator_rad;
         held_.SetAileron(c->aileron_rad);
@@ -117,7 +120,6 @@ void FixedWing::Step(const StepInfo& s) {
         held_.brake_right = Clamp01(c->brake_right);
       }
       y = model_.Step(held_, s.dt_s, state_);
-      if (const auto* w = wind_.Get()) held_.wind_ned = Eigen::Vector3d(w->wind_ned_mps[0], w->wind_ned_mps[1], w->wind_ned_mps[2]);
     }
     const double height = model_.config().field_elevation_m + y.altitude_m;
     const Eigen::Matrix3d c_bn = BodyToNed(y.roll, y.pitch, y.yaw);
@@ -238,8 +240,8 @@ void FixedWing::Step(const StepInfo& s) {
     if (y.clamped_lookups > 0 && !warned_clamp_) {
       warned_clamp_ = true;
       log::Warning("avfed fixedwing '" + name_ + "'",
-                   "a table lookup left its axis at instant " + std::to_string(s.instant) + " (t = " +
-                       std::to_string(s.time_s) + " s): clamped to the table's end (" +
+                   "a table lookup left its axis at instant " + std::to_string(s.instant) +
+                       " (t = " + std::to_string(s.time_s) + " s): clamped to the table's end (" +
                        fw::AirplaneModel::ClampSummary(state_.clamped) + "); the summary counts them all");
     }
   } catch (const fw::NonFiniteStateError& e) {
@@ -334,8 +336,9 @@ void FixedWingAutopilot::Finish() {
     std::snprintf(b, sizeof b, "%s%.2f", times.empty() ? "" : ", ", t);
     times += b;
   }
-  log::Info("avfed fixedwing_autopilot '" + name_ + "'", "waypoints reached " + std::to_string(waypoint_times_s_.size()) +
-                                                         " of " + std::to_string(n) + " (at t = " + times + " s)");
+  log::Info("avfed fixedwing_autopilot '" + name_ + "'", "waypoints reached " +
+                                                             std::to_string(waypoint_times_s_.size()) + " of " +
+                                                             std::to_string(n) + " (at t = " + times + " s)");
 }
 
 AVFED_REGISTER_FEDERATE(FixedWing, "fixedwing");

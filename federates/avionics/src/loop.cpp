@@ -219,7 +219,8 @@ Pilot::Pilot(Context& ctx)
       override_(ctx.Out<msg::GuidanceOverride>(topics::kPilotOverride)),
       // "file:line:col: key 'federates.<name>.config.joystick.device'", for the error at Start.
       joystick_key_(ctx.config().Location("joystick") + ": key '" + ctx.config().path() + ".joystick.device'"),
-      feel_(ctx.In<msg::ControlFeel>(ctx.config().String("feel_topic", topics::kControlFeel), Timing::kPreviousInstant)),
+      feel_(
+          ctx.In<msg::ControlFeel>(ctx.config().String("feel_topic", topics::kControlFeel), Timing::kPreviousInstant)),
       name_(ctx.name()) {
   // A device is read on the wall clock: only a paced run keeps it repeatable to the instant.
   if (model_.RealTimeOnly() && ctx.scenario().realtime_factor <= 0)

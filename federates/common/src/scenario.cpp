@@ -200,8 +200,9 @@ std::vector<double> Config::NestedNumbers(const std::string& key, const std::vec
       return;
     }
     const toml::array* a = node.as_array();
-    if (!a) Fail(key, (at.empty() ? std::string() : at + ": ") + "must be an array nested " +
-                          std::to_string(shape.size() - depth) + " deep");
+    if (!a)
+      Fail(key, (at.empty() ? std::string() : at + ": ") + "must be an array nested " +
+                    std::to_string(shape.size() - depth) + " deep");
     if (a->size() != shape[depth])
       Fail(key, (at.empty() ? std::string() : at + ": ") + std::to_string(a->size()) + " entries where axis " +
                     std::to_string(depth + 1) + " has " + std::to_string(shape[depth]) + " points");

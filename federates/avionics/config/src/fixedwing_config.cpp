@@ -247,8 +247,8 @@ fw::AutopilotSegment ReadSegment(const fedkit::Config& c, const fw::AutopilotSeg
   g.pitch_rate_radps = Finite(c, "pitch_rate_dps", 0.0) * kDeg;
   g.hold_wings_level = c.Bool("wings_level", !c.Has("aileron_deg"));
   if (g.mode != fw::AutopilotMode::kManual)
-    for (const char* k : {"elevator_deg", "aileron_deg", "rudder_deg", "throttle", "pitch_deg", "pitch_rate_dps",
-                          "wings_level"})
+    for (const char* k :
+         {"elevator_deg", "aileron_deg", "rudder_deg", "throttle", "pitch_deg", "pitch_rate_dps", "wings_level"})
       if (c.Has(k)) c.Fail(k, "applies to mode \"manual\" only");
   return g;
 }
@@ -261,7 +261,8 @@ fw::AutopilotConfig ReadAutopilotConfig(const fedkit::Config& c) {
   fw::AutopilotSegment first;
   first.gear_down = 0;
   if (c.IsArray("segments")) {
-    for (const fedkit::Config& s : c.Tables("segments")) a.segments.push_back(ReadSegment(s, a.segments.empty() ? first : a.segments.back()));
+    for (const fedkit::Config& s : c.Tables("segments"))
+      a.segments.push_back(ReadSegment(s, a.segments.empty() ? first : a.segments.back()));
   } else {
     a.segments.push_back(ReadSegment(c, first));
   }

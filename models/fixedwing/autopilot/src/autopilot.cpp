@@ -23,11 +23,16 @@ double WrapPi(double a) {
 
 const char* ModeName(AutopilotMode m) {
   switch (m) {
-    case AutopilotMode::kHold: return "hold";
-    case AutopilotMode::kWaypoints: return "waypoints";
-    case AutopilotMode::kTakeoff: return "takeoff";
-    case AutopilotMode::kLanding: return "landing";
-    case AutopilotMode::kManual: return "manual";
+    case AutopilotMode::kHold:
+      return "hold";
+    case AutopilotMode::kWaypoints:
+      return "waypoints";
+    case AutopilotMode::kTakeoff:
+      return "takeoff";
+    case AutopilotMode::kLanding:
+      return "landing";
+    case AutopilotMode::kManual:
+      return "manual";
   }
   return "?";
 }
@@ -53,7 +58,8 @@ void AutopilotConfig::Validate() const {
   for (std::size_t i = 0; i < waypoints.size(); ++i)
     if (!(waypoints[i].airspeed_mps > 0)) Bad("waypoints[" + std::to_string(i) + "].velocity_mps", "must be > 0");
   if (!(capture_radius_m > 0)) Bad("capture_radius_m", "must be > 0");
-  if (!(landing.glide_path_rad > 0 && landing.glide_path_rad < 0.3)) Bad("landing.glide_path_deg", "must be within 0..17");
+  if (!(landing.glide_path_rad > 0 && landing.glide_path_rad < 0.3))
+    Bad("landing.glide_path_deg", "must be within 0..17");
   if (!(landing.flare_height_m > 0)) Bad("landing.flare_height_m", "must be > 0");
   if (landing.brake < 0 || landing.brake > 1) Bad("landing.brake", "must be within 0..1");
 }
@@ -130,7 +136,10 @@ AutopilotOutputs Autopilot::Step(const AutopilotInputs& in, double time_s, doubl
       o.airspeed_command_mps = t.climb_airspeed_mps;
       if (!s.rotated && in.airspeed_mps >= t.rotation_airspeed_mps) s.rotated = true;
       if (!s.climbed_out && !in.on_ground && in.wheel_height_m >= t.climb_out_height_m) s.climbed_out = true;
-      if (in.wheel_height_m < t.flap_retract_height_m) o.flap_rad = g.flap_rad; else o.flap_rad = 0;
+      if (in.wheel_height_m < t.flap_retract_height_m)
+        o.flap_rad = g.flap_rad;
+      else
+        o.flap_rad = 0;
       if (!s.climbed_out) {
         pitch_from_climb = false;
         speed_on_throttle = false;
@@ -183,7 +192,8 @@ AutopilotOutputs Autopilot::Step(const AutopilotInputs& in, double time_s, doubl
         o.climb_command_mps =
             Clamp(k.climb_per_height * (o.height_command_m - in.height_m), -k.max_descent_mps, k.max_climb_mps);
       const double e = o.climb_command_mps - in.climb_rate_mps;
-      s.climb_integral = Clamp(s.climb_integral + k.pitch_per_climb_integral * e * dt_s, k.min_pitch_rad, k.max_pitch_rad);
+      s.climb_integral =
+          Clamp(s.climb_integral + k.pitch_per_climb_integral * e * dt_s, k.min_pitch_rad, k.max_pitch_rad);
       o.pitch_command_rad = Clamp(s.climb_integral + k.pitch_per_climb * e, k.min_pitch_rad, k.max_pitch_rad);
     }
   }
@@ -197,11 +207,10 @@ AutopilotOutputs Autopilot::Step(const AutopilotInputs& in, double time_s, doubl
       o.pitch_command_rad = s.pitch_ramp_rad;
     }
     const double e = o.pitch_command_rad - in.pitch_rad;
-    s.pitch_integral = Clamp(s.pitch_integral - k.elevator_per_pitch_integral * e * dt_s, -k.elevator_limit_rad,
-                             k.elevator_limit_rad);
-    o.elevator_rad =
-        Clamp(s.pitch_integral - k.elevator_per_pitch * e + k.elevator_per_pitch_rate * in.q_radps,
-              -k.elevator_limit_rad, k.elevator_limit_rad);
+    s.pitch_integral =
+        Clamp(s.pitch_integral - k.elevator_per_pitch_integral * e * dt_s, -k.elevator_limit_rad, k.elevator_limit_rad);
+    o.elevator_rad = Clamp(s.pitch_integral - k.elevator_per_pitch * e + k.elevator_per_pitch_rate * in.q_radps,
+                           -k.elevator_limit_rad, k.elevator_limit_rad);
   }
 
   // Speed -> throttle.
@@ -222,26 +231,25 @@ AutopilotOutputs Autopilot::Step(const AutopilotInputs& in, double time_s, doubl
   if (g.mode == AutopilotMode::kManual && !g.hold_wings_level) {
     o.aileron_rad = g.aileron_rad;
   } else {
-    o.aileron_rad = Clamp(s.aileron_trim + k.aileron_per_bank * (o.bank_command_rad - in.roll_rad) -
-                              k.aileron_per_roll_rate * in.p_radps,
-                          -k.aileron_limit_rad, k.aileron_limit_rad);
+    o.aileron_rad = Clamp(
+        s.aileron_trim + k.aileron_per_bank * (o.bank_command_rad - in.roll_rad) - k.aileron_per_roll_rate * in.p_radps,
+        -k.aileron_limit_rad, k.aileron_limit_rad);
   }
   if (g.mode == AutopilotMode::kManual) {
     o.rudder_rad = g.rudder_rad;
   } else if (in.on_ground) {
-    o.rudder_rad = Clamp(s.rudder_trim - k.rudder_per_heading_ground * heading_error +
-                             k.rudder_per_yaw_rate_ground * in.r_radps,
-                         -k.rudder_limit_rad, k.rudder_limit_rad);
+    o.rudder_rad =
+        Clamp(s.rudder_trim - k.rudder_per_heading_ground * heading_error + k.rudder_per_yaw_rate_ground * in.r_radps,
+              -k.rudder_limit_rad, k.rudder_limit_rad);
   } else {
-    o.rudder_rad = Clamp(s.rudder_trim - k.rudder_per_sideslip * in.sideslip_rad, -k.rudder_limit_rad, k.rudder_limit_rad);
+    o.rudder_rad =
+        Clamp(s.rudder_trim - k.rudder_per_sideslip * in.sideslip_rad, -k.rudder_limit_rad, k.rudder_limit_rad);
   }
 
   // The pilot: a held channel replaces the automatic command, a free one adds to it. Stick forward
   // = elevator trailing edge down, right stick = right roll, right pedal = nose right (rudder -).
   if (in.have_pilot) {
-    auto merge = [&](double& out, int channel, double value) {
-      out = in.pilot_engaged[channel] ? value : out + value;
-    };
+    auto merge = [&](double& out, int channel, double value) { out = in.pilot_engaged[channel] ? value : out + value; };
     merge(o.elevator_rad, 0, c_.stick_elevator_rad_per_m * in.pilot_stick_m[0]);
     merge(o.throttle, 1, c_.stick_throttle_per_m * in.pilot_stick_m[1]);
     merge(o.aileron_rad, 2, c_.stick_aileron_rad_per_m * in.pilot_stick_m[2]);

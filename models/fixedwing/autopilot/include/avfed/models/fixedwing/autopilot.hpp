@@ -25,7 +25,7 @@ enum class AutopilotMode {
 struct AutopilotGains {
   // Vertical: climb-rate command per m of height error, pitch per m/s of climb-rate error
   // (proportional and integral), elevator per rad of pitch error, per rad/s of pitch rate.
-  double climb_per_height = 0.15;           // 1/s
+  double climb_per_height = 0.15;  // 1/s
   double max_climb_mps = 5, max_descent_mps = 5;
   double pitch_per_climb = 0.02, pitch_per_climb_integral = 0.004;  // rad per m/s, per m
   double max_pitch_rad = 0.26, min_pitch_rad = -0.17;
@@ -69,11 +69,11 @@ struct TakeoffConfig {
 };
 
 struct LandingConfig {
-  double glide_path_rad = 0.0524;  // 3 deg
-  double flare_height_m = 8;       // wheel height where the flare begins
+  double glide_path_rad = 0.0524;       // 3 deg
+  double flare_height_m = 8;            // wheel height where the flare begins
   double flare_sink_per_height = 0.35;  // 1/s: commanded sink rate = this x wheel height in the flare
   double min_sink_mps = 0.3;
-  double brake = 0.6;              // brake pressure fraction after touchdown
+  double brake = 0.6;  // brake pressure fraction after touchdown
   double brake_delay_s = 2;
 };
 
@@ -137,7 +137,7 @@ struct AutopilotState {
   double pitch_ramp_rad = 0;     // manual pitch ramp's current target
   int segment = -1;
   int waypoint = 0;
-  bool waypoints_done = false;   // the last waypoint reached: hold its height on the last bearing
+  bool waypoints_done = false;  // the last waypoint reached: hold its height on the last bearing
   double final_heading_rad = 0;
   double aileron_trim = 0, rudder_trim = 0;  // the engaged lateral controls, held as offsets
   bool rotated = false, climbed_out = false;

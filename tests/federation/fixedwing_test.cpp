@@ -2,7 +2,11 @@
 // the unchanged avionics (IMU, air data, DME, navigator, estimator, cockpit, printer), flown by its
 // autopilot. Federated runs on Cyclone, Fast DDS and mixed give the digest of the in-process run of
 // the same scenario (computed here), and every scenario is physically sane.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <regex>
+#include <sstream>
 
 #include "federation_support.hpp"
 
@@ -95,6 +99,58 @@ TEST(Whirlwind, TheMemosWaypointsAreFlownFederatedWithTheInProcessDigest) {
   EXPECT_NE(short_ref, ref);
   EXPECT_EQ(RunDigestOf(RunOk(short_file, {"--dds", "mixed"}).output), short_ref);
   EXPECT_EQ(RunDigestOf(RunOk(short_file, {"--dds", "fastdds"}).output), short_ref);
+}
+
+// The vehicle interface is self-consistent for the airplane: the latitude, longitude and altitude
+// it publishes (the flat field placed on TM X-3491's sphere) are the integral of the NED velocity
+// it publishes, as the navigator and the navaids assume. From a recording of the cruise.
+TEST(Whirlwind, PublishedPositionIsTheIntegralOfThePublishedVelocity) {
+  const std::string mcap = "/tmp/avfed-" + std::to_string(getpid()) + "-cruise.mcap";
+  const std::string csv_dir = "/tmp/avfed-" + std::to_string(getpid()) + "-cruise-csv";
+  ASSERT_EQ(Avfed({"run", Scenario("cruise"), "--executive", "inprocess", "--record", mcap}).exit_code, 0);
+  const auto exported = Avfed({"mcap", "export", mcap, "--csv", csv_dir});
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  std::istringstream in(ReadFile(csv_dir + "/helicopter.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(line);
+    for (std::string f; std::getline(h, f, ',');) names.push_back(f);
+  }
+  auto column = [&](const std::string& n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    EXPECT_NE(it, names.end()) << n;
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t t_c = column("time_s"), lat_c = column("latitude_rad"), lon_c = column("longitude_rad"),
+                    alt_c = column("altitude_down_m"), vn_c = column("velocity_ned_mps[0]"),
+                    ve_c = column("velocity_ned_mps[1]"), vd_c = column("velocity_ned_mps[2]");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::istringstream l(line);
+    for (std::string f; std::getline(l, f, ',');) r.push_back(std::stod(f));
+    rows.push_back(r);
+  }
+  ASSERT_GT(rows.size(), 600u);
+  constexpr double kRadius = 6378163.1;  // TM X-3491's Earth
+  double north = 0, east = 0, down = 0;  // trapezoidal integrals of the velocity
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const double dt = rows[k][t_c] - rows[k - 1][t_c];
+    north += 0.5 * dt * (rows[k][vn_c] + rows[k - 1][vn_c]);
+    east += 0.5 * dt * (rows[k][ve_c] + rows[k - 1][ve_c]);
+    down += 0.5 * dt * (rows[k][vd_c] + rows[k - 1][vd_c]);
+  }
+  const auto& a = rows.front();
+  const auto& b = rows.back();
+  EXPECT_GT(east, 1300);  // 20 s at 70 m/s heading east
+  EXPECT_NEAR((b[lat_c] - a[lat_c]) * kRadius, north, 0.5);
+  EXPECT_NEAR((b[lon_c] - a[lon_c]) * kRadius * std::cos(a[lat_c]), east, 0.5);
+  EXPECT_NEAR(b[alt_c] - a[alt_c], down, 0.1);
+  std::filesystem::remove_all(csv_dir);
+  std::filesystem::remove(mcap);
+  std::filesystem::remove(mcap + ".scenario.toml");
 }
 
 TEST(Whirlwind, TakeOffLeavesTheGroundAndClimbs) {

@@ -176,10 +176,19 @@ add_test(NAME sdk_install_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${AVFED_SOURCE_DIR}
           $<TARGET_FILE:mcap_node_fixture> ${NODE_EXECUTABLE})
 set_tests_properties(sdk_install_test PROPERTIES LABELS "sdk;federation" TIMEOUT 600)
-# Fixed-wing airplane : tables, data reader and physics against independent truths.
+# Fixed-wing airplane : tables, data reader and physics against independent truths; the autopilot.
 avfed_add_test(NAME fixedwing_test SOURCES unit/fixedwing/table_test.cpp unit/fixedwing/physics_test.cpp
-  LIBS avfed_fixedwing_data avfed_models_fixedwing LABELS fixedwing)
+  unit/fixedwing/autopilot_test.cpp LIBS avfed_model_config avfed_models_fixedwing avfed_models_fixedwing_autopilot
+  LABELS fixedwing)
 target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED_SOURCE_DIR}")
+avfed_add_test(NAME fixedwing_wire_test SOURCES unit/fixedwing/wire_fixedwing_test.cpp
+  LIBS avfed_types_fixedwing avfed_types_fixedwing_cyclone avfed_types_fixedwing_fastdds LABELS fixedwing)
+target_include_directories(fixedwing_wire_test PRIVATE support)
 # The data files are the output of their generator (where each number's source is written).
 add_test(NAME fixedwing_data_generated COMMAND ${Python3_EXECUTABLE} ${AVFED_SOURCE_DIR}/models/fixedwing/data/generate.py --check)
 set_tests_properties(fixedwing_data_generated PROPERTIES LABELS fixedwing TIMEOUT 60)
+# The Whirlwind airplane in the federation (scenarios/whirlwind-*.toml): digests against the
+# in-process run on every vendor, physical sanity of each scenario, configuration errors.
+avfed_add_test(NAME fixedwing_federation_test SOURCES federation/fixedwing_test.cpp LIBS avfed_test_support
+  LABELS fixedwing federation TIMEOUT 600)
+add_dependencies(fixedwing_federation_test avfed_test_programs)

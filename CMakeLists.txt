@@ -52,6 +52,15 @@ endif()
 
 # Layer order: types, time and the base library first, pure models, then the federation kit,
 # federates and the CLI.
+# libFuzzer harnesses (fuzz/): clang, every target instrumented with ASan + UBSan.
+option(AVFED_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(AVFED_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AVFED_FUZZ needs clang (-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(idl)
 add_subdirectory(clock)
 add_subdirectory(base)
@@ -59,6 +68,9 @@ add_subdirectory(models)
 add_subdirectory(recording)
 add_subdirectory(federates)
 add_subdirectory(cli)
+if(AVFED_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 # The STABDER trim-and-linearize tool; its table is committed under models/helicopter/data.
 add_subdirectory(tools/stabder)
 if(BUILD_TESTING)

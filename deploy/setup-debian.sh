@@ -9,6 +9,7 @@ PACKAGES=(
   libtomlplusplus-dev libcli11-dev libspdlog-dev libxxhash-dev libzstd-dev
   libgeographiclib-dev
   iproute2 iptables libnetfilter-queue-dev procps
+  systemd python3-yaml
   nodejs
 )
 # npm runs `npm ci` in tests/node (the @mcap/core check of recordings, CTest label record): Debian's

@@ -192,3 +192,8 @@ set_tests_properties(fixedwing_data_generated PROPERTIES LABELS fixedwing TIMEOU
 avfed_add_test(NAME fixedwing_federation_test SOURCES federation/fixedwing_test.cpp LIBS avfed_test_support
   LABELS fixedwing federation TIMEOUT 600)
 add_dependencies(fixedwing_federation_test avfed_test_programs)
+# The deploy recipes: systemd unit verified, compose/Kubernetes manifests parsed against the hosts
+# file, and that hosts file run on loopback with --hosts/--host only.
+add_test(NAME deploy_check COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/deploy_check.sh
+  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy_check PROPERTIES LABELS "deploy;federation" TIMEOUT 300)

@@ -72,6 +72,7 @@ void AddRunCommand(CLI::App& app, RunOptions& o) {
   run->add_option("--host", o.host,
                   "this machine's name in [hosts]: start its federates (and the master if it is the master's "
                   "host), DDS on its address, the run id from the master");
+  run->add_option("--hosts", o.hosts, "hosts file ([hosts.NAME], master, [placement]) instead of the scenario's");
   run->add_option("--only", o.only, "comma-separated federates to start here (the rest run elsewhere)");
   run->add_flag("--no-master", o.no_master, "start federates only; the master runs on another host");
   run->add_flag("--master-only", o.master_only, "start only the master; every federate runs elsewhere");
@@ -114,7 +115,7 @@ int ReplayCommand(ReplayOptions o) {
 
 int RunCommand(RunOptions o) {
   if (!o.record.empty()) o.scenario = recorder::WriteRecordingScenario(o.scenario, o.record);
-  Scenario sc = fedkit::LoadScenario(o.scenario);
+  Scenario sc = fedkit::LoadScenario(o.scenario, o.hosts);
   fedkit::LoadPlugins(sc.plugins);
   sc.print_units = o.units;
   sc.realtime_factor = o.realtime;
@@ -221,6 +222,7 @@ int RunCommand(RunOptions o) {
     args.insert(args.end(), {"--scenario", sc.file, "--name", f.name, "--run-id", run_id, "--dds", vendor_of(k),
                              "--domain", std::to_string(sc.domain), "--seed", std::to_string(sc.seed)});
     if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
+    if (!o.hosts.empty()) args.insert(args.end(), {"--hosts", std::filesystem::absolute(o.hosts).string()});
     if (o.realtime > 0) args.insert(args.end(), {"--realtime", std::to_string(o.realtime)});
     if (!o.units.empty()) args.insert(args.end(), {"--units", o.units});
     args.insert(args.end(), {"--log-level", log::LevelName(log::GetLevel())});

@@ -26,6 +26,7 @@ struct RunOptions {
   bool verbose = false;
   std::string interface_address;
   std::string host;    // --host NAME: this machine's part of a [hosts] run
+  std::string hosts;   // --hosts FILE: the hosts instead of the scenario's
   std::string units;   // printout units for printer federates: si | us
   std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };

@@ -31,7 +31,7 @@ constexpr int kObserverNice = 19;
 class FederateRunner {
  public:
   FederateRunner(const Registry& registry, const FederateOptions& opt)
-      : registry_(registry), opt_(opt), scenario_(LoadScenario(opt.scenario_file)) {
+      : registry_(registry), opt_(opt), scenario_(LoadScenario(opt.scenario_file, opt.hosts_file)) {
     if (opt_.seed) scenario_.seed = *opt_.seed;
     if (opt_.domain) scenario_.domain = *opt_.domain;
     scenario_.realtime_factor = opt_.realtime_factor;
@@ -225,6 +225,7 @@ int FederateMain(const Registry& registry, int argc, char** argv, const Transpor
   app.add_option("--domain", domain, "DDS domain id (overrides the scenario)");
   app.add_option("--seed", seed, "run seed (overrides the scenario)");
   app.add_option("--interface", o.interface_address, "this host's address for DDS traffic (default: loopback)");
+  app.add_option("--hosts", o.hosts_file, "the run's hosts file, as given to avfed run");
   app.add_option("--realtime", o.realtime_factor, "the run's real-time factor (0 = batch), as given to avfed run");
   app.add_option("--units", o.print_units, "printout units of printer federates (si, us), as given to avfed run")
       ->check(CLI::IsMember({"si", "us"}));

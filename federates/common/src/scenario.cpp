@@ -1,5 +1,8 @@
 #include "avfed/fedkit/scenario.hpp"
 
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
 #include <xxhash.h>
 
 #include <algorithm>
@@ -280,15 +283,32 @@ namespace {
 // [hosts.NAME] { address, dds } and the master's host, inline ([run] master_host) or in the file
 // [run] hosts names (its own [hosts.NAME], `master`, and [placement] FEDERATE = "HOST" overriding the
 // federates' `host`). With hosts, the unicast peers are every host's address.
-void ReadHosts(Scenario& s, const Config& top, const Config& run) {
+std::string ResolveIPv4(const std::string& name, const Config& where) {
+  in_addr numeric{};
+  if (inet_pton(AF_INET, name.c_str(), &numeric) == 1) return name;
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  addrinfo* found = nullptr;
+  const int rc = getaddrinfo(name.c_str(), nullptr, &hints, &found);
+  if (rc != 0 || !found) where.Fail("address", "cannot resolve '" + name + "': " + gai_strerror(rc));
+  char text[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+  freeaddrinfo(found);
+  return text;
+}
+
+void ReadHosts(Scenario& s, const Config& top, const Config& run, const std::string& hosts_override) {
   const bool inline_hosts = top.Has("hosts");
   if (run.Has("hosts") && inline_hosts) run.Fail("hosts", "give the hosts either in [hosts] or in a hosts file, not both");
+  run.Claim("hosts");
+  if (!hosts_override.empty() && inline_hosts)
+    top.Fail("hosts", "--hosts " + hosts_override + " replaces the hosts: remove [hosts] from the scenario");
   std::optional<Config> file_view;
   Config hosts = top.Table("hosts");
   std::string master;
   std::map<std::string, std::string> placement;
-  if (run.Has("hosts")) {
-    s.hosts_file = run.Path("hosts");
+  if (run.Has("hosts") || !hosts_override.empty()) {
+    s.hosts_file = hosts_override.empty() ? run.Path("hosts") : hosts_override;
     try {
       file_view = LoadConfigFile(s.hosts_file);
     } catch (const ScenarioError& e) {
@@ -316,6 +336,9 @@ void ReadHosts(Scenario& s, const Config& top, const Config& run) {
     if (spec.address.empty()) h.Fail("address", "must not be empty");
     if (!spec.dds.empty() && spec.dds != "cyclone" && spec.dds != "fastdds")
       h.Fail("dds", "must be \"cyclone\" or \"fastdds\"");
+    // A DNS name (a container's service name) is resolved once, here, so that every process of the
+    // run and both vendors (Fast DDS locators take only numeric addresses) see the same address.
+    spec.address = ResolveIPv4(spec.address, h);
     s.hosts.push_back(spec);
     if (std::find(s.peers.begin(), s.peers.end(), spec.address) == s.peers.end()) s.peers.push_back(spec.address);
   }
@@ -338,7 +361,7 @@ void ReadHosts(Scenario& s, const Config& top, const Config& run) {
 
 }  // namespace
 
-Scenario ParseScenario(const std::string& text, const std::string& file) {
+Scenario ParseScenario(const std::string& text, const std::string& file, const std::string& hosts_file) {
   Scenario s;
   s.file = file;
   s.hash = XXH3_64bits(text.data(), text.size());
@@ -404,7 +427,7 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   }
   if (!s.peers.empty() && (top.Has("hosts") || run.Has("hosts")))
     net.Fail("peers", "with [hosts] the peers are the hosts' addresses: remove [network] peers");
-  ReadHosts(s, top, run);
+  ReadHosts(s, top, run, hosts_file);
   top.RejectUnknownKeys();
   return s;
 }
@@ -415,7 +438,9 @@ const HostSpec* Scenario::FindHost(const std::string& host) const {
   return nullptr;
 }
 
-Scenario LoadScenario(const std::string& file) { return ParseScenario(ReadWholeFile(file, "scenario file"), file); }
+Scenario LoadScenario(const std::string& file, const std::string& hosts_file) {
+  return ParseScenario(ReadWholeFile(file, "scenario file"), file, hosts_file);
+}
 
 Config LoadConfigFile(const std::string& file) { return ParseConfigText(ReadWholeFile(file, "file"), file); }
 

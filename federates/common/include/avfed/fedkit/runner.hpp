@@ -16,6 +16,7 @@ struct FederateOptions {
   std::optional<int> domain;
   std::optional<std::uint64_t> seed;
   std::string interface_address;  // overrides [network] interface (differs per host)
+  std::string hosts_file;         // avfed run --hosts: the run's hosts file
   double realtime_factor = 0;     // Scenario::realtime_factor (avfed run --realtime)
   std::string print_units;        // Scenario::print_units (avfed run --units)
   // The participant: MakeTransport when empty (tests inject the in-memory transport), then

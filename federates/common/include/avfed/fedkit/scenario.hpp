@@ -128,12 +128,14 @@ struct Scenario {
   const HostSpec* FindHost(const std::string& name) const;
 };
 
-Scenario LoadScenario(const std::string& file);
+// hosts_file (avfed run --hosts): the hosts of a multi-host run from this file instead of the
+// scenario's [hosts] or [run] hosts (same format: [hosts.NAME], master, [placement]).
+Scenario LoadScenario(const std::string& file, const std::string& hosts_file = "");
 // A TOML data file (a model's parameters, a table) read as one key-checked Config: the same reader
 // and the same file:line:col errors as the scenario. The returned view owns the parsed document.
 Config LoadConfigFile(const std::string& file);
 // The same for TOML text already in memory (`file_name` names it in errors).
 Config ParseConfigText(const std::string& text, const std::string& file_name);
-Scenario ParseScenario(const std::string& text, const std::string& file_name);
+Scenario ParseScenario(const std::string& text, const std::string& file_name, const std::string& hosts_file = "");
 
 }  // namespace avfed::fedkit

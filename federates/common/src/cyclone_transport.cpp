@@ -195,7 +195,15 @@ std::string CycloneConfigXml(const ParticipantConfig& c) {
          std::to_string(c.max_participants_per_host) + "</MaxAutoParticipantIndex><Peers>" + peers +
          "</Peers><LeaseDuration>" + std::to_string(c.lease_ms) +
          "ms</LeaseDuration></Discovery>"
-         "<Internal><Watermarks><WhcHigh>64MB</WhcHigh><WhcHighInit>64MB</WhcHighInit><WhcAdaptive>false</WhcAdaptive>"
+         // A Cyclone writer asks its readers for acknowledgments only after 100 ms without a write
+         // or once its unacknowledged bytes pass WhcLow + (WhcHigh - WhcLow) / 2, and frees a sample
+         // only when every reader has acknowledged it. A lockstep writer is never idle for 100 ms, so
+         // the watermarks alone bound what each writer holds: with a high mark of 64 MB every sample
+         // of a run stayed in memory (~4 KiB each: +8 MiB per minute of the approach scenario). At
+         // 128 kB acknowledgments are asked for every ~66 kB, and a write blocks (waiting for them)
+         // only if the readers stay silent for another ~62 kB (docs/time-protocol.md).
+         "<Internal><Watermarks><WhcLow>4kB</WhcLow><WhcHigh>128kB</WhcHigh><WhcHighInit>128kB</WhcHighInit>"
+         "<WhcAdaptive>false</WhcAdaptive>"
          "</Watermarks></Internal><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
 }
 

@@ -37,11 +37,16 @@ long PeakRssKib() {
 
 void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::printf("executive: %s\n", executive.c_str());
-  for (std::size_t i = 0; i < s.digests.size(); ++i)
-    std::printf("  federate %-20s digest %s  samples %llu%s%s\n", s.digests[i].first.c_str(),
+  for (std::size_t i = 0; i < s.digests.size(); ++i) {
+    // A federate's own peak resident set, when it reported one (a federated run's processes).
+    char peak[48] = "";
+    if (i < s.peak_rss_kib.size() && s.peak_rss_kib[i] > 0)
+      std::snprintf(peak, sizeof peak, "  peak %.1f MiB", static_cast<double>(s.peak_rss_kib[i]) / 1024.0);
+    std::printf("  federate %-20s digest %s  samples %llu%s%s%s\n", s.digests[i].first.c_str(),
                 Hex(s.digests[i].second).c_str(),
                 static_cast<unsigned long long>(i < s.samples.size() ? s.samples[i] : 0),
-                i < s.vendors.size() ? "  dds " : "", i < s.vendors.size() ? s.vendors[i].c_str() : "");
+                i < s.vendors.size() ? "  dds " : "", i < s.vendors.size() ? s.vendors[i].c_str() : "", peak);
+  }
   if (!s.ok) {
     std::printf("run failed: %s\n", s.error.c_str());
     std::fflush(stdout);

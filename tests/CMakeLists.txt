@@ -33,6 +33,9 @@ add_dependencies(federation_bad_input_test avfed_test_programs)
 avfed_add_test(NAME federation_fault_test SOURCES federation/fault_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
 add_dependencies(federation_fault_test avfed_test_programs)
+avfed_add_test(NAME federation_memory_test SOURCES federation/memory_test.cpp LIBS avfed_test_support
+  LABELS federation TIMEOUT 600)
+add_dependencies(federation_memory_test avfed_test_programs)
 pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)
 add_executable(nfq_delay tools/nfq_delay.cpp)
 target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ)

@@ -44,9 +44,14 @@ void ApplyEndpointQos(dds_qos_t* q, const EndpointQos& e) {
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, e.depth);
   if (e.transient_local) {
     dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    // The default durability-service depth is 1: late joiners would get one sample.
-    dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_ALL, 0, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
-                                DDS_LENGTH_UNLIMITED);
+    // The durability service keeps what the history keeps (its default depth is 1, whatever the
+    // history: a keep-all writer's late joiners would get one sample).
+    if (e.keep_all)
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_ALL, 0, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
+    else
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, e.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
   } else {
     dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
   }

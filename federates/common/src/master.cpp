@@ -38,6 +38,7 @@ class Master {
     join_r_.reset();
     progress_r_.reset();
     control_w_.reset();
+    grant_w_.reset();
     topics_w_.reset();
     beat_w_.reset();
     transport_.reset();
@@ -94,6 +95,11 @@ class Master {
           wake_cv_.notify_one();
         });
     control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
+    // Grants and the stop on the same topic from a second writer that keeps only the latest for late
+    // joiners: a grant supersedes every earlier one (horizons only grow) and the stop comes after the
+    // last, so nobody needs the older ones, and the master's history stays one sample however long
+    // the run (keep-all kept every 4 KiB grant: +1 MiB per 4 minutes of logical time at 4 grants/s).
+    grant_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::LatestDurable());
     topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable());
     beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
     admission_.SetWriters(*control_w_, *topics_w_);
@@ -290,7 +296,8 @@ class Master {
       // reach it.
       const int n = static_cast<int>(members_.size());
       const bool protocol_matched =
-          control_w_->MatchedReaders() >= n && beat_w_->MatchedReaders() >= n && progress_r_->MatchedWriters() >= n;
+          control_w_->MatchedReaders() >= n && grant_w_->MatchedReaders() >= n && beat_w_->MatchedReaders() >= n &&
+          progress_r_->MatchedWriters() >= n;
       if (all && protocol_matched) return;
       if (protocol::Since(start) > sc_.join_timeout_s) {
         if (!all)
@@ -298,7 +305,8 @@ class Master {
                             " did not match their data topics within " + std::to_string(sc_.join_timeout_s) + " s");
         throw MasterError("the master's protocol endpoints did not match every federate within " +
                           std::to_string(sc_.join_timeout_s) + " s (control readers " +
-                          std::to_string(control_w_->MatchedReaders()) + ", beat readers " +
+                          std::to_string(std::min(control_w_->MatchedReaders(), grant_w_->MatchedReaders())) +
+                          ", beat readers " +
                           std::to_string(beat_w_->MatchedReaders()) + ", progress writers " +
                           std::to_string(progress_r_->MatchedWriters()) + " of " + std::to_string(n) + ")");
       }
@@ -319,7 +327,7 @@ class Master {
     c.kind = msg::ControlKind::CONTROL_GRANT;
     c.horizon = horizon;
     c.end_instant = schedule_.end_instant();
-    control_w_->Write(&c);
+    grant_w_->Write(&c);
   }
 
   void Grant(RunSummary& summary) {
@@ -400,7 +408,7 @@ class Master {
     std::vector<std::pair<std::string, std::uint64_t>> digests;
     for (const auto& f : schedule_.federates()) digests.emplace_back(f.name, members_.at(f.name).digest);
     c.run_digest = RunDigest(digests);
-    control_w_->Write(&c);
+    grant_w_->Write(&c);
     const bool all = protocol::WaitUntil(
         [&] {
           Pump();
@@ -444,7 +452,7 @@ class Master {
   std::int64_t window_ = 1;
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
-  std::unique_ptr<Writer> control_w_, topics_w_, beat_w_;
+  std::unique_ptr<Writer> control_w_, grant_w_, topics_w_, beat_w_;
   std::thread beat_;
   std::mutex beat_mu_;
   std::condition_variable beat_cv_;

@@ -20,6 +20,8 @@ inline constexpr const char* kTopicsTopic = "avfed_topics";  // TopicCatalog, ma
 inline EndpointQos Durable() { return {true, true, 1}; }
 inline EndpointQos Stream() { return {false, true, 1}; }
 inline EndpointQos Latest() { return {false, false, 1}; }
+// Transient-local keep-last 1: a late joiner gets the latest sample only (the master's grants).
+inline EndpointQos LatestDurable() { return {true, false, 1}; }
 
 inline std::string Partition(const std::string& run_id) { return "avfed." + run_id; }
 

@@ -50,6 +50,8 @@ void AddExecutionOptions(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--domain", o.domain, "DDS domain id (default: [run] domain)");
   cmd->add_option("--realtime", o.realtime, "pace logical time to the wall clock by this factor (0 = batch)")
       ->capture_default_str();
+  cmd->add_flag("--no-shm", o.no_shm,
+                "UDP even between federates on this host (default: shared memory, [run] shared_memory)");
   cmd->add_option("--record", o.record, "record every topic to this MCAP file (adds a recorder federate)");
 }
 
@@ -182,6 +184,7 @@ int RunCommand(RunOptions o) {
     if (!o.interface_address.empty()) args.insert(args.end(), {"--interface", o.interface_address});
     if (o.realtime > 0) args.insert(args.end(), {"--realtime", std::to_string(o.realtime)});
     if (!o.units.empty()) args.insert(args.end(), {"--units", o.units});
+    if (o.no_shm) args.push_back("--no-shm");
     args.insert(args.end(), {"--log-level", log::LevelName(log::GetLevel())});
     if (o.max_start_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(o.max_start_delay_s * perturb.Uniform(draw++)));
@@ -198,6 +201,7 @@ int RunCommand(RunOptions o) {
     mo.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
     mo.realtime_factor = o.realtime;
     mo.interface_address = o.interface_address;
+    mo.no_shared_memory = o.no_shm;
     mo.external_failure = [&children] { return children.PollFailure(); };
     const fedkit::RunSummary s = fedkit::RunMaster(sc, mo, [&](const fedkit::RunSummary& summary) {
       std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
@@ -210,6 +214,8 @@ int RunCommand(RunOptions o) {
     if (rc == 0) log::Error("avfed", failure);
     rc = 1;
   }
+  // A Fast DDS federate that was killed leaves its shared-memory segment behind: reclaim it.
+  if (rc != 0 && o.dds != "cyclone" && sc.UsesSharedMemory(o.no_shm)) fedkit::ReclaimFastddsSharedMemory();
   return rc;
 }
 

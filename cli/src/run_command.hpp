@@ -26,6 +26,7 @@ struct RunOptions {
   bool verbose = false;
   std::string interface_address;
   std::string units;   // printout units for printer federates: si | us
+  bool no_shm = false;  // --no-shm: UDP even between federates on this host
   std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };
 

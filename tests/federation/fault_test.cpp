@@ -26,9 +26,9 @@ double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 class KilledFederate : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(KilledFederate, MasterEndsTheRunWithinTwoSecondsNamingItAndTheInstant) {
-  const std::string run_id = NextRunId();
-  BackgroundProcess run({Bin("avfed"), "run", LongRun(), "--dds", GetParam(), "--realtime", "1", "--run-id", run_id,
-                         "--domain", std::to_string(NextDomain())});
+  const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
+  BackgroundProcess run(
+      {Bin("avfed"), "run", LongRun(), "--dds", GetParam(), "--realtime", "1", "--run-id", run_id, "--domain", domain});
   const int victim = WaitForPid("--name damper --run-id " + run_id, 20);
   ASSERT_GT(victim, 0);
   sleep(2);  // well into the run
@@ -46,6 +46,16 @@ TEST_P(KilledFederate, MasterEndsTheRunWithinTwoSecondsNamingItAndTheInstant) {
   EXPECT_LT(exited, 4.0) << r.output;
   EXPECT_NE(r.output.find("federate 'damper' stopped responding"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("last completed instant"), std::string::npos) << r.output;
+  // Shared memory is on (the default): whatever the killed process left behind (a Fast DDS
+  // segment, an iceoryx port) must not disturb the next run, started at once on the same domain.
+  const auto reference = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.output;
+  const std::string next_id = NextRunId();
+  const auto next =
+      Avfed({"run", Source("tests/data/multirate.toml"), "--dds", GetParam(), "--run-id", next_id, "--domain", domain}, 120);
+  EXPECT_EQ(next.exit_code, 0) << next.output;
+  EXPECT_EQ(RunDigestOf(next.output), RunDigestOf(reference.output)) << next.output;
+  ExpectNothingLeft(next_id);
   ExpectNothingLeft(run_id);
 }
 

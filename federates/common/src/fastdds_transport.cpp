@@ -1,6 +1,8 @@
 // Fast DDS 2.9 backend. One TopicDataType serves every generated type: it (de)serializes the
 // plain struct with avfed's XCDR1 codec, which the wire-conformance test proves byte-identical to
-// fastddsgen's code. Shared memory is not used, so a killed federate leaves no segments behind.
+// fastddsgen's code. With ParticipantConfig::shared_memory, Fast DDS participants on this host
+// exchange data through its SHM transport (UDPv4 stays for discovery, other hosts and Cyclone
+// peers); a killed process's segments are reclaimed by the next participant that opens its port.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -12,10 +14,17 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <regex>
 #include <map>
 #include <mutex>
 
@@ -147,8 +156,11 @@ class FastTransport : public Transport {
     const std::string iface = c.interface_address.empty() ? "127.0.0.1" : c.interface_address;
     udp->interfaceWhiteList.push_back(iface);
     udp->maxInitialPeersRange = static_cast<uint32_t>(c.max_participants_per_host);
+    // Shared memory first: Fast DDS then prefers it for every peer on this host that offers it.
+    if (c.shared_memory)
+      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     pq.transport().user_transports.push_back(udp);
-    pq.transport().use_builtin_transports = false;  // no shared memory, no default interfaces
+    pq.transport().use_builtin_transports = false;  // only the transports above, no default interfaces
     auto& builtin = pq.wire_protocol().builtin;
     // Unicast discovery to the peer list only (port 0: every participant index up to the range).
     const std::vector<std::string> peers = c.peers.empty() ? std::vector<std::string>{"127.0.0.1"} : c.peers;
@@ -234,6 +246,29 @@ class FastTransport : public Transport {
 };
 
 }  // namespace
+
+int ReclaimFastddsSharedMemory() {
+  // Fast DDS 2.9 keeps each participant's segment in /dev/shm/fastrtps_<16 characters> with a lock
+  // file "<segment>_el" that its process holds (flock) while it lives. Ports (fastrtps_port*) are
+  // shared and reclaimed by Fast DDS itself when reopened.
+  const std::regex lock_name("fastrtps_[0-9a-z]{16}_el");
+  std::error_code ec;
+  int removed = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!std::regex_match(name, lock_name)) continue;
+    const int fd = open(entry.path().c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) continue;
+    const bool orphaned = flock(fd, LOCK_EX | LOCK_NB) == 0;
+    if (orphaned) {
+      std::filesystem::remove(entry.path().parent_path() / name.substr(0, name.size() - 3), ec);
+      std::filesystem::remove(entry.path(), ec);
+      ++removed;
+    }
+    close(fd);
+  }
+  return removed;
+}
 
 std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config) {
   return std::make_unique<FastTransport>(config);

@@ -84,6 +84,7 @@ class Master {
     // already report in time.
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
+    pc.shared_memory = sc_.UsesSharedMemory(opt_.no_shared_memory);
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ =

@@ -65,6 +65,7 @@ class FederateRunner {
     // already report in time.
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * scenario_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? scenario_.interface_address : opt_.interface_address;
+    pc.shared_memory = scenario_.UsesSharedMemory(opt_.no_shared_memory);
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     if (opt_.decorate_transport) transport_ = opt_.decorate_transport(std::move(transport_));
     client_->Open(*transport_, notify_);
@@ -226,6 +227,7 @@ int FederateMain(const Registry& registry, int argc, char** argv, const Transpor
   app.add_option("--seed", seed, "run seed (overrides the scenario)");
   app.add_option("--interface", o.interface_address, "this host's address for DDS traffic (default: loopback)");
   app.add_option("--realtime", o.realtime_factor, "the run's real-time factor (0 = batch), as given to avfed run");
+  app.add_flag("--no-shm", o.no_shared_memory, "UDP even between participants on this host, as given to avfed run");
   app.add_option("--units", o.print_units, "printout units of printer federates (si, us), as given to avfed run")
       ->check(CLI::IsMember({"si", "us"}));
   std::string log_level;

@@ -272,6 +272,7 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
     if (*value <= 0) run.Fail(key, "must be positive");
   }
   s.callback_stepping = run.Bool("callback_stepping", false);
+  s.shared_memory = run.Bool("shared_memory", true);
   for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
     if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");
     s.plugins.push_back(run.Resolve(plugin));

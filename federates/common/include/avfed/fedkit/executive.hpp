@@ -43,6 +43,7 @@ struct MasterOptions {
   std::optional<std::uint64_t> seed;
   double realtime_factor = 0;  // 0: batch (as fast as federates answer); 1: wall-clock pace
   std::string interface_address;
+  bool no_shared_memory = false;  // avfed run --no-shm: UDP even between local participants
   // Polled while the master waits: a non-empty answer (a federate process that died before it
   // could say so, e.g. at construction) ends the run at once with that message.
   std::function<std::string()> external_failure;

@@ -18,6 +18,7 @@ struct FederateOptions {
   std::string interface_address;  // overrides [network] interface (differs per host)
   double realtime_factor = 0;     // Scenario::realtime_factor (avfed run --realtime)
   std::string print_units;        // Scenario::print_units (avfed run --units)
+  bool no_shared_memory = false;  // avfed run --no-shm
   // The participant: MakeTransport when empty (tests inject the in-memory transport), then
   // wrapped by `decorate_transport` when given (test federates inject faults with it).
   TransportFactory make_transport;

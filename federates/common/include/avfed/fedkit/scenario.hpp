@@ -96,10 +96,16 @@ struct Scenario {
   // the frame rate of an all-to-all lockstep, at the price of publishing from the receive thread
   // (docs/time-protocol.md, "Where a federate computes").
   bool callback_stepping = false;
+  // [run] shared_memory (default true): same-host federates of one vendor exchange data through
+  // shared memory in a loopback-only run (no [network] peers). `avfed run --no-shm` turns it off.
+  bool shared_memory = true;
   std::vector<std::string> plugins;  // [run] plugins: federate plugin files, resolved against the file's directory
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
   std::vector<FederateSpec> federates;
+  // Whether participants use shared memory: on, not turned off on the command line, and every
+  // process on this host (several hosts need UDP; shared memory between some of them is not tried).
+  bool UsesSharedMemory(bool turned_off) const { return shared_memory && !turned_off && peers.empty(); }
   std::uint64_t hash = 0;  // of the file's bytes: every process must load the same file
   std::shared_ptr<const toml::table> root;
   // Run-time settings given on the command line (`avfed run --realtime F --units us`), handed to

@@ -26,6 +26,9 @@ struct ParticipantConfig {
   std::vector<std::string> peers;
   std::string interface_address;
   int max_participants_per_host = 40;
+  // Participants of one vendor on this host exchange data through shared memory (Fast DDS: its
+  // SHM transport; Cyclone: iceoryx, when a RouDi runs); UDP stays for other hosts and vendors.
+  bool shared_memory = false;
   int lease_ms = 1000;
 };
 
@@ -72,6 +75,10 @@ using TransportDecorator = std::function<std::unique_ptr<Transport>(std::unique_
 std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config);
 std::unique_ptr<Transport> MakeFastddsTransport(const ParticipantConfig& config);
 std::unique_ptr<Transport> MakeTransport(const ParticipantConfig& config);
+
+// Removes the shared-memory segments of Fast DDS participants that died without closing them
+// (killed processes): a segment whose lock file nobody holds. Returns how many were removed.
+int ReclaimFastddsSharedMemory();
 
 // The Cyclone XML configuration the participant uses (exposed for tests).
 std::string CycloneConfigXml(const ParticipantConfig& config);

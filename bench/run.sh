@@ -3,11 +3,13 @@
 # scenario and vendor next to the DDS round-trip time measured in the same run (ddsperf and
 # avfed's own ping-pong), as ratios, and peak memory. Baseline: OpenRTI 0.10, 7 federates,
 # ~1,250 steps/s on this machine class = 0.019 frames per Cyclone round trip;
-# target 0.056 (3x).  Usage: bench/run.sh [BUILD_DIR] [REPEATS]
+# target 0.056 (3x). Also: shared memory on vs off (--no-shm) and the in-process executive as
+# the compute floor, and peak memory of every process at two run lengths (flat memory).
+# Usage: bench/run.sh [BUILD_DIR] [REPEATS]   (default 5 repeats, medians, every variant interleaved)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
-REPS=${2:-3}
+REPS=${2:-5}
 BIN=$BUILD/bin
 # The test federates (alltoall, relay, oscillator, ...) are a test-only plugin.
 export AVFED_PLUGIN_PATH=$BUILD/lib/avfed/test-plugins
@@ -29,9 +31,9 @@ own_rtt() {  # vendor -> mean RTT (us) through avfed's transport
   wait $pong 2>/dev/null || true
 }
 
-fps_of() {  # scenario vendor -> "fps master_MiB fed_MiB"
+fps_of() {  # scenario vendor [extra avfed run options] -> "fps master_MiB fed_MiB"
   local out
-  out=$($BIN/avfed run "$1" --dds "$2" --domain $DOMAIN 2>&1) || { echo "run of $1 ($2) failed:" >&2; echo "$out" >&2; echo "nan nan nan"; return; }
+  out=$($BIN/avfed run "$1" --dds "$2" --domain $DOMAIN "${@:3}" 2>&1) || { echo "run of $1 ($2) failed:" >&2; echo "$out" >&2; echo "nan nan nan"; return; }
   local fps mem
   fps=$(sed -n 's/^frames per second: //p' <<<"$out")
   mem=$(sed -n 's/^peak memory: master \([0-9.]*\) MiB, largest federate \([0-9.]*\) MiB.*/\1 \2/p' <<<"$out")
@@ -45,6 +47,10 @@ echo "(a shared machine: other load inflates every figure; compare ratios measur
 rtt_before=$(ddsperf_rtt)
 declare -A FPS MEMM MEMF
 SCEN=(bench/alltoall2.toml bench/alltoall4.toml bench/alltoall7.toml bench/chain7.toml tests/data/multirate.toml)
+# Shared memory on (the default) vs off, on the all-to-all lockstep and the memo example, and the
+# memo example in-process (the compute floor).
+SHM_SCEN=(bench/alltoall7.toml scenarios/tmx3491-example.toml)
+declare -A SHM NOSHM INPROC
 for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every variant alike
   for s in "${SCEN[@]}"; do
     for v in cyclone fastdds; do
@@ -52,7 +58,15 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
       FPS[$s,$v]+="$f "; MEMM[$s,$v]="$mm"; MEMF[$s,$v]="$mf"
     done
   done
+  for s in "${SHM_SCEN[@]}"; do
+    for v in cyclone fastdds; do
+      read -r f _ <<<"$(fps_of "$s" $v --no-shm)"; NOSHM[$s,$v]+="$f "
+      if [[ $s != bench/alltoall7.toml ]]; then read -r f _ <<<"$(fps_of "$s" $v)"; SHM[$s,$v]+="$f "; fi
+    done
+    INPROC[$s]+="$($BIN/avfed run "$s" --executive inprocess 2>&1 | sed -n 's/^frames per second: //p') "
+  done
 done
+for v in cyclone fastdds; do SHM[bench/alltoall7.toml,$v]=${FPS[bench/alltoall7.toml,$v]}; done
 rtt_after=$(ddsperf_rtt)
 echo "load average after: $(cut -d" " -f1-3 /proc/loadavg)"
 own_cyc=$(own_rtt cyclone)
@@ -81,3 +95,38 @@ awk -v a="$a7" -v c="$c7" -v r="$rtt" -v o="$own_cyc" 'BEGIN {
   layer = 1e6/c/7;
   printf "chain7 on Cyclone: %.1f us per layer = %.2f ddsperf RTT = %.2f avfed-pingpong RTT (target <= 2 RTT)\n", layer, layer/r, layer/o;
 }'
+f7=$(tr ' ' '\n' <<<"${FPS[bench/alltoall7.toml,fastdds]}" | grep -v '^$' | median)
+awk -v a="$a7" -v f="$f7" 'BEGIN { printf "alltoall7: Fast DDS / Cyclone = %.2f (target >= 0.8)\n", f/a }'
+
+echo
+echo "shared memory (same-host peers; Fast DDS SHM transport; Cyclone: none, see docs/time-protocol.md):"
+printf "%-28s %-8s %12s %12s %8s %14s %10s\n" scenario dds "shm fps" "no-shm fps" ratio "inprocess fps" "fed/inproc"
+for s in "${SHM_SCEN[@]}"; do
+  ip=$(tr ' ' '\n' <<<"${INPROC[$s]}" | grep -v '^$' | median)
+  for v in cyclone fastdds; do
+    on=$(tr ' ' '\n' <<<"${SHM[$s,$v]}" | grep -v '^$' | median)
+    off=$(tr ' ' '\n' <<<"${NOSHM[$s,$v]}" | grep -v '^$' | median)
+    printf "%-28s %-8s %12.0f %12.0f %8.2f %14.0f %10.3f\n" "$(basename "$s")" $v "$on" "$off" \
+      "$(awk -v a="$on" -v b="$off" 'BEGIN{print a/b}')" "$ip" "$(awk -v a="$on" -v b="$ip" 'BEGIN{print a/b}')"
+  done
+done
+
+# Flat memory: the approach scenario for 20 and for 80 s of logical time; every process's peak
+# resident set (VmHWM) in the longer run over its peak in the shorter one (1.00 = flat).
+echo
+echo "peak memory, approach scenario 20 s vs 80 s (largest ratio over every process; 1.00 = flat):"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for d in 20 80; do
+  sed -E "s/^duration = [0-9]+/duration = $d/" scenarios/tmx3491-approach.toml > "$tmp/approach$d.toml"
+done
+peaks() {  # summary -> "name MiB" lines (the master as (master))
+  sed -nE 's/^ +federate (\S+) .* peak ([0-9.]+) MiB$/\1 \2/p; s/^peak memory: master ([0-9.]+) MiB.*/(master) \1/p'
+}
+for v in cyclone fastdds; do
+  $BIN/avfed run "$tmp/approach20.toml" --dds $v --domain $DOMAIN 2>&1 | peaks > "$tmp/p20"
+  $BIN/avfed run "$tmp/approach80.toml" --dds $v --domain $DOMAIN 2>&1 | peaks > "$tmp/p80"
+  join <(sort "$tmp/p20") <(sort "$tmp/p80") | awk -v v=$v '
+    { r = $3 / $2; if (r > worst) { worst = r; who = $1; a = $2; b = $3 } if ($3 > big) big = $3 }
+    END { printf "  %-8s largest process %.1f MiB; worst growth %s %.1f -> %.1f MiB (ratio %.2f, target <= 1.10)\n", v, big, who, a, b, worst }'
+done

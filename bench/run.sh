@@ -60,13 +60,13 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
   done
   for s in "${SHM_SCEN[@]}"; do
     for v in cyclone fastdds; do
+      # Paired, back to back: a figure of the main loop above would meet another load.
       read -r f _ <<<"$(fps_of "$s" $v --no-shm)"; NOSHM[$s,$v]+="$f "
-      if [[ $s != bench/alltoall7.toml ]]; then read -r f _ <<<"$(fps_of "$s" $v)"; SHM[$s,$v]+="$f "; fi
+      read -r f _ <<<"$(fps_of "$s" $v)"; SHM[$s,$v]+="$f "
     done
     INPROC[$s]+="$($BIN/avfed run "$s" --executive inprocess 2>&1 | sed -n 's/^frames per second: //p') "
   done
 done
-for v in cyclone fastdds; do SHM[bench/alltoall7.toml,$v]=${FPS[bench/alltoall7.toml,$v]}; done
 rtt_after=$(ddsperf_rtt)
 echo "load average after: $(cut -d" " -f1-3 /proc/loadavg)"
 own_cyc=$(own_rtt cyclone)

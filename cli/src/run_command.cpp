@@ -51,6 +51,8 @@ void AddExecutionOptions(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--domain", o.domain, "DDS domain id (default: [run] domain)");
   cmd->add_option("--realtime", o.realtime, "pace logical time to the wall clock by this factor (0 = batch)")
       ->capture_default_str();
+  cmd->add_flag("--no-shm", o.no_shm,
+                "UDP even between federates on this host (default: shared memory, [run] shared_memory)");
   cmd->add_option("--record", o.record, "record every topic to this MCAP file (adds a recorder federate)");
 }
 
@@ -225,6 +227,7 @@ int RunCommand(RunOptions o) {
     if (!o.hosts.empty()) args.insert(args.end(), {"--hosts", std::filesystem::absolute(o.hosts).string()});
     if (o.realtime > 0) args.insert(args.end(), {"--realtime", std::to_string(o.realtime)});
     if (!o.units.empty()) args.insert(args.end(), {"--units", o.units});
+    if (o.no_shm) args.push_back("--no-shm");
     args.insert(args.end(), {"--log-level", log::LevelName(log::GetLevel())});
     if (o.max_start_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(o.max_start_delay_s * perturb.Uniform(draw++)));
@@ -242,6 +245,7 @@ int RunCommand(RunOptions o) {
     mo.realtime_factor = o.realtime;
     mo.interface_address = o.interface_address;
     mo.announce = announce;
+    mo.no_shared_memory = o.no_shm;
     mo.external_failure = [&children] { return children.PollFailure(); };
     const fedkit::RunSummary s = fedkit::RunMaster(sc, mo, [&](const fedkit::RunSummary& summary) {
       std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
@@ -254,6 +258,8 @@ int RunCommand(RunOptions o) {
     if (rc == 0) log::Error("avfed", failure);
     rc = 1;
   }
+  // A Fast DDS federate that was killed leaves its shared-memory segment behind: reclaim it.
+  if (rc != 0 && o.dds != "cyclone" && sc.UsesSharedMemory(o.no_shm)) fedkit::ReclaimFastddsSharedMemory();
   return rc;
 }
 

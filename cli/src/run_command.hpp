@@ -28,6 +28,7 @@ struct RunOptions {
   std::string host;    // --host NAME: this machine's part of a [hosts] run
   std::string hosts;   // --hosts FILE: the hosts instead of the scenario's
   std::string units;   // printout units for printer federates: si | us
+  bool no_shm = false;  // --no-shm: UDP even between federates on this host
   std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };
 

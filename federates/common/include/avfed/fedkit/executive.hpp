@@ -46,6 +46,7 @@ struct MasterOptions {
   // Multi-host runs ([hosts]): publish the run's RunOffer so that `avfed run --host NAME` on the
   // other hosts finds the run id (rendezvous.hpp).
   bool announce = false;
+  bool no_shared_memory = false;  // avfed run --no-shm: UDP even between local participants
   // Polled while the master waits: a non-empty answer (a federate process that died before it
   // could say so, e.g. at construction) ends the run at once with that message.
   std::function<std::string()> external_failure;

@@ -10,6 +10,7 @@ PACKAGES=(
   libgeographiclib-dev
   iproute2 iptables libnetfilter-queue-dev procps
   systemd python3-yaml
+  clang libclang-rt-14-dev
   nodejs
 )
 # npm runs `npm ci` in tests/node (the @mcap/core check of recordings, CTest label record): Debian's

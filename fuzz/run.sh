@@ -10,6 +10,10 @@ BUILD=$1 SECONDS_EACH=$2 KEEP=${3:-}
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
+if ! compgen -G "$BUILD/bin/*_fuzz" > /dev/null; then
+  echo "no fuzzers in $BUILD/bin (configure it with -DAVFED_FUZZ=ON, fuzz/CMakeLists.txt): skipped"
+  exit 77
+fi
 failed=0
 for target in scenario_fuzz protocol_fuzz cdr_fuzz mcap_reader_fuzz; do
   bin="$BUILD/bin/$target"

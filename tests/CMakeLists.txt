@@ -200,3 +200,7 @@ add_dependencies(fixedwing_federation_test avfed_test_programs)
 add_test(NAME deploy_check COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/deploy_check.sh
   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_check PROPERTIES LABELS "deploy;federation" TIMEOUT 300)
+# The libFuzzer harnesses of build-fuzz (deploy/test.sh builds them), a few seconds each, with
+# every regression input; skipped when that build is absent.
+add_test(NAME fuzz_smoke COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/fuzz/run.sh ${PROJECT_SOURCE_DIR}/build-fuzz 4)
+set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -192,10 +192,3 @@ TEST(Scenario, BadHostsNameTheKey) {
   EXPECT_EQ(with("[federates.off]", "[federates.off]"), "");
 }
 
-// Inputs known to trip toml++ 3.3 (kept as fuzz regression inputs too): an error with file:line:col.
-TEST(Scenario, KnownTomlPitfallsAreErrorsWithALocation) {
-  for (const std::string text : {std::string("[[\n"), std::string("\xc3\xa9 = 1\n")}) {
-    const std::string e = ErrorOf(text);
-    EXPECT_NE(e.find("s.toml:1:"), std::string::npos) << e;
-  }
-}

@@ -6,5 +6,5 @@ target_link_libraries(avfed PRIVATE avfed_fedkit avfed_recording_scenario avfed_
   avfed_mcap CLI11::CLI11)
 target_compile_definitions(avfed PRIVATE AVFED_VERSION="${PROJECT_VERSION}")
 # The tree's plugins are part of the program: building avfed builds them.
-add_dependencies(avfed avfed_avionics avfed_recorder avfed_replayer)
+add_dependencies(avfed avfed_avionics avfed_recorder avfed_replayer avfed_hardware avfed-hwemu)
 install(TARGETS avfed RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -179,3 +179,10 @@ target_compile_definitions(fixedwing_test PRIVATE AVFED_TEST_SOURCE_DIR="${AVFED
 # The data files are the output of their generator (where each number's source is written).
 add_test(NAME fixedwing_data_generated COMMAND ${Python3_EXECUTABLE} ${AVFED_SOURCE_DIR}/models/fixedwing/data/generate.py --check)
 set_tests_properties(fixedwing_data_generated PROPERTIES LABELS fixedwing TIMEOUT 60)
+# Real time and hardware in the loop (docs/realtime.md, docs/hardware-proxy.md).
+avfed_add_test(NAME realtime_histogram_test SOURCES unit/fedkit/realtime_test.cpp LIBS avfed_fedkit LABELS core)
+avfed_add_test(NAME hardware_wire_test SOURCES unit/hardware/wire_test.cpp LIBS avfed_hardware_link LABELS core hardware)
+avfed_add_test(NAME hardware_test SOURCES hardware/hardware_test.cpp LIBS avfed_test_support LABELS hardware TIMEOUT 900)
+add_dependencies(hardware_test avfed_test_programs avfed_hardware avfed-hwemu)
+avfed_add_test(NAME realtime_test SOURCES realtime/realtime_test.cpp LIBS avfed_test_support LABELS realtime TIMEOUT 600)
+add_dependencies(realtime_test avfed_test_programs avfed_hardware avfed-hwemu)

@@ -113,6 +113,7 @@ int RunCommand(RunOptions o) {
   Scenario sc = fedkit::LoadScenario(o.scenario);
   fedkit::LoadPlugins(sc.plugins);
   sc.print_units = o.units;
+  if (o.realtime <= 0) o.realtime = sc.realtime.scale;  // [realtime] scale unless the command line says
   sc.realtime_factor = o.realtime;
   if (o.seed >= 0) sc.seed = static_cast<std::uint64_t>(o.seed);
   if (o.domain >= 0) sc.domain = o.domain;
@@ -198,6 +199,7 @@ int RunCommand(RunOptions o) {
     mo.vendor = o.dds == "fastdds" ? "fastdds" : "cyclone";
     mo.realtime_factor = o.realtime;
     mo.interface_address = o.interface_address;
+    mo.status_line = o.realtime > 0 && isatty(STDOUT_FILENO);
     mo.external_failure = [&children] { return children.PollFailure(); };
     const fedkit::RunSummary s = fedkit::RunMaster(sc, mo, [&](const fedkit::RunSummary& summary) {
       std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());

@@ -100,10 +100,21 @@ void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_
   StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_, ticks.tick()};
   core_->Step(info);
   ++steps_;
-  for (auto& o : ports_.outputs()) {
+  for (auto& o : ports_.outputs())
     if (!o->written)
       throw std::runtime_error("federate '" + spec_.name + "' did not publish '" + o->topic + "' at instant " +
                                std::to_string(t) + " (every output is written once per step)");
+  PublishStaged(t, publish);
+}
+
+bool FederateInstance::Repeat(Instant t, const Publish& publish) {
+  if (steps_ == 0) return false;
+  PublishStaged(t, publish);
+  return true;
+}
+
+void FederateInstance::PublishStaged(Instant t, const Publish& publish) {
+  for (auto& o : ports_.outputs()) {
     o->written = false;
     msg::Stamp* h = o->type->header(o->staged.data());
     h->instant = t;

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/realtime.hpp"
 
 namespace avfed::fedkit {
 
@@ -46,6 +47,27 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
     std::printf("run failed: %s\n", s.error.c_str());
     std::fflush(stdout);
     return;
+  }
+  for (const auto& line : s.extra_lines) std::printf("%s\n", line.c_str());
+  if (s.realtime.enabled) {
+    const auto& rt = s.realtime;
+    std::printf("release lateness: p50 %s  p99 %s  max %s  (%llu releases, scale %g)\n",
+                FormatDuration(rt.lateness_p50_ns).c_str(), FormatDuration(rt.lateness_p99_ns).c_str(),
+                FormatDuration(rt.lateness_max_ns).c_str(), static_cast<unsigned long long>(rt.releases), rt.scale);
+    std::uint64_t total = 0;
+    std::string who;
+    for (const auto& f : rt.federates) {
+      total += f.overruns;
+      if (f.overruns > 0)
+        who += (who.empty() ? ": " : ", ") + f.name + " " + std::to_string(f.overruns) +
+               (f.skipped > 0 ? " (skipped " + std::to_string(f.skipped) + ")" : "");
+    }
+    std::printf("overruns: %llu (policy %s)%s\n", static_cast<unsigned long long>(total), rt.policy.c_str(),
+                who.c_str());
+    for (const auto& f : rt.federates)
+      std::printf("  step time %-20s p50 %s  p99 %s  max %s  (%llu steps)\n", f.name.c_str(),
+                  FormatDuration(f.step_p50_ns).c_str(), FormatDuration(f.step_p99_ns).c_str(),
+                  FormatDuration(f.step_max_ns).c_str(), static_cast<unsigned long long>(f.steps));
   }
   std::printf("run digest: %s\n", Hex(s.run_digest).c_str());
   std::printf("frames: %llu\n", static_cast<unsigned long long>(s.frames));

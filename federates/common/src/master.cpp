@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -12,6 +13,7 @@
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/protocol.hpp"
+#include "avfed/fedkit/realtime.hpp"
 #include "master_admission.hpp"
 #include "wire_checks.hpp"
 
@@ -50,13 +52,30 @@ class Master {
       Admit();
       Accept(summary);
       AwaitReady();
-      Grant(summary);
+      if (opt_.realtime_factor > 0)
+        RealtimeRelease(summary);
+      else
+        Grant(summary);
       Stop();
       summary.ok = true;
     } catch (const std::exception& e) {
       summary.ok = false;
       summary.error = e.what();
       Abort(e.what());
+    }
+    if (summary.realtime.enabled) {
+      for (const auto& f : schedule_.federates()) {
+        const Member& m = members_.at(f.name);
+        RunSummary::RealtimeFederate r;
+        r.name = f.name;
+        r.overruns = m.overruns;
+        r.skipped = m.skipped;
+        r.steps = m.step_time.count();
+        r.step_p50_ns = m.step_time.Quantile(0.5);
+        r.step_p99_ns = m.step_time.Quantile(0.99);
+        r.step_max_ns = m.step_time.max();
+        summary.realtime.federates.push_back(r);
+      }
     }
     for (const auto& f : schedule_.federates()) {
       const Member& m = members_.at(f.name);
@@ -191,7 +210,9 @@ class Master {
       c.tick_denominator = schedule_.ticks().tick().den;
       c.federate_index = f.index;
       c.period = f.period;
-      c.report_every = window_;
+      // In real time every instant is released on its own and reported on its own (its step
+      // time rides on the report).
+      c.report_every = opt_.realtime_factor > 0 ? 1 : window_;
       std::vector<msg::PortPlan> plans;
       for (const auto& in : f.inputs) {
         msg::PortPlan p{};
@@ -251,6 +272,8 @@ class Master {
           if (p.completed < 0) {
             m.ready = true;
           } else if (p.completed > m.completed) {
+            if (p.step_ns >= 0 && opt_.realtime_factor > 0) m.step_time.Add(p.step_ns);
+            m.skipped = std::max<std::int64_t>(m.skipped, p.skipped);
             m.completed = p.completed;
             m.digest = p.digest;
             m.samples = p.samples;
@@ -390,6 +413,135 @@ class Master {
       if (windows_done < windows_total) WaitForProgress(opt_.realtime_factor > 0 ? 1 : 20);
     }
     summary.wall_s = protocol::Since(start);
+  }
+
+  // Real time (docs/realtime.md): instant t is released at T0 + t / scale on CLOCK_MONOTONIC, one
+  // GRANT per instant at which anyone runs, with an absolute sleep; inside an instant the
+  // federates compute in layer order because each waits for exactly the stamped samples it reads.
+  // A frame of federate f at instant t is due by the next release after t of f itself or of any
+  // federate that reads it; a frame not reported by then is an overrun.
+  void RealtimeRelease(RunSummary& summary) {
+    const clock::Instant end = schedule_.end_instant();
+    std::vector<std::int64_t> periods;
+    for (const auto& f : schedule_.federates()) periods.push_back(f.period);
+    summary.frames = CountFrames(periods, end);
+    std::map<std::string, std::vector<std::int64_t>> readers;
+    for (const auto& f : schedule_.federates())
+      for (const auto& in : f.inputs) readers[in.topic].push_back(f.period);
+    for (const auto& f : schedule_.federates()) {
+      Member& m = members_.at(f.name);
+      for (const auto& out : f.outputs)
+        for (std::int64_t p : readers[out]) m.consumer_periods.push_back(p);
+    }
+    ApplyRealtimeSettings("avfed master", sc_.realtime, true);
+    auto& rt = summary.realtime;
+    rt.enabled = true;
+    rt.scale = opt_.realtime_factor;
+    rt.policy = OverrunPolicyName(sc_.realtime.overrun);
+    const clock::Rational tick = schedule_.ticks().tick();
+    // Nanoseconds of wall time per tick at this scale, exact up to the double's rounding of one
+    // product per release (no sum of floats).
+    const double ns_per_tick = 1e9 * static_cast<double>(tick.num) / static_cast<double>(tick.den) / opt_.realtime_factor;
+    DurationHistogram lateness;
+    const auto start = Clock::now();
+    const std::int64_t t0 = MonotonicNs();
+    auto due_of = [&](clock::Instant t) { return t0 + static_cast<std::int64_t>(std::llround(static_cast<double>(t) * ns_per_tick)); };
+    auto next_release = [&](clock::Instant t) {
+      clock::Instant next = end + 1;
+      for (std::int64_t p : periods) next = std::min(next, (t / p + 1) * p);
+      return next;
+    };
+    std::int64_t last_status = 0;
+    auto status = [&](clock::Instant r, bool final_line) {
+      if (!opt_.status_line) return;
+      const std::int64_t now = MonotonicNs();
+      if (!final_line && now - last_status < 250'000'000) return;
+      last_status = now;
+      std::uint64_t overruns = 0;
+      for (const auto& [n, m] : members_) overruns += m.overruns;
+      if (final_line) {
+        std::printf("\r\033[K");
+      } else {
+        std::printf("\r\033[Kt %.2f s  lateness p99 %s max %s  overruns %llu", schedule_.ticks().Seconds(r),
+                    FormatDuration(lateness.Quantile(0.99)).c_str(), FormatDuration(lateness.max()).c_str(),
+                    static_cast<unsigned long long>(overruns));
+      }
+      std::fflush(stdout);
+    };
+    clock::Instant released = -1;
+    for (clock::Instant r = 0; r <= end; r = next_release(r)) {
+      const std::int64_t due = due_of(r);
+      // Long waits are cut into slices so that a failure or a dead federate is noticed within
+      // 10 ms; the last slice ends exactly at the due time.
+      for (std::int64_t now = MonotonicNs(); due - now > 20'000'000; now = MonotonicNs()) {
+        SleepUntilNs(now + 10'000'000);
+        Pump();
+        CheckLiveness(released);
+        CheckExternal();
+      }
+      SleepUntilNs(due);
+      lateness.Add(MonotonicNs() - due);
+      SendGrant(r);
+      released = r;
+      Pump();
+      CheckOverruns(r);
+      CheckLiveness(r);
+      CheckExternal();
+      status(r, false);
+    }
+    // The last frames have no later release: wait for them (and for the sinks) within step_timeout.
+    auto last_progress = Clock::now();
+    std::map<std::string, clock::Instant> seen;
+    for (;;) {
+      Pump();
+      bool all = true;
+      for (auto& [n, m] : members_) {
+        if (m.completed != seen[n]) {
+          seen[n] = m.completed;
+          last_progress = Clock::now();
+        }
+        all = all && m.completed >= LastOwnAtOrBefore(*m.sched, end);
+      }
+      if (all) break;
+      CheckLiveness(end);
+      CheckExternal();
+      if (protocol::Since(last_progress) > sc_.step_timeout_s) {
+        std::string who;
+        for (auto& [n, m] : members_)
+          if (m.completed < LastOwnAtOrBefore(*m.sched, end))
+            who += (who.empty() ? "'" : ", '") + n + "' (at instant " + std::to_string(m.completed) + ")";
+        throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s after the last release (instant " +
+                          std::to_string(end) + "); behind: " + who);
+      }
+      WaitForProgress(1);
+    }
+    status(end, true);
+    rt.releases = lateness.count();
+    rt.lateness_p50_ns = lateness.Quantile(0.5);
+    rt.lateness_p99_ns = lateness.Quantile(0.99);
+    rt.lateness_max_ns = lateness.max();
+    summary.wall_s = protocol::Since(start);
+  }
+
+  // Counts (or, under `abort`, reports) every frame whose deadline lies at or before release r
+  // and that is not reported complete. Sinks have no readers and so no deadline.
+  void CheckOverruns(clock::Instant r) {
+    for (auto& [name, m] : members_) {
+      if (m.sink) continue;
+      const std::int64_t period = m.sched->period;
+      for (clock::Instant t = m.deadline_checked < 0 ? 0 : m.deadline_checked + period; t < r; t += period) {
+        clock::Instant deadline = t + period;
+        for (std::int64_t p : m.consumer_periods) deadline = std::min(deadline, (t / p + 1) * p);
+        if (deadline > r) break;
+        m.deadline_checked = t;
+        if (m.completed >= t) continue;
+        ++m.overruns;
+        if (sc_.realtime.overrun == OverrunPolicy::kAbort)
+          throw MasterError("federate '" + name + "' overran instant " + std::to_string(t) + " (logical time " +
+                            std::to_string(schedule_.ticks().Seconds(t)) + " s): its outputs were not in by the release of instant " +
+                            std::to_string(r) + " (overrun policy abort)");
+      }
+    }
   }
 
   void Stop() {

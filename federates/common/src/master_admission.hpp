@@ -10,6 +10,7 @@
 
 #include "avfed/clock.hpp"
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/realtime.hpp"
 #include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit {
@@ -40,6 +41,14 @@ struct Member {
   std::uint64_t digest = 0;
   std::uint64_t samples = 0;
   long peak_rss_kib = 0;
+  // Real time: step durations reported with each DONE, frames skipped, overruns the master
+  // counted, the last own instant whose deadline has been checked, and the periods of the
+  // federates that read its outputs (its deadlines).
+  DurationHistogram step_time;
+  std::int64_t skipped = 0;
+  std::uint64_t overruns = 0;
+  clock::Instant deadline_checked = -1;
+  std::vector<std::int64_t> consumer_periods;
   std::chrono::steady_clock::time_point last_seen = std::chrono::steady_clock::now();
 };
 

@@ -275,6 +275,8 @@ void ProtocolClient::SendProgress(msg::ProgressKind kind, Instant completed, con
     p.samples = inst->samples();
   }
   p.peak_rss_kib = peak_rss_kib;
+  p.step_ns = step_ns_.load();
+  p.skipped = skipped_.load();
   p.message.assign(message.substr(0, 255));
   std::lock_guard l(send_mu_);
   progress_w_->Write(&p);

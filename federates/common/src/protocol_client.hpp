@@ -97,6 +97,11 @@ class ProtocolClient {
   void SetCompleted(Instant t) { completed_ = t; }
   Instant completed() const { return completed_; }
   void SetWaitingFor(Instant t) { waiting_for_ = t; }
+  // Real time: the wall time of the last Step (reported with the next DONE; -1 = the instant was
+  // skipped, not computed), and one more frame skipped under the `skip` overrun policy.
+  void SetStepNs(long long ns) { step_ns_ = ns; }
+  void CountSkipped() { ++skipped_; }
+  long long skipped() const { return skipped_; }
   // Tells the master this federate failed, unless it cannot hear or already knows.
   void ReportFailure(const std::string& what);
 
@@ -136,6 +141,7 @@ class ProtocolClient {
   std::uint64_t run_digest_ = 0;
   std::atomic<Instant> completed_{-1};
   std::atomic<Instant> waiting_for_{-1};
+  std::atomic<long long> step_ns_{-1}, skipped_{0};
   std::atomic<bool> control_dirty_{true}, aborted_by_master_{false}, ready_sent_{false};
   std::atomic<bool> first_grant_seen_{false};  // the run has started for this federate
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/realtime.hpp"
 #include "avfed/fedkit/plugins.hpp"
 #include "avfed/fedkit/protocol.hpp"
 #include "input_cache.hpp"
@@ -81,9 +82,14 @@ class FederateRunner {
     AwaitDataMatches();
     instance_->Start();
     client_->SendReady();
+    const bool realtime = scenario_.realtime_factor > 0;
+    // This thread steps the core: in real time it takes the [realtime] priority (observers keep
+    // their low one: they are off the critical path).
+    if (realtime && !observer_) ApplyRealtimeSettings("avfed federate '" + opt_.name + "'", scenario_.realtime, true);
     stepper_ = std::make_unique<Stepper>(
-        Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping}, plan_,
-        *instance_, *client_, inputs_, outputs_, wake_);
+        Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping,
+                          realtime && scenario_.realtime.overrun == OverrunPolicy::kSkip},
+        plan_, *instance_, *client_, inputs_, outputs_, wake_);
     stepper_ready_ = true;
     stepper_->Loop();
     instance_->SetRunDigest(Hex(client_->run_digest()));

@@ -289,6 +289,23 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   }
   s.interface_address = net.String("interface", "");
 
+  const Config rt = top.Table("realtime");
+  s.realtime.scale = rt.Number("scale", 0.0);
+  if (s.realtime.scale < 0) rt.Fail("scale", "must not be negative (0 = batch)");
+  const std::string overrun = rt.String("overrun", "continue");
+  if (overrun == "continue")
+    s.realtime.overrun = OverrunPolicy::kContinue;
+  else if (overrun == "skip")
+    s.realtime.overrun = OverrunPolicy::kSkip;
+  else if (overrun == "abort")
+    s.realtime.overrun = OverrunPolicy::kAbort;
+  else
+    rt.Fail("overrun", "must be \"continue\", \"skip\" or \"abort\", not \"" + overrun + "\"");
+  const std::int64_t priority = rt.Integer("priority", 0);
+  if (priority < 0 || priority > 99) rt.Fail("priority", "must be a SCHED_FIFO priority from 1 to 99, or 0 (off)");
+  s.realtime.priority = static_cast<int>(priority);
+  s.realtime.lock_memory = rt.Bool("lock_memory", false);
+
   const Config feds = top.Table("federates");
   const toml::table* ft = root->get_as<toml::table>("federates");
   if (!ft || ft->empty()) top.Fail("federates", "a scenario needs at least one [federates.NAME] table");
@@ -314,6 +331,18 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   }
   top.RejectUnknownKeys();
   return s;
+}
+
+const char* OverrunPolicyName(OverrunPolicy p) {
+  switch (p) {
+    case OverrunPolicy::kContinue:
+      return "continue";
+    case OverrunPolicy::kSkip:
+      return "skip";
+    case OverrunPolicy::kAbort:
+      return "abort";
+  }
+  return "?";
 }
 
 Scenario LoadScenario(const std::string& file) { return ParseScenario(ReadWholeFile(file, "scenario file"), file); }

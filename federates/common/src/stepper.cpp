@@ -18,7 +18,11 @@ Stepper::Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& in
       client_(client),
       inputs_(inputs),
       outputs_(outputs),
-      wake_(wake) {}
+      wake_(wake),
+      publish_([this](OutputSlot& slot, const std::vector<std::uint8_t>&) {
+        for (auto& o : outputs_)
+          if (o.slot == &slot) o.writer->Write(slot.staged.data());
+      }) {}
 
 // Computes every instant that is granted and whose inputs are present; returns kFinished once the
 // master's stop has arrived after the last instant. With may_step false (a middleware callback)
@@ -42,14 +46,26 @@ Stepper::Progress Stepper::Advance(bool may_step) {
     } else if (next_ > granted) {
       waiting_on_ = "a grant beyond instant " + std::to_string(granted);
       client_.SetWaitingFor(next_);
+    } else if (settings_.skip_overdue && granted >= next_ + plan_.period && instance_.steps() > 0) {
+      // Real time, `skip`: this frame's own next release has come already, so the frame is
+      // overdue: drop its computation and republish the last outputs under its stamp (the first
+      // frame has nothing to repeat and is computed).
+      if (!may_step) return Progress::kReady;
+      const Instant t = next_;
+      client_.SetWaitingFor(-1);
+      instance_.Repeat(t, publish_);
+      client_.SetStepNs(-1);
+      client_.CountSkipped();
+      client_.SetCompleted(t);
+      next_ = t + plan_.period;
+      client_.SendDone(t);
+      blocked_since_ = Clock::now();
+      continue;
     } else if (inputs_.Resolve(next_)) {
       if (!may_step) return Progress::kReady;
       const Instant t = next_;
       client_.SetWaitingFor(-1);
-      instance_.Step(t, plan_.ticks, plan_.period, [&](OutputSlot& slot, const std::vector<std::uint8_t>&) {
-        for (auto& o : outputs_)
-          if (o.slot == &slot) o.writer->Write(slot.staged.data());
-      });
+      TimedStep(t);
       client_.SetCompleted(t);
       next_ = t + plan_.period;
       if (next_ > plan_.end || next_ / plan_.report_every != t / plan_.report_every || next_ > granted)
@@ -67,6 +83,12 @@ Stepper::Progress Stepper::Advance(bool may_step) {
     }
     return Progress::kBlocked;
   }
+}
+
+void Stepper::TimedStep(Instant t) {
+  const auto begin = Clock::now();
+  instance_.Step(t, plan_.ticks, plan_.period, publish_);
+  client_.SetStepNs(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - begin).count());
 }
 
 // Exactly one thread advances the federate at a time; a call that finds another one busy leaves

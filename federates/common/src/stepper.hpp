@@ -29,6 +29,7 @@ class Stepper {
     double step_timeout_s;
     bool observer;          // polls its inputs every kObserverPollMs instead of waiting for callbacks
     bool step_in_callback;  // [run] callback_stepping: callbacks compute and publish themselves
+    bool skip_overdue = false;  // real time with [realtime] overrun = "skip"
   };
   Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client,
           InputCache& inputs, std::vector<OutputPort>& outputs, Wake& wake);
@@ -50,6 +51,7 @@ class Stepper {
   enum class Progress { kBlocked, kReady, kFinished };
   Progress Advance(bool may_step);
   void WaitNotBusy();
+  void TimedStep(Instant t);  // steps the core and records its wall time for the next report
 
   const Settings settings_;
   const AcceptPlan& plan_;
@@ -58,6 +60,7 @@ class Stepper {
   InputCache& inputs_;
   std::vector<OutputPort>& outputs_;
   Wake& wake_;
+  const FederateInstance::Publish publish_;
 
   Instant next_ = 0;
   std::chrono::steady_clock::time_point blocked_since_ = std::chrono::steady_clock::now();

@@ -279,6 +279,10 @@ class FederateInstance {
   // declaration order, and hands each to `publish`. Throws if an output was not written or a
   // published value is not finite... (NaN checks are the models' business; see docs).
   void Step(Instant t, const clock::TickBase& ticks, std::int64_t period, const Publish& publish);
+  // Real time, `skip` overrun policy: publishes the previous step's outputs again under instant t
+  // (stamped, encoded and digested like a step's) without running the core. False, with nothing
+  // published, when there is no previous step.
+  bool Repeat(Instant t, const Publish& publish);
   void Start() { core_->Start(); }
   void Finish() { core_->Finish(); }
   std::uint64_t digest() const { return digest_; }
@@ -286,6 +290,7 @@ class FederateInstance {
   std::uint64_t steps() const { return steps_; }
 
  private:
+  void PublishStaged(Instant t, const Publish& publish);
   const Scenario& scenario_;
   const FederateSpec& spec_;
   PortSet ports_;

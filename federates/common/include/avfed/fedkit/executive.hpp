@@ -29,6 +29,26 @@ struct RunSummary {
   // others, and the bound (-1: no sinks).
   std::int64_t sink_lag_windows = -1;
   std::int64_t sink_lag_limit_windows = -1;
+  // Real-time runs (docs/realtime.md): release lateness, and per federate (schedule order) its
+  // overruns, skipped frames and step times.
+  struct RealtimeFederate {
+    std::string name;
+    std::uint64_t overruns = 0;
+    std::int64_t skipped = 0;
+    std::uint64_t steps = 0;
+    std::int64_t step_p50_ns = 0, step_p99_ns = 0, step_max_ns = 0;
+  };
+  struct Realtime {
+    bool enabled = false;
+    double scale = 0;
+    std::string policy;
+    std::uint64_t releases = 0;
+    std::int64_t lateness_p50_ns = 0, lateness_p99_ns = 0, lateness_max_ns = 0;
+    std::vector<RealtimeFederate> federates;
+  } realtime;
+  // Lines other layers add to the summary (the hardware proxies' counts), printed before the
+  // run digest.
+  std::vector<std::string> extra_lines;
 };
 
 // Peak resident set size of this process (VmHWM), KiB.
@@ -46,6 +66,9 @@ struct MasterOptions {
   // Polled while the master waits: a non-empty answer (a federate process that died before it
   // could say so, e.g. at construction) ends the run at once with that message.
   std::function<std::string()> external_failure;
+  // Real time only: rewrite one status line (logical time, lateness, overruns) on stdout about
+  // four times a second (set when stdout is a terminal).
+  bool status_line = false;
   // The participant: MakeTransport when empty (tests inject the in-memory transport).
   TransportFactory make_transport;
 };

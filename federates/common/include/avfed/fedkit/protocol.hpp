@@ -10,7 +10,7 @@
 
 namespace avfed::fedkit::protocol {
 
-inline constexpr int kVersion = 2;
+inline constexpr int kVersion = 3;
 inline constexpr const char* kJoinTopic = "avfed_join";
 inline constexpr const char* kControlTopic = "avfed_control";
 inline constexpr const char* kProgressTopic = "avfed_progress";

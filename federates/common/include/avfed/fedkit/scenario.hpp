@@ -82,6 +82,19 @@ struct FederateSpec {
   std::shared_ptr<Config> config;
 };
 
+// [realtime]: how a real-time run (`avfed run --realtime F`) treats time (docs/realtime.md).
+enum class OverrunPolicy { kContinue, kSkip, kAbort };
+struct RealtimeSettings {
+  double scale = 0;  // the real-time factor when the command line gives none (0: batch)
+  // A frame whose outputs are not in by the next release of their consumers: `continue` (late but
+  // in order), `skip` (the federate drops its frames that are already overdue, republishing its
+  // last outputs under their stamps), `abort` (stop, naming the federate and the instant).
+  OverrunPolicy overrun = OverrunPolicy::kContinue;
+  int priority = 0;          // SCHED_FIFO priority of the master's and federates' stepping threads (0: off)
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) in every process
+};
+const char* OverrunPolicyName(OverrunPolicy p);
+
 struct Scenario {
   std::string file;
   std::string name;
@@ -99,6 +112,7 @@ struct Scenario {
   std::vector<std::string> plugins;  // [run] plugins: federate plugin files, resolved against the file's directory
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
+  RealtimeSettings realtime;
   std::vector<FederateSpec> federates;
   std::uint64_t hash = 0;  // of the file's bytes: every process must load the same file
   std::shared_ptr<const toml::table> root;

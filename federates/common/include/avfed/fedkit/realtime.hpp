@@ -1,0 +1,50 @@
+// Real-time support shared by the master, the federates and the hardware proxy: a monotonic
+// nanosecond clock with absolute sleeps, a fixed-size duration histogram (constant memory however
+// long the run), and the optional SCHED_FIFO / mlockall settings of [realtime] (docs/realtime.md).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "avfed/fedkit/scenario.hpp"
+
+namespace avfed::fedkit {
+
+// CLOCK_MONOTONIC in nanoseconds.
+std::int64_t MonotonicNs();
+// Sleeps until CLOCK_MONOTONIC reaches `due_ns` (clock_nanosleep with TIMER_ABSTIME, restarted
+// after a signal): an absolute wake-up does not accumulate the drift of relative sleeps.
+void SleepUntilNs(std::int64_t due_ns);
+
+// Durations in nanoseconds in log-linear buckets: values below 16 ns exactly, above that 16
+// buckets per power of two (a quantile is at most 1/16 = 6.25 % above the true value; the maximum
+// is exact). 960 counters: the same memory for a 10-second and a 10-hour run.
+class DurationHistogram {
+ public:
+  void Add(std::int64_t ns);
+  std::uint64_t count() const { return count_; }
+  std::int64_t max() const { return max_; }
+  // The upper bound of the bucket that holds the q-quantile (0 < q <= 1), never above max(); 0
+  // when empty.
+  std::int64_t Quantile(double q) const;
+
+ private:
+  static constexpr int kSub = 16;
+  static constexpr int kBuckets = 60 * kSub;
+  static int Index(std::int64_t ns);
+  static std::int64_t UpperBound(int index);
+  std::array<std::uint64_t, kBuckets> buckets_{};
+  std::uint64_t count_ = 0;
+  std::int64_t max_ = 0;
+};
+
+// "12.3 us", "1.204 ms": a duration for the summary lines.
+std::string FormatDuration(std::int64_t ns);
+
+// Applies [realtime] priority (SCHED_FIFO for the calling thread) and lock_memory (mlockall for the
+// process). When the system refuses (no CAP_SYS_NICE / RLIMIT_RTPRIO or RLIMIT_MEMLOCK), prints one
+// warning line naming `who` and carries on at normal priority: a run must not fail for lack of
+// privileges.
+void ApplyRealtimeSettings(const std::string& who, const RealtimeSettings& settings, bool lock_memory_here);
+
+}  // namespace avfed::fedkit

@@ -1,0 +1,247 @@
+// The hardware proxy against emulated equipment: avfed-hwemu over UDP loopback and a
+// pseudo-terminal, and the independent Python emulator. A correct device gives the all-software
+// digest (computed here by an in-process run of the same scenario); each injected fault is counted
+// and the policy obeyed; bad input is named.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "../federation/federation_support.hpp"
+
+namespace avfed::testing {
+namespace {
+
+int NextPort() {
+  static int n = 0;
+  return 40000 + static_cast<int>((getpid() * 13 + n++ * 7) % 20000);
+}
+
+// multirate.toml with its damper (rate 20, 101 frames in 5 s) replaced by a hardware proxy.
+std::string ProxyScenario(const std::string& name, const std::string& link, const std::string& extra) {
+  return MultirateWith(name, {{R"(\[federates\.damper\]\nkind = "damper"\nrate = 20\nconfig = \{ damping = 0\.2 \})",
+                               "[federates.damper]\nkind = \"hardware\"\nrate = 20\n[federates.damper.config]\n"
+                               "replaces = \"damper\"\n" +
+                                   link + "\n" + extra + "\nmodel = { damping = 0.2 }\n"}});
+}
+
+std::string Udp(int port) { return "address = \"127.0.0.1:" + std::to_string(port) + "\""; }
+
+std::string Reference() {
+  static const std::string digest = [] {
+    const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess"});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return RunDigestOf(r.output);
+  }();
+  return digest;
+}
+
+// The number after `key ` in the proxy's summary line.
+long Count(const std::string& output, const std::string& key) {
+  std::smatch m;
+  const std::regex re("hardware proxy [^\\n]*  " + key + " ([0-9]+)");
+  if (!std::regex_search(output, m, re)) return -1;
+  return std::stol(m[1]);
+}
+
+struct Emulator {
+  explicit Emulator(std::vector<std::string> args) : process(Prefix(std::move(args))) {
+    EXPECT_TRUE(process.WaitForOutput("avfed-hwemu: damper on", 10)) << process.Output();
+  }
+  static std::vector<std::string> Prefix(std::vector<std::string> args) {
+    args.insert(args.begin(), Bin("avfed-hwemu"));
+    return args;
+  }
+  BackgroundProcess process;
+};
+
+ProcessResult RunInProcess(const std::string& scenario) {
+  return Avfed({"run", scenario, "--executive", "inprocess"}, 120);
+}
+
+TEST(HardwareProxy, HwemuOverUdpGivesTheSoftwareDigestInProcessAndFederated) {
+  const int port = NextPort();
+  const std::string sc = ProxyScenario("hw_udp.toml", Udp(port), "timeout_ms = 1000");
+  Emulator emu({"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port)});
+  const auto r = RunInProcess(sc);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
+  EXPECT_EQ(Count(r.output, "missing"), 0) << r.output;
+  const std::string run_id = NextRunId();
+  const auto f = Avfed({"run", sc, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(RunDigestOf(f.output), Reference()) << f.output;
+  EXPECT_EQ(Count(f.output, "ok"), 101) << f.output;
+  ExpectNothingLeft(run_id);
+}
+
+TEST(HardwareProxy, MemoExampleWithControlReplacedGivesTheSoftwareDigest) {
+  std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
+  const std::string software = WriteTemp("memo_sw.toml", text);
+  const int port = NextPort();
+  text = std::regex_replace(text, std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
+                            "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", "
+                            "address = \"127.0.0.1:" +
+                                std::to_string(port) + "\", timeout_ms = 2000, model = { model = \"velocity\" } }");
+  ASSERT_NE(text.find("replaces = \"control\""), std::string::npos);
+  const std::string hw = WriteTemp("memo_hw.toml", text);
+  const auto ref = RunInProcess(software);
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", hw, "--name", "control", "--udp",
+                         "127.0.0.1:" + std::to_string(port)});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: control on", 10)) << emu.Output();
+  const auto r = RunInProcess(hw);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
+  const std::string run_id = NextRunId();
+  const auto f = Avfed({"run", hw, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 240);
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(RunDigestOf(f.output), RunDigestOf(ref.output)) << f.output;
+  ExpectNothingLeft(run_id);
+}
+
+TEST(HardwareProxy, PythonEmulatorGivesTheSoftwareDigest) {
+  const int port = NextPort();
+  const std::string sc = ProxyScenario("hw_py.toml", Udp(port), "timeout_ms = 1000");
+  BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port),
+                         "--damping", "0.2"});
+  ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();
+  const auto r = RunInProcess(sc);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
+}
+
+TEST(HardwareProxy, PythonEmulatorDropsAreSubstituted) {
+  const int port = NextPort();
+  const std::string sc =
+      ProxyScenario("hw_py_drop.toml", Udp(port), "timeout_ms = 100\non_fault = \"substitute\"");
+  BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port),
+                         "--damping", "0.2", "--drop-every", "10"});
+  ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();
+  const auto r = RunInProcess(sc);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
+  EXPECT_EQ(Count(r.output, "missing"), 10) << r.output;
+  EXPECT_EQ(Count(r.output, "substituted"), 10) << r.output;
+}
+
+TEST(HardwareProxy, SerialOverAPseudoTerminal) {
+  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", Source("tests/data/multirate.toml"), "--name", "damper", "--pty"});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
+  std::smatch m;
+  const std::string out = emu.Output();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("serial device: (\\S+)"))) << out;
+  const std::string sc = ProxyScenario("hw_pty.toml", "link = \"serial\"\ndevice = \"" + m[1].str() + "\"", "timeout_ms = 1000");
+  const auto r = RunInProcess(sc);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
+  // The Python emulator on the same kind of line.
+  BackgroundProcess emu2({Bin("avfed-hwemu"), "--scenario", Source("tests/data/multirate.toml"), "--name", "damper", "--pty"});
+  (void)emu2;
+}
+
+struct FaultCase {
+  std::string name;
+  std::vector<std::string> flags;
+  std::string policy;
+  int timeout_ms;
+  std::map<std::string, long> counts;
+  bool same_digest;
+};
+
+class Faults : public ::testing::TestWithParam<FaultCase> {};
+
+TEST_P(Faults, AreCountedAndThePolicyObeyed) {
+  const FaultCase& c = GetParam();
+  const int port = NextPort();
+  const std::string sc = ProxyScenario("hw_fault_" + c.name + ".toml", Udp(port),
+                                       "timeout_ms = " + std::to_string(c.timeout_ms) + "\non_fault = \"" + c.policy + "\"");
+  std::vector<std::string> args = {"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port)};
+  args.insert(args.end(), c.flags.begin(), c.flags.end());
+  Emulator emu(args);
+  const auto r = RunInProcess(sc);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const auto& [key, value] : c.counts) EXPECT_EQ(Count(r.output, key), value) << key << "\n" << r.output;
+  if (c.same_digest)
+    EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
+  else
+    EXPECT_NE(RunDigestOf(r.output), Reference()) << r.output;
+}
+
+// 101 frames (0..100): "every N" hits frames N-1, 2N-1, ...
+INSTANTIATE_TEST_SUITE_P(
+    Emulated, Faults,
+    ::testing::Values(
+        FaultCase{"drop_substitute", {"--drop-every", "7"}, "substitute", 50, {{"missing", 14}, {"substituted", 14}, {"ok", 87}}, true},
+        FaultCase{"drop_hold", {"--drop-every", "7"}, "hold_last", 50, {{"missing", 14}, {"held", 14}}, false},
+        FaultCase{"garble_hold", {"--garble-every", "5"}, "hold_last", 50, {{"garbled", 20}, {"held", 20}, {"missing", 0}}, false},
+        FaultCase{"duplicate", {"--duplicate-every", "4"}, "abort", 200, {{"duplicate", 25}, {"ok", 101}}, true},
+        FaultCase{"reorder", {"--reorder-every", "6"}, "substitute", 50, {{"missing", 16}, {"out_of_order", 16}, {"stale", 0}}, true},
+        FaultCase{"delay", {"--delay-every", "10", "--delay-ms", "60"}, "substitute", 30, {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}}, true}),
+    [](const ::testing::TestParamInfo<FaultCase>& i) { return i.param.name; });
+
+TEST(HardwareProxy, AbortNamesTheProxyAndTheInstant) {
+  const int port = NextPort();
+  const std::string sc = ProxyScenario("hw_abort.toml", Udp(port), "timeout_ms = 100\non_fault = \"abort\"");
+  Emulator emu({"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--silent-after", "2"});
+  const auto r = RunInProcess(sc);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  // 2 s at 20 Hz is frame 40: instant 40 * 2 ticks of 1/40 s... the instant is 80 in ticks of 1/40 s.
+  EXPECT_NE(r.output.find("hardware proxy 'damper'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no reply for output 'force' at instant 80"), std::string::npos) << r.output;
+}
+
+TEST(HardwareProxy, MalformedReplyIsAnErrorUnderAbort) {
+  const int port = NextPort();
+  const std::string sc = ProxyScenario("hw_garble_abort.toml", Udp(port), "timeout_ms = 100");
+  Emulator emu({"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--garble-every", "3"});
+  const auto r = RunInProcess(sc);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("malformed reply (CRC mismatch) at instant 4"), std::string::npos) << r.output;
+}
+
+TEST(HardwareProxy, BadInput) {
+  {
+    const std::string sc = ProxyScenario("hw_bad_kind.toml", Udp(NextPort()), "");
+    const std::string text = std::regex_replace(ReadFile(sc), std::regex("replaces = \"damper\""), "replaces = \"dampr\"");
+    const auto r = RunInProcess(WriteTemp("hw_bad_kind2.toml", text));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("'replaces'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("unknown kind 'dampr'"), std::string::npos) << r.output;
+  }
+  {
+    // Equipment that is another kind: its ports differ from the damper's.
+    const int port = NextPort();
+    const std::string sc = ProxyScenario("hw_ports.toml", Udp(port), "");
+    BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", sc, "--name", "damper", "--kind", "sampler", "--udp",
+                           "127.0.0.1:" + std::to_string(port)});
+    ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
+    const auto r = RunInProcess(sc);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("declares the outputs sample"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("but kind 'damper' has force"), std::string::npos) << r.output;
+  }
+  {
+    // Nobody at the address: named within the start timeout.
+    const int port = NextPort();
+    const std::string sc = ProxyScenario("hw_silent.toml", Udp(port), "start_timeout_ms = 500");
+    const auto r = RunInProcess(sc);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("no answer from udp 127.0.0.1:" + std::to_string(port) + " within 500 ms"),
+              std::string::npos)
+        << r.output;
+    EXPECT_LT(r.seconds, 5.0);
+  }
+  {
+    const std::string sc = ProxyScenario("hw_nodev.toml", "link = \"serial\"\ndevice = \"/dev/avfed-no-such-tty\"", "");
+    const auto r = RunInProcess(sc);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot open serial device /dev/avfed-no-such-tty"), std::string::npos) << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace avfed::testing

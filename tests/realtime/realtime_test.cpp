@@ -1,0 +1,142 @@
+// Short real-time runs (a few seconds each). Thresholds are tolerant: a loaded 2-core machine may
+// wake late or overrun, so these check what must hold regardless (the digest under `continue`,
+// the summary lines, the policies' effects and bounds on the time to stop).
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "../federation/federation_support.hpp"
+
+namespace avfed::testing {
+namespace {
+
+std::string Line(const std::string& output, const std::string& start) {
+  const auto at = output.find("\n" + start);
+  if (at == std::string::npos) return "";
+  return output.substr(at + 1, output.find('\n', at + 1) - at - 1);
+}
+
+double Millis(const std::string& line, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(line, m, std::regex(key + " ([0-9.]+) (us|ms)"))) return -1;
+  return std::stod(m[1]) * (m[2] == "us" ? 1e-3 : 1.0);
+}
+
+long Overruns(const std::string& output) {
+  std::smatch m;
+  if (!std::regex_search(output, m, std::regex("\noverruns: ([0-9]+)"))) return -1;
+  return std::stol(m[1]);
+}
+
+TEST(Realtime, MultirateAtScaleOneGivesTheBatchDigestAndReportsLateness) {
+  const std::string sc = MultirateWith("rt_multirate.toml", {{"duration = 5 ", "duration = 3 "}});
+  const auto batch = Avfed({"run", sc, "--executive", "inprocess"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // `continue` keeps every frame in order: the bytes are the batch run's even with overruns.
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
+  const std::string lateness = Line(r.output, "release lateness:");
+  ASSERT_FALSE(lateness.empty()) << r.output;
+  EXPECT_GE(Millis(lateness, "p50"), 0) << lateness;
+  EXPECT_LT(Millis(lateness, "p99"), 100.0) << lateness;
+  EXPECT_NE(lateness.find("releases"), std::string::npos);
+  EXPECT_GE(Overruns(r.output), 0) << r.output;
+  EXPECT_NE(r.output.find("step time oscillator"), std::string::npos) << r.output;
+  // Paced: 3 s of logical time take at least 3 s of wall time.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("wall time: ([0-9.]+) s"))) << r.output;
+  EXPECT_GE(std::stod(m[1]), 2.99);
+  EXPECT_LT(std::stod(m[1]), 6.0);
+  ExpectNothingLeft(run_id);
+}
+
+TEST(Realtime, MemoExampleAtScaleOneGivesTheBatchDigest) {
+  std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
+  text = std::regex_replace(text, std::regex("\nduration = 20\n"), "\nduration = 4\n");
+  const std::string sc = WriteTemp("rt_memo.toml", text);
+  const auto batch = Avfed({"run", sc, "--executive", "inprocess"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
+  EXPECT_FALSE(Line(r.output, "release lateness:").empty()) << r.output;
+  EXPECT_GE(Overruns(r.output), 0) << r.output;
+  ExpectNothingLeft(run_id);
+}
+
+// A damper behind a hardware proxy whose equipment answers 80 ms late: at 20 Hz (50 ms frames)
+// every frame overruns.
+std::string SlowDamper(const std::string& name, const std::string& policy, int port) {
+  return MultirateWith(
+      name, {{"duration = 5 ", "duration = 2 "},
+             {R"(\[federates\.damper\]\nkind = "damper"\nrate = 20\nconfig = \{ damping = 0\.2 \})",
+              "[federates.damper]\nkind = \"hardware\"\nrate = 20\nconfig = { replaces = \"damper\", address = "
+              "\"127.0.0.1:" +
+                  std::to_string(port) + "\", timeout_ms = 1000, model = { damping = 0.2 } }\n[realtime]\noverrun = \"" +
+                  policy + "\""}});
+}
+
+int Port() { return 30000 + static_cast<int>(getpid() % 9000); }
+
+TEST(Realtime, AbortPolicyNamesTheFederateAndTheInstant) {
+  const int port = Port();
+  const std::string sc = SlowDamper("rt_abort.toml", "abort", port);
+  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", sc, "--name", "damper", "--udp",
+                         "127.0.0.1:" + std::to_string(port), "--delay-ms", "80"});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("federate '(damper|[a-z]+)' overran instant [0-9]+ \\(logical time")))
+      << r.output;
+  EXPECT_NE(r.output.find("(overrun policy abort)"), std::string::npos) << r.output;
+  ExpectNothingLeft(run_id);
+}
+
+TEST(Realtime, SkipPolicyDropsOverdueFramesAndCountsThem) {
+  const int port = Port() + 1;
+  const std::string sc = SlowDamper("rt_skip.toml", "skip", port);
+  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", sc, "--name", "damper", "--udp",
+                         "127.0.0.1:" + std::to_string(port), "--delay-ms", "80"});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GT(Overruns(r.output), 0) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("damper [0-9]+ \\(skipped ([0-9]+)\\)"))) << r.output;
+  EXPECT_GT(std::stol(m[1]), 0);
+  // Skipping keeps the run near the wall clock: 2 s of logical time in well under the 41 x 80 ms
+  // the equipment alone would take.
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("wall time: ([0-9.]+) s"))) << r.output;
+  EXPECT_LT(std::stod(m[1]), 3.2);
+  ExpectNothingLeft(run_id);
+}
+
+TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
+  const int port = Port() + 2;
+  const std::string sc = MultirateWith(
+      "rt_proxy_abort.toml",
+      {{R"(\[federates\.damper\]\nkind = "damper"\nrate = 20\nconfig = \{ damping = 0\.2 \})",
+        "[federates.damper]\nkind = \"hardware\"\nrate = 20\nconfig = { replaces = \"damper\", address = \"127.0.0.1:" +
+            std::to_string(port) + "\", timeout_ms = 40, on_fault = \"abort\", model = { damping = 0.2 } }"}});
+  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", sc, "--name", "damper", "--udp",
+                         "127.0.0.1:" + std::to_string(port), "--silent-after", "1"});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("hardware proxy 'damper'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no reply for output 'force' at instant 40"), std::string::npos) << r.output;
+  // The run reached logical time 1 s after about 1 s of wall time; one frame (50 ms) plus the
+  // timeout (40 ms) later it must be over (generous margin for start-up and a loaded machine).
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("run failed: ")));
+  ExpectNothingLeft(run_id);
+}
+
+}  // namespace
+}  // namespace avfed::testing

@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Emulated equipment for an avfed hardware proxy, written from docs/hardware-proxy.md alone.
+
+Python 3 standard library only. Implements the test federates' damper (force = -c * velocity,
+input "oscillator" of avfed::test::OscillatorState, output "force" of avfed::test::Force) over UDP
+or a serial device, with --drop-every N.
+
+    tools/hwemu.py --udp 127.0.0.1:47001 --damping 0.2
+    tools/hwemu.py --serial /dev/pts/5 --damping 0.2
+"""
+import argparse
+import os
+import select
+import signal
+import socket
+import struct
+import sys
+import zlib
+
+MAGIC = b"AVHW"
+VERSION = 1
+HELLO, HELLO_ACK, INPUT, OUTPUT = 1, 2, 3, 4
+HEADER = struct.Struct("<4sBBHIqII")  # magic, version, kind, topic, sequence, instant, length, crc
+ENCAPSULATION = b"\x00\x01\x00\x00"  # plain CDR, little-endian
+
+
+def encode(kind, topic, sequence, instant, body):
+    head = struct.pack("<4sBBHIqI", MAGIC, VERSION, kind, topic, sequence, instant, len(body))
+    crc = zlib.crc32(body, zlib.crc32(head)) & 0xFFFFFFFF
+    return head + struct.pack("<I", crc) + body
+
+
+def decode(data):
+    """(kind, topic, sequence, instant, body) or None."""
+    if len(data) < HEADER.size:
+        return None
+    magic, version, kind, topic, sequence, instant, length, crc = HEADER.unpack_from(data)
+    if magic != MAGIC or version != VERSION or HEADER.size + length != len(data):
+        return None
+    body = data[HEADER.size:]
+    if zlib.crc32(body, zlib.crc32(data[:24])) & 0xFFFFFFFF != crc:
+        return None
+    return kind, topic, sequence, instant, body
+
+
+def parse_hello(body):
+    seed, tick_num, tick_den, period = struct.unpack_from("<QqqQ", body, 0)
+    at = 32
+    name_len = body[at]
+    name = body[at + 1:at + 1 + name_len].decode()
+    at += 1 + name_len
+    n_in, n_out = struct.unpack_from("<HH", body, at)
+    at += 4
+    ports = []
+    for _ in range(n_in + n_out):
+        (type_hash,) = struct.unpack_from("<Q", body, at)
+        topic_len = body[at + 8]
+        topic = body[at + 9:at + 9 + topic_len].decode()
+        at += 9 + topic_len
+        ports.append((type_hash, topic))
+    return name, ports[:n_in], ports[n_in:]
+
+
+class Damper:
+    inputs = ["oscillator"]
+    outputs = ["force"]
+
+    def __init__(self, damping):
+        self.c = damping
+
+    def step(self, instant, bodies):
+        # OscillatorState: Stamp (int64 instant, uint32 producer, uint32 seq), double position, velocity.
+        _, _, _, _position, velocity = struct.unpack_from("<qIIdd", bodies[0], 4)
+        newtons = -self.c * velocity
+        return [ENCAPSULATION + struct.pack("<qIId", 0, 0, 0, newtons)]
+
+
+class UdpLink:
+    def __init__(self, address):
+        host, port = address.rsplit(":", 1)
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.sock.bind((host, int(port)))
+        self.peer = None
+
+    def messages(self):
+        while True:
+            data, self.peer = self.sock.recvfrom(65536)
+            yield data
+
+    def send(self, data):
+        self.sock.sendto(data, self.peer)
+
+
+class SerialLink:
+    def __init__(self, path):
+        import termios
+        import tty
+        self.fd = os.open(path, os.O_RDWR | os.O_NOCTTY)
+        tty.setraw(self.fd)
+        attrs = termios.tcgetattr(self.fd)
+        attrs[4] = attrs[5] = termios.B115200
+        termios.tcsetattr(self.fd, termios.TCSANOW, attrs)
+        self.buf = b""
+
+    def messages(self):
+        while True:
+            start = self.buf.find(MAGIC)
+            if start < 0:
+                self.buf = self.buf[-3:]
+            else:
+                self.buf = self.buf[start:]
+                if len(self.buf) >= HEADER.size:
+                    (length,) = struct.unpack_from("<I", self.buf, 20)
+                    if length > 60000:
+                        self.buf = self.buf[1:]
+                        continue
+                    if len(self.buf) >= HEADER.size + length:
+                        msg, self.buf = self.buf[:HEADER.size + length], self.buf[HEADER.size + length:]
+                        yield msg
+                        continue
+            select.select([self.fd], [], [])
+            try:
+                self.buf += os.read(self.fd, 4096)
+            except OSError:
+                pass
+
+    def send(self, data):
+        os.write(self.fd, data)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    where = ap.add_mutually_exclusive_group(required=True)
+    where.add_argument("--udp", help="listen on host:port")
+    where.add_argument("--serial", help="serial device path")
+    ap.add_argument("--damping", type=float, default=0.1)
+    ap.add_argument("--drop-every", type=int, default=0, help="no reply to every Nth frame")
+    args = ap.parse_args()
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
+    link = UdpLink(args.udp) if args.udp else SerialLink(args.serial)
+    model = Damper(args.damping)
+    print("hwemu.py: damper on", args.udp or args.serial, flush=True)
+    frame = {}
+    counts = {"frames": 0, "dropped": 0}
+    for data in link.messages():
+        msg = decode(data)
+        if msg is None:
+            continue
+        kind, topic, sequence, instant, body = msg
+        if kind == HELLO:
+            name, ins, outs = parse_hello(body)
+            if [t for _, t in ins] != model.inputs or [t for _, t in outs] != model.outputs:
+                print("hwemu.py: HELLO for ports", ins, outs, "that this damper does not have", flush=True)
+                continue
+            link.send(encode(HELLO_ACK, 0, 0, 0, body))  # our ports are the ones asked for: echo
+            frame = {}
+        elif kind == INPUT:
+            frame[topic] = body
+            if len(frame) < len(model.inputs):
+                continue
+            bodies = [frame[i] for i in range(len(model.inputs))]
+            frame = {}
+            counts["frames"] += 1
+            if args.drop_every and (sequence + 1) % args.drop_every == 0:
+                counts["dropped"] += 1
+                continue
+            for index, out in enumerate(model.step(instant, bodies)):
+                link.send(encode(OUTPUT, index, sequence, instant, out))
+
+
+if __name__ == "__main__":
+    main()

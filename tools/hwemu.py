@@ -6,7 +6,8 @@ input "oscillator" of avfed::test::OscillatorState, output "force" of avfed::tes
 or a serial device, with --drop-every N.
 
     tools/hwemu.py --udp 127.0.0.1:47001 --damping 0.2
-    tools/hwemu.py --serial /dev/pts/5 --damping 0.2
+    tools/hwemu.py --serial /dev/ttyUSB1 --damping 0.2
+    tools/hwemu.py --pty --damping 0.2      # prints "serial device: /dev/pts/N"
 """
 import argparse
 import os
@@ -15,6 +16,7 @@ import signal
 import socket
 import struct
 import sys
+import time
 import zlib
 
 MAGIC = b"AVHW"
@@ -93,14 +95,20 @@ class UdpLink:
 
 
 class SerialLink:
-    def __init__(self, path):
+    def __init__(self, path=None):
         import termios
         import tty
-        self.fd = os.open(path, os.O_RDWR | os.O_NOCTTY)
-        tty.setraw(self.fd)
-        attrs = termios.tcgetattr(self.fd)
-        attrs[4] = attrs[5] = termios.B115200
-        termios.tcsetattr(self.fd, termios.TCSANOW, attrs)
+        if path is None:  # a new pseudo-terminal pair: serve its master side, the proxy opens the slave
+            self.fd, self.slave = os.openpty()
+            tty.setraw(self.slave)
+            self.path = os.ttyname(self.slave)
+        else:
+            self.fd = os.open(path, os.O_RDWR | os.O_NOCTTY)
+            tty.setraw(self.fd)
+            attrs = termios.tcgetattr(self.fd)
+            attrs[4] = attrs[5] = termios.B115200
+            termios.tcsetattr(self.fd, termios.TCSANOW, attrs)
+            self.path = path
         self.buf = b""
 
     def messages(self):
@@ -119,11 +127,11 @@ class SerialLink:
                         msg, self.buf = self.buf[:HEADER.size + length], self.buf[HEADER.size + length:]
                         yield msg
                         continue
-            select.select([self.fd], [], [])
+            select.select([self.fd], [], [], 0.1)
             try:
                 self.buf += os.read(self.fd, 4096)
-            except OSError:
-                pass
+            except OSError:  # no reader on the other side yet (EIO on a pty master)
+                time.sleep(0.01)
 
     def send(self, data):
         os.write(self.fd, data)
@@ -134,13 +142,16 @@ def main():
     where = ap.add_mutually_exclusive_group(required=True)
     where.add_argument("--udp", help="listen on host:port")
     where.add_argument("--serial", help="serial device path")
+    where.add_argument("--pty", action="store_true", help="create a pseudo-terminal pair and print its slave's path")
     ap.add_argument("--damping", type=float, default=0.1)
     ap.add_argument("--drop-every", type=int, default=0, help="no reply to every Nth frame")
     args = ap.parse_args()
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     link = UdpLink(args.udp) if args.udp else SerialLink(args.serial)
     model = Damper(args.damping)
-    print("hwemu.py: damper on", args.udp or args.serial, flush=True)
+    if args.pty:
+        print("serial device:", link.path, flush=True)
+    print("hwemu.py: damper on", args.udp or link.path, flush=True)
     frame = {}
     counts = {"frames": 0, "dropped": 0}
     for data in link.messages():

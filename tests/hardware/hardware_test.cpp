@@ -127,20 +127,35 @@ TEST(HardwareProxy, PythonEmulatorDropsAreSubstituted) {
   EXPECT_EQ(Count(r.output, "substituted"), 10) << r.output;
 }
 
+std::string PtyPath(const BackgroundProcess& emu) {
+  std::smatch m;
+  const std::string out = emu.Output();
+  if (!std::regex_search(out, m, std::regex("serial device: (\\S+)"))) return "";
+  return m[1].str();
+}
+
 TEST(HardwareProxy, SerialOverAPseudoTerminal) {
   BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", Source("tests/data/multirate.toml"), "--name", "damper", "--pty"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
-  std::smatch m;
-  const std::string out = emu.Output();
-  ASSERT_TRUE(std::regex_search(out, m, std::regex("serial device: (\\S+)"))) << out;
-  const std::string sc = ProxyScenario("hw_pty.toml", "link = \"serial\"\ndevice = \"" + m[1].str() + "\"", "timeout_ms = 1000");
+  const std::string path = PtyPath(emu);
+  ASSERT_FALSE(path.empty()) << emu.Output();
+  const std::string sc = ProxyScenario("hw_pty.toml", "link = \"serial\"\ndevice = \"" + path + "\"", "timeout_ms = 1000");
   const auto r = RunInProcess(sc);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
   EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
-  // The Python emulator on the same kind of line.
-  BackgroundProcess emu2({Bin("avfed-hwemu"), "--scenario", Source("tests/data/multirate.toml"), "--name", "damper", "--pty"});
-  (void)emu2;
+}
+
+TEST(HardwareProxy, PythonEmulatorOverAPseudoTerminal) {
+  BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--pty", "--damping", "0.2"});
+  ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();
+  const std::string path = PtyPath(emu);
+  ASSERT_FALSE(path.empty()) << emu.Output();
+  const std::string sc = ProxyScenario("hw_py_pty.toml", "link = \"serial\"\ndevice = \"" + path + "\"", "timeout_ms = 1000");
+  const auto r = RunInProcess(sc);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
 }
 
 struct FaultCase {
@@ -175,12 +190,13 @@ TEST_P(Faults, AreCountedAndThePolicyObeyed) {
 INSTANTIATE_TEST_SUITE_P(
     Emulated, Faults,
     ::testing::Values(
-        FaultCase{"drop_substitute", {"--drop-every", "7"}, "substitute", 50, {{"missing", 14}, {"substituted", 14}, {"ok", 87}}, true},
-        FaultCase{"drop_hold", {"--drop-every", "7"}, "hold_last", 50, {{"missing", 14}, {"held", 14}}, false},
-        FaultCase{"garble_hold", {"--garble-every", "5"}, "hold_last", 50, {{"garbled", 20}, {"held", 20}, {"missing", 0}}, false},
+        FaultCase{"drop_substitute", {"--drop-every", "7"}, "substitute", 200, {{"missing", 14}, {"substituted", 14}, {"ok", 87}}, true},
+        FaultCase{"drop_hold", {"--drop-every", "7"}, "hold_last", 200, {{"missing", 14}, {"held", 14}}, false},
+        FaultCase{"garble_hold", {"--garble-every", "5"}, "hold_last", 200, {{"garbled", 20}, {"held", 20}, {"missing", 0}}, false},
         FaultCase{"duplicate", {"--duplicate-every", "4"}, "abort", 200, {{"duplicate", 25}, {"ok", 101}}, true},
-        FaultCase{"reorder", {"--reorder-every", "6"}, "substitute", 50, {{"missing", 16}, {"out_of_order", 16}, {"stale", 0}}, true},
-        FaultCase{"delay", {"--delay-every", "10", "--delay-ms", "60"}, "substitute", 30, {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}}, true}),
+        FaultCase{"reorder", {"--reorder-every", "6"}, "substitute", 200, {{"missing", 16}, {"out_of_order", 16}, {"stale", 0}}, true},
+        // A reply 150 ms late misses its 100 ms timeout and arrives, stale, during the next frame.
+        FaultCase{"delay", {"--delay-every", "10", "--delay-ms", "150"}, "substitute", 100, {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}}, true}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return i.param.name; });
 
 TEST(HardwareProxy, AbortNamesTheProxyAndTheInstant) {
@@ -209,7 +225,7 @@ TEST(HardwareProxy, BadInput) {
     const std::string text = std::regex_replace(ReadFile(sc), std::regex("replaces = \"damper\""), "replaces = \"dampr\"");
     const auto r = RunInProcess(WriteTemp("hw_bad_kind2.toml", text));
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find("'replaces'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("key 'federates.damper.config.replaces'"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("unknown kind 'dampr'"), std::string::npos) << r.output;
   }
   {

@@ -31,7 +31,10 @@ class Device {
       spec_.config = std::make_shared<fedkit::Config>(spec->config->Table("model"));
       for (const auto& k : spec->config->Keys()) spec->config->Claim(k);
     }
-    if (!o.kind.empty()) spec_.kind = o.kind;
+    if (!o.kind.empty()) {  // another kind: its own defaults (the scenario's config is for the other one)
+      spec_.kind = o.kind;
+      spec_.config = std::make_shared<fedkit::Config>(scenario_.file, "", scenario_.root, nullptr);
+    }
   }
 
   EmulatorCounts Serve() {

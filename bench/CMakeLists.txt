@@ -27,3 +27,6 @@ target_link_libraries(loop_bench PRIVATE avfed_models_estimator avfed_models_gui
 add_executable(fixedwing_bench fixedwing_bench.cpp)
 target_compile_definitions(fixedwing_bench PRIVATE AVFED_BENCH_SOURCE_DIR="${AVFED_SOURCE_DIR}")
 target_link_libraries(fixedwing_bench PRIVATE avfed_fixedwing_data avfed_models_fixedwing benchmark::benchmark)
+# Real-time floors for bench/realtime.sh: bare absolute wake-ups and a bare UDP ping-pong.
+add_executable(avfed-rtfloor rtfloor.cpp)
+target_link_libraries(avfed-rtfloor PRIVATE avfed_fedkit CLI11::CLI11)

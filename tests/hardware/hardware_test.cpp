@@ -195,8 +195,9 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"garble_hold", {"--garble-every", "5"}, "hold_last", 200, {{"garbled", 20}, {"held", 20}, {"missing", 0}}, false},
         FaultCase{"duplicate", {"--duplicate-every", "4"}, "abort", 200, {{"duplicate", 25}, {"ok", 101}}, true},
         FaultCase{"reorder", {"--reorder-every", "6"}, "substitute", 200, {{"missing", 16}, {"out_of_order", 16}, {"stale", 0}}, true},
-        // A reply 150 ms late misses its 100 ms timeout and arrives, stale, during the next frame.
-        FaultCase{"delay", {"--delay-every", "10", "--delay-ms", "150"}, "substitute", 100, {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}}, true}),
+        // A reply 400 ms late misses its 300 ms timeout and arrives, stale, during the next frame (whose
+        // own reply follows at once, 200 ms before its deadline).
+        FaultCase{"delay", {"--delay-every", "10", "--delay-ms", "400"}, "substitute", 300, {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}}, true}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return i.param.name; });
 
 TEST(HardwareProxy, AbortNamesTheProxyAndTheInstant) {

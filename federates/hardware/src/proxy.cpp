@@ -106,10 +106,13 @@ class HardwareProxy : public fedkit::Core {
     const std::uint32_t seq = sequence_++;
     ++counts_.frames;
     const std::int64_t sent_ns = fedkit::MonotonicNs();
+    request_bytes_ = 0;
     for (std::size_t i = 0; i < inputs_.size(); ++i) {
       Message m{MessageKind::kInput, static_cast<std::uint16_t>(i), seq, s.instant, {}};
       if (const void* sample = inputs_[i].Get()) inputs_[i].type().encode(sample, m.body);
-      link_->Send(Encode(m));
+      const auto bytes = Encode(m);
+      request_bytes_ += bytes.size();
+      link_->Send(bytes);
     }
     if (on_fault_ == OnFault::kSubstitute) RunModel(s.instant);
     std::string fault;
@@ -147,12 +150,12 @@ class HardwareProxy : public fedkit::Core {
     std::printf(
         "hardware proxy %s (%s, replaces %s, on_fault %s): frames %llu  ok %llu  missing %llu  garbled %llu  stale "
         "%llu  duplicate %llu  out_of_order %llu  held %llu  substituted %llu  differs %llu  round trip p50 %s  "
-        "p99 %s  max %s\n",
+        "p99 %s  max %s  request %zu B\n",
         name_.c_str(), link_ ? link_->Describe().c_str() : "-", replaces_.c_str(), on_fault_name_.c_str(), U(counts_.frames),
         U(counts_.ok), U(counts_.missing), U(counts_.garbled), U(counts_.stale), U(counts_.duplicate),
         U(counts_.out_of_order), U(counts_.held), U(counts_.substituted), U(counts_.differs),
         fedkit::FormatDuration(round_trip_.Quantile(0.5)).c_str(), fedkit::FormatDuration(round_trip_.Quantile(0.99)).c_str(),
-        fedkit::FormatDuration(round_trip_.max()).c_str());
+        fedkit::FormatDuration(round_trip_.max()).c_str(), request_bytes_);
     std::fflush(stdout);
     if (on_fault_ == OnFault::kSubstitute) model_->Finish();
   }
@@ -328,6 +331,7 @@ class HardwareProxy : public fedkit::Core {
   std::vector<bool> last_got_;
   Counts counts_;
   fedkit::DurationHistogram round_trip_;
+  std::size_t request_bytes_ = 0;  // of the last frame's inputs, headers included
 };
 
 }  // namespace

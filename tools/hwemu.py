@@ -88,7 +88,12 @@ class UdpLink:
     def messages(self):
         while True:
             data, self.peer = self.sock.recvfrom(65536)
-            yield data
+            # One or more messages back to back; a length that does not fit ends the datagram.
+            while data:
+                (length,) = struct.unpack_from("<I", data, 20) if len(data) >= HEADER.size else (len(data),)
+                size = HEADER.size + length if HEADER.size + length <= len(data) else len(data)
+                yield data[:size]
+                data = data[size:]
 
     def send(self, data):
         self.sock.sendto(data, self.peer)

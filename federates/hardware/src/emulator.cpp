@@ -159,10 +159,13 @@ class Device {
     }
     const int copies = Every(fx.duplicate_every, seq) ? 2 : 1;
     if (copies == 2) ++counts_.duplicated;
+    // The frame's outputs back to back in one write (one datagram), a held-back frame after them.
+    std::vector<std::uint8_t> out;
     for (int c = 0; c < copies; ++c)
-      for (const auto& r : replies) link_.Send(r);
+      for (const auto& r : replies) out.insert(out.end(), r.begin(), r.end());
+    for (const auto& r : held_back_) out.insert(out.end(), r.begin(), r.end());
+    link_.Send(out);
     ++counts_.replied;
-    for (const auto& r : held_back_) link_.Send(r);
     held_back_.clear();
   }
 

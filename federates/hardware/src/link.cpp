@@ -77,11 +77,12 @@ class UdpLink : public Link {
     if (n < 0) throw std::runtime_error(Errno("send on " + desc_));
   }
   bool Receive(std::vector<std::uint8_t>& m, std::int64_t deadline_ns) override {
+    if (NextQueued(m)) return true;
     while (WaitReadable(fd_, deadline_ns)) {
-      m.resize(65536);
+      datagram_.resize(65536);
       sockaddr_in from{};
       socklen_t len = sizeof from;
-      const ssize_t n = recvfrom(fd_, m.data(), m.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+      const ssize_t n = recvfrom(fd_, datagram_.data(), datagram_.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
       if (n < 0) {
         if (errno == ECONNREFUSED) {
           problem_ = "connection refused";
@@ -90,12 +91,13 @@ class UdpLink : public Link {
         if (errno == EINTR || errno == EAGAIN) continue;
         throw std::runtime_error(Errno("receive on " + desc_));
       }
-      m.resize(static_cast<std::size_t>(n));
+      datagram_.resize(static_cast<std::size_t>(n));
+      at_ = 0;
       if (!connected_) {
         peer_ = from;
         have_peer_ = true;
       }
-      return true;
+      if (NextQueued(m)) return true;
     }
     return false;
   }
@@ -103,6 +105,22 @@ class UdpLink : public Link {
   std::string LastProblem() const override { return problem_; }
 
  private:
+  // The next message of the last datagram (a datagram holds one or more messages back to back);
+  // a length that does not fit makes the rest of the datagram one (garbled) candidate.
+  bool NextQueued(std::vector<std::uint8_t>& m) {
+    if (at_ >= datagram_.size()) return false;
+    std::size_t n = datagram_.size() - at_;
+    if (n >= kHeaderSize) {
+      std::uint32_t length = 0;
+      for (int i = 3; i >= 0; --i) length = (length << 8) | datagram_[at_ + 20 + static_cast<std::size_t>(i)];
+      if (length <= kMaxBody && kHeaderSize + length <= n) n = kHeaderSize + length;
+    }
+    m.assign(datagram_.begin() + static_cast<std::ptrdiff_t>(at_), datagram_.begin() + static_cast<std::ptrdiff_t>(at_ + n));
+    at_ += n;
+    return true;
+  }
+  std::vector<std::uint8_t> datagram_;
+  std::size_t at_ = 0;
   int fd_ = -1;
   bool connected_ = false;
   bool have_peer_ = false;

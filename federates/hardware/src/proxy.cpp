@@ -106,14 +106,15 @@ class HardwareProxy : public fedkit::Core {
     const std::uint32_t seq = sequence_++;
     ++counts_.frames;
     const std::int64_t sent_ns = fedkit::MonotonicNs();
-    request_bytes_ = 0;
+    // The frame's inputs back to back in one write: one datagram, one wake-up of the device.
+    request_.clear();
     for (std::size_t i = 0; i < inputs_.size(); ++i) {
       Message m{MessageKind::kInput, static_cast<std::uint16_t>(i), seq, s.instant, {}};
       if (const void* sample = inputs_[i].Get()) inputs_[i].type().encode(sample, m.body);
       const auto bytes = Encode(m);
-      request_bytes_ += bytes.size();
-      link_->Send(bytes);
+      request_.insert(request_.end(), bytes.begin(), bytes.end());
     }
+    link_->Send(request_);
     if (on_fault_ == OnFault::kSubstitute) RunModel(s.instant);
     std::string fault;
     const bool complete = AwaitReplies(seq, s.instant, sent_ns + static_cast<std::int64_t>(timeout_ms_ * 1e6), fault);
@@ -155,7 +156,7 @@ class HardwareProxy : public fedkit::Core {
         U(counts_.ok), U(counts_.missing), U(counts_.garbled), U(counts_.stale), U(counts_.duplicate),
         U(counts_.out_of_order), U(counts_.held), U(counts_.substituted), U(counts_.differs),
         fedkit::FormatDuration(round_trip_.Quantile(0.5)).c_str(), fedkit::FormatDuration(round_trip_.Quantile(0.99)).c_str(),
-        fedkit::FormatDuration(round_trip_.max()).c_str(), request_bytes_);
+        fedkit::FormatDuration(round_trip_.max()).c_str(), request_.size());
     std::fflush(stdout);
     if (on_fault_ == OnFault::kSubstitute) model_->Finish();
   }
@@ -331,7 +332,7 @@ class HardwareProxy : public fedkit::Core {
   std::vector<bool> last_got_;
   Counts counts_;
   fedkit::DurationHistogram round_trip_;
-  std::size_t request_bytes_ = 0;  // of the last frame's inputs, headers included
+  std::vector<std::uint8_t> request_;  // the last frame's inputs, headers included
 };
 
 }  // namespace

@@ -56,9 +56,10 @@ run_rt() { # label, scenario, dds, floor line
   over=$(echo "$out" | grep '^overruns:')
   frames=$(echo "$out" | sed -n 's/^frames: //p')
   n=$(echo "$over" | sed -n 's/^overruns: \([0-9]*\).*/\1/p')
+  steps=$(echo "$out" | sed -n 's/.*(\([0-9]*\) steps)$/\1/p' | awk '{ s += $1 } END { print s + 0 }')
   p99=$(us "$late" p99); fp99=$(us "$4" p99)
   echo "$1: $late"
-  echo "$1: $over; frames $frames ($(awk -v n="$n" -v f="$frames" 'BEGIN { printf "%.3f", 100 * n / f }') %)"
+  echo "$1: $over; $(awk -v n="$n" -v f="$steps" 'BEGIN { printf "%.3f", f > 0 ? 100 * n / f : 0 }') % of $steps federate frames ($frames instants)"
   echo "$1: p99 lateness / bare floor p99 = $p99 / $fp99 us = $(ratio "$p99" "$fp99") (target <= 1.5)"
 }
 

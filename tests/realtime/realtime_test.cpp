@@ -138,5 +138,33 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
   ExpectNothingLeft(run_id);
 }
 
+// Faults in real time: with `substitute` the software damper stands in for each dropped reply, so
+// the digest is the batch run's and the drops are all counted (a loaded machine may add late
+// replies of its own: at least the injected ones, every one substituted).
+TEST(Realtime, EmulatorDropsAreSubstitutedAndCounted) {
+  const int port = Port() + 3;
+  const std::string sc = MultirateWith(
+      "rt_proxy_drop.toml",
+      {{"duration = 5 ", "duration = 2 "},
+       {R"(\[federates\.damper\]\nkind = "damper"\nrate = 20\nconfig = \{ damping = 0\.2 \})",
+        "[federates.damper]\nkind = \"hardware\"\nrate = 20\nconfig = { replaces = \"damper\", address = \"127.0.0.1:" +
+            std::to_string(port) + "\", timeout_ms = 30, on_fault = \"substitute\", model = { damping = 0.2 } }"}});
+  const std::string batch_sc = MultirateWith("rt_proxy_drop_sw.toml", {{"duration = 5 ", "duration = 2 "}});
+  const auto batch = Avfed({"run", batch_sc, "--executive", "inprocess"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", sc, "--name", "damper", "--udp",
+                         "127.0.0.1:" + std::to_string(port), "--drop-every", "5"});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output)) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("missing ([0-9]+) .* substituted ([0-9]+) "))) << r.output;
+  EXPECT_GE(std::stol(m[1]), 8);  // 41 frames: frames 4, 9, ..., 39
+  EXPECT_EQ(std::stol(m[1]), std::stol(m[2]));
+  ExpectNothingLeft(run_id);
+}
+
 }  // namespace
 }  // namespace avfed::testing

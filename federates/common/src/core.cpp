@@ -3,6 +3,7 @@
 #include <fnmatch.h>
 #include <xxhash.h>
 
+#include <chrono>
 #include <cstdio>
 
 namespace avfed::fedkit {
@@ -98,7 +99,9 @@ clock::FederateDecl FederateInstance::Declaration() const {
 
 void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_t period, const Publish& publish) {
   StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_, ticks.tick()};
+  const auto begin = std::chrono::steady_clock::now();
   core_->Step(info);
+  last_step_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - begin).count();
   ++steps_;
   for (auto& o : ports_.outputs())
     if (!o->written)

@@ -86,9 +86,8 @@ Stepper::Progress Stepper::Advance(bool may_step) {
 }
 
 void Stepper::TimedStep(Instant t) {
-  const auto begin = Clock::now();
   instance_.Step(t, plan_.ticks, plan_.period, publish_);
-  client_.SetStepNs(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - begin).count());
+  client_.SetStepNs(instance_.last_step_ns());
 }
 
 // Exactly one thread advances the federate at a time; a call that finds another one busy leaves

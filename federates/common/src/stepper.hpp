@@ -51,7 +51,7 @@ class Stepper {
   enum class Progress { kBlocked, kReady, kFinished };
   Progress Advance(bool may_step);
   void WaitNotBusy();
-  void TimedStep(Instant t);  // steps the core and records its wall time for the next report
+  void TimedStep(Instant t);  // steps the core and records its computing time for the next report
 
   const Settings settings_;
   const AcceptPlan& plan_;

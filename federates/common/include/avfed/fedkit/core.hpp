@@ -288,6 +288,8 @@ class FederateInstance {
   std::uint64_t digest() const { return digest_; }
   std::uint64_t samples() const { return samples_; }
   std::uint64_t steps() const { return steps_; }
+  // Wall time of the core's last Step (its computation alone, not the publishing), ns.
+  std::int64_t last_step_ns() const { return last_step_ns_; }
 
  private:
   void PublishStaged(Instant t, const Publish& publish);
@@ -301,6 +303,7 @@ class FederateInstance {
   std::uint32_t producer_id_ = 0;  // XXH32 of the federate's name
   std::uint64_t samples_ = 0;
   std::uint64_t steps_ = 0;
+  std::int64_t last_step_ns_ = -1;
   std::vector<std::uint8_t> cdr_;
 };
 

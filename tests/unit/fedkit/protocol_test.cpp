@@ -390,7 +390,7 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
   EXPECT_FALSE(j.observer);
   ASSERT_EQ(j.port_count, 1);
   EXPECT_EQ(j.ports[0].topic.view(), "noise");
-  EXPECT_EQ(j.protocol_version, 2);
+  EXPECT_EQ(j.protocol_version, 3);  // 3: Progress carries step_ns and skipped
   // A grant that overtakes the accept is kept, not lost.
   m.Send(m.Grant(1));
   m.Send(m.Accept(j, 8));

@@ -138,6 +138,24 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
   ExpectNothingLeft(run_id);
 }
 
+// SCHED_FIFO refused (the capability dropped): one warning line per process, and the run goes on.
+TEST(Realtime, RefusedPriorityIsAWarningNotAFailure) {
+  if (access("/usr/bin/setpriv", X_OK) != 0) GTEST_SKIP() << "no setpriv";
+  std::string text = ReadFile(Source("bench/rt1khz.toml"));
+  text = std::regex_replace(text, std::regex("\nduration = 10\n"), "\nduration = 1\n") + "\n[realtime]\npriority = 40\n";
+  const std::string sc = WriteTemp("rt_prio.toml", text);
+  const std::string run_id = NextRunId();
+  const auto r = RunProcess({"/usr/bin/setpriv", "--inh-caps=-sys_nice", "--bounding-set=-sys_nice", Bin("avfed"), "run", sc,
+                             "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())},
+                            60);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("avfed master: warning: SCHED_FIFO priority 40 refused"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("avfed federate 'noise': warning: SCHED_FIFO priority 40 refused"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(Line(r.output, "release lateness:").empty()) << r.output;
+  ExpectNothingLeft(run_id);
+}
+
 // Faults in real time: with `substitute` the software damper stands in for each dropped reply, so
 // the digest is the batch run's and the drops are all counted (a loaded machine may add late
 // replies of its own: at least the injected ones, every one substituted).

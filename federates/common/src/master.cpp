@@ -471,13 +471,13 @@ class Master {
     clock::Instant released = -1;
     for (clock::Instant r = 0; r <= end; r = next_release(r)) {
       const std::int64_t due = due_of(r);
-      // Long waits are cut into slices so that a failure or a dead federate is noticed within
-      // 10 ms; the last slice ends exactly at the due time.
+      // Long waits are cut into slices so that a failure report is noticed within 10 ms (a dead
+      // federate, as in batch mode, by its missing heartbeats); the last slice ends exactly at the
+      // due time.
       for (std::int64_t now = MonotonicNs(); due - now > 20'000'000; now = MonotonicNs()) {
         SleepUntilNs(now + 10'000'000);
         Pump();
         CheckLiveness(released);
-        CheckExternal();
       }
       SleepUntilNs(due);
       lateness.Add(MonotonicNs() - due);
@@ -486,7 +486,6 @@ class Master {
       Pump();
       CheckOverruns(r);
       CheckLiveness(r);
-      CheckExternal();
       status(r, false);
     }
     // The last frames have no later release: wait for them (and for the sinks) within step_timeout.
@@ -504,7 +503,6 @@ class Master {
       }
       if (all) break;
       CheckLiveness(end);
-      CheckExternal();
       if (protocol::Since(last_progress) > sc_.step_timeout_s) {
         std::string who;
         for (auto& [n, m] : members_)

@@ -88,7 +88,8 @@ class FederateRunner {
     if (realtime && !observer_) ApplyRealtimeSettings("avfed federate '" + opt_.name + "'", scenario_.realtime, true);
     stepper_ = std::make_unique<Stepper>(
         Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping,
-                          realtime && scenario_.realtime.overrun == OverrunPolicy::kSkip},
+                          // Observers (a recorder) never skip: they would lose what they observe.
+                          realtime && !observer_ && scenario_.realtime.overrun == OverrunPolicy::kSkip},
         plan_, *instance_, *client_, inputs_, outputs_, wake_);
     stepper_ready_ = true;
     stepper_->Loop();

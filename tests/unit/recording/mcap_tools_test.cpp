@@ -118,10 +118,10 @@ TEST(Tools, CsvExportFlattensFieldsAndQuotesText) {
   const auto progress = Lines(dir / "avfed_progress.csv");
   EXPECT_EQ(progress[0],
             "log_time_ns,publish_time_ns,sequence,header.instant,header.producer,header.seq,run_id,federate,kind,"
-            "completed,waiting_for,digest,samples,peak_rss_kib,message");
-  EXPECT_EQ(progress[1], "0,0,0,0,1,0,,heli,0,0,0,11400714819323198485,0,0,ok");
+            "completed,waiting_for,digest,samples,peak_rss_kib,step_ns,skipped,message");
+  EXPECT_EQ(progress[1], "0,0,0,0,1,0,,heli,0,0,0,11400714819323198485,0,0,0,0,ok");
   EXPECT_EQ(progress[3], "200000000,200000000,2,10,1,10,,heli,0,10,0," + std::to_string(0x9E3779B97F4A7C15ull * 11) +
-                             ",0,0,\"line1");
+                             ",0,0,0,0,\"line1");
   EXPECT_EQ(progress[4], "line2, \"\"quoted\"\"\"");
   EXPECT_EQ(Lines(dir / "avfed_silent.csv").size(), 1u);  // header only
 

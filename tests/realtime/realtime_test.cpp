@@ -39,8 +39,12 @@ TEST(Realtime, MultirateAtScaleOneGivesTheBatchDigestAndReportsLateness) {
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
   const std::string lateness = Line(r.output, "release lateness:");
   ASSERT_FALSE(lateness.empty()) << r.output;
+  // Ordered quantiles; the bound only catches a broken clock (a loaded 2-core machine has been
+  // seen waking 130 ms late).
   EXPECT_GE(Millis(lateness, "p50"), 0) << lateness;
-  EXPECT_LT(Millis(lateness, "p99"), 100.0) << lateness;
+  EXPECT_LE(Millis(lateness, "p50"), Millis(lateness, "p99")) << lateness;
+  EXPECT_LE(Millis(lateness, "p99"), Millis(lateness, "max")) << lateness;
+  EXPECT_LT(Millis(lateness, "max"), 2000.0) << lateness;
   EXPECT_NE(lateness.find("releases"), std::string::npos);
   EXPECT_GE(Overruns(r.output), 0) << r.output;
   EXPECT_NE(r.output.find("step time oscillator"), std::string::npos) << r.output;

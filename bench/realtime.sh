@@ -59,7 +59,7 @@ run_rt() { # label, scenario, dds, floor line
   steps=$(echo "$out" | sed -n 's/.*(\([0-9]*\) steps)$/\1/p' | awk '{ s += $1 } END { print s + 0 }')
   p99=$(us "$late" p99); fp99=$(us "$4" p99)
   echo "$1: $late"
-  echo "$1: $over; $(awk -v n="$n" -v f="$steps" 'BEGIN { printf "%.3f", f > 0 ? 100 * n / f : 0 }') % of $steps federate frames ($frames instants)"
+  echo "$1: $over; $(awk -v n="$n" -v f="$steps" 'BEGIN { printf "%.3f", (f > 0) ? (100 * n / f) : 0 }') % of $steps federate frames ($frames instants)"
   echo "$1: p99 lateness / bare floor p99 = $p99 / $fp99 us = $(ratio "$p99" "$fp99") (target <= 1.5)"
 }
 
@@ -76,21 +76,32 @@ for fifo in 0 50; do
 done
 
 [ "$ONLY" = all ] || exit 0
-# Hardware proxy round trip: the memo example with control behind the proxy, avfed-hwemu hosting
-# the control computer on UDP loopback, in batch (in-process: nothing else competes).
+# proxy_vs_bare LABEL SCENARIO NAME: the proxy's round trip (batch, in-process) against a bare
+# ping-pong of the proxy's request size. The round trip includes the device's own computing time.
+proxy_vs_bare() {
+  "$BIN/avfed-hwemu" --scenario "$2" --name "$3" --udp "127.0.0.1:$PORT" > "$TMP/emu.log" 2>&1 &
+  EMU=$!
+  sleep 0.5
+  proxy=$("$BIN/avfed" run "$2" --executive inprocess 2>&1 | grep '^hardware proxy' || true)
+  kill $EMU 2>/dev/null || true
+  wait $EMU 2>/dev/null || true
+  bytes=$(echo "$proxy" | sed -n 's/.*request \([0-9]*\) B.*/\1/p')
+  bare=$("$BIN/avfed-rtfloor" udp --size "${bytes:-400}" --count 20000)
+  echo "$1 proxy: $proxy"
+  echo "$1 bare:  $bare"
+  rt=$(us "$proxy" p50); bp=$(us "$bare" p50)
+  echo "$1: proxy round trip p50 / bare UDP ping-pong p50 ($bytes B) = $rt / $bp us = $(ratio "$rt" "$bp") (target <= 2)"
+}
+PORT=$((42000 + $$ % 1000))
+DAMPER="$TMP/damper_hw.toml"
+sed "s/^duration = .*/duration = $SECONDS_PER_RUN/" "$SRC/tests/data/multirate.toml" |
+  sed "s|^config = { damping = 0.2 }|config = { replaces = \"damper\", address = \"127.0.0.1:$PORT\", timeout_ms = 1000, model = { damping = 0.2 } }|" |
+  awk '/^\[federates.damper\]/ { c = 1 } c && /^kind = "damper"/ { print "kind = \"hardware\""; c = 0; next } { print }' > "$DAMPER"
+proxy_vs_bare "damper (trivial device)" "$DAMPER" damper
+# The memo example with control behind the proxy, avfed-hwemu hosting the control computer.
 PORT=$((41000 + $$ % 1000))
 HW="$TMP/memo_hw.toml"
 sed "s/^duration = .*/duration = $SECONDS_PER_RUN/" "$SRC/scenarios/tmx3491-example.toml" |
   sed "s|^config = { model = \"velocity\" }|config = { replaces = \"control\", address = \"127.0.0.1:$PORT\", timeout_ms = 1000, model = { model = \"velocity\" } }|" |
   awk '/^\[federates.control\]/ { c = 1 } c && /^kind = "control"/ { print "kind = \"hardware\""; c = 0; next } { print }' > "$HW"
-"$BIN/avfed-hwemu" --scenario "$HW" --name control --udp "127.0.0.1:$PORT" > "$TMP/emu.log" 2>&1 &
-EMU=$!
-sleep 0.5
-proxy=$("$BIN/avfed" run "$HW" --executive inprocess 2>&1 | grep '^hardware proxy' || true)
-kill $EMU 2>/dev/null || true
-bytes=$(echo "$proxy" | sed -n 's/.*request \([0-9]*\) B.*/\1/p')
-bare=$("$BIN/avfed-rtfloor" udp --size "${bytes:-400}" --count 20000)
-echo "proxy: $proxy"
-echo "bare:  $bare"
-rt=$(us "$proxy" p50); bp=$(us "$bare" p50)
-echo "proxy round trip p50 / bare UDP ping-pong p50 ($bytes B) = $rt / $bp us = $(ratio "$rt" "$bp") (target <= 2)"
+proxy_vs_bare "memo control computer" "$HW" control

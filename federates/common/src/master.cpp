@@ -468,6 +468,25 @@ class Master {
       }
       std::fflush(stdout);
     };
+    // A federate that is behind the releases and has not completed an instant for step_timeout
+    // is stuck (alive: its heartbeats come), as in batch mode.
+    std::map<std::string, std::pair<clock::Instant, Clock::time_point>> advanced;
+    auto check_stuck = [&](clock::Instant r) {
+      std::string who;
+      for (auto& [n, m] : members_) {
+        auto& [completed, when] = advanced.try_emplace(n, m.completed, Clock::now()).first->second;
+        if (m.completed != completed) {
+          completed = m.completed;
+          when = Clock::now();
+        }
+        if (m.completed < LastOwnAtOrBefore(*m.sched, r) && protocol::Since(when) > sc_.step_timeout_s)
+          who += (who.empty() ? "'" : ", '") + n + "' (at instant " + std::to_string(m.completed) +
+                 (m.waiting_for >= 0 ? ", blocked on instant " + std::to_string(m.waiting_for) : "") + ")";
+      }
+      if (!who.empty())
+        throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s up to the release of instant " +
+                          std::to_string(r) + "; behind: " + who);
+    };
     clock::Instant released = -1;
     for (clock::Instant r = 0; r <= end; r = next_release(r)) {
       const std::int64_t due = due_of(r);
@@ -486,31 +505,17 @@ class Master {
       Pump();
       CheckOverruns(r);
       CheckLiveness(r);
+      check_stuck(r);
       status(r, false);
     }
     // The last frames have no later release: wait for them (and for the sinks) within step_timeout.
-    auto last_progress = Clock::now();
-    std::map<std::string, clock::Instant> seen;
     for (;;) {
       Pump();
       bool all = true;
-      for (auto& [n, m] : members_) {
-        if (m.completed != seen[n]) {
-          seen[n] = m.completed;
-          last_progress = Clock::now();
-        }
-        all = all && m.completed >= LastOwnAtOrBefore(*m.sched, end);
-      }
+      for (auto& [n, m] : members_) all = all && m.completed >= LastOwnAtOrBefore(*m.sched, end);
       if (all) break;
       CheckLiveness(end);
-      if (protocol::Since(last_progress) > sc_.step_timeout_s) {
-        std::string who;
-        for (auto& [n, m] : members_)
-          if (m.completed < LastOwnAtOrBefore(*m.sched, end))
-            who += (who.empty() ? "'" : ", '") + n + "' (at instant " + std::to_string(m.completed) + ")";
-        throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s after the last release (instant " +
-                          std::to_string(end) + "); behind: " + who);
-      }
+      check_stuck(end);
       WaitForProgress(1);
     }
     status(end, true);

@@ -79,16 +79,17 @@ TEST(HardwareProxy, MemoExampleWithControlReplacedGivesTheSoftwareDigest) {
   std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
   const std::string software = WriteTemp("memo_sw.toml", text);
   const int port = NextPort();
-  text = std::regex_replace(text, std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
-                            "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", "
-                            "address = \"127.0.0.1:" +
-                                std::to_string(port) + "\", timeout_ms = 2000, model = { model = \"velocity\" } }");
+  text = std::regex_replace(
+      text, std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
+      "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", "
+      "address = \"127.0.0.1:" +
+          std::to_string(port) + "\", timeout_ms = 2000, model = { model = \"velocity\" } }");
   ASSERT_NE(text.find("replaces = \"control\""), std::string::npos);
   const std::string hw = WriteTemp("memo_hw.toml", text);
   const auto ref = RunInProcess(software);
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
-  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", hw, "--name", "control", "--udp",
-                         "127.0.0.1:" + std::to_string(port)});
+  BackgroundProcess emu(
+      {Bin("avfed-hwemu"), "--scenario", hw, "--name", "control", "--udp", "127.0.0.1:" + std::to_string(port)});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: control on", 10)) << emu.Output();
   const auto r = RunInProcess(hw);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -104,8 +105,8 @@ TEST(HardwareProxy, MemoExampleWithControlReplacedGivesTheSoftwareDigest) {
 TEST(HardwareProxy, PythonEmulatorGivesTheSoftwareDigest) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_py.toml", Udp(port), "timeout_ms = 1000");
-  BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port),
-                         "--damping", "0.2"});
+  BackgroundProcess emu(
+      {"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port), "--damping", "0.2"});
   ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();
   const auto r = RunInProcess(sc);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -115,8 +116,7 @@ TEST(HardwareProxy, PythonEmulatorGivesTheSoftwareDigest) {
 
 TEST(HardwareProxy, PythonEmulatorDropsAreSubstituted) {
   const int port = NextPort();
-  const std::string sc =
-      ProxyScenario("hw_py_drop.toml", Udp(port), "timeout_ms = 100\non_fault = \"substitute\"");
+  const std::string sc = ProxyScenario("hw_py_drop.toml", Udp(port), "timeout_ms = 100\non_fault = \"substitute\"");
   BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port),
                          "--damping", "0.2", "--drop-every", "10"});
   ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();
@@ -135,11 +135,13 @@ std::string PtyPath(const BackgroundProcess& emu) {
 }
 
 TEST(HardwareProxy, SerialOverAPseudoTerminal) {
-  BackgroundProcess emu({Bin("avfed-hwemu"), "--scenario", Source("tests/data/multirate.toml"), "--name", "damper", "--pty"});
+  BackgroundProcess emu(
+      {Bin("avfed-hwemu"), "--scenario", Source("tests/data/multirate.toml"), "--name", "damper", "--pty"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string path = PtyPath(emu);
   ASSERT_FALSE(path.empty()) << emu.Output();
-  const std::string sc = ProxyScenario("hw_pty.toml", "link = \"serial\"\ndevice = \"" + path + "\"", "timeout_ms = 1000");
+  const std::string sc =
+      ProxyScenario("hw_pty.toml", "link = \"serial\"\ndevice = \"" + path + "\"", "timeout_ms = 1000");
   const auto r = RunInProcess(sc);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
@@ -151,7 +153,8 @@ TEST(HardwareProxy, PythonEmulatorOverAPseudoTerminal) {
   ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();
   const std::string path = PtyPath(emu);
   ASSERT_FALSE(path.empty()) << emu.Output();
-  const std::string sc = ProxyScenario("hw_py_pty.toml", "link = \"serial\"\ndevice = \"" + path + "\"", "timeout_ms = 1000");
+  const std::string sc =
+      ProxyScenario("hw_py_pty.toml", "link = \"serial\"\ndevice = \"" + path + "\"", "timeout_ms = 1000");
   const auto r = RunInProcess(sc);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
@@ -172,8 +175,9 @@ class Faults : public ::testing::TestWithParam<FaultCase> {};
 TEST_P(Faults, AreCountedAndThePolicyObeyed) {
   const FaultCase& c = GetParam();
   const int port = NextPort();
-  const std::string sc = ProxyScenario("hw_fault_" + c.name + ".toml", Udp(port),
-                                       "timeout_ms = " + std::to_string(c.timeout_ms) + "\non_fault = \"" + c.policy + "\"");
+  const std::string sc =
+      ProxyScenario("hw_fault_" + c.name + ".toml", Udp(port),
+                    "timeout_ms = " + std::to_string(c.timeout_ms) + "\non_fault = \"" + c.policy + "\"");
   std::vector<std::string> args = {"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port)};
   args.insert(args.end(), c.flags.begin(), c.flags.end());
   Emulator emu(args);
@@ -190,20 +194,41 @@ TEST_P(Faults, AreCountedAndThePolicyObeyed) {
 INSTANTIATE_TEST_SUITE_P(
     Emulated, Faults,
     ::testing::Values(
-        FaultCase{"drop_substitute", {"--drop-every", "7"}, "substitute", 200, {{"missing", 14}, {"substituted", 14}, {"ok", 87}}, true},
+        FaultCase{"drop_substitute",
+                  {"--drop-every", "7"},
+                  "substitute",
+                  200,
+                  {{"missing", 14}, {"substituted", 14}, {"ok", 87}},
+                  true},
         FaultCase{"drop_hold", {"--drop-every", "7"}, "hold_last", 200, {{"missing", 14}, {"held", 14}}, false},
-        FaultCase{"garble_hold", {"--garble-every", "5"}, "hold_last", 200, {{"garbled", 20}, {"held", 20}, {"missing", 0}}, false},
+        FaultCase{"garble_hold",
+                  {"--garble-every", "5"},
+                  "hold_last",
+                  200,
+                  {{"garbled", 20}, {"held", 20}, {"missing", 0}},
+                  false},
         FaultCase{"duplicate", {"--duplicate-every", "4"}, "abort", 200, {{"duplicate", 25}, {"ok", 101}}, true},
-        FaultCase{"reorder", {"--reorder-every", "6"}, "substitute", 200, {{"missing", 16}, {"out_of_order", 16}, {"stale", 0}}, true},
+        FaultCase{"reorder",
+                  {"--reorder-every", "6"},
+                  "substitute",
+                  200,
+                  {{"missing", 16}, {"out_of_order", 16}, {"stale", 0}},
+                  true},
         // A reply 400 ms late misses its 300 ms timeout and arrives, stale, during the next frame (whose
         // own reply follows at once, 200 ms before its deadline).
-        FaultCase{"delay", {"--delay-every", "10", "--delay-ms", "400"}, "substitute", 300, {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}}, true}),
+        FaultCase{"delay",
+                  {"--delay-every", "10", "--delay-ms", "400"},
+                  "substitute",
+                  300,
+                  {{"missing", 10}, {"stale", 10}, {"out_of_order", 0}},
+                  true}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return i.param.name; });
 
 TEST(HardwareProxy, AbortNamesTheProxyAndTheInstant) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_abort.toml", Udp(port), "timeout_ms = 100\non_fault = \"abort\"");
-  Emulator emu({"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--silent-after", "2"});
+  Emulator emu(
+      {"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--silent-after", "2"});
   const auto r = RunInProcess(sc);
   EXPECT_NE(r.exit_code, 0) << r.output;
   // 2 s at 20 Hz is frame 40: instant 40 * 2 ticks of 1/40 s... the instant is 80 in ticks of 1/40 s.
@@ -214,7 +239,8 @@ TEST(HardwareProxy, AbortNamesTheProxyAndTheInstant) {
 TEST(HardwareProxy, MalformedReplyIsAnErrorUnderAbort) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_garble_abort.toml", Udp(port), "timeout_ms = 100");
-  Emulator emu({"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--garble-every", "3"});
+  Emulator emu(
+      {"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--garble-every", "3"});
   const auto r = RunInProcess(sc);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("malformed reply (CRC mismatch) at instant 4"), std::string::npos) << r.output;
@@ -223,7 +249,8 @@ TEST(HardwareProxy, MalformedReplyIsAnErrorUnderAbort) {
 TEST(HardwareProxy, BadInput) {
   {
     const std::string sc = ProxyScenario("hw_bad_kind.toml", Udp(NextPort()), "");
-    const std::string text = std::regex_replace(ReadFile(sc), std::regex("replaces = \"damper\""), "replaces = \"dampr\"");
+    const std::string text =
+        std::regex_replace(ReadFile(sc), std::regex("replaces = \"damper\""), "replaces = \"dampr\"");
     const auto r = RunInProcess(WriteTemp("hw_bad_kind2.toml", text));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("key 'federates.damper.config.replaces'"), std::string::npos) << r.output;

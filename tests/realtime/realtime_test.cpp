@@ -33,7 +33,8 @@ TEST(Realtime, MultirateAtScaleOneGivesTheBatchDigestAndReportsLateness) {
   const auto batch = Avfed({"run", sc, "--executive", "inprocess"});
   ASSERT_EQ(batch.exit_code, 0) << batch.output;
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  const auto r =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // `continue` keeps every frame in order: the bytes are the batch run's even with overruns.
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
@@ -63,7 +64,8 @@ TEST(Realtime, MemoExampleAtScaleOneGivesTheBatchDigest) {
   const auto batch = Avfed({"run", sc, "--executive", "inprocess"});
   ASSERT_EQ(batch.exit_code, 0) << batch.output;
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+  const auto r =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
   EXPECT_FALSE(Line(r.output, "release lateness:").empty()) << r.output;
@@ -79,8 +81,8 @@ std::string SlowDamper(const std::string& name, const std::string& policy, int p
              {R"(\[federates\.damper\]\nkind = "damper"\nrate = 20\nconfig = \{ damping = 0\.2 \})",
               "[federates.damper]\nkind = \"hardware\"\nrate = 20\nconfig = { replaces = \"damper\", address = "
               "\"127.0.0.1:" +
-                  std::to_string(port) + "\", timeout_ms = 1000, model = { damping = 0.2 } }\n[realtime]\noverrun = \"" +
-                  policy + "\""}});
+                  std::to_string(port) +
+                  "\", timeout_ms = 1000, model = { damping = 0.2 } }\n[realtime]\noverrun = \"" + policy + "\""}});
 }
 
 int Port() { return 30000 + static_cast<int>(getpid() % 9000); }
@@ -92,9 +94,11 @@ TEST(Realtime, AbortPolicyNamesTheFederateAndTheInstant) {
                          "127.0.0.1:" + std::to_string(port), "--delay-ms", "80"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  const auto r =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("federate '(damper|[a-z]+)' overran instant [0-9]+ \\(logical time")))
+  EXPECT_TRUE(
+      std::regex_search(r.output, std::regex("federate '(damper|[a-z]+)' overran instant [0-9]+ \\(logical time")))
       << r.output;
   EXPECT_NE(r.output.find("(overrun policy abort)"), std::string::npos) << r.output;
   ExpectNothingLeft(run_id);
@@ -107,7 +111,8 @@ TEST(Realtime, SkipPolicyDropsOverdueFramesAndCountsThem) {
                          "127.0.0.1:" + std::to_string(port), "--delay-ms", "80"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  const auto r =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_GT(Overruns(r.output), 0) << r.output;
   std::smatch m;
@@ -131,7 +136,8 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
                          "127.0.0.1:" + std::to_string(port), "--silent-after", "1"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  const auto r =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("hardware proxy 'damper'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no reply for output 'force' at instant 40"), std::string::npos) << r.output;
@@ -146,12 +152,14 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
 TEST(Realtime, RefusedPriorityIsAWarningNotAFailure) {
   if (access("/usr/bin/setpriv", X_OK) != 0) GTEST_SKIP() << "no setpriv";
   std::string text = ReadFile(Source("bench/rt1khz.toml"));
-  text = std::regex_replace(text, std::regex("\nduration = 10\n"), "\nduration = 1\n") + "\n[realtime]\npriority = 40\n";
+  text =
+      std::regex_replace(text, std::regex("\nduration = 10\n"), "\nduration = 1\n") + "\n[realtime]\npriority = 40\n";
   const std::string sc = WriteTemp("rt_prio.toml", text);
   const std::string run_id = NextRunId();
-  const auto r = RunProcess({"/usr/bin/setpriv", "--inh-caps=-sys_nice", "--bounding-set=-sys_nice", Bin("avfed"), "run", sc,
-                             "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())},
-                            60);
+  const auto r =
+      RunProcess({"/usr/bin/setpriv", "--inh-caps=-sys_nice", "--bounding-set=-sys_nice", Bin("avfed"), "run", sc,
+                  "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())},
+                 60);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("avfed master: warning: SCHED_FIFO priority 40 refused"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("avfed federate 'noise': warning: SCHED_FIFO priority 40 refused"), std::string::npos)
@@ -178,7 +186,8 @@ TEST(Realtime, EmulatorDropsAreSubstitutedAndCounted) {
                          "127.0.0.1:" + std::to_string(port), "--drop-every", "5"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
-  const auto r = Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  const auto r =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output)) << r.output;
   std::smatch m;

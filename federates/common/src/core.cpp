@@ -101,7 +101,8 @@ void FederateInstance::Step(Instant t, const clock::TickBase& ticks, std::int64_
   StepInfo info{t, ticks.Seconds(t), ticks.Seconds(period), steps_, ticks.tick()};
   const auto begin = std::chrono::steady_clock::now();
   core_->Step(info);
-  last_step_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - begin).count();
+  last_step_ns_ =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - begin).count();
   ++steps_;
   for (auto& o : ports_.outputs())
     if (!o->written)

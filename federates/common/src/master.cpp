@@ -441,11 +441,14 @@ class Master {
     const clock::Rational tick = schedule_.ticks().tick();
     // Nanoseconds of wall time per tick at this scale, exact up to the double's rounding of one
     // product per release (no sum of floats).
-    const double ns_per_tick = 1e9 * static_cast<double>(tick.num) / static_cast<double>(tick.den) / opt_.realtime_factor;
+    const double ns_per_tick =
+        1e9 * static_cast<double>(tick.num) / static_cast<double>(tick.den) / opt_.realtime_factor;
     DurationHistogram lateness;
     const auto start = Clock::now();
     const std::int64_t t0 = MonotonicNs();
-    auto due_of = [&](clock::Instant t) { return t0 + static_cast<std::int64_t>(std::llround(static_cast<double>(t) * ns_per_tick)); };
+    auto due_of = [&](clock::Instant t) {
+      return t0 + static_cast<std::int64_t>(std::llround(static_cast<double>(t) * ns_per_tick));
+    };
     auto next_release = [&](clock::Instant t) {
       clock::Instant next = end + 1;
       for (std::int64_t p : periods) next = std::min(next, (t / p + 1) * p);
@@ -541,8 +544,9 @@ class Master {
         ++m.overruns;
         if (sc_.realtime.overrun == OverrunPolicy::kAbort)
           throw MasterError("federate '" + name + "' overran instant " + std::to_string(t) + " (logical time " +
-                            std::to_string(schedule_.ticks().Seconds(t)) + " s): its outputs were not in by the release of instant " +
-                            std::to_string(r) + " (overrun policy abort)");
+                            std::to_string(schedule_.ticks().Seconds(t)) +
+                            " s): its outputs were not in by the release of instant " + std::to_string(r) +
+                            " (overrun policy abort)");
       }
     }
   }
@@ -564,8 +568,7 @@ class Master {
           return true;
         },
         5.0);
-    if (!all)
-      log::Warning("avfed master", admission_.Missing(&Member::stopped) + " did not confirm the stop");
+    if (!all) log::Warning("avfed master", admission_.Missing(&Member::stopped) + " did not confirm the stop");
   }
 
   void Abort(const std::string& why) {

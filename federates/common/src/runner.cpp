@@ -236,7 +236,8 @@ int FederateMain(const Registry& registry, int argc, char** argv, const Transpor
   app.add_option("--units", o.print_units, "printout units of printer federates (si, us), as given to avfed run")
       ->check(CLI::IsMember({"si", "us"}));
   std::string log_level;
-  app.add_option("--log-level", log_level, "messages from this level up (debug, info, warning, error), as given to avfed run")
+  app.add_option("--log-level", log_level,
+                 "messages from this level up (debug, info, warning, error), as given to avfed run")
       ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
   try {
     app.parse(argc, argv);

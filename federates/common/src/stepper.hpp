@@ -27,8 +27,8 @@ class Stepper {
   struct Settings {
     std::string name;
     double step_timeout_s;
-    bool observer;          // polls its inputs every kObserverPollMs instead of waiting for callbacks
-    bool step_in_callback;  // [run] callback_stepping: callbacks compute and publish themselves
+    bool observer;              // polls its inputs every kObserverPollMs instead of waiting for callbacks
+    bool step_in_callback;      // [run] callback_stepping: callbacks compute and publish themselves
     bool skip_overdue = false;  // real time with [realtime] overrun = "skip"
   };
   Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client,

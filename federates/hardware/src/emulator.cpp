@@ -20,7 +20,8 @@ bool Every(int n, std::uint32_t frame) { return n > 0 && (frame + 1) % static_ca
 
 class Device {
  public:
-  Device(Link& link, const EmulatorOptions& o) : link_(link), opt_(o), scenario_(fedkit::LoadScenario(o.scenario_file)) {
+  Device(Link& link, const EmulatorOptions& o)
+      : link_(link), opt_(o), scenario_(fedkit::LoadScenario(o.scenario_file)) {
     const fedkit::FederateSpec* spec = scenario_.Find(o.name);
     if (!spec) throw std::runtime_error(scenario_.file + ": no federate named '" + o.name + "' in [federates]");
     spec_ = *spec;

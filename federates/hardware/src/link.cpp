@@ -115,7 +115,8 @@ class UdpLink : public Link {
       for (int i = 3; i >= 0; --i) length = (length << 8) | datagram_[at_ + 20 + static_cast<std::size_t>(i)];
       if (length <= kMaxBody && kHeaderSize + length <= n) n = kHeaderSize + length;
     }
-    m.assign(datagram_.begin() + static_cast<std::ptrdiff_t>(at_), datagram_.begin() + static_cast<std::ptrdiff_t>(at_ + n));
+    m.assign(datagram_.begin() + static_cast<std::ptrdiff_t>(at_),
+             datagram_.begin() + static_cast<std::ptrdiff_t>(at_ + n));
     at_ += n;
     return true;
   }
@@ -171,7 +172,9 @@ class FdStreamLink : public Link {
         if (errno == EINTR || errno == EAGAIN) continue;
         if (errno == EIO) {  // a pseudo-terminal whose other side is closed
           problem_ = "the other side of " + desc_ + " is closed";
-          struct timespec ts{0, 2'000'000};
+          struct timespec ts {
+            0, 2'000'000
+          };
           nanosleep(&ts, nullptr);
           continue;
         }
@@ -179,7 +182,9 @@ class FdStreamLink : public Link {
       }
       if (n == 0) {
         problem_ = "end of file on " + desc_;
-        struct timespec ts{0, 2'000'000};
+        struct timespec ts {
+          0, 2'000'000
+        };
         nanosleep(&ts, nullptr);
         continue;
       }
@@ -227,16 +232,25 @@ class FdStreamLink : public Link {
 
 speed_t BaudConstant(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    default: throw std::invalid_argument("unsupported baud rate " + std::to_string(baud) +
-                                         " (9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600)");
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 921600:
+      return B921600;
+    default:
+      throw std::invalid_argument("unsupported baud rate " + std::to_string(baud) +
+                                  " (9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600)");
   }
 }
 

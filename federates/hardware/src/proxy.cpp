@@ -44,7 +44,8 @@ class HardwareProxy : public fedkit::Core {
       for (const auto& k : registry.Kinds()) kinds += (kinds.empty() ? "" : ", ") + k;
       cfg.Fail("replaces", "unknown kind '" + replaces_ + "' (known: " + kinds + ")");
     }
-    if (registry.IsObserver(replaces_)) cfg.Fail("replaces", "kind '" + replaces_ + "' is an observer; it has no fixed ports");
+    if (registry.IsObserver(replaces_))
+      cfg.Fail("replaces", "kind '" + replaces_ + "' is an observer; it has no fixed ports");
     if (link_kind_ == "udp") {
       address_text_ = cfg.String("address");
       try {
@@ -73,8 +74,8 @@ class HardwareProxy : public fedkit::Core {
     // The replaced kind's own core, constructed with the module's name, rate and `model` config:
     // its ports become the proxy's (nothing is listed twice), and under `substitute` it computes
     // every frame so that its state is current when the equipment fails.
-    model_spec_ = fedkit::FederateSpec{ctx.name(), replaces_, "", ctx.rate(), "",
-                                       std::make_shared<Config>(cfg.Table("model"))};
+    model_spec_ =
+        fedkit::FederateSpec{ctx.name(), replaces_, "", ctx.rate(), "", std::make_shared<Config>(cfg.Table("model"))};
     model_ = std::make_unique<fedkit::FederateInstance>(scenario_, model_spec_, registry);
     for (const auto& in : model_->ports().inputs()) inputs_.push_back(ctx.InRaw(in->topic, *in->type, in->timing));
     for (const auto& out : model_->ports().outputs()) outputs_.push_back(ctx.OutRaw(out->topic, *out->type));
@@ -152,11 +153,12 @@ class HardwareProxy : public fedkit::Core {
         "hardware proxy %s (%s, replaces %s, on_fault %s): frames %llu  ok %llu  missing %llu  garbled %llu  stale "
         "%llu  duplicate %llu  out_of_order %llu  held %llu  substituted %llu  differs %llu  round trip p50 %s  "
         "p99 %s  max %s  request %zu B\n",
-        name_.c_str(), link_ ? link_->Describe().c_str() : "-", replaces_.c_str(), on_fault_name_.c_str(), U(counts_.frames),
-        U(counts_.ok), U(counts_.missing), U(counts_.garbled), U(counts_.stale), U(counts_.duplicate),
-        U(counts_.out_of_order), U(counts_.held), U(counts_.substituted), U(counts_.differs),
-        fedkit::FormatDuration(round_trip_.Quantile(0.5)).c_str(), fedkit::FormatDuration(round_trip_.Quantile(0.99)).c_str(),
-        fedkit::FormatDuration(round_trip_.max()).c_str(), request_.size());
+        name_.c_str(), link_ ? link_->Describe().c_str() : "-", replaces_.c_str(), on_fault_name_.c_str(),
+        U(counts_.frames), U(counts_.ok), U(counts_.missing), U(counts_.garbled), U(counts_.stale),
+        U(counts_.duplicate), U(counts_.out_of_order), U(counts_.held), U(counts_.substituted), U(counts_.differs),
+        fedkit::FormatDuration(round_trip_.Quantile(0.5)).c_str(),
+        fedkit::FormatDuration(round_trip_.Quantile(0.99)).c_str(), fedkit::FormatDuration(round_trip_.max()).c_str(),
+        request_.size());
     std::fflush(stdout);
     if (on_fault_ == OnFault::kSubstitute) model_->Finish();
   }
@@ -248,10 +250,14 @@ class HardwareProxy : public fedkit::Core {
     while (have + garbled < outputs_.size() && link_->Receive(buf, deadline)) {
       std::string why;
       auto m = Decode(buf.data(), buf.size(), &why);
-      if (m && m->kind != MessageKind::kOutput) why = "message kind " + std::to_string(static_cast<int>(m->kind));
-      else if (m && m->topic >= outputs_.size()) why = "output index " + std::to_string(m->topic);
-      else if (m && m->sequence == seq && m->instant != t) why = "instant " + std::to_string(m->instant) + " for frame " + std::to_string(seq);
-      else if (m && static_cast<std::int32_t>(m->sequence - seq) > 0) why = "frame " + std::to_string(m->sequence) + " not yet asked for";
+      if (m && m->kind != MessageKind::kOutput)
+        why = "message kind " + std::to_string(static_cast<int>(m->kind));
+      else if (m && m->topic >= outputs_.size())
+        why = "output index " + std::to_string(m->topic);
+      else if (m && m->sequence == seq && m->instant != t)
+        why = "instant " + std::to_string(m->instant) + " for frame " + std::to_string(seq);
+      else if (m && static_cast<std::int32_t>(m->sequence - seq) > 0)
+        why = "frame " + std::to_string(m->sequence) + " not yet asked for";
       if (!why.empty()) {
         ++counts_.garbled;
         ++garbled;

@@ -48,7 +48,6 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
     std::fflush(stdout);
     return;
   }
-  for (const auto& line : s.extra_lines) std::printf("%s\n", line.c_str());
   if (s.realtime.enabled) {
     const auto& rt = s.realtime;
     std::printf("release lateness: p50 %s  p99 %s  max %s  (%llu releases, scale %g)\n",

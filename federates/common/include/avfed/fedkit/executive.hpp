@@ -46,9 +46,6 @@ struct RunSummary {
     std::int64_t lateness_p50_ns = 0, lateness_p99_ns = 0, lateness_max_ns = 0;
     std::vector<RealtimeFederate> federates;
   } realtime;
-  // Lines other layers add to the summary (the hardware proxies' counts), printed before the
-  // run digest.
-  std::vector<std::string> extra_lines;
 };
 
 // Peak resident set size of this process (VmHWM), KiB.

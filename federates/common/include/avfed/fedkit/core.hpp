@@ -279,13 +279,20 @@ class FederateInstance {
   // declaration order, and hands each to `publish`. Throws if an output was not written or a
   // published value is not finite... (NaN checks are the models' business; see docs).
   void Step(Instant t, const clock::TickBase& ticks, std::int64_t period, const Publish& publish);
+  // Real time, `skip` overrun policy: publishes the previous step's outputs again under instant t
+  // (stamped, encoded and digested like a step's) without running the core. False, with nothing
+  // published, when there is no previous step.
+  bool Repeat(Instant t, const Publish& publish);
   void Start() { core_->Start(); }
   void Finish() { core_->Finish(); }
   std::uint64_t digest() const { return digest_; }
   std::uint64_t samples() const { return samples_; }
   std::uint64_t steps() const { return steps_; }
+  // Wall time of the core's last Step (its computation alone, not the publishing), ns.
+  std::int64_t last_step_ns() const { return last_step_ns_; }
 
  private:
+  void PublishStaged(Instant t, const Publish& publish);
   const Scenario& scenario_;
   const FederateSpec& spec_;
   PortSet ports_;
@@ -296,6 +303,7 @@ class FederateInstance {
   std::uint32_t producer_id_ = 0;  // XXH32 of the federate's name
   std::uint64_t samples_ = 0;
   std::uint64_t steps_ = 0;
+  std::int64_t last_step_ns_ = -1;
   std::vector<std::uint8_t> cdr_;
 };
 

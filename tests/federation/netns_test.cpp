@@ -24,7 +24,8 @@ TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
 }
 
 // One hosts table, `avfed run S --host NAME` in each namespace and no other flag: each host's
-// federates, the master on host a, DDS on the host's address, peers and run id derived.
+// federates, the master on host a, DDS on the host's address, peers and run id derived. (Clean
+// links: loss and delay are the test above's subject.)
 TEST_P(ThreeHosts, OneHostsTableAndHostNameOnlyGiveTheInProcessDigest) {
   if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
   const std::string vendor = GetParam();
@@ -42,7 +43,7 @@ TEST_P(ThreeHosts, OneHostsTableAndHostNameOnlyGiveTheInProcessDigest) {
     edits.push_back({"\\[federates\\." + fed + "\\]\n", "[federates." + fed + "]\nhost = \"" + host + "\"\n"});
   const std::string s = MultirateWith("netns-hosts-" + vendor + ".toml", edits);
   const auto r = RunProcess(
-      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0.05", "2000", "hosts"}, 240);
+      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
   EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;

@@ -67,12 +67,16 @@ function(avfed_idl)
       set(fdir ${gen_fast}/${dir}/${base})
       list(APPEND fast_outputs ${fdir}/${base}.cxx ${fdir}/${base}PubSubTypes.cxx)
       list(APPEND fast_dirs ${fdir})
+      # One fastddsgen at a time per library: each also rewrites the included files' headers
+      # (stamp.h) in its own directory, and every directory is on the library's include path, so
+      # a compile must never read one of them while another run is rewriting it.
       add_custom_command(
         OUTPUT ${fdir}/${base}.cxx ${fdir}/${base}PubSubTypes.cxx ${fdir}/${base}.h ${fdir}/${base}PubSubTypes.h
         COMMAND ${CMAKE_COMMAND} -E make_directory ${fdir}
         COMMAND ${FASTDDSGEN} -replace ${includes} -d ${fdir} ${abs}
-        DEPENDS ${abs}
+        DEPENDS ${abs} ${previous_fastddsgen}
         COMMENT "fastddsgen ${rel}" VERBATIM)
+      set(previous_fastddsgen ${fdir}/${base}PubSubTypes.h)
     endif()
   endforeach()
 

@@ -122,3 +122,20 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
     ExpectNothingLeft(run_id);
   }
 }
+
+// The user's CYCLONEDDS_URI is layered over avfed's settings: a tracing file it asks for is
+// written by every Cyclone process, and the run is unchanged.
+TEST(Determinism, UserCycloneConfigurationIsHonoured) {
+  const std::string trace = WriteTemp("cyclone-trace.log", "");
+  std::remove(trace.c_str());
+  const std::string uri = "<CycloneDDS><Domain id=\"any\"><Tracing><Verbosity>config</Verbosity><OutputFile>" + trace +
+                          "</OutputFile></Tracing></Domain></CycloneDDS>";
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  const std::string digest = FederatedDigest({"--dds", "cyclone"});
+  ::unsetenv("CYCLONEDDS_URI");
+  EXPECT_EQ(digest, Golden());
+  const std::string text = ReadFile(trace);
+  EXPECT_NE(text.find("Tracing/OutputFile"), std::string::npos) << text.substr(0, 2000);
+  // avfed's own settings still hold where the user's leave them alone: loopback peers only.
+  EXPECT_NE(text.find("127.0.0.1"), std::string::npos) << text.substr(0, 2000);
+}

@@ -3,6 +3,8 @@
 // taken in place.
 #include <dds/dds.h>
 
+#include <cstdlib>
+
 #include <map>
 #include <mutex>
 
@@ -110,9 +112,16 @@ class CycloneReader : public Reader {
 class CycloneTransport : public Transport {
  public:
   explicit CycloneTransport(const ParticipantConfig& c) : config_(c) {
-    const std::string xml = CycloneConfigXml(c);
+    // The user's CYCLONEDDS_URI (XML fragments and file URIs, as Cyclone reads it) comes after
+    // avfed's own settings in the same configuration list, so what it sets wins: tracing, socket
+    // buffers, interfaces. avfed's loopback/unicast defaults hold for everything it leaves alone.
+    std::string xml = CycloneConfigXml(c);
+    const char* user = std::getenv("CYCLONEDDS_URI");
+    if (user && *user) xml += std::string(",") + user;
     const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(c.domain), xml.c_str());
-    if (dom < 0 && dom != DDS_RETCODE_PRECONDITION_NOT_MET) Check(dom, "create domain " + std::to_string(c.domain));
+    if (dom < 0 && dom != DDS_RETCODE_PRECONDITION_NOT_MET)
+      Check(dom, "create domain " + std::to_string(c.domain) +
+                     (user && *user ? std::string(" (with CYCLONEDDS_URI=") + user + ")" : std::string()));
     domain_.reset(dom > 0 ? dom : 0);
     QosPtr pq;
     dds_qset_entity_name(pq.q, c.name.c_str());

@@ -8,10 +8,10 @@
 
 #include "avfed/helicopter.hpp"
 #include "avfed/loop.hpp"
-#include "avfed/mcap/reader.hpp"
 #include "avfed/navaid.hpp"
 #include "avfed/type_ops.hpp"
 #include "federation_support.hpp"
+#include "recorded_samples.hpp"
 
 using namespace avfed::testing;
 
@@ -151,22 +151,7 @@ TEST(MemoExample, NavaidNominalMeasurementsUseTheGuidanceNominalPosition) {
   std::map<std::int64_t, avfed::msg::DmeRanges> ranges;
   std::map<std::int64_t, avfed::msg::GuidanceCommand> guidance;
   std::map<std::int64_t, avfed::msg::HelicopterOutput> truth;
-  {
-    const avfed::mcap::MappedFile mapped(file);
-    const auto report = avfed::mcap::ScanFile(mapped.bytes());
-    auto decode = [&](const avfed::mcap::MessageView& m, auto& into) {
-      using T = typename std::decay_t<decltype(into)>::mapped_type;
-      T v{};
-      avfed::OpsOf<T>().decode(m.data.data(), m.data.size(), &v);
-      into[v.header.instant] = v;
-    };
-    avfed::mcap::ScanFile(mapped.bytes(), [&](const avfed::mcap::MessageView& m) {
-      const std::string& topic = report.channels.at(m.channel_id).topic;
-      if (topic == "dme") decode(m, ranges);
-      if (topic == "guidance") decode(m, guidance);
-      if (topic == "helicopter") decode(m, truth);
-    });
-  }
+  ReadRecorded(file, Into("dme", ranges), Into("guidance", guidance), Into("helicopter", truth));
   ASSERT_EQ(ranges.size(), 641u);
   ASSERT_EQ(guidance.size(), 641u);
   constexpr double kDeg = std::numbers::pi / 180.0;

@@ -5,14 +5,12 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <set>
 #include <sstream>
 
 #include "avfed/helicopter.hpp"
 #include "avfed/loop.hpp"
-#include "avfed/mcap/reader.hpp"
-#include "avfed/type_ops.hpp"
 #include "federation_support.hpp"
+#include "recorded_samples.hpp"
 
 using namespace avfed::testing;
 
@@ -35,20 +33,7 @@ struct Flight {
 
 Flight ReadFlight(const std::string& file) {
   Flight f;
-  const avfed::mcap::MappedFile mapped(file);
-  const auto report = avfed::mcap::ScanFile(mapped.bytes());
-  auto decode = [&](const avfed::mcap::MessageView& m, auto& into) {
-    using T = typename std::decay_t<decltype(into)>::mapped_type;
-    T v{};
-    avfed::OpsOf<T>().decode(m.data.data(), m.data.size(), &v);
-    into[v.header.instant] = v;
-  };
-  avfed::mcap::ScanFile(mapped.bytes(), [&](const avfed::mcap::MessageView& m) {
-    const std::string& topic = report.channels.at(m.channel_id).topic;
-    if (topic == "helicopter") decode(m, f.heli);
-    if (topic == "guidance") decode(m, f.guidance);
-    if (topic == "control_sticks") decode(m, f.sticks);
-  });
+  ReadRecorded(file, Into("helicopter", f.heli), Into("guidance", f.guidance), Into("control_sticks", f.sticks));
   return f;
 }
 

@@ -22,6 +22,11 @@ double Millis(const std::string& line, const std::string& key) {
   return std::stod(m[1]) * (m[2] == "us" ? 1e-3 : 1.0);
 }
 
+// `avfed run SC --realtime 1` federated, in its own run id and domain.
+ProcessResult RunAtScaleOne(const std::string& sc, const std::string& run_id, double timeout_s) {
+  return Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, timeout_s);
+}
+
 long Overruns(const std::string& output) {
   std::smatch m;
   if (!std::regex_search(output, m, std::regex("\noverruns: ([0-9]+)"))) return -1;
@@ -34,7 +39,7 @@ TEST(Realtime, MultirateAtScaleOneGivesTheBatchDigestAndReportsLateness) {
   ASSERT_EQ(batch.exit_code, 0) << batch.output;
   const std::string run_id = NextRunId();
   const auto r =
-      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+      RunAtScaleOne(sc, run_id, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // `continue` keeps every frame in order: the bytes are the batch run's even with overruns.
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
@@ -65,7 +70,7 @@ TEST(Realtime, MemoExampleAtScaleOneGivesTheBatchDigest) {
   ASSERT_EQ(batch.exit_code, 0) << batch.output;
   const std::string run_id = NextRunId();
   const auto r =
-      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+      RunAtScaleOne(sc, run_id, 180);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output));
   EXPECT_FALSE(Line(r.output, "release lateness:").empty()) << r.output;
@@ -95,7 +100,7 @@ TEST(Realtime, AbortPolicyNamesTheFederateAndTheInstant) {
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
   const auto r =
-      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+      RunAtScaleOne(sc, run_id, 120);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(
       std::regex_search(r.output, std::regex("federate '(damper|[a-z]+)' overran instant [0-9]+ \\(logical time")))
@@ -112,7 +117,7 @@ TEST(Realtime, SkipPolicyDropsOverdueFramesAndCountsThem) {
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
   const auto r =
-      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+      RunAtScaleOne(sc, run_id, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_GT(Overruns(r.output), 0) << r.output;
   std::smatch m;
@@ -137,7 +142,7 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
   const auto r =
-      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+      RunAtScaleOne(sc, run_id, 120);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("hardware proxy 'damper'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no reply for output 'force' at instant 40"), std::string::npos) << r.output;
@@ -187,7 +192,7 @@ TEST(Realtime, EmulatorDropsAreSubstitutedAndCounted) {
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
   const auto r =
-      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+      RunAtScaleOne(sc, run_id, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(batch.output)) << r.output;
   std::smatch m;

@@ -87,10 +87,16 @@ proxy_vs_bare() {
   wait $EMU 2>/dev/null || true
   bytes=$(echo "$proxy" | sed -n 's/.*request \([0-9]*\) B.*/\1/p')
   bare=$("$BIN/avfed-rtfloor" udp --size "${bytes:-400}" --count 20000)
+  service=$(grep -o 'service p50 .*' "$TMP/emu.log" | tail -1)
   echo "$1 proxy: $proxy"
+  echo "$1 device $service"
   echo "$1 bare:  $bare"
-  rt=$(us "$proxy" p50); bp=$(us "$bare" p50)
+  rt=$(us "$proxy" p50); bp=$(us "$bare" p50); sv=$(us "$service" p50)
   echo "$1: proxy round trip p50 / bare UDP ping-pong p50 ($bytes B) = $rt / $bp us = $(ratio "$rt" "$bp") (target <= 2)"
+  # The device's own computing (decode, the core's step, encode) is not transport: the same figure
+  # without it says what the proxy and its protocol add to a bare exchange.
+  net=$(awk -v a="$rt" -v b="$sv" 'BEGIN { printf "%.1f", a - b }')
+  echo "$1: (round trip - device service) p50 / bare p50 = $net / $bp us = $(ratio "$net" "$bp")"
 }
 PORT=$((42000 + $$ % 1000))
 DAMPER="$TMP/damper_hw.toml"

@@ -114,6 +114,35 @@ TEST(HardwareProxy, PythonEmulatorGivesTheSoftwareDigest) {
   EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
 }
 
+// The memo example with its winds (model 2, the two-point shear) in a Python emulator written
+// from the protocol page alone: the all-software digest, in-process and federated.
+TEST(HardwareProxy, PythonEmulatorAsTheMemoWindsGivesTheSoftwareDigest) {
+  std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
+  const std::string software = WriteTemp("memo_sw_winds.toml", text);
+  const int port = NextPort();
+  const std::regex winds(R"(\[federates\.winds\]\nkind = "winds"\nrate = 32\n((?:#[^\n]*\n)*)config = \{ ([^\n]*) \})");
+  ASSERT_TRUE(std::regex_search(text, winds)) << "the memo example's winds table changed";
+  text = std::regex_replace(text, winds,
+                            "[federates.winds]\nkind = \"hardware\"\nrate = 32\n$1config = { replaces = \"winds\", "
+                            "address = \"127.0.0.1:" +
+                                std::to_string(port) + "\", timeout_ms = 2000, model = { $2 } }");
+  const std::string hw = WriteTemp("memo_hw_winds.toml", text);
+  const auto ref = RunInProcess(software);
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port),
+                         "--device", "winds", "--scenario", hw, "--name", "winds"});
+  ASSERT_TRUE(emu.WaitForOutput("hwemu.py: winds on", 10)) << emu.Output();
+  const auto r = RunInProcess(hw);
+  ASSERT_EQ(r.exit_code, 0) << r.output << emu.Output();
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
+  const std::string run_id = NextRunId();
+  const auto f = Avfed({"run", hw, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 240);
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(RunDigestOf(f.output), RunDigestOf(ref.output)) << f.output;
+  ExpectNothingLeft(run_id);
+}
+
 TEST(HardwareProxy, PythonEmulatorDropsAreSubstituted) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_py_drop.toml", Udp(port), "timeout_ms = 100\non_fault = \"substitute\"");

@@ -49,6 +49,7 @@ class Device {
         continue;
       }
       last_request = fedkit::MonotonicNs();
+      received_ns_ = last_request;
       std::string why;
       const auto m = Decode(buf.data(), buf.size(), &why);
       if (!m) {
@@ -148,10 +149,13 @@ class Device {
       ++counts_.garbled;
       replies[0].back() ^= 0x5A;
     }
+    std::int64_t delayed_ns = 0;
     if (fx.delay_ms > 0 && (fx.delay_every == 0 || Every(fx.delay_every, seq))) {
       ++counts_.delayed;
+      const std::int64_t before = fedkit::MonotonicNs();
       timespec ts{fx.delay_ms / 1000, static_cast<long>(fx.delay_ms % 1000) * 1'000'000};
       nanosleep(&ts, nullptr);
+      delayed_ns = fedkit::MonotonicNs() - before;
     }
     if (Every(fx.reorder_every, seq)) {
       ++counts_.reordered;
@@ -166,6 +170,7 @@ class Device {
       for (const auto& r : replies) out.insert(out.end(), r.begin(), r.end());
     for (const auto& r : held_back_) out.insert(out.end(), r.begin(), r.end());
     link_.Send(out);
+    counts_.service.Add(fedkit::MonotonicNs() - received_ns_ - delayed_ns);
     ++counts_.replied;
     held_back_.clear();
   }
@@ -181,6 +186,7 @@ class Device {
   std::map<std::uint32_t, Frame> pending_;
   std::vector<std::vector<std::uint8_t>> held_back_;
   std::vector<std::vector<std::uint8_t>> scratch_;
+  std::int64_t received_ns_ = 0;  // when the last request message was read
   EmulatorCounts counts_;
 };
 
@@ -196,7 +202,8 @@ std::string Describe(const EmulatorCounts& c) {
   return "hellos " + n(c.hellos) + "  frames " + n(c.frames) + "  replied " + n(c.replied) + "  dropped " +
          n(c.dropped) + "  garbled " + n(c.garbled) + "  duplicated " + n(c.duplicated) + "  reordered " +
          n(c.reordered) + "  delayed " + n(c.delayed) + "  silent " + n(c.silent) + "  bad requests " +
-         n(c.bad_requests);
+         n(c.bad_requests) + "  service p50 " + fedkit::FormatDuration(c.service.Quantile(0.5)) + "  p99 " +
+         fedkit::FormatDuration(c.service.Quantile(0.99));
 }
 
 }  // namespace avfed::hardware

@@ -79,10 +79,9 @@ class UdpLink : public Link {
   bool Receive(std::vector<std::uint8_t>& m, std::int64_t deadline_ns) override {
     if (NextQueued(m)) return true;
     while (WaitReadable(fd_, deadline_ns)) {
-      datagram_.resize(65536);
       sockaddr_in from{};
       socklen_t len = sizeof from;
-      const ssize_t n = recvfrom(fd_, datagram_.data(), datagram_.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+      const ssize_t n = recvfrom(fd_, buffer_.data(), buffer_.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
       if (n < 0) {
         if (errno == ECONNREFUSED) {
           problem_ = "connection refused";
@@ -91,7 +90,7 @@ class UdpLink : public Link {
         if (errno == EINTR || errno == EAGAIN) continue;
         throw std::runtime_error(Errno("receive on " + desc_));
       }
-      datagram_.resize(static_cast<std::size_t>(n));
+      datagram_.assign(buffer_.begin(), buffer_.begin() + n);
       at_ = 0;
       if (!connected_) {
         peer_ = from;
@@ -120,6 +119,9 @@ class UdpLink : public Link {
     at_ += n;
     return true;
   }
+  // Received into a buffer sized once for the largest datagram (zero-filling 64 KiB per frame
+  // showed in the round trip), then copied to the datagram being cut.
+  std::vector<std::uint8_t> buffer_ = std::vector<std::uint8_t>(65536);
   std::vector<std::uint8_t> datagram_;
   std::size_t at_ = 0;
   int fd_ = -1;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "avfed/fedkit/realtime.hpp"
 #include "avfed/hardware/link.hpp"
 
 namespace avfed::hardware {
@@ -33,6 +34,9 @@ struct EmulatorOptions {
 struct EmulatorCounts {
   std::uint64_t hellos = 0, frames = 0, replied = 0, dropped = 0, garbled = 0, duplicated = 0, reordered = 0,
                 delayed = 0, silent = 0, bad_requests = 0;
+  // From a frame's last request message read to its reply written (decoding, the core's step,
+  // encoding; injected delays excluded): the device's share of the proxy's round trip.
+  fedkit::DurationHistogram service;
 };
 
 // Serves requests on `link` until options.stop is set or the idle limit passes. The core is

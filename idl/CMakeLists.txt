@@ -38,3 +38,5 @@ avfed_tree_idl(NAME avfed_types_helicopter FILES avfed/helicopter.idl avfed/wind
 avfed_tree_idl(NAME avfed_types_loop FILES avfed/loop.idl DEPENDS avfed::types_core)
 # Fixed-wing airplane: surface commands, control feel, airplane status.
 avfed_tree_idl(NAME avfed_types_fixedwing FILES avfed/fixedwing.idl DEPENDS avfed::types_core)
+# Hardware in the loop: the proxy's audit of its equipment.
+avfed_tree_idl(NAME avfed_types_hardware FILES avfed/hardware.idl DEPENDS avfed::types_core)

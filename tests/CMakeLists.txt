@@ -206,8 +206,11 @@ add_test(NAME fuzz_smoke COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/fuzz/run.sh ${P
 set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Real time and hardware in the loop (docs/realtime.md, docs/hardware-proxy.md).
 avfed_add_test(NAME realtime_histogram_test SOURCES unit/fedkit/realtime_test.cpp LIBS avfed_fedkit LABELS core)
-avfed_add_test(NAME hardware_wire_test SOURCES unit/hardware/wire_test.cpp LIBS avfed_hardware_link LABELS core hardware)
-avfed_add_test(NAME hardware_test SOURCES hardware/hardware_test.cpp LIBS avfed_test_support LABELS hardware TIMEOUT 900)
+avfed_add_test(NAME hardware_wire_test SOURCES unit/hardware/wire_test.cpp unit/hardware/wire_audit_test.cpp
+  LIBS avfed_hardware_link avfed_types_hardware avfed_types_hardware_cyclone avfed_types_hardware_fastdds LABELS core hardware)
+target_include_directories(hardware_wire_test PRIVATE support)
+avfed_add_test(NAME hardware_test SOURCES hardware/hardware_test.cpp LIBS avfed_test_support avfed_mcap avfed_types_hardware
+  LABELS hardware TIMEOUT 900)
 add_dependencies(hardware_test avfed_test_programs avfed_hardware avfed-hwemu)
 avfed_add_test(NAME realtime_test SOURCES realtime/realtime_test.cpp LIBS avfed_test_support LABELS realtime TIMEOUT 600)
 add_dependencies(realtime_test avfed_test_programs avfed_hardware avfed-hwemu)

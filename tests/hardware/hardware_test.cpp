@@ -7,6 +7,8 @@
 #include <regex>
 
 #include "../federation/federation_support.hpp"
+#include "../federation/recorded_samples.hpp"
+#include "avfed/hardware.hpp"
 
 namespace avfed::testing {
 namespace {
@@ -210,13 +212,56 @@ TEST_P(Faults, AreCountedAndThePolicyObeyed) {
   std::vector<std::string> args = {"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port)};
   args.insert(args.end(), c.flags.begin(), c.flags.end());
   Emulator emu(args);
-  const auto r = RunInProcess(sc);
+  const std::string recording = WriteTemp("hw_fault_" + c.name + ".mcap", "");
+  const auto r = Avfed({"run", sc, "--executive", "inprocess", "--record", recording}, 120);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const auto& [key, value] : c.counts) EXPECT_EQ(Count(r.output, key), value) << key << "\n" << r.output;
   if (c.same_digest)
     EXPECT_EQ(RunDigestOf(r.output), Reference()) << r.output;
   else
     EXPECT_NE(RunDigestOf(r.output), Reference()) << r.output;
+
+  // The recording's audit channel holds every frame and the same events as the summary, each
+  // message with its raw bytes.
+  std::map<std::int64_t, msg::HardwareLinkFrame> audit;
+  ReadRecorded(recording, Into("damper_link", audit));
+  ASSERT_EQ(audit.size(), 101u);
+  std::map<std::string, long> events;
+  long held = 0, substituted = 0;
+  const char* names[] = {"", "missing", "garbled", "stale", "duplicate", "out_of_order"};
+  std::uint32_t frame = 0;
+  for (const auto& [instant, f] : audit) {
+    EXPECT_EQ(f.frame, frame++);
+    EXPECT_LE(f.event_count, 4) << "at instant " << instant;
+    for (int i = 0; i < std::min<int>(f.event_count, 4); ++i) {
+      const auto& e = f.events[i];
+      ASSERT_TRUE(e.kind >= 1 && e.kind <= 5);
+      ++events[names[e.kind]];
+      EXPECT_EQ(e.raw_count, std::min<std::uint32_t>(e.length, 512));
+      if (e.kind != 1) {
+        EXPECT_GT(e.length, 0u) << names[e.kind] << " at instant " << instant;
+      }
+      EXPECT_GE(e.wall_time_ns, f.sent_wall_time_ns);
+    }
+    held += f.outcome == 1;
+    substituted += f.outcome == 2;
+    EXPECT_EQ(f.round_trip_ns < 0, f.outcome != 0) << "at instant " << instant;
+  }
+  for (const char* key : {"missing", "garbled", "stale", "duplicate", "out_of_order"})
+    EXPECT_EQ(events[key], Count(r.output, key)) << key;
+  EXPECT_EQ(held, Count(r.output, "held"));
+  EXPECT_EQ(substituted, Count(r.output, "substituted"));
+
+  // The same device (a new HELLO starts its frames again) in a federated run at real time: the
+  // same counts and the same policy outcome.
+  const std::string run_id = NextRunId();
+  const auto rt =
+      Avfed({"run", sc, "--realtime", "1", "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 120);
+  ASSERT_EQ(rt.exit_code, 0) << rt.output;
+  EXPECT_NE(rt.output.find("\nrelease lateness:"), std::string::npos) << rt.output;
+  for (const auto& [key, value] : c.counts) EXPECT_EQ(Count(rt.output, key), value) << key << "\n" << rt.output;
+  EXPECT_EQ(RunDigestOf(rt.output), RunDigestOf(r.output)) << rt.output;
+  ExpectNothingLeft(run_id);
 }
 
 // 101 frames (0..100): "every N" hits frames N-1, 2N-1, ...

@@ -5,6 +5,8 @@
 
 #include <regex>
 
+#include <time.h>
+
 #include "../federation/federation_support.hpp"
 
 namespace avfed::testing {
@@ -143,13 +145,24 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
   const std::string run_id = NextRunId();
   const auto r =
       RunAtScaleOne(sc, run_id, 120);
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  const std::int64_t exited_ns = now.tv_sec * 1'000'000'000LL + now.tv_nsec;
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("hardware proxy 'damper'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no reply for output 'force' at instant 40"), std::string::npos) << r.output;
-  // The run reached logical time 1 s after about 1 s of wall time; one frame (50 ms) plus the
-  // timeout (40 ms) later it must be over (generous margin for start-up and a loaded machine).
+  // From the first request the device left unanswered (frame 20, logical 1 s) to `avfed run`
+  // having exited, every process ended: the timeout (40 ms) plus the abort's round through the
+  // master and the teardown. Within one frame (50 ms) plus the timeout, with a tolerance for the
+  // teardown of a loaded 2-core machine.
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("run failed: ")));
+  const std::string emu_out = emu.Output();
+  ASSERT_TRUE(std::regex_search(emu_out, m, std::regex("silent from frame 20 \\(instant 40\\) at monotonic ([0-9]+) ns")))
+      << emu_out;
+  const double abort_ms = (exited_ns - std::stoll(m[1])) / 1e6;
+  std::printf("abort: %.1f ms from the unanswered request to the run's exit (timeout 40 ms, frame 50 ms)\n", abort_ms);
+  EXPECT_GE(abort_ms, 40.0);
+  EXPECT_LE(abort_ms, 50.0 + 40.0 + 400.0);
   ExpectNothingLeft(run_id);
 }
 

@@ -45,8 +45,10 @@ std::vector<std::uint8_t> Cyclone(const Plain& p) {
   dds_ostream_t os;
   dds_ostream_init(&os, 0, CDR_ENC_VERSION_1);
   dds_stream_write(&os, reinterpret_cast<const char*>(&p), desc->m_ops);
-  std::vector<std::uint8_t> out = {0x00, 0x01, 0x00, 0x00};
-  out.insert(out.end(), os.m_buffer, os.m_buffer + os.m_index);
+  // Sized at once (growing a 4-byte vector by a large insert trips GCC 12's -Warray-bounds).
+  std::vector<std::uint8_t> out(4 + os.m_index);
+  out[1] = 0x01;  // encapsulation: plain CDR, little-endian
+  std::memcpy(out.data() + 4, os.m_buffer, os.m_index);
   dds_ostream_fini(&os);
   return out;
 }

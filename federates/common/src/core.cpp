@@ -18,9 +18,20 @@ InputSlot& PortSet::AddInput(std::string topic, const TypeOps& type, Timing timi
 OutputSlot& PortSet::AddOutput(std::string topic, const TypeOps& type) {
   for (const auto& o : outputs_)
     if (o->topic == topic) throw std::logic_error("output '" + topic + "' declared twice");
-  outputs_.push_back(std::make_unique<OutputSlot>(OutputSlot{std::move(topic), &type, {}, false, 0}));
+  outputs_.push_back(
+      std::make_unique<OutputSlot>(OutputSlot{std::move(topic), &type, {}, false, 0, !IsAuditType(type.name)}));
   return *outputs_.back();
 }
+
+namespace {
+std::set<std::string>& AuditTypes() {
+  static std::set<std::string> types;  // constructed on first use: registrars run during static initialisation
+  return types;
+}
+}  // namespace
+
+void RegisterAuditType(const std::string& type_name) { AuditTypes().insert(type_name); }
+bool IsAuditType(const std::string& type_name) { return AuditTypes().count(type_name) > 0; }
 
 Registry& Registry::Global() {
   static Registry r;  // constructed on first use: registrars run during static initialisation
@@ -127,8 +138,10 @@ void FederateInstance::PublishStaged(Instant t, const Publish& publish) {
     h->producer = producer_id_;
     h->seq = o->seq++;
     o->type->encode(o->staged.data(), cdr_);
-    digest_ = ChainDigest(digest_, cdr_);
-    ++samples_;
+    if (o->digested) {
+      digest_ = ChainDigest(digest_, cdr_);
+      ++samples_;
+    }
     publish(*o, cdr_);
   }
 }

@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include <cstdio>
+
 #include <map>
 #include <set>
 #include <memory>
@@ -138,6 +140,13 @@ class Device {
     });
     const Faults& fx = opt_.faults;
     if (fx.silent_after_s >= 0 && ticks_.Seconds(f.instant) >= fx.silent_after_s) {
+      // The first unanswered request's arrival on CLOCK_MONOTONIC (system-wide): what a test
+      // measures the proxy's reaction from.
+      if (counts_.silent == 0) {
+        std::printf("avfed-hwemu: silent from frame %u (instant %lld) at monotonic %lld ns\n", seq,
+                    static_cast<long long>(f.instant), static_cast<long long>(received_ns_));
+        std::fflush(stdout);
+      }
       ++counts_.silent;
       return;
     }

@@ -1,11 +1,15 @@
 // The hardware proxy (kind "hardware"): stands in for one module under that module's name, with
 // exactly the ports of the kind it replaces, and exchanges each instant's inputs and outputs with
 // the equipment over UDP or a serial line (docs/hardware-proxy.md).
+#include <time.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <optional>
 
 #include "avfed/fedkit/core.hpp"
+#include "avfed/hardware.hpp"
 #include "avfed/fedkit/realtime.hpp"
 #include "avfed/hardware/link.hpp"
 #include "avfed/hardware/wire.hpp"
@@ -20,6 +24,16 @@ using fedkit::ScenarioError;
 using fedkit::StepInfo;
 
 enum class OnFault { kHoldLast, kSubstitute, kAbort };
+
+// HardwareLinkEvent.kind and HardwareLinkFrame.outcome (idl/avfed/hardware.idl).
+enum EventKind : std::uint8_t { kMissing = 1, kGarbled = 2, kStale = 3, kDuplicate = 4, kOutOfOrder = 5 };
+enum Outcome : std::uint8_t { kFromDevice = 0, kHeld = 1, kSubstituted = 2 };
+
+std::int64_t WallNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 // What the proxy saw, per frame and per message (docs/hardware-proxy.md, "Checks").
 struct Counts {
@@ -79,6 +93,8 @@ class HardwareProxy : public fedkit::Core {
     model_ = std::make_unique<fedkit::FederateInstance>(scenario_, model_spec_, registry);
     for (const auto& in : model_->ports().inputs()) inputs_.push_back(ctx.InRaw(in->topic, *in->type, in->timing));
     for (const auto& out : model_->ports().outputs()) outputs_.push_back(ctx.OutRaw(out->topic, *out->type));
+    // The audit of the exchange, one sample per frame: recorded with the run, never digested.
+    if (cfg.Bool("audit", true)) audit_.emplace(ctx.Out<msg::HardwareLinkFrame>(cfg.String("audit_topic", name_ + "_link")));
     replies_.resize(outputs_.size());
     held_.resize(outputs_.size());
     shadow_.resize(outputs_.size());
@@ -106,6 +122,10 @@ class HardwareProxy : public fedkit::Core {
                              ticks_.tick().ToString() + " s");
     const std::uint32_t seq = sequence_++;
     ++counts_.frames;
+    audit_frame_ = msg::HardwareLinkFrame{};
+    audit_frame_.frame = seq;
+    audit_frame_.sent_wall_time_ns = WallNs();
+    audit_frame_.round_trip_ns = -1;
     const std::int64_t sent_ns = fedkit::MonotonicNs();
     // The frame's inputs back to back in one write: one datagram, one wake-up of the device.
     request_.clear();
@@ -120,7 +140,8 @@ class HardwareProxy : public fedkit::Core {
     std::string fault;
     const bool complete = AwaitReplies(seq, s.instant, sent_ns + static_cast<std::int64_t>(timeout_ms_ * 1e6), fault);
     if (complete) {
-      round_trip_.Add(fedkit::MonotonicNs() - sent_ns);
+      audit_frame_.round_trip_ns = fedkit::MonotonicNs() - sent_ns;
+      round_trip_.Add(audit_frame_.round_trip_ns);
       ++counts_.ok;
       for (std::size_t k = 0; k < outputs_.size(); ++k) {
         outputs_[k].Write(replies_[k].data());
@@ -128,6 +149,7 @@ class HardwareProxy : public fedkit::Core {
         if (on_fault_ == OnFault::kSubstitute && Encoded(k, replies_[k].data()) != shadow_cdr_[k]) ++counts_.differs;
       }
       have_held_ = true;
+      WriteAudit(kFromDevice);
       return;
     }
     const std::string what = "hardware proxy '" + name_ + "' (" + link_->Describe() + "): " + fault + " at instant " +
@@ -140,10 +162,12 @@ class HardwareProxy : public fedkit::Core {
         if (!have_held_) throw std::runtime_error(what + "; on_fault = hold_last, but no earlier reply to hold");
         ++counts_.held;
         for (std::size_t k = 0; k < outputs_.size(); ++k) outputs_[k].Write(held_[k].data());
+        WriteAudit(kHeld);
         return;
       case OnFault::kSubstitute:
         ++counts_.substituted;
         for (std::size_t k = 0; k < outputs_.size(); ++k) outputs_[k].Write(shadow_[k].data());
+        WriteAudit(kSubstituted);
         return;
     }
   }
@@ -165,6 +189,29 @@ class HardwareProxy : public fedkit::Core {
 
  private:
   static unsigned long long U(std::uint64_t v) { return static_cast<unsigned long long>(v); }
+
+  void WriteAudit(Outcome outcome) {
+    if (!audit_) return;
+    audit_frame_.outcome = outcome;
+    audit_->Write(audit_frame_);
+  }
+
+  // One message that was not what the frame needed (or, with no bytes, a reply that never came):
+  // counted in the frame's audit, the first four kept whole up to 512 bytes.
+  void AuditEvent(EventKind kind, const std::vector<std::uint8_t>& raw, std::uint32_t seq, std::int64_t instant) {
+    const std::uint16_t n = audit_frame_.event_count;
+    if (n < 0xFFFF) audit_frame_.event_count = static_cast<std::uint16_t>(n + 1);
+    constexpr std::size_t kKept = sizeof(audit_frame_.events) / sizeof(audit_frame_.events[0]);
+    if (n >= kKept) return;
+    msg::HardwareLinkEvent& e = audit_frame_.events[n];
+    e.kind = kind;
+    e.wall_time_ns = WallNs();
+    e.frame = seq;
+    e.instant = instant;
+    e.length = static_cast<std::uint32_t>(raw.size());
+    e.raw_count = static_cast<std::uint16_t>(std::min(raw.size(), sizeof(e.raw)));
+    std::memcpy(e.raw, raw.data(), e.raw_count);
+  }
 
   std::vector<std::uint8_t> Encoded(std::size_t k, const void* plain) const {
     std::vector<std::uint8_t> out;
@@ -262,19 +309,22 @@ class HardwareProxy : public fedkit::Core {
         ++counts_.garbled;
         ++garbled;
         if (first_garble.empty()) first_garble = why;
+        AuditEvent(kGarbled, buf, m ? m->sequence : seq, m ? m->instant : t);
         continue;
       }
       if (m->sequence != seq) {
+        EventKind kind = kStale;
         if (m->sequence == last_seq_ && last_got_.size() > m->topic && last_got_[m->topic])
-          ++counts_.duplicate;
+          kind = kDuplicate;
         else if (have_accepted_ && static_cast<std::int32_t>(m->sequence - highest_accepted_) < 0)
-          ++counts_.out_of_order;
-        else
-          ++counts_.stale;
+          kind = kOutOfOrder;
+        ++(kind == kDuplicate ? counts_.duplicate : kind == kOutOfOrder ? counts_.out_of_order : counts_.stale);
+        AuditEvent(kind, buf, m->sequence, m->instant);
         continue;
       }
       if (got[m->topic]) {
         ++counts_.duplicate;
+        AuditEvent(kDuplicate, buf, m->sequence, m->instant);
         continue;
       }
       // The body must be exactly one sample of the port's type: decoding and encoding again gives
@@ -292,6 +342,7 @@ class HardwareProxy : public fedkit::Core {
       if (!body_ok) {
         ++counts_.garbled;
         ++garbled;
+        AuditEvent(kGarbled, buf, m->sequence, m->instant);
         if (first_garble.empty())
           first_garble = "output '" + outputs_[m->topic].topic() + "' body of " + std::to_string(m->body.size()) +
                          " bytes is not one " + type.name;
@@ -309,6 +360,7 @@ class HardwareProxy : public fedkit::Core {
       fault = "malformed reply (" + first_garble + ")";
     } else {
       ++counts_.missing;
+      AuditEvent(kMissing, {}, seq, t);
       std::string which;
       for (std::size_t k = 0; k < got.size(); ++k)
         if (!got[k]) which += (which.empty() ? "'" : ", '") + outputs_[k].topic() + "'";
@@ -339,10 +391,13 @@ class HardwareProxy : public fedkit::Core {
   Counts counts_;
   fedkit::DurationHistogram round_trip_;
   std::vector<std::uint8_t> request_;  // the last frame's inputs, headers included
+  std::optional<fedkit::Output<msg::HardwareLinkFrame>> audit_;
+  msg::HardwareLinkFrame audit_frame_{};
 };
 
 }  // namespace
 
 AVFED_REGISTER_FEDERATE(HardwareProxy, "hardware");
+AVFED_REGISTER_AUDIT_TYPE(msg::HardwareLinkFrame);
 
 }  // namespace avfed::hardware

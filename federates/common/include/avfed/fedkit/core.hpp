@@ -52,6 +52,8 @@ struct OutputSlot {
   std::vector<std::uint8_t> staged;  // the plain struct written during this Step
   bool written = false;
   std::uint32_t seq = 0;
+  // False for an output of an audit type (RegisterAuditType): published and recorded, never digested.
+  bool digested = true;
 };
 
 class PortSet {
@@ -252,7 +254,23 @@ struct KindRegistrar {
 #define AVFED_REGISTER_FEDERATE(CoreClass, kind) AVFED_REGISTER_KIND_(CoreClass, kind, false)
 #define AVFED_REGISTER_OBSERVER(CoreClass, kind) AVFED_REGISTER_KIND_(CoreClass, kind, true)
 
-// Chained digest of everything a federate publishes (XXH3-64 over each sample's XCDR1 bytes).
+// Audit types: samples of what happened on the wall clock (a device's replies and their timing),
+// which differ between runs that computed the same thing. An output of an audit type is written
+// every step, published and recorded like any other (by the federate, or by a replayer of its
+// recording), but left out of the federate's digest and sample count, so such a run keeps the
+// digest of the run without it. Registered next to the core that publishes them:
+//   AVFED_REGISTER_AUDIT_TYPE(msg::HardwareLinkFrame);
+void RegisterAuditType(const std::string& type_name);
+bool IsAuditType(const std::string& type_name);
+struct AuditTypeRegistrar {
+  explicit AuditTypeRegistrar(const char* type_name) { RegisterAuditType(type_name); }
+};
+#define AVFED_REGISTER_AUDIT_TYPE(T)                                                                     \
+  static const ::avfed::fedkit::AuditTypeRegistrar AVFED_REGISTRAR_NAME(avfed_audit_registrar_, __COUNTER__)( \
+      ::avfed::TypeTraits<T>::kName)
+
+// Chained digest of everything a federate publishes (XXH3-64 over each sample's XCDR1 bytes),
+// outputs of audit types excepted.
 std::uint64_t ChainDigest(std::uint64_t digest, const std::vector<std::uint8_t>& cdr);
 // One hash over all federates' digests in schedule order. Federates that publish nothing (a
 // recorder) are left out, so observing a run never changes its digest.

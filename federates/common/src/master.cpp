@@ -94,6 +94,8 @@ class Master {
 
  private:
   void Setup() {
+    // Before the participant exists, so that every middleware thread inherits the priority.
+    if (opt_.realtime_factor > 0) ApplyRealtimeSettings("avfed master", sc_.realtime, true);
     ParticipantConfig pc;
     pc.vendor = opt_.vendor;
     pc.domain = sc_.domain;
@@ -445,7 +447,6 @@ class Master {
       for (const auto& out : f.outputs)
         for (std::int64_t p : readers[out]) m.consumer_periods.push_back(p);
     }
-    ApplyRealtimeSettings("avfed master", sc_.realtime, true);
     auto& rt = summary.realtime;
     rt.enabled = true;
     rt.scale = opt_.realtime_factor;

@@ -50,6 +50,12 @@ class FederateRunner {
   }
 
   int Run() {
+    const bool realtime = scenario_.realtime_factor > 0;
+    // In real time the [realtime] priority is taken before any thread starts, so that the
+    // heartbeat, the middleware's receive and event threads and the stepping thread all inherit
+    // it: a frame is a chain of DDS hand-overs, and any of them waiting behind other work of the
+    // host is an overrun (observers keep their low priority: they are off the critical path).
+    if (realtime && !observer_) ApplyRealtimeSettings("avfed federate '" + opt_.name + "'", scenario_.realtime, true);
     // The heartbeat thread first, at the original nice: starving the observer never makes it look
     // dead. Then this thread, which creates the participant and with it every middleware thread,
     // drops to kObserverNice (Linux nice is per thread and inherited).
@@ -83,10 +89,6 @@ class FederateRunner {
     AwaitDataMatches();
     instance_->Start();
     client_->SendReady();
-    const bool realtime = scenario_.realtime_factor > 0;
-    // This thread steps the core: in real time it takes the [realtime] priority (observers keep
-    // their low one: they are off the critical path).
-    if (realtime && !observer_) ApplyRealtimeSettings("avfed federate '" + opt_.name + "'", scenario_.realtime, true);
     stepper_ = std::make_unique<Stepper>(
         Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping,
                           // Observers (a recorder) never skip: they would lose what they observe.

@@ -179,6 +179,28 @@ TEST(HardwareProxy, SerialOverAPseudoTerminal) {
   EXPECT_EQ(Count(r.output, "ok"), 101) << r.output;
 }
 
+// The memo example's control computer on a serial line (a pseudo-terminal pair): the same bytes,
+// cut from a stream at the magic, give the all-software digest.
+TEST(HardwareProxy, MemoControlComputerOverAPseudoTerminal) {
+  std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
+  const auto ref = RunInProcess(WriteTemp("memo_sw_pty.toml", text));
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  BackgroundProcess emu(
+      {Bin("avfed-hwemu"), "--scenario", Source("scenarios/tmx3491-example.toml"), "--name", "control", "--pty"});
+  ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: control on", 10)) << emu.Output();
+  const std::string path = PtyPath(emu);
+  ASSERT_FALSE(path.empty()) << emu.Output();
+  text = std::regex_replace(
+      text, std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
+      "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", link = \"serial\", "
+      "device = \"" + path + "\", timeout_ms = 2000, model = { model = \"velocity\" } }");
+  ASSERT_NE(text.find("link = \"serial\""), std::string::npos);
+  const auto r = RunInProcess(WriteTemp("memo_hw_pty.toml", text));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
+}
+
 TEST(HardwareProxy, PythonEmulatorOverAPseudoTerminal) {
   BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--pty", "--damping", "0.2"});
   ASSERT_TRUE(emu.WaitForOutput("hwemu.py: damper on", 10)) << emu.Output();

@@ -132,6 +132,12 @@ TEST(Realtime, SkipPolicyDropsOverdueFramesAndCountsThem) {
   ExpectNothingLeft(run_id);
 }
 
+std::int64_t MonotonicNow() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+}
+
 TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
   const int port = Port() + 2;
   const std::string sc = MultirateWith(
@@ -143,26 +149,29 @@ TEST(Realtime, ProxyAbortOnAMissingReplyStopsWithinAFramePlusTheTimeout) {
                          "127.0.0.1:" + std::to_string(port), "--silent-after", "1"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: damper on", 10)) << emu.Output();
   const std::string run_id = NextRunId();
-  const auto r =
-      RunAtScaleOne(sc, run_id, 120);
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  const std::int64_t exited_ns = now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+  BackgroundProcess run({Bin("avfed"), "run", sc, "--realtime", "1", "--run-id", run_id, "--domain",
+                         std::to_string(NextDomain())});
+  const std::string error = "no reply for output 'force' at instant 40";
+  ASSERT_TRUE(run.WaitForOutput(error, 60)) << run.Output();
+  const std::int64_t reported_ns = MonotonicNow();  // within the 5 ms the output is polled at
+  const auto r = run.Wait(30);
+  const std::int64_t exited_ns = MonotonicNow();
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("hardware proxy 'damper'"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("no reply for output 'force' at instant 40"), std::string::npos) << r.output;
-  // From the first request the device left unanswered (frame 20, logical 1 s) to `avfed run`
-  // having exited, every process ended: the timeout (40 ms) plus the abort's round through the
-  // master and the teardown. Within one frame (50 ms) plus the timeout, with a tolerance for the
-  // teardown of a loaded 2-core machine.
+  // From the first request the device left unanswered (frame 20, logical 1 s): the error is
+  // reported after the timeout (40 ms) and within one frame (50 ms) plus the timeout (a
+  // tolerance for a loaded 2-core machine); then every process of the run ends.
   std::smatch m;
   const std::string emu_out = emu.Output();
   ASSERT_TRUE(std::regex_search(emu_out, m, std::regex("silent from frame 20 \\(instant 40\\) at monotonic ([0-9]+) ns")))
       << emu_out;
-  const double abort_ms = (exited_ns - std::stoll(m[1])) / 1e6;
-  std::printf("abort: %.1f ms from the unanswered request to the run's exit (timeout 40 ms, frame 50 ms)\n", abort_ms);
-  EXPECT_GE(abort_ms, 40.0);
-  EXPECT_LE(abort_ms, 50.0 + 40.0 + 400.0);
+  const std::int64_t silent_ns = std::stoll(m[1]);
+  const double report_ms = (reported_ns - silent_ns) / 1e6, exit_ms = (exited_ns - silent_ns) / 1e6;
+  std::printf("abort: reported %.1f ms, run exited %.1f ms after the unanswered request (timeout 40 ms, frame 50 ms)\n",
+              report_ms, exit_ms);
+  EXPECT_GE(report_ms, 40.0);
+  EXPECT_LE(report_ms, 50.0 + 40.0 + 60.0);
+  EXPECT_LE(exit_ms, 1500.0);
   ExpectNothingLeft(run_id);
 }
 

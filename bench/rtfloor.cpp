@@ -40,12 +40,20 @@ int Sleep(double rate, double seconds, int fifo) {
   DurationHistogram h;
   const std::int64_t t0 = MonotonicNs() + 1'000'000;
   const auto n = static_cast<std::int64_t>(rate * seconds);
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  std::int64_t later_than_period = 0;
   for (std::int64_t k = 0; k < n; ++k) {
     const std::int64_t due = t0 + static_cast<std::int64_t>(static_cast<double>(k) * 1e9 / rate);
     avfed::fedkit::SleepUntilNs(due);
-    h.Add(MonotonicNs() - due);
+    const std::int64_t late = MonotonicNs() - due;
+    h.Add(late);
+    later_than_period += late > period_ns;
   }
   Print("bare wake-up lateness", h);
+  // A wake-up later than a whole period is a frame that no release on this machine could have
+  // kept: the floor of real-time overruns.
+  std::printf("bare wake-ups later than one period (%s): %lld of %lld\n", FormatDuration(period_ns).c_str(),
+              static_cast<long long>(later_than_period), static_cast<long long>(n));
   return 0;
 }
 

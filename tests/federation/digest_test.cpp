@@ -1,6 +1,8 @@
 // The core property: the run digest of the multi-rate test federation is identical in-process,
 // over Cyclone DDS, over Fast DDS, with both vendors mixed on the wire, and whatever the start
 // order and timing of the processes.
+#include <cstdio>
+
 #include "federation_support.hpp"
 
 using namespace avfed::testing;
@@ -138,4 +140,64 @@ TEST(Determinism, UserCycloneConfigurationIsHonoured) {
   EXPECT_NE(text.find("Tracing/OutputFile"), std::string::npos) << text.substr(0, 2000);
   // avfed's own settings still hold where the user's leave them alone: loopback peers only.
   EXPECT_NE(text.find("127.0.0.1"), std::string::npos) << text.substr(0, 2000);
+}
+
+namespace {
+
+// `ss -uamp` now: every UDP socket with its owner and its socket memory (rb = receive buffer).
+std::string UdpSockets() {
+  std::string out;
+  if (FILE* p = ::popen("ss -uamp 2>/dev/null", "r")) {
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    ::pclose(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+// A user's Fast DDS XML profile file (FASTRTPS_DEFAULT_PROFILES_FILE) is the base of every Fast DDS
+// participant: the receive socket buffer its default profile asks for is what the kernel gives the
+// federates' sockets (it doubles the request: 77777 -> rb155554, far from any default), and the run
+// is unchanged (avfed's loopback transports and peers still hold).
+TEST(Determinism, UserFastddsProfileIsHonoured) {
+  const std::string profile = WriteTemp("fastdds-profile.xml", R"(<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="avfed_test" is_default_profile="true">
+    <rtps><listenSocketBufferSize>77777</listenSocketBufferSize></rtps>
+  </participant>
+</profiles>
+)");
+  const std::string run_id = NextRunId();
+  // Paced at real time so that the sockets live long enough to be looked at.
+  BackgroundProcess run({Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--dds", "fastdds", "--run-id",
+                         run_id, "--domain", std::to_string(NextDomain()), "--realtime", "1"},
+                        {{"FASTRTPS_DEFAULT_PROFILES_FILE", profile}});
+  bool seen = false;
+  for (int i = 0; i < 100 && !seen; ++i) {
+    seen = UdpSockets().find("rb155554") != std::string::npos;
+    if (!seen) usleep(50000);
+  }
+  const auto r = run.Wait(60);
+  EXPECT_TRUE(seen) << "no socket with the profile's receive buffer";
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden());
+  ExpectNothingLeft(run_id);
+}
+
+// A profile file that does not exist is an error naming the variable and the file, not a silent
+// fall back to the defaults.
+TEST(Determinism, MissingFastddsProfileIsAnError) {
+  const std::string run_id = NextRunId();
+  const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--dds", "fastdds", "--run-id", run_id, "--domain",
+                        std::to_string(NextDomain())},
+                       60, {{"FASTRTPS_DEFAULT_PROFILES_FILE", "/nonexistent/avfed-profile.xml"}});
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("FASTRTPS_DEFAULT_PROFILES_FILE=/nonexistent/avfed-profile.xml: no such file"),
+            std::string::npos)
+      << r.output;
+  EXPECT_LT(r.seconds, 5.0) << r.output;
+  ExpectNothingLeft(run_id);
 }

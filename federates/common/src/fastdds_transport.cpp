@@ -146,36 +146,84 @@ class FastReader : public Reader, public dds::DataReaderListener {
   dds::DataReader* r_ = nullptr;
 };
 
+// The participant QoS a user's Fast DDS XML profile file asks for: the default participant profile
+// of the file FASTRTPS_DEFAULT_PROFILES_FILE names (Fast DDS's own variable; without it, the
+// DEFAULT_FASTRTPS_PROFILES.xml of the working directory, as Fast DDS reads it), else Fast DDS's
+// built-in defaults. A file Fast DDS cannot load is an error naming it, never silently ignored.
+dds::DomainParticipantQos UserParticipantQos() {
+  static std::once_flag once;
+  static std::string error;
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  std::call_once(once, [&] {
+    const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+    if (file && *file) {
+      const std::string where = std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + file;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(file, ec)) {
+        error = where + ": no such file";
+        return;
+      }
+      if (factory->load_XML_profiles_file(file) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        error = where + ": not a valid Fast DDS XML profile file";
+        return;
+      }
+    }
+    factory->load_profiles();
+  });
+  if (!error.empty()) throw TransportError("Fast DDS: " + error);
+  return factory->get_default_participant_qos();
+}
+
+bool SameDuration(const eprosima::fastrtps::Duration_t& a, const eprosima::fastrtps::Duration_t& b) {
+  return a.seconds == b.seconds && a.nanosec == b.nanosec;
+}
+
 class FastTransport : public Transport {
  public:
   explicit FastTransport(const ParticipantConfig& c) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
+    // The user's profile is the base; avfed's settings (loopback or the given interface, unicast
+    // peers only, its transports, its lease) fill in what the profile leaves at Fast DDS's own
+    // default, so whatever the user sets wins, as with Cyclone's CYCLONEDDS_URI.
+    const dds::DomainParticipantQos builtin_qos = dds::PARTICIPANT_QOS_DEFAULT;
+    dds::DomainParticipantQos pq = UserParticipantQos();
     pq.name(c.name);
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    const std::string iface = c.interface_address.empty() ? "127.0.0.1" : c.interface_address;
-    udp->interfaceWhiteList.push_back(iface);
-    udp->maxInitialPeersRange = static_cast<uint32_t>(c.max_participants_per_host);
-    // Shared memory first: Fast DDS then prefers it for every peer on this host that offers it.
-    if (c.shared_memory)
-      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-    pq.transport().user_transports.push_back(udp);
-    pq.transport().use_builtin_transports = false;  // only the transports above, no default interfaces
-    auto& builtin = pq.wire_protocol().builtin;
-    // Unicast discovery to the peer list only (port 0: every participant index up to the range).
-    const std::vector<std::string> peers = c.peers.empty() ? std::vector<std::string>{"127.0.0.1"} : c.peers;
-    for (const auto& p : peers) {
-      eprosima::fastrtps::rtps::Locator_t loc;
-      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, p);
-      loc.port = 0;
-      builtin.initialPeersList.push_back(loc);
+    auto& transport = pq.transport();
+    if (transport.user_transports.empty() && transport.use_builtin_transports) {
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      const std::string iface = c.interface_address.empty() ? "127.0.0.1" : c.interface_address;
+      udp->interfaceWhiteList.push_back(iface);
+      udp->maxInitialPeersRange = static_cast<uint32_t>(c.max_participants_per_host);
+      // Fast DDS applies the participant's socket buffer sizes to its built-in transports only.
+      udp->sendBufferSize = transport.send_socket_buffer_size;
+      udp->receiveBufferSize = transport.listen_socket_buffer_size;
+      // Shared memory first: Fast DDS then prefers it for every peer on this host that offers it.
+      if (c.shared_memory)
+        transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+      transport.user_transports.push_back(udp);
+      transport.use_builtin_transports = false;  // only the transports above, no default interfaces
     }
-    builtin.metatrafficMulticastLocatorList.clear();
-    builtin.discovery_config.leaseDuration =
-        eprosima::fastrtps::Duration_t(c.lease_ms / 1000, (c.lease_ms % 1000) * 1000000u);
-    const int announce_ms = std::max(50, c.lease_ms / 4);
-    builtin.discovery_config.leaseDuration_announcementperiod =
-        eprosima::fastrtps::Duration_t(announce_ms / 1000, (announce_ms % 1000) * 1000000u);
+    auto& builtin = pq.wire_protocol().builtin;
+    const auto& builtin_default = builtin_qos.wire_protocol().builtin;
+    // Unicast discovery to the peer list only (port 0: every participant index up to the range).
+    if (builtin.initialPeersList.empty()) {
+      const std::vector<std::string> peers = c.peers.empty() ? std::vector<std::string>{"127.0.0.1"} : c.peers;
+      for (const auto& p : peers) {
+        eprosima::fastrtps::rtps::Locator_t loc;
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, p);
+        loc.port = 0;
+        builtin.initialPeersList.push_back(loc);
+      }
+    }
+    if (SameDuration(builtin.discovery_config.leaseDuration, builtin_default.discovery_config.leaseDuration))
+      builtin.discovery_config.leaseDuration =
+          eprosima::fastrtps::Duration_t(c.lease_ms / 1000, (c.lease_ms % 1000) * 1000000u);
+    if (SameDuration(builtin.discovery_config.leaseDuration_announcementperiod,
+                     builtin_default.discovery_config.leaseDuration_announcementperiod)) {
+      const int announce_ms = std::max(50, c.lease_ms / 4);
+      builtin.discovery_config.leaseDuration_announcementperiod =
+          eprosima::fastrtps::Duration_t(announce_ms / 1000, (announce_ms % 1000) * 1000000u);
+    }
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), pq);
     if (!participant_)
       throw TransportError("Fast DDS: cannot create a participant in domain " + std::to_string(c.domain));

@@ -33,6 +33,8 @@ find_package(spdlog REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+# DDS Security artefacts: made by `avfed security init`, checked before a participant is created.
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_program(AVFED_IDLC idlc REQUIRED)

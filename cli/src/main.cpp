@@ -11,6 +11,7 @@
 #include "avfed/replayer/play_commands.hpp"
 #include "mcap_commands.hpp"
 #include "run_command.hpp"
+#include "security_command.hpp"
 
 namespace {
 
@@ -59,6 +60,15 @@ int main(int argc, char** argv) {
   std::string schedule_file;
   auto* schedule = app.add_subcommand("schedule", "print the schedule a scenario derives (read-only)");
   schedule->add_option("scenario", schedule_file, "scenario TOML file")->required();
+  avfed::cli::SecurityInitOptions security_init;
+  auto* security = app.add_subcommand("security", "DDS Security artefacts (docs/security.md)");
+  security->require_subcommand(1);
+  auto* init = security->add_subcommand(
+      "init", "make the CAs, an identity per participant, signed governance and per-federate permissions");
+  init->add_option("scenario", security_init.scenario, "scenario TOML file")->required();
+  init->add_option("-o,--output", security_init.output, "directory to write")->required();
+  init->add_option("--days", security_init.days, "validity of certificates and grants")->capture_default_str();
+  init->add_flag("--force", security_init.force, "replace the artefacts of an existing directory");
   CLI::App* mcap = nullptr;
   const auto run_mcap = avfed::cli::AddMcapCommands(app, mcap);
   // Subcommands that parse their own arguments (--help too).
@@ -100,6 +110,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("run")) return avfed::cli::RunCommand(run);
     if (app.got_subcommand("replay")) return avfed::cli::ReplayCommand(replay);
     if (*schedule) return ScheduleCommand(schedule_file);
+    if (*init) return avfed::cli::SecurityInitCommand(security_init);
     for (auto& f : forwarded)
       if (*f.app) return Forward(*f.app, f.self, f.main);
   } catch (const std::exception& e) {

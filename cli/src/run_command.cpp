@@ -12,6 +12,7 @@
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
 #include "avfed/fedkit/rendezvous.hpp"
+#include "avfed/fedkit/security.hpp"
 #include "avfed/base/random.hpp"
 #include "avfed/recorder/recording_scenario.hpp"
 #include "avfed/replayer/replay_scenario.hpp"
@@ -164,6 +165,10 @@ int RunCommand(RunOptions o) {
       pc.domain = sc.domain;
       pc.peers = sc.peers;
       pc.interface_address = h->address;
+      if (!sc.security_directory.empty()) {
+        pc.security = fedkit::SecurityFilesOf(sc.security_directory, fedkit::HostIdentity(o.host), pc.vendor);
+        fedkit::CheckSecurityFiles(pc.security);
+      }
       o.run_id = fedkit::AwaitRunId(sc, pc, o.host, sc.join_timeout_s);
       log::Info("avfed", "host '" + o.host + "': joining run " + o.run_id + " of the master on host '" +
                              sc.master_host + "'");
@@ -206,6 +211,17 @@ int RunCommand(RunOptions o) {
   if (o.shuffle)
     for (std::size_t k = order.size(); k > 1; --k)  // Fisher-Yates
       std::swap(order[k - 1], order[static_cast<std::size_t>(perturb.Uniform(draw++) * static_cast<double>(k))]);
+
+  if (!sc.security_directory.empty()) {
+    // Every artefact this host's participants will use, checked before any process starts: a bad
+    // or missing file ends the run at once, naming it (each process checks its own again).
+    if (!o.no_master)
+      fedkit::CheckSecurityFiles(fedkit::SecurityFilesOf(sc.security_directory, fedkit::MasterIdentity(),
+                                                         o.dds == "fastdds" ? "fastdds" : "cyclone"));
+    for (std::size_t k = 0; k < to_start.size(); ++k)
+      fedkit::CheckSecurityFiles(
+          fedkit::SecurityFilesOf(sc.security_directory, fedkit::FederateIdentity(to_start[k]->name), vendor_of(k)));
+  }
 
   ChildProcesses children;
   for (std::size_t k : order) {

@@ -126,6 +126,11 @@ class CycloneTransport : public Transport {
     QosPtr pq;
     dds_qset_entity_name(pq.q, c.name.c_str());
     participant_.reset(dds_create_participant(static_cast<dds_domainid_t>(c.domain), pq.q, nullptr));
+    if (participant_.get() < 0 && c.security.enabled())
+      throw TransportError("Cyclone DDS: create participant in domain " + std::to_string(c.domain) +
+                           " with DDS Security (identity " + c.security.identity_certificate +
+                           ", permissions " + c.security.permissions + "): " + dds_strretcode(participant_.get()) +
+                           " (Cyclone's message above says why)");
     Check(participant_.get(), "create participant in domain " + std::to_string(c.domain));
     QosPtr q;
     const char* partition = c.partition.c_str();
@@ -191,6 +196,36 @@ class CycloneTransport : public Transport {
   std::map<std::string, dds_entity_t> topics_;  // owned by the participant
 };
 
+std::string XmlEscaped(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+// DDS Security's three built-in plugins (Debian's libddsc finds them by these short names) and
+// one participant's artefacts as file: URIs.
+std::string SecurityXml(const SecurityFiles& f) {
+  auto uri = [](const std::string& path) { return "file:" + XmlEscaped(path); };
+  return "<Security><Authentication><Library initFunction=\"init_authentication\" "
+         "finalizeFunction=\"finalize_authentication\" path=\"dds_security_auth\"/><IdentityCA>" +
+         uri(f.identity_ca) + "</IdentityCA><IdentityCertificate>" + uri(f.identity_certificate) +
+         "</IdentityCertificate><PrivateKey>" + uri(f.private_key) +
+         "</PrivateKey></Authentication><Cryptographic><Library initFunction=\"init_crypto\" "
+         "finalizeFunction=\"finalize_crypto\" path=\"dds_security_crypto\"/></Cryptographic>"
+         "<AccessControl><Library initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\" "
+         "path=\"dds_security_ac\"/><PermissionsCA>" +
+         uri(f.permissions_ca) + "</PermissionsCA><Governance>" + uri(f.governance) + "</Governance><Permissions>" +
+         uri(f.permissions) + "</Permissions></AccessControl></Security>";
+}
+
 }  // namespace
 
 std::string CycloneConfigXml(const ParticipantConfig& c) {
@@ -218,7 +253,8 @@ std::string CycloneConfigXml(const ParticipantConfig& c) {
          // only if the readers stay silent for another ~62 kB (docs/time-protocol.md).
          "<Internal><Watermarks><WhcLow>4kB</WhcLow><WhcHigh>128kB</WhcHigh><WhcHighInit>128kB</WhcHighInit>"
          "<WhcAdaptive>false</WhcAdaptive>"
-         "</Watermarks></Internal><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
+         "</Watermarks></Internal><Tracing><Verbosity>warning</Verbosity></Tracing>" +
+         (c.security.enabled() ? SecurityXml(c.security) : std::string()) + "</Domain></CycloneDDS>";
 }
 
 std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config) {

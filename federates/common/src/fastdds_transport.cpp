@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <regex>
@@ -174,6 +175,30 @@ dds::DomainParticipantQos UserParticipantQos() {
   return factory->get_default_participant_qos();
 }
 
+// DDS Security's built-in plugins and one participant's artefacts (Fast DDS wants file:// URIs with
+// an absolute path). They replace any dds.sec.* property of a user's profile: a profile never turns
+// security off or points it elsewhere.
+void ApplySecurity(eprosima::fastrtps::rtps::PropertyPolicy& policy, const SecurityFiles& f) {
+  auto& props = policy.properties();
+  props.erase(std::remove_if(props.begin(), props.end(), [](const eprosima::fastrtps::rtps::Property& p) {
+                return p.name().rfind("dds.sec.", 0) == 0;
+              }),
+              props.end());
+  auto uri = [](const std::string& path) { return "file://" + path; };
+  const std::pair<const char*, std::string> settings[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.identity_certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : settings) props.emplace_back(name, value);
+}
+
 bool SameDuration(const eprosima::fastrtps::Duration_t& a, const eprosima::fastrtps::Duration_t& b) {
   return a.seconds == b.seconds && a.nanosec == b.nanosec;
 }
@@ -224,9 +249,14 @@ class FastTransport : public Transport {
       builtin.discovery_config.leaseDuration_announcementperiod =
           eprosima::fastrtps::Duration_t(announce_ms / 1000, (announce_ms % 1000) * 1000000u);
     }
+    if (c.security.enabled()) ApplySecurity(pq.properties(), c.security);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(c.domain), pq);
     if (!participant_)
-      throw TransportError("Fast DDS: cannot create a participant in domain " + std::to_string(c.domain));
+      throw TransportError("Fast DDS: cannot create a participant in domain " + std::to_string(c.domain) +
+                           (c.security.enabled() ? " with DDS Security (identity " + c.security.identity_certificate +
+                                                       ", permissions " + c.security.permissions +
+                                                       "; Fast DDS's message above says why)"
+                                                 : std::string()));
     dds::PublisherQos pubq = dds::PUBLISHER_QOS_DEFAULT;
     pubq.partition().push_back(c.partition.c_str());
     publisher_ = participant_->create_publisher(pubq);

@@ -15,6 +15,7 @@
 #include "avfed/fedkit/protocol.hpp"
 #include "avfed/fedkit/rendezvous.hpp"
 #include "avfed/fedkit/realtime.hpp"
+#include "avfed/fedkit/security.hpp"
 #include "master_admission.hpp"
 #include "wire_checks.hpp"
 
@@ -106,6 +107,10 @@ class Master {
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
     pc.shared_memory = sc_.UsesSharedMemory(opt_.no_shared_memory);
+    if (!sc_.security_directory.empty()) {
+      pc.security = SecurityFilesOf(sc_.security_directory, MasterIdentity(), pc.vendor);
+      CheckSecurityFiles(pc.security);
+    }
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     if (opt_.announce) announcer_ = std::make_unique<RunAnnouncer>(sc_, pc, opt_.run_id, opt_.make_transport);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);

@@ -14,6 +14,7 @@
 #include "avfed/fedkit/realtime.hpp"
 #include "avfed/fedkit/plugins.hpp"
 #include "avfed/fedkit/protocol.hpp"
+#include "avfed/fedkit/security.hpp"
 #include "input_cache.hpp"
 #include "protocol_client.hpp"
 #include "stepper.hpp"
@@ -67,6 +68,10 @@ class FederateRunner {
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * scenario_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? scenario_.interface_address : opt_.interface_address;
     pc.shared_memory = scenario_.UsesSharedMemory(opt_.no_shared_memory);
+    if (!scenario_.security_directory.empty()) {
+      pc.security = SecurityFilesOf(scenario_.security_directory, FederateIdentity(opt_.name), pc.vendor);
+      CheckSecurityFiles(pc.security);
+    }
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     if (opt_.decorate_transport) transport_ = opt_.decorate_transport(std::move(transport_));
     client_->Open(*transport_, notify_);

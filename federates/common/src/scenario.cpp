@@ -6,6 +6,7 @@
 #include <xxhash.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -419,6 +420,17 @@ Scenario ParseScenario(const std::string& text, const std::string& file, const s
   if (priority < 0 || priority > 99) rt.Fail("priority", "must be a SCHED_FIFO priority from 1 to 99, or 0 (off)");
   s.realtime.priority = static_cast<int>(priority);
   s.realtime.lock_memory = rt.Bool("lock_memory", false);
+
+  const Config sec = top.Table("security");
+  if (top.Has("security")) {
+    if (!top.IsTable("security")) top.Fail("security", "must be a table [security] with directory = \"...\"");
+    const std::string dir = sec.String("directory");
+    if (dir.empty()) sec.Fail("directory", "must name the directory `avfed security init` wrote");
+    s.security_directory = std::filesystem::absolute(sec.Resolve(dir)).lexically_normal().string();
+    // The paths go into Cyclone's configuration list (comma-separated, XML) and file:// URIs.
+    if (s.security_directory.find_first_of(",<>&\"'") != std::string::npos)
+      sec.Fail("directory", "must not contain any of , < > & \" '");
+  }
 
   const Config feds = top.Table("federates");
   const toml::table* ft = root->get_as<toml::table>("federates");

@@ -126,6 +126,9 @@ struct Scenario {
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback
   RealtimeSettings realtime;
+  // [security] directory: the artefacts `avfed security init` wrote (absolute; empty: no DDS
+  // Security). Every participant of the run then authenticates, is access-controlled and encrypts.
+  std::string security_directory;
   std::vector<FederateSpec> federates;
   // Multi-host runs: the hosts (from [hosts] or the file [run] hosts names) and the one that runs
   // the master. With hosts, every active federate names its host and `peers` lists every address.

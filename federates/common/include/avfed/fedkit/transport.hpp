@@ -16,6 +16,18 @@ class TransportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// DDS Security (docs/security.md): absolute paths of one participant's artefacts. Empty: no
+// security (plain DDS).
+struct SecurityFiles {
+  std::string identity_ca;           // PEM
+  std::string identity_certificate;  // PEM, issued by identity_ca
+  std::string private_key;           // PEM, the certificate's key
+  std::string permissions_ca;        // PEM, signs the two documents below
+  std::string governance;            // S/MIME signed XML
+  std::string permissions;           // S/MIME signed XML
+  bool enabled() const { return !identity_certificate.empty(); }
+};
+
 struct ParticipantConfig {
   std::string vendor = "cyclone";  // cyclone | fastdds
   int domain = 42;
@@ -30,6 +42,7 @@ struct ParticipantConfig {
   // SHM transport; Cyclone: iceoryx, when a RouDi runs); UDP stays for other hosts and vendors.
   bool shared_memory = false;
   int lease_ms = 1000;
+  SecurityFiles security;
 };
 
 struct EndpointQos {

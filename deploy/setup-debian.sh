@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libgtest-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libspdlog-dev libxxhash-dev libzstd-dev
   libgeographiclib-dev
-  iproute2 iptables libnetfilter-queue-dev procps
+  iproute2 iptables libnetfilter-queue-dev procps tcpdump libssl-dev openssl
   systemd python3-yaml
   clang libclang-rt-14-dev
   nodejs

@@ -37,6 +37,18 @@ std::size_t Count(const std::string& haystack, const std::string& needle) {
   return n;
 }
 
+// Occurrences of `name` that are not the text of an XML element (<topic>name</topic> of a
+// permissions document; a datagram boundary may cut one side of the element, never both).
+std::size_t CountOutsideXml(const std::string& haystack, const std::string& name) {
+  std::size_t n = 0;
+  for (auto p = haystack.find(name); p != std::string::npos; p = haystack.find(name, p + 1)) {
+    const bool open_before = p > 0 && haystack[p - 1] == '>';
+    const bool close_after = p + name.size() < haystack.size() && haystack[p + name.size()] == '<';
+    if (!open_before && !close_after) ++n;
+  }
+  return n;
+}
+
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -155,7 +167,8 @@ TEST_F(Security, TamperedArtefactEndsTheRunAtOnceNamingTheFile) {
 // Three rogues join the run's domain and partition for the whole run, publish plausible 'noise'
 // samples and read 'measurement': one with no identity, one with an identity of another CA, one
 // with a permitted identity (sampler's) that may neither write 'noise' nor read 'measurement'.
-// Without security the same unauthenticated rogue reads the run's samples (the control).
+// Without security the same unauthenticated rogue's samples reach the run and break it (the
+// control: the rogue is a real threat).
 TEST_F(Security, RoguesDeliverAndReceiveNothing) {
   const std::string other = dir_ + "-other-ca";
   std::filesystem::remove_all(other);
@@ -192,9 +205,11 @@ TEST_F(Security, RoguesDeliverAndReceiveNothing) {
     SCOPED_TRACE("control: no security");
     const auto [r, reports] = run_with_rogues(Scenario("plain.toml", ""), "cyclone", false);
     ASSERT_EQ(reports.size(), 1u);
+    // The rogue's samples reach the run's readers and break it.
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(reports[0], m, std::regex("received (\\d+)"))) << reports[0];
-    EXPECT_GT(std::stol(m[1]), 0) << "the rogue should read an unsecured run: " << reports[0];
+    ASSERT_TRUE(std::regex_search(reports[0], m, std::regex("matched_readers (\\d+)"))) << reports[0];
+    EXPECT_GT(std::stol(m[1]), 0) << reports[0];
+    EXPECT_TRUE(r.exit_code != 0 || RunDigestOf(r.output) != reference_) << r.output;
   }
   for (const char* dds : {"cyclone", "fastdds"}) {
     SCOPED_TRACE(dds);
@@ -219,8 +234,10 @@ TEST_F(Security, RoguesDeliverAndReceiveNothing) {
 }
 
 // A capture of the run's ports on loopback: without security the marker value and the topic and
-// type names are on the wire (the control); with it, none of them (shared memory off, so that
-// Fast DDS's local traffic is on the wire too).
+// type names are on the wire (the control); with it, the marker and the type names never are, and a
+// topic name only inside the permissions documents the participants show each other in the
+// authentication handshake (DDS Security sends them in clear: docs/security.md), never in
+// discovery or data. Shared memory is off, so that Fast DDS's local traffic is on the wire too.
 TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
   auto capture = [&](const std::string& scenario, const std::string& name) {
     const int domain = NextDomain();
@@ -245,12 +262,15 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
   const std::string plain = capture(Scenario("wire-plain.toml", ""), "plain");
   ASSERT_GT(plain.size(), 10000u);
   EXPECT_GT(Count(plain, MarkerBytes()), 0u);
-  EXPECT_GT(Count(plain, "measurement"), 0u);
-  EXPECT_GT(Count(plain, "avfed_progress"), 0u);
   EXPECT_GT(Count(plain, "OscillatorState"), 0u);
+  for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
+    EXPECT_GT(CountOutsideXml(plain, topic), 0u) << topic;
   const std::string secured = capture(scenario_, "secured");
   ASSERT_GT(secured.size(), 10000u);
   EXPECT_EQ(Count(secured, MarkerBytes()), 0u);
-  for (const char* name : {"measurement", "avfed_progress", "avfed_control", "OscillatorState", "Scalar"})
-    EXPECT_EQ(Count(secured, name), 0u) << name;
+  for (const char* type : {"OscillatorState", "Scalar"}) EXPECT_EQ(Count(secured, type), 0u) << type;
+  // (Federate names are not among these topics: a participant's certificate subject, which names
+  // its federate, is in clear in discovery.)
+  for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
+    EXPECT_EQ(CountOutsideXml(secured, topic), 0u) << topic;
 }

@@ -108,11 +108,24 @@ TEST_F(Security, InitMakesEveryIdentityWithTheVendorPrefixRule) {
 TEST_F(Security, SecuredRunsGiveTheInProcessDigest) {
   for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
     SCOPED_TRACE(dds);
-    const std::string run_id = NextRunId();
-    const auto r = Run(scenario_, dds, run_id, NextDomain());
-    EXPECT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_EQ(RunDigestOf(r.output), reference_) << r.output;
-    ExpectNothingLeft(run_id);
+    // Mixed only: Cyclone 0.10.2 and Fast DDS 2.9.1 sometimes never finish the crypto-token exchange
+    // of one Cyclone/Fast pair after a successful handshake (about 1 run in 7 on this 2-core
+    // machine, docs/security.md); avfed then ends the run naming the unmatched federates. That one
+    // failure, and only it, is retried; any other failure or a wrong digest fails at once.
+    for (int attempt = 1;; ++attempt) {
+      const std::string run_id = NextRunId();
+      const auto r = Run(scenario_, dds, run_id, NextDomain());
+      ExpectNothingLeft(run_id);
+      const bool token_stall = r.exit_code != 0 && std::string(dds) == "mixed" &&
+                               r.output.find("did not match their data topics") != std::string::npos;
+      if (token_stall && attempt < 3) {
+        std::printf("mixed secured run %d stalled in the crypto-token exchange; again\n", attempt);
+        continue;
+      }
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      EXPECT_EQ(RunDigestOf(r.output), reference_) << r.output;
+      break;
+    }
   }
 }
 
@@ -239,7 +252,9 @@ TEST_F(Security, RoguesDeliverAndReceiveNothing) {
 // authentication handshake (DDS Security sends them in clear: docs/security.md), never in
 // discovery or data. Shared memory is off, so that Fast DDS's local traffic is on the wire too.
 TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
-  auto capture = [&](const std::string& scenario, const std::string& name) {
+  // Each vendor alone (both vendors' traffic, without the mixed runs' token stall, see
+  // SecuredRunsGiveTheInProcessDigest).
+  auto capture = [&](const std::string& scenario, const std::string& dds, const std::string& name) {
     const int domain = NextDomain();
     const int base = 7400 + 250 * domain;  // the RTPS port range of the domain (both vendors)
     const std::string pcap = "/tmp/avfed-" + std::to_string(getpid()) + "-" + name + ".pcap";
@@ -248,7 +263,7 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
                             std::to_string(base) + "-" + std::to_string(base + 249)});
     EXPECT_TRUE(dump.WaitForOutput("listening on", 10)) << dump.Output();
     const std::string run_id = NextRunId();
-    const auto r = Run(scenario, "mixed", run_id, domain, {"--no-shm"});
+    const auto r = Run(scenario, dds, run_id, domain, {"--no-shm"});
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), reference_) << r.output;
     usleep(300000);
@@ -259,18 +274,21 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
     std::remove(pcap.c_str());
     return bytes;
   };
-  const std::string plain = capture(Scenario("wire-plain.toml", ""), "plain");
+  const std::string plain = capture(Scenario("wire-plain.toml", ""), "cyclone", "plain");
   ASSERT_GT(plain.size(), 10000u);
   EXPECT_GT(Count(plain, MarkerBytes()), 0u);
   EXPECT_GT(Count(plain, "OscillatorState"), 0u);
   for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
     EXPECT_GT(CountOutsideXml(plain, topic), 0u) << topic;
-  const std::string secured = capture(scenario_, "secured");
-  ASSERT_GT(secured.size(), 10000u);
-  EXPECT_EQ(Count(secured, MarkerBytes()), 0u);
-  for (const char* type : {"OscillatorState", "Scalar"}) EXPECT_EQ(Count(secured, type), 0u) << type;
-  // (Federate names are not among these topics: a participant's certificate subject, which names
-  // its federate, is in clear in discovery.)
-  for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
-    EXPECT_EQ(CountOutsideXml(secured, topic), 0u) << topic;
+  for (const char* dds : {"cyclone", "fastdds"}) {
+    SCOPED_TRACE(dds);
+    const std::string secured = capture(scenario_, dds, std::string("secured-") + dds);
+    ASSERT_GT(secured.size(), 10000u);
+    EXPECT_EQ(Count(secured, MarkerBytes()), 0u);
+    for (const char* type : {"OscillatorState", "Scalar"}) EXPECT_EQ(Count(secured, type), 0u) << type;
+    // (Federate names are not among these topics: a participant's certificate subject, which
+    // names its federate, is in clear in discovery.)
+    for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
+      EXPECT_EQ(CountOutsideXml(secured, topic), 0u) << topic;
+  }
 }

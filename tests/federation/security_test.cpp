@@ -14,6 +14,13 @@ using namespace avfed::testing;
 
 namespace {
 
+// How the mixed crypto-token stall shows (docs/security.md): the stalled pair's federate never
+// joins (its pair with the master stalled) or never matches a data topic (a pair of federates).
+bool TokenStall(const ProcessResult& r) {
+  return r.exit_code != 0 && (r.output.find("did not match their data topics") != std::string::npos ||
+                              r.output.find("did not join within") != std::string::npos);
+}
+
 // The oscillator's initial position: its first sample carries these 8 bytes (little-endian double),
 // which nothing else on the wire is likely to contain.
 constexpr double kMarker = 1.2345678901234567;
@@ -116,8 +123,7 @@ TEST_F(Security, SecuredRunsGiveTheInProcessDigest) {
       const std::string run_id = NextRunId();
       const auto r = Run(scenario_, dds, run_id, NextDomain());
       ExpectNothingLeft(run_id);
-      const bool token_stall = r.exit_code != 0 && std::string(dds) == "mixed" &&
-                               r.output.find("did not match their data topics") != std::string::npos;
+      const bool token_stall = std::string(dds) == "mixed" && TokenStall(r);
       if (token_stall && attempt < 3) {
         std::printf("mixed secured run %d stalled in the crypto-token exchange; again\n", attempt);
         continue;
@@ -292,3 +298,50 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
       EXPECT_EQ(CountOutsideXml(secured, topic), 0u) << topic;
   }
 }
+
+// The acceptance run: three network namespaces on a bridge, one hosts table, `avfed run S --host
+// NAME` in each and nothing else, secured: the in-process digest. The hosts' rendezvous
+// participants have identities of their own (hosts/b, hosts/c), and the master's may announce the run.
+class SecuredThreeHosts : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
+  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  const std::string vendor = GetParam();
+  const std::string dds_b = vendor == "cyclone" ? "cyclone" : "fastdds";
+  const std::string dds_ac = vendor == "fastdds" ? "fastdds" : "cyclone";
+  const std::string hosts = "[hosts.a]\naddress = \"10.231.0.1\"\ndds = \"" + dds_ac +
+                            "\"\n[hosts.b]\naddress = \"10.231.0.2\"\ndds = \"" + dds_b +
+                            "\"\n[hosts.c]\naddress = \"10.231.0.3\"\ndds = \"" + dds_ac + "\"\n\n";
+  const std::string dir = "/tmp/avfed-" + std::to_string(getpid()) + "-netns-security-" + vendor;
+  std::filesystem::remove_all(dir);
+  std::vector<std::pair<std::string, std::string>> edits = {
+      {"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3\nmaster_host = \"a\""},
+      {"\\[federates\\.oscillator\\]", hosts + "[security]\ndirectory = \"" + dir + "\"\n\n[federates.oscillator]"}};
+  for (const auto& [fed, host] : std::vector<std::pair<std::string, std::string>>{
+           {"oscillator", "a"}, {"damper", "a"}, {"sampler", "b"}, {"noise", "b"}, {"mixer", "b"},
+           {"stats", "c"}, {"energy", "c"}, {"spare_noise", "c"}})
+    edits.push_back({"\\[federates\\." + fed + "\\]\n", "[federates." + fed + "]\nhost = \"" + host + "\"\n"});
+  const std::string s = MultirateWith("netns-secured-" + vendor + ".toml", edits);
+  const auto init = Avfed({"security", "init", s, "-o", dir});
+  ASSERT_EQ(init.exit_code, 0) << init.output;
+  EXPECT_NE(init.output.find("hosts/b (cyclone)"), std::string::npos) << init.output;
+  const auto ref = Avfed({"run", s, "--executive", "inprocess"});
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  for (int attempt = 1;; ++attempt) {
+    const auto r = RunProcess(
+        {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
+    // The mixed crypto-token stall (SecuredRunsGiveTheInProcessDigest), and only it, is retried.
+    if (vendor == "mixed" && TokenStall(r) && attempt < 3) {
+      std::printf("mixed secured three-host run %d stalled in the crypto-token exchange; again\n", attempt);
+      continue;
+    }
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
+    EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
+    break;
+  }
+  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SecuredThreeHosts, ::testing::Values("cyclone", "fastdds", "mixed"));

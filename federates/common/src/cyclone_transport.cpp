@@ -6,7 +6,9 @@
 #include <cstdlib>
 
 #include <map>
+#include <memory>
 #include <mutex>
+#include <vector>
 
 #include "avfed/fedkit/transport.hpp"
 
@@ -171,6 +173,20 @@ class CycloneTransport : public Transport {
     return reader;
   }
 
+  std::unique_ptr<Writer> CreateWriterInPartition(const std::string& partition, const std::string& topic,
+                                                  const TypeOps& type, const EndpointQos& e) override {
+    QosPtr pq;
+    const char* name = partition.c_str();
+    dds_qset_partition(pq.q, 1, &name);
+    extra_publishers_.push_back(std::make_unique<Entity>(dds_create_publisher(participant_.get(), pq.q, nullptr)));
+    Check(extra_publishers_.back()->get(), "create publisher in partition '" + partition + "'");
+    QosPtr q;
+    ApplyEndpointQos(q.q, e);
+    const dds_entity_t w = dds_create_writer(extra_publishers_.back()->get(), Topic(topic, type), q.q, nullptr);
+    Check(w, "create writer for '" + topic + "' in partition '" + partition + "'");
+    return std::make_unique<CycloneWriter>(w, topic);
+  }
+
   std::string vendor() const override { return "cyclone"; }
 
  private:
@@ -192,6 +208,7 @@ class CycloneTransport : public Transport {
   Entity participant_;
   Entity publisher_;
   Entity subscriber_;
+  std::vector<std::unique_ptr<Entity>> extra_publishers_;
   std::mutex mu_;
   std::map<std::string, dds_entity_t> topics_;  // owned by the participant
 };

@@ -297,6 +297,19 @@ class FastTransport : public Transport {
     return reader;
   }
 
+  std::unique_ptr<Writer> CreateWriterInPartition(const std::string& partition, const std::string& topic,
+                                                  const TypeOps& type, const EndpointQos& e) override {
+    dds::PublisherQos pubq = dds::PUBLISHER_QOS_DEFAULT;
+    pubq.partition().push_back(partition.c_str());
+    dds::Publisher* pub = participant_->create_publisher(pubq);
+    if (!pub) throw TransportError("Fast DDS: cannot create a publisher in partition '" + partition + "'");
+    dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+    Apply(q.reliability(), q.history(), q.durability(), e);
+    dds::DataWriter* w = pub->create_datawriter(Topic(topic, type), q);
+    if (!w) throw TransportError("Fast DDS: cannot create a writer for '" + topic + "' in partition '" + partition + "'");
+    return std::make_unique<FastWriter>(pub, w, topic);
+  }
+
   std::string vendor() const override { return "fastdds"; }
 
  private:

@@ -112,7 +112,10 @@ class Master {
       CheckSecurityFiles(pc.security);
     }
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
-    if (opt_.announce) announcer_ = std::make_unique<RunAnnouncer>(sc_, pc, opt_.run_id, opt_.make_transport);
+    if (opt_.announce)
+      announcer_ = pc.security.enabled() && !opt_.make_transport
+                       ? std::make_unique<RunAnnouncer>(sc_, *transport_, opt_.run_id)
+                       : std::make_unique<RunAnnouncer>(sc_, pc, opt_.run_id, opt_.make_transport);
     join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ =
         transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {

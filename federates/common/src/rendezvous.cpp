@@ -28,10 +28,9 @@ std::int64_t UnixNs() {
 
 }  // namespace
 
-RunAnnouncer::RunAnnouncer(const Scenario& sc, ParticipantConfig pc, const std::string& run_id,
-                           const TransportFactory& make_transport)
-    : transport_(Make(std::move(pc), "avfed:rendezvous", make_transport)) {
-  writer_ = transport_->CreateWriter(kRunOfferTopic, OpsOf<msg::RunOffer>(), OfferQos());
+namespace {
+
+void Offer(Writer& writer, const Scenario& sc, const std::string& run_id) {
   msg::RunOffer offer{};
   offer.run_id.assign(run_id);
   offer.scenario.assign(sc.name);
@@ -39,7 +38,22 @@ RunAnnouncer::RunAnnouncer(const Scenario& sc, ParticipantConfig pc, const std::
   offer.master_host.assign(sc.master_host);
   offer.protocol_version = protocol::kVersion;
   offer.offered_unix_ns = UnixNs();
-  writer_->Write(&offer);
+  writer.Write(&offer);
+}
+
+}  // namespace
+
+RunAnnouncer::RunAnnouncer(const Scenario& sc, ParticipantConfig pc, const std::string& run_id,
+                           const TransportFactory& make_transport)
+    : transport_(Make(std::move(pc), "avfed:rendezvous", make_transport)) {
+  writer_ = transport_->CreateWriter(kRunOfferTopic, OpsOf<msg::RunOffer>(), OfferQos());
+  Offer(*writer_, sc, run_id);
+}
+
+RunAnnouncer::RunAnnouncer(const Scenario& sc, Transport& run_participant, const std::string& run_id) {
+  writer_ = run_participant.CreateWriterInPartition(kRendezvousPartition, kRunOfferTopic, OpsOf<msg::RunOffer>(),
+                                                    OfferQos());
+  Offer(*writer_, sc, run_id);
 }
 
 RunAnnouncer::~RunAnnouncer() {

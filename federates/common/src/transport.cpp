@@ -8,4 +8,10 @@ std::unique_ptr<Transport> MakeTransport(const ParticipantConfig& config) {
   throw TransportError("unknown DDS vendor '" + config.vendor + "' (use cyclone or fastdds)");
 }
 
+std::unique_ptr<Writer> Transport::CreateWriterInPartition(const std::string& partition, const std::string& topic,
+                                                           const TypeOps&, const EndpointQos&) {
+  throw TransportError(vendor() + ": no writer for '" + topic + "' in partition '" + partition +
+                       "' of the same participant");
+}
+
 }  // namespace avfed::fedkit

@@ -20,6 +20,10 @@ class RunAnnouncer {
  public:
   RunAnnouncer(const Scenario& scenario, ParticipantConfig participant, const std::string& run_id,
                const TransportFactory& make_transport = {});
+  // The offer from a writer of `run_participant` (the master's own) in the rendezvous partition:
+  // under DDS Security a process keeps one secured participant (Cyclone 0.10.2 crashed in its
+  // handshake timers with two in one domain meeting Fast DDS peers).
+  RunAnnouncer(const Scenario& scenario, Transport& run_participant, const std::string& run_id);
   ~RunAnnouncer();
   RunAnnouncer(const RunAnnouncer&) = delete;
   RunAnnouncer& operator=(const RunAnnouncer&) = delete;

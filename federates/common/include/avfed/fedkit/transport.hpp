@@ -77,6 +77,11 @@ class Transport {
   virtual std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
                                                std::function<void()> on_data) = 0;
   virtual std::string vendor() const = 0;
+  // A writer in another partition of this same participant (the master's run announcement under
+  // DDS Security: one secured participant per process, see RunAnnouncer). Transports without it
+  // throw TransportError.
+  virtual std::unique_ptr<Writer> CreateWriterInPartition(const std::string& partition, const std::string& topic,
+                                                          const TypeOps& type, const EndpointQos& qos);
 };
 
 // How the master and federates make their participant: MakeTransport unless told otherwise (tests

@@ -14,9 +14,9 @@ using namespace avfed::testing;
 
 namespace {
 
-// How the mixed crypto-token stall shows (docs/security.md): the stalled pair's federate never
+// How a mixed run's stalled Cyclone/Fast DDS pair shows (docs/security.md): one federate never
 // joins (its pair with the master stalled) or never matches a data topic (a pair of federates).
-bool TokenStall(const ProcessResult& r) {
+bool MixedPairStall(const ProcessResult& r) {
   return r.exit_code != 0 && (r.output.find("did not match their data topics") != std::string::npos ||
                               r.output.find("did not join within") != std::string::npos);
 }
@@ -115,17 +115,13 @@ TEST_F(Security, InitMakesEveryIdentityWithTheVendorPrefixRule) {
 TEST_F(Security, SecuredRunsGiveTheInProcessDigest) {
   for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
     SCOPED_TRACE(dds);
-    // Mixed only: Cyclone 0.10.2 and Fast DDS 2.9.1 sometimes never finish the crypto-token exchange
-    // of one Cyclone/Fast pair after a successful handshake (about 1 run in 7 on this 2-core
-    // machine, docs/security.md); avfed then ends the run naming the unmatched federates. That one
-    // failure, and only it, is retried; any other failure or a wrong digest fails at once.
+    // Mixed: the rare unmatched Cyclone/Fast DDS pair (MixedPairStall) is retried once.
     for (int attempt = 1;; ++attempt) {
       const std::string run_id = NextRunId();
       const auto r = Run(scenario_, dds, run_id, NextDomain());
       ExpectNothingLeft(run_id);
-      const bool token_stall = std::string(dds) == "mixed" && TokenStall(r);
-      if (token_stall && attempt < 3) {
-        std::printf("mixed secured run %d stalled in the crypto-token exchange; again\n", attempt);
+      if (std::string(dds) == "mixed" && attempt == 1 && MixedPairStall(r)) {
+        std::printf("secured mixed run: a Cyclone/Fast DDS pair did not match; once more\n");
         continue;
       }
       EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -256,10 +252,10 @@ TEST_F(Security, RoguesDeliverAndReceiveNothing) {
 // type names are on the wire (the control); with it, the marker and the type names never are, and a
 // topic name only inside the permissions documents the participants show each other in the
 // authentication handshake (DDS Security sends them in clear: docs/security.md), never in
-// discovery or data. Shared memory is off, so that Fast DDS's local traffic is on the wire too.
+// discovery or data.
 TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
-  // Each vendor alone (both vendors' traffic, without the mixed runs' token stall, see
-  // SecuredRunsGiveTheInProcessDigest).
+  // Each vendor alone: each one's own traffic, all of it on UDP (a secured run never uses shared
+  // memory; the unsecured control is told so).
   auto capture = [&](const std::string& scenario, const std::string& dds, const std::string& name) {
     const int domain = NextDomain();
     const int base = 7400 + 250 * domain;  // the RTPS port range of the domain (both vendors)
@@ -327,12 +323,14 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   EXPECT_NE(init.output.find("hosts/b (cyclone)"), std::string::npos) << init.output;
   const auto ref = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  // Mixed only: a Cyclone/Fast DDS pair whose secure endpoint matching never completes ends the run
+  // with a clear error (never a wrong digest) in some runs across the bridge; that failure, and
+  // only it, is retried once. Any other failure, or a wrong digest, fails at once.
   for (int attempt = 1;; ++attempt) {
     const auto r = RunProcess(
         {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
-    // The mixed crypto-token stall (SecuredRunsGiveTheInProcessDigest), and only it, is retried.
-    if (vendor == "mixed" && TokenStall(r) && attempt < 3) {
-      std::printf("mixed secured three-host run %d stalled in the crypto-token exchange; again\n", attempt);
+    if (vendor == "mixed" && attempt == 1 && MixedPairStall(r)) {
+      std::printf("secured mixed three-host run: a Cyclone/Fast DDS pair did not match; once more\n");
       continue;
     }
     ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -137,7 +137,11 @@ struct Scenario {
   std::string hosts_file;  // the file the hosts came from (the scenario itself when inline)
   // Whether participants use shared memory: on, not turned off on the command line, and every
   // process on this host (several hosts need UDP; shared memory between some of them is not tried).
-  bool UsesSharedMemory(bool turned_off) const { return shared_memory && !turned_off && peers.empty(); }
+  // Never with DDS Security: Fast DDS 2.9.1's shared-memory transport left pairs of secured
+  // participants unmatched in about a third of the runs (docs/security.md).
+  bool UsesSharedMemory(bool turned_off) const {
+    return shared_memory && !turned_off && peers.empty() && security_directory.empty();
+  }
   std::uint64_t hash = 0;  // of the file's bytes: every process must load the same file
   std::shared_ptr<const toml::table> root;
   // Run-time settings given on the command line (`avfed run --realtime F --units us`), handed to

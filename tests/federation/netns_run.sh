@@ -10,6 +10,7 @@ BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5 MODE=${6:-flags}
 TAG=$(( $$ % 100000 ))
 NS=(avf${TAG}a avf${TAG}b avf${TAG}c)
 BR=avf${TAG}br
+echo "namespaces: avf${TAG}"
 ADDR=(10.231.0.1 10.231.0.2 10.231.0.3)
 RUN_ID=netns$TAG
 PIDS=()

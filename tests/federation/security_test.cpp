@@ -336,9 +336,12 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
     EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
+    // This run's namespaces only: other tests on the machine may have theirs.
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("namespaces: (avf[0-9]+)"))) << r.output;
+    EXPECT_EQ(std::system(("ip netns list | grep -q '^" + m[1].str() + "'").c_str()), 256) << "namespaces left behind";
     break;
   }
-  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
   std::filesystem::remove_all(dir);
 }
 

@@ -164,10 +164,14 @@ std::string Rfc2253(X509_NAME* name) {
 std::string XmlText(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else
+      out += c;
   }
   return out;
 }
@@ -189,7 +193,8 @@ std::string Governance() {
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      )") + kDomains + R"(
+      )") +
+         kDomains + R"(
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -214,7 +219,7 @@ std::string Governance() {
 
 // What one participant may publish and subscribe, per partition.
 struct Access {
-  std::map<std::string, std::set<std::string>> publish;    // partition pattern -> topics
+  std::map<std::string, std::set<std::string>> publish;  // partition pattern -> topics
   std::map<std::string, std::set<std::string>> subscribe;
 };
 
@@ -239,8 +244,9 @@ std::string Permissions(const std::vector<std::pair<std::string, std::string>>& 
   for (const auto& [name, subject] : grants) {
     out += "    <grant name=\"" + XmlText(name) + "\">\n      <subject_name>" + XmlText(subject) +
            "</subject_name>\n      <validity><not_before>" + IsoTime(now - 3600) + "</not_before><not_after>" +
-           IsoTime(now + static_cast<std::time_t>(days) * 86400) + "</not_after></validity>\n      <allow_rule>\n        " +
-           kDomains + "\n" + Rules("publish", access.publish) + Rules("subscribe", access.subscribe) +
+           IsoTime(now + static_cast<std::time_t>(days) * 86400) +
+           "</not_after></validity>\n      <allow_rule>\n        " + kDomains + "\n" +
+           Rules("publish", access.publish) + Rules("subscribe", access.subscribe) +
            "      </allow_rule>\n      <default>DENY</default>\n    </grant>\n";
   }
   out += "  </permissions>\n</dds>\n";
@@ -304,11 +310,11 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
 
   const std::string org = "avfed " + Plain(sc.name);
   auto identity_ca_key = NewKey();
-  auto identity_ca = Certificate(Name(org, "avfed identity CA").get(), identity_ca_key.get(), nullptr, nullptr, true,
-                                 o.days);
+  auto identity_ca =
+      Certificate(Name(org, "avfed identity CA").get(), identity_ca_key.get(), nullptr, nullptr, true, o.days);
   auto permissions_ca_key = NewKey();
-  auto permissions_ca = Certificate(Name(org, "avfed permissions CA").get(), permissions_ca_key.get(), nullptr,
-                                    nullptr, true, o.days);
+  auto permissions_ca =
+      Certificate(Name(org, "avfed permissions CA").get(), permissions_ca_key.get(), nullptr, nullptr, true, o.days);
   WriteFile(dir / "identity_ca.pem", Pem(identity_ca.get()));
   WriteFile(dir / "permissions_ca.pem", Pem(permissions_ca.get()));
   // The CA keys issue more identities; a run needs none of them (keep them off the run hosts).
@@ -334,8 +340,8 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
         const auto prefix = fedkit::AdjustedGuidPrefix(cert_file.string());
         if (!fedkit::PrefixFitsVendor(prefix, vendor)) continue;
         grants.emplace_back(Plain(id) + "." + vendor, Rfc2253(name.get()));
-        listing += "  " + id + " (" + vendor + "): " + grants.back().second + ", GUID prefix " + PrefixHex(prefix) +
-                   "\n";
+        listing +=
+            "  " + id + " (" + vendor + "): " + grants.back().second + ", GUID prefix " + PrefixHex(prefix) + "\n";
         break;
       }
       WriteFile(dir / id / (vendor + "_key.pem"), Pem(key.get()), true);

@@ -34,7 +34,8 @@ std::string MarkerBytes() {
 // multirate.toml with the marker as x0 and, if `dir` is given, [security] directory = dir.
 std::string Scenario(const std::string& name, const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> edits = {{"x0 = 1\\.0", "x0 = 1.2345678901234567"}};
-  if (!dir.empty()) edits.push_back({"lookahead = 0\\.25", "lookahead = 0.25\n\n[security]\ndirectory = \"" + dir + "\""});
+  if (!dir.empty())
+    edits.push_back({"lookahead = 0\\.25", "lookahead = 0.25\n\n[security]\ndirectory = \"" + dir + "\""});
   return MultirateWith(name, edits);
 }
 
@@ -72,7 +73,8 @@ class Security : public ::testing::Test {
 
   ProcessResult Run(const std::string& scenario, const std::string& dds, const std::string& run_id, int domain,
                     std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"run", scenario, "--dds", dds, "--run-id", run_id, "--domain", std::to_string(domain)};
+    std::vector<std::string> args = {"run",      scenario, "--dds",    dds,
+                                     "--run-id", run_id,   "--domain", std::to_string(domain)};
     args.insert(args.end(), extra.begin(), extra.end());
     return Avfed(args, 120);
   }
@@ -87,7 +89,8 @@ TEST_F(Security, InitMakesEveryIdentityWithTheVendorPrefixRule) {
   // Per identity, one certificate per vendor; the tool printed the prefixes it checked: Cyclone's
   // below c0, Fast DDS's from c0 up (the Cyclone side must start every mixed handshake).
   for (const char* id : {"master", "federates/oscillator", "federates/stats", "federates/recorder"})
-    for (const char* f : {"cyclone_cert.pem", "cyclone_key.pem", "fastdds_cert.pem", "fastdds_key.pem", "permissions.p7s"})
+    for (const char* f :
+         {"cyclone_cert.pem", "cyclone_key.pem", "fastdds_cert.pem", "fastdds_key.pem", "permissions.p7s"})
       EXPECT_TRUE(std::filesystem::exists(dir_ + "/" + id + "/" + f)) << id << "/" << f;
   const std::string again = dir_ + "-again";
   const auto init = Avfed({"security", "init", Source("tests/data/multirate.toml"), "-o", again});
@@ -204,9 +207,19 @@ TEST_F(Security, RoguesDeliverAndReceiveNothing) {
     std::vector<std::unique_ptr<BackgroundProcess>> procs;
     for (const auto& rogue : rogues) {
       if (!secured && !rogue.identity.empty()) continue;
-      std::vector<std::string> args = {Bin("security_rogue"), "--vendor", dds == "fastdds" ? "fastdds" : "cyclone",
-                                       "--domain", std::to_string(domain), "--run-id", run_id, "--seconds", "7",
-                                       "--write", "noise", "--read", "measurement"};
+      std::vector<std::string> args = {Bin("security_rogue"),
+                                       "--vendor",
+                                       dds == "fastdds" ? "fastdds" : "cyclone",
+                                       "--domain",
+                                       std::to_string(domain),
+                                       "--run-id",
+                                       run_id,
+                                       "--seconds",
+                                       "7",
+                                       "--write",
+                                       "noise",
+                                       "--read",
+                                       "measurement"};
       args.insert(args.end(), rogue.identity.begin(), rogue.identity.end());
       procs.push_back(std::make_unique<BackgroundProcess>(args));
     }
@@ -313,9 +326,14 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   std::vector<std::pair<std::string, std::string>> edits = {
       {"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3\nmaster_host = \"a\""},
       {"\\[federates\\.oscillator\\]", hosts + "[security]\ndirectory = \"" + dir + "\"\n\n[federates.oscillator]"}};
-  for (const auto& [fed, host] : std::vector<std::pair<std::string, std::string>>{
-           {"oscillator", "a"}, {"damper", "a"}, {"sampler", "b"}, {"noise", "b"}, {"mixer", "b"},
-           {"stats", "c"}, {"energy", "c"}, {"spare_noise", "c"}})
+  for (const auto& [fed, host] : std::vector<std::pair<std::string, std::string>>{{"oscillator", "a"},
+                                                                                  {"damper", "a"},
+                                                                                  {"sampler", "b"},
+                                                                                  {"noise", "b"},
+                                                                                  {"mixer", "b"},
+                                                                                  {"stats", "c"},
+                                                                                  {"energy", "c"},
+                                                                                  {"spare_noise", "c"}})
     edits.push_back({"\\[federates\\." + fed + "\\]\n", "[federates." + fed + "]\nhost = \"" + host + "\"\n"});
   const std::string s = MultirateWith("netns-secured-" + vendor + ".toml", edits);
   const auto init = Avfed({"security", "init", s, "-o", dir});
@@ -327,8 +345,8 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   // with a clear error (never a wrong digest) in some runs across the bridge; that failure, and
   // only it, is retried once. Any other failure, or a wrong digest, fails at once.
   for (int attempt = 1;; ++attempt) {
-    const auto r = RunProcess(
-        {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
+    const auto r =
+        RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
     if (vendor == "mixed" && attempt == 1 && MixedPairStall(r)) {
       std::printf("secured mixed three-host run: a Cyclone/Fast DDS pair did not match; once more\n");
       continue;

@@ -124,8 +124,8 @@ void CheckSecurityFiles(const SecurityFiles& f) {
     auto bio = Open(f.private_key, "private key");
     Owned<EVP_PKEY> key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
     if (!key)
-      throw SecurityError("DDS Security: private key " + f.private_key + " is not an unencrypted PEM key: " +
-                          OpenSslError());
+      throw SecurityError("DDS Security: private key " + f.private_key +
+                          " is not an unencrypted PEM key: " + OpenSslError());
     if (X509_check_private_key(cert.get(), key.get()) != 1)
       throw SecurityError("DDS Security: private key " + f.private_key + " is not the key of the certificate " +
                           f.identity_certificate);

@@ -31,11 +31,14 @@ std::string MarkerBytes() {
   return b;
 }
 
-// multirate.toml with the marker as x0 and, if `dir` is given, [security] directory = dir.
+// multirate.toml with the marker as x0, a 10 s join timeout and, if `dir` is given, [security]
+// directory = dir.
 std::string Scenario(const std::string& name, const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> edits = {{"x0 = 1\\.0", "x0 = 1.2345678901234567"}};
-  if (!dir.empty())
-    edits.push_back({"lookahead = 0\\.25", "lookahead = 0.25\n\n[security]\ndirectory = \"" + dir + "\""});
+  // A stalled mixed pair (MixedPairStall) ends the run after join_timeout: 10 s rather than 30.
+  std::string run_settings = "lookahead = 0.25\njoin_timeout = 10";
+  if (!dir.empty()) run_settings += "\n\n[security]\ndirectory = \"" + dir + "\"";
+  edits.push_back({"lookahead = 0\\.25", run_settings});
   return MultirateWith(name, edits);
 }
 

@@ -84,7 +84,7 @@ FederateInstance::FederateInstance(const Scenario& scenario, const FederateSpec&
     throw ScenarioError(scenario.file + ": federate '" + spec.name + "': unknown kind '" + spec.kind +
                         "' (this program knows: " + kinds + ")");
   }
-  Context ctx(scenario_, spec_, ports_, &topics_, &run_digest_);
+  Context ctx(scenario_, spec_, ports_, &topics_, &run_digest_, &step_wait_s_);
   core_ = (*factory)(ctx);
   producer_id_ = static_cast<std::uint32_t>(XXH32(spec.name.data(), spec.name.size(), 0));
   spec_.config->RejectUnknownKeys();

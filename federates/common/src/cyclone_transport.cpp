@@ -217,8 +217,13 @@ std::string CycloneConfigXml(const ParticipantConfig& c) {
          // 128 kB acknowledgments are asked for every ~66 kB, and a write blocks (waiting for them)
          // only if the readers stay silent for another ~62 kB (docs/time-protocol.md).
          "<Internal><Watermarks><WhcLow>4kB</WhcLow><WhcHigh>128kB</WhcHigh><WhcHighInit>128kB</WhcHighInit>"
-         "<WhcAdaptive>false</WhcAdaptive>"
-         "</Watermarks></Internal><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
+         "<WhcAdaptive>false</WhcAdaptive></Watermarks>"
+         // A reliable writer with unacknowledged data postpones its deletion by up to this long
+         // (Cyclone's default is 1 s), one writer after the other. Everything that must arrive at the
+         // end of a run is awaited explicitly (the stop and every STOPPED are acknowledged, data is
+         // consumed before the stop), so the writers that linger are those whose reader is gone: with
+         // the default, a dead federate delayed the master's exit by 1 s per protocol writer.
+         "<WriterLingerDuration>20ms</WriterLingerDuration></Internal><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
 }
 
 std::unique_ptr<Transport> MakeCycloneTransport(const ParticipantConfig& config) {

@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 
+#include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/protocol.hpp"
 #include "wire_checks.hpp"
 
@@ -16,6 +18,10 @@ using Clock = std::chrono::steady_clock;
 // Observers judge the master by a longer limit: its beats reach them through a nice-19 receive
 // thread that a busy host may starve for seconds (the master judges them by their own beats).
 constexpr double kObserverMasterLimitFactor = 10;
+
+long long SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
 
 std::string HostName() {
   char host[64] = {};
@@ -304,8 +310,36 @@ void ProtocolClient::ReportFailure(const std::string& what) {
   }
 }
 
+void ProtocolClient::BeginStep(Instant t) {
+  step_instant_ = t;
+  step_began_ns_ = std::max(1LL, SteadyNs());
+}
+
+// A step that does not return within its budget (a model that loops or deadlocks while the
+// middleware's threads still answer) is reported from here, by name and instant. Nothing can
+// unwind the stepping thread, so the process ends itself: it could neither take the master's abort
+// nor tear its endpoints down.
+void ProtocolClient::CheckStepWatchdog() {
+  const long long began = step_began_ns_.load();
+  const double budget = step_budget_s_.load();
+  if (began == 0 || budget <= 0) return;
+  const double in_step = static_cast<double>(SteadyNs() - began) * 1e-9;
+  if (in_step <= budget) return;
+  const Instant t = step_instant_.load();
+  const std::string at =
+      accept_ ? " (logical time " + std::to_string(accept_->ticks.Seconds(t)).substr(0, 10) + " s)" : std::string();
+  const std::string what = "step watchdog: federate '" + opt_.name + "' has computed instant " + std::to_string(t) +
+                           at + " for " + std::to_string(static_cast<long long>(in_step * 1e3)) +
+                           " ms, over its step budget of " + std::to_string(static_cast<long long>(budget * 1e3)) +
+                           " ms (step_budget_ms in [federates." + opt_.name + "])";
+  log::Error("avfed federate '" + opt_.name + "'", what + "; ending the process");
+  ReportFailure(what);
+  std::_Exit(1);
+}
+
 // Sends a heartbeat every liveness/5 and watches the master's beats every 25 ms, on its own
-// thread: a long model step cannot make this federate look dead, nor hide a dead master.
+// thread: a long model step cannot make this federate look dead, nor hide a dead master; and
+// watches the step (CheckStepWatchdog).
 void ProtocolClient::HeartbeatLoop() {
   const double period = scenario_.liveness_timeout_s / 5;
   auto last_sent = Clock::now() - std::chrono::hours(1);
@@ -325,6 +359,7 @@ void ProtocolClient::HeartbeatLoop() {
       } catch (...) {
       }
     }
+    if (first_grant_seen_) CheckStepWatchdog();
     double age;
     try {
       DrainBeats();

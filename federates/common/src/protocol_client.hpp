@@ -105,6 +105,12 @@ class ProtocolClient {
   // Tells the master this federate failed, unless it cannot hear or already knows.
   void ReportFailure(const std::string& what);
 
+  // The step watchdog: the heartbeat thread (which keeps running while a step spins) ends the
+  // run, and this process, once one Step has computed for longer than the budget.
+  void SetStepBudget(double seconds) { step_budget_s_ = seconds; }
+  void BeginStep(Instant t);
+  void EndStep() { step_began_ns_ = 0; }
+
   // Stops the heartbeats and deletes the endpoints (before the transport that owns them).
   void Close();
 
@@ -119,6 +125,7 @@ class ProtocolClient {
   void SendJoin(const std::vector<DeclaredPort>& ports, bool awaiting_topics);
   void SendProgress(msg::ProgressKind kind, Instant completed, const std::string& message, long long peak_rss_kib = 0);
   void HeartbeatLoop();
+  void CheckStepWatchdog();
   void WaitForActivity(int ms);
   void DrainBeats();
 
@@ -144,6 +151,9 @@ class ProtocolClient {
   std::atomic<long long> step_ns_{-1}, skipped_{0};
   std::atomic<bool> control_dirty_{true}, aborted_by_master_{false}, ready_sent_{false};
   std::atomic<bool> first_grant_seen_{false};  // the run has started for this federate
+  std::atomic<double> step_budget_s_{0};         // 0: no watchdog
+  std::atomic<long long> step_began_ns_{0};      // steady clock; 0: not inside a step
+  std::atomic<Instant> step_instant_{-1};
 
   std::mutex beat_mu_;
   std::chrono::steady_clock::time_point last_master_beat_ = std::chrono::steady_clock::now();

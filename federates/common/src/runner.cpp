@@ -77,6 +77,7 @@ class FederateRunner {
       CreateDataEndpoints();
     }
     client_->SetInstance(instance_.get());
+    client_->SetStepBudget(instance_->step_budget_s());
     client_->Join(DeclaredPorts());
     plan_ = client_->AwaitAccept();
     ApplyPlan();

@@ -435,6 +435,11 @@ Scenario ParseScenario(const std::string& text, const std::string& file, const s
     spec.rate = f.Exact("rate");
     if (spec.rate.num < 0) f.Fail("rate", "must not be negative (0 turns the federate off)");
     spec.host = f.String("host", "");
+    const double budget_ms = f.Number("step_budget_ms", FederateSpec::kDefaultStepBudgetS * 1e3);
+    // Up to a day: a budget is a bound on a step, and the watchdog still has to fire for a hung one.
+    if (!(budget_ms > 0 && budget_ms <= 86'400'000))
+      f.Fail("step_budget_ms", "must be a positive number of milliseconds, at most 86400000 (a day)");
+    spec.step_budget_s = budget_ms / 1e3;
     // The config table belongs to the core, which checks its keys when it is constructed.
     f.Claim("config");
     const toml::node* cfg = v.as_table()->get("config");

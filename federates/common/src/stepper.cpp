@@ -20,6 +20,9 @@ Stepper::Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& in
       outputs_(outputs),
       wake_(wake),
       publish_([this](OutputSlot& slot, const std::vector<std::uint8_t>&) {
+        // The core has computed: the step watchdog stops here. A write that waits is the
+        // middleware's flow control (a slow or cut-off reader), not a stuck step.
+        client_.EndStep();
         for (auto& o : outputs_)
           if (o.slot == &slot) o.writer->Write(slot.staged.data());
       }) {}
@@ -86,6 +89,13 @@ Stepper::Progress Stepper::Advance(bool may_step) {
 }
 
 void Stepper::TimedStep(Instant t) {
+  // The watchdog times the core's computation (up to its first published output; also when the
+  // step throws).
+  struct Watch {
+    ProtocolClient& client;
+    ~Watch() { client.EndStep(); }
+  } watch{client_};
+  client_.BeginStep(t);
   instance_.Step(t, plan_.ticks, plan_.period, publish_);
   client_.SetStepNs(instance_.last_step_ns());
 }

@@ -71,6 +71,8 @@ class HardwareProxy : public fedkit::Core {
     on_fault_name_ = on_fault;
     if (timeout_ms_ <= 0) cfg.Fail("timeout_ms", "must be positive");
     if (start_timeout_ms_ <= 0) cfg.Fail("start_timeout_ms", "must be positive");
+    // Each step waits for the equipment's reply up to timeout_ms: the step watchdog allows it.
+    ctx.AllowStepWait(timeout_ms_ / 1e3);
     // The replaced kind's own core, constructed with the module's name, rate and `model` config:
     // its ports become the proxy's (nothing is listed twice), and under `substitute` it computes
     // every frame so that its state is current when the equipment fails.

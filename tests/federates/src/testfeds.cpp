@@ -48,19 +48,32 @@ class Oscillator : public Core {
   double x_, v_;
 };
 
-// Viscous damper: force = -c v from the oscillator's same-instant state.
+// Viscous damper: force = -c v from the oscillator's same-instant state. For the step-watchdog
+// tests, `spin_at_s` makes its step at that logical time busy-loop for `spin_ms` (default: for
+// ever) on the CPU, while the process's other threads run on.
 class Damper : public Core {
  public:
   explicit Damper(Context& ctx)
       : state_(ctx.In<t::OscillatorState>("oscillator")),
         force_(ctx.Out<t::Force>("force")),
-        c_(ctx.config().Number("damping", 0.1)) {}
-  void Step(const StepInfo&) override { force_.Write({{}, -c_ * state_.Value().velocity}); }
+        c_(ctx.config().Number("damping", 0.1)),
+        spin_at_s_(ctx.config().Number("spin_at_s", -1.0)),
+        spin_ms_(ctx.config().Number("spin_ms", -1.0)) {}
+  void Step(const StepInfo& s) override {
+    if (spin_at_s_ >= 0 && s.time_s >= spin_at_s_ && !spun_) {
+      spun_ = true;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(spin_ms_);
+      volatile std::uint64_t n = 0;
+      while (spin_ms_ < 0 || std::chrono::steady_clock::now() < until) n = n + 1;
+    }
+    force_.Write({{}, -c_ * state_.Value().velocity});
+  }
 
  private:
   fedkit::Input<t::OscillatorState> state_;
   fedkit::Output<t::Force> force_;
-  double c_;
+  double c_, spin_at_s_, spin_ms_;
+  bool spun_ = false;
 };
 
 // Samples the oscillator position at its own (slower) rate.

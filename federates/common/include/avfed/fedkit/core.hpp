@@ -145,8 +145,14 @@ class RawOutput {
 class Context {
  public:
   Context(const Scenario& scenario, const FederateSpec& spec, PortSet& ports,
-          const std::vector<PublishedTopic>* topics = nullptr, const std::string* run_digest = nullptr)
-      : scenario_(scenario), spec_(spec), ports_(ports), topics_(topics), run_digest_(run_digest) {}
+          const std::vector<PublishedTopic>* topics = nullptr, const std::string* run_digest = nullptr,
+          double* step_wait_s = nullptr)
+      : scenario_(scenario),
+        spec_(spec),
+        ports_(ports),
+        topics_(topics),
+        run_digest_(run_digest),
+        step_wait_s_(step_wait_s) {}
   const std::string& name() const { return spec_.name; }
   const Scenario& scenario() const { return scenario_; }
   const Config& config() const { return *spec_.config; }
@@ -178,6 +184,12 @@ class Context {
   }
   // The run digest, known once the run has completed (empty before; read it in Finish()).
   std::string run_digest() const { return run_digest_ ? *run_digest_ : std::string(); }
+  // A core whose Step legitimately waits for something outside the federation (equipment, up to
+  // a timeout of its own) declares that wait: the step watchdog then allows the federate's
+  // step_budget_ms plus this much before it ends the run. Calls add up.
+  void AllowStepWait(double seconds) {
+    if (step_wait_s_ && seconds > 0) *step_wait_s_ += seconds;
+  }
 
  private:
   const Scenario& scenario_;
@@ -185,6 +197,7 @@ class Context {
   PortSet& ports_;
   const std::vector<PublishedTopic>* topics_;
   const std::string* run_digest_;
+  double* step_wait_s_;
 };
 
 // The lifecycle of a core, in the process that steps it:
@@ -290,6 +303,9 @@ class FederateInstance {
   std::uint64_t steps() const { return steps_; }
   // Wall time of the core's last Step (its computation alone, not the publishing), ns.
   std::int64_t last_step_ns() const { return last_step_ns_; }
+  // The longest one Step may take: the federate's step_budget_ms plus what its core declared
+  // with Context::AllowStepWait.
+  double step_budget_s() const { return spec_.step_budget_s + step_wait_s_; }
 
  private:
   void PublishStaged(Instant t, const Publish& publish);
@@ -304,6 +320,7 @@ class FederateInstance {
   std::uint64_t samples_ = 0;
   std::uint64_t steps_ = 0;
   std::int64_t last_step_ns_ = -1;
+  double step_wait_s_ = 0;
   std::vector<std::uint8_t> cdr_;
 };
 

@@ -83,6 +83,11 @@ struct FederateSpec {
   clock::Rational rate;
   std::string host;  // [hosts] name: where `avfed run --host NAME` starts it
   std::shared_ptr<Config> config;
+  // step_budget_ms: the longest one Step may compute before the step watchdog ends the run
+  // (docs/time-protocol.md, "Failure handling"); a core that waits for equipment in its step adds
+  // that wait (Context::AllowStepWait).
+  double step_budget_s = kDefaultStepBudgetS;
+  static constexpr double kDefaultStepBudgetS = 1.0;
 };
 
 // One machine of a multi-host run ([hosts.NAME] in the scenario or in its hosts file).

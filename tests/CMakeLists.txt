@@ -42,6 +42,10 @@ target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ)
 avfed_add_test(NAME federation_netns_test SOURCES federation/netns_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 900)
 add_dependencies(federation_netns_test avfed_test_programs nfq_delay)
+# The fault matrix on Cyclone, Fast DDS and mixed (docs/time-protocol.md, "Failure handling").
+avfed_add_test(NAME federation_faults_test SOURCES federation/faults_test.cpp
+  LIBS avfed_test_support avfed_fedkit avfed_mcap LABELS faults federation TIMEOUT 600)
+add_dependencies(federation_faults_test avfed_test_programs nfq_delay)
 # Sensors, navaids and navigation computer.
 avfed_add_test(NAME sensors_wire_test SOURCES unit/sensors/wire_sensors_test.cpp
   LIBS avfed_types_sensors avfed_types_sensors_cyclone avfed_types_sensors_fastdds LABELS sensors)

@@ -5,6 +5,9 @@
 # usage: netns_run.sh BIN_DIR SCENARIO VENDOR LOSS_PROBABILITY DELAY_US [hosts]
 # With "hosts" the scenario's [hosts] a, b, c (10.231.0.1-3) place everything: each namespace runs
 # `avfed run SCENARIO --host NAME` and nothing else (VENDOR is then only a label).
+# Optional environment: JITTER_US (a random extra delay per packet, 0..JITTER_US: reordering),
+# PARTITION_AT / PARTITION_S (host b's link drops everything from PARTITION_AT s after the start
+# for PARTITION_S s; -1: until the end), ONLY_A (host a's federates, default oscillator,damper).
 set -euo pipefail
 BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5 MODE=${6:-flags}
 TAG=$(( $$ % 100000 ))
@@ -13,7 +16,13 @@ BR=avf${TAG}br
 ADDR=(10.231.0.1 10.231.0.2 10.231.0.3)
 RUN_ID=netns$TAG
 PIDS=()
+NFQ_PIDS=()
+JITTER_US=${JITTER_US:-0} PARTITION_AT=${PARTITION_AT:-0} PARTITION_S=${PARTITION_S:-0}
+ONLY_A=${ONLY_A:-oscillator,damper}
 cleanup() {
+  # The delay queues first, politely: each prints how many packets it reordered.
+  for p in "${NFQ_PIDS[@]:-}"; do [[ -n "$p" ]] && kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${NFQ_PIDS[@]:-}"; do [[ -n "$p" ]] && timeout 2 tail --pid="$p" -f /dev/null 2>/dev/null || true; done
   for p in "${PIDS[@]:-}"; do [[ -n "$p" ]] && kill -9 "$p" 2>/dev/null || true; done
   for n in "${NS[@]}" "$BR"; do ip netns pids "$n" 2>/dev/null | xargs -r kill -9 2>/dev/null || true; ip netns del "$n" 2>/dev/null || true; done
 }
@@ -37,9 +46,23 @@ for i in 0 1 2; do
   ip netns exec "$n" iptables -A INPUT -i eth0 -m statistic --mode random --probability "$LOSS" -j DROP
   if [[ "$DELAY" -gt 0 ]]; then
     ip netns exec "$n" iptables -A OUTPUT -o eth0 -j NFQUEUE --queue-num 0 --queue-bypass
-    ip netns exec "$n" "$BIN/nfq_delay" 0 "$DELAY" 300 & PIDS+=($!)
+    ip netns exec "$n" "$BIN/nfq_delay" 0 "$DELAY" 300 "$JITTER_US" & NFQ_PIDS+=($!)
   fi
 done
+if [[ "$PARTITION_AT" != 0 ]]; then
+  (
+    sleep "$PARTITION_AT"
+    ip netns exec "${NS[1]}" iptables -I INPUT 1 -i eth0 -j DROP
+    ip netns exec "${NS[1]}" iptables -I OUTPUT 1 -o eth0 -j DROP
+    echo "netns_run: host b cut off at $PARTITION_AT s" >&2
+    if [[ "$PARTITION_S" != -1 ]]; then
+      sleep "$PARTITION_S"
+      ip netns exec "${NS[1]}" iptables -D INPUT -i eth0 -j DROP
+      ip netns exec "${NS[1]}" iptables -D OUTPUT -o eth0 -j DROP
+      echo "netns_run: host b reconnected after $PARTITION_S s" >&2
+    fi
+  ) & PIDS+=($!)
+fi
 if [[ "$MODE" == hosts ]]; then
   ip netns exec "${NS[1]}" "$BIN/avfed" run "$SCENARIO" --host b > "/tmp/$RUN_ID.b.log" 2>&1 & PIDS+=($!)
   ip netns exec "${NS[2]}" "$BIN/avfed" run "$SCENARIO" --host c > "/tmp/$RUN_ID.c.log" 2>&1 & PIDS+=($!)
@@ -59,7 +82,7 @@ ip netns exec "${NS[1]}" "$BIN/avfed" run "$SCENARIO" --no-master --only sampler
 ip netns exec "${NS[2]}" "$BIN/avfed" run "$SCENARIO" --no-master --only stats,energy --dds "${V[2]}" \
   --run-id "$RUN_ID" --interface "${ADDR[2]}" > "/tmp/$RUN_ID.c.log" 2>&1 & PIDS+=($!)
 set +e
-ip netns exec "${NS[0]}" "$BIN/avfed" run "$SCENARIO" --only oscillator,damper --dds "${V[0]}" \
+ip netns exec "${NS[0]}" "$BIN/avfed" run "$SCENARIO" --only "$ONLY_A" --dds "${V[0]}" \
   --run-id "$RUN_ID" --interface "${ADDR[0]}"
 rc=$?
 wait "${PIDS[-2]}" "${PIDS[-1]}" 2>/dev/null

@@ -1,6 +1,8 @@
-// nfq_delay QUEUE DELAY_US MAX_SECONDS: holds every packet of an iptables NFQUEUE for a fixed
-// delay, then accepts it (a stand-in for tc netem, which this kernel lacks).
-// Exits by itself after MAX_SECONDS, accepting whatever is still queued.
+// nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US]: holds every packet of an iptables NFQUEUE for
+// DELAY_US plus a uniform random 0..JITTER_US, then accepts it (a stand-in for tc netem, which this
+// kernel lacks). A jitter larger than the gap between packets reorders them; the number released
+// out of arrival order is printed at exit. Exits by itself after MAX_SECONDS, accepting whatever
+// is still queued.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -9,10 +11,12 @@
 #include <linux/netfilter.h>
 #include <sys/socket.h>
 
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
+#include <map>
+#include <random>
 
 namespace {
 
@@ -20,25 +24,39 @@ using Clock = std::chrono::steady_clock;
 
 struct Pending {
   std::uint32_t id;
-  Clock::time_point due;
+  std::uint64_t arrival;  // arrival order
 };
 
-std::deque<Pending> g_queue;
+std::multimap<Clock::time_point, Pending> g_queue;  // by due time
 std::chrono::microseconds g_delay{0};
+long g_jitter_us = 0;
+std::mt19937_64 g_random{20261216};
+volatile std::sig_atomic_t g_stop = 0;
+std::uint64_t g_arrived = 0, g_released = 0, g_reordered = 0, g_latest_released = 0;
 
 int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void*) {
-  if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa))
-    g_queue.push_back({ntohl(h->packet_id), Clock::now() + g_delay});
+  if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa)) {
+    const long jitter = g_jitter_us > 0 ? std::uniform_int_distribution<long>(0, g_jitter_us)(g_random) : 0;
+    g_queue.emplace(Clock::now() + g_delay + std::chrono::microseconds(jitter), Pending{ntohl(h->packet_id), ++g_arrived});
+  }
   return 0;
+}
+
+void Release(nfq_q_handle* qh, const Pending& p) {
+  nfq_set_verdict(qh, p.id, NF_ACCEPT, 0, nullptr);
+  ++g_released;
+  if (p.arrival < g_latest_released) ++g_reordered;
+  g_latest_released = std::max(g_latest_released, p.arrival);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: nfq_delay QUEUE DELAY_US MAX_SECONDS\n");
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "usage: nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US]\n");
     return 2;
   }
+  if (argc == 5) g_jitter_us = std::atol(argv[4]);
   const int queue = std::atoi(argv[1]);
   g_delay = std::chrono::microseconds(std::atol(argv[2]));
   const auto end = Clock::now() + std::chrono::seconds(std::atol(argv[3]));
@@ -54,11 +72,13 @@ int main(int argc, char** argv) {
   }
   const int fd = nfq_fd(h);
   char buf[65536];
-  while (Clock::now() < end) {
+  // SIGTERM ends it early, still accepting what is queued and printing the count.
+  std::signal(SIGTERM, [](int) { g_stop = 1; });
+  while (Clock::now() < end && !g_stop) {
     int timeout_ms = 100;
     if (!g_queue.empty()) {
       const auto wait =
-          std::chrono::duration_cast<std::chrono::microseconds>(g_queue.front().due - Clock::now()).count();
+          std::chrono::duration_cast<std::chrono::microseconds>(g_queue.begin()->first - Clock::now()).count();
       timeout_ms = wait <= 0 ? 0 : static_cast<int>((wait + 999) / 1000);
     }
     pollfd p{fd, POLLIN, 0};
@@ -67,12 +87,14 @@ int main(int argc, char** argv) {
       if (n > 0) nfq_handle_packet(h, buf, static_cast<int>(n));
     }
     const auto now = Clock::now();
-    while (!g_queue.empty() && g_queue.front().due <= now) {
-      nfq_set_verdict(qh, g_queue.front().id, NF_ACCEPT, 0, nullptr);
-      g_queue.pop_front();
+    while (!g_queue.empty() && g_queue.begin()->first <= now) {
+      Release(qh, g_queue.begin()->second);
+      g_queue.erase(g_queue.begin());
     }
   }
-  for (const auto& p : g_queue) nfq_set_verdict(qh, p.id, NF_ACCEPT, 0, nullptr);
+  for (const auto& [due, p] : g_queue) Release(qh, p);
+  std::fprintf(stderr, "nfq_delay: %llu packets, %llu released out of arrival order\n",
+               static_cast<unsigned long long>(g_released), static_cast<unsigned long long>(g_reordered));
   nfq_destroy_queue(qh);
   nfq_close(h);
   return 0;

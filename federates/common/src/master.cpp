@@ -301,15 +301,23 @@ class Master {
 
   // While endpoints are still being discovered a peer may be silent for a while (mixed-vendor
   // discovery takes up to about 1.4 s); once running, silence means it is gone.
+  // The message names every federate gone silent: those past the limit, and those silent for
+  // more than two heartbeat periods (a host cut off loses all of its federates at once, and their
+  // last heartbeats were up to one period apart).
   void CheckLiveness(clock::Instant frontier, bool running = true) {
     const double limit = running ? sc_.liveness_timeout_s : std::max(sc_.liveness_timeout_s, sc_.join_timeout_s);
+    std::string lost, silent;
     for (auto& [name, m] : members_) {
       const double age = protocol::Since(m.last_seen);
-      if (age > limit)
-        throw MasterError("federate '" + name + "' stopped responding (no heartbeat for " +
-                          std::to_string(age).substr(0, 5) + " s; last completed instant " +
-                          std::to_string(m.completed) + ", run frontier " + std::to_string(frontier) + ")");
+      if (age > limit && lost.empty())
+        lost = "federate '" + name + "' stopped responding (no heartbeat for " + std::to_string(age).substr(0, 5) +
+               " s; last completed instant " + std::to_string(m.completed) + ", run frontier " +
+               std::to_string(frontier) + ", granted to instant " + std::to_string(granted_) + ")";
+      else if (age > 0.4 * sc_.liveness_timeout_s)
+        silent += (silent.empty() ? "" : ", ") + ("'" + name + "' for " + std::to_string(age).substr(0, 5) +
+                                                  " s (last completed instant " + std::to_string(m.completed) + ")");
     }
+    if (!lost.empty()) throw MasterError(lost + (silent.empty() ? "" : "; also silent: " + silent));
   }
 
   void AwaitReady() {
@@ -325,7 +333,10 @@ class Master {
       const bool protocol_matched =
           control_w_->MatchedReaders() >= n && grant_w_->MatchedReaders() >= n && beat_w_->MatchedReaders() >= n &&
           progress_r_->MatchedWriters() >= n;
-      if (all && protocol_matched) return;
+      if (all && protocol_matched) {
+        log::Debug("avfed master", "every federate is ready: the run starts");
+        return;
+      }
       if (protocol::Since(start) > sc_.join_timeout_s) {
         if (!all)
           throw MasterError("federate(s) " + admission_.Missing(&Member::ready) +
@@ -355,6 +366,7 @@ class Master {
     c.horizon = horizon;
     c.end_instant = schedule_.end_instant();
     grant_w_->Write(&c);
+    granted_ = horizon;
   }
 
   void Grant(RunSummary& summary) {
@@ -612,6 +624,7 @@ class Master {
   std::map<std::string, Member>& members_ = admission_.members();
   clock::Schedule schedule_;
   std::int64_t window_ = 1;
+  clock::Instant granted_ = -1;  // the latest grant's horizon: no sample of the run lies beyond it
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Reader> join_r_, progress_r_;
   std::unique_ptr<Writer> control_w_, grant_w_, topics_w_, beat_w_;

@@ -1,5 +1,6 @@
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <thread>
 
 #include "avfed/testfeds/oscillator_step.hpp"
@@ -49,8 +50,9 @@ class Oscillator : public Core {
 };
 
 // Viscous damper: force = -c v from the oscillator's same-instant state. For the step-watchdog
-// tests, `spin_at_s` makes its step at that logical time busy-loop for `spin_ms` (default: for
-// ever) on the CPU, while the process's other threads run on.
+// tests, `spin_at_s` makes its step at that logical time, or `spin_when_exists` its first step
+// after that file appears, busy-loop on the CPU for `spin_ms` (default: for ever) while the
+// process's other threads run on.
 class Damper : public Core {
  public:
   explicit Damper(Context& ctx)
@@ -58,9 +60,12 @@ class Damper : public Core {
         force_(ctx.Out<t::Force>("force")),
         c_(ctx.config().Number("damping", 0.1)),
         spin_at_s_(ctx.config().Number("spin_at_s", -1.0)),
-        spin_ms_(ctx.config().Number("spin_ms", -1.0)) {}
+        spin_ms_(ctx.config().Number("spin_ms", -1.0)),
+        spin_file_(ctx.config().String("spin_when_exists", "")) {}
   void Step(const StepInfo& s) override {
-    if (spin_at_s_ >= 0 && s.time_s >= spin_at_s_ && !spun_) {
+    const bool due = (spin_at_s_ >= 0 && s.time_s >= spin_at_s_) ||
+                     (!spin_file_.empty() && std::filesystem::exists(spin_file_));
+    if (due && !spun_) {
       spun_ = true;
       const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(spin_ms_);
       volatile std::uint64_t n = 0;
@@ -73,6 +78,7 @@ class Damper : public Core {
   fedkit::Input<t::OscillatorState> state_;
   fedkit::Output<t::Force> force_;
   double c_, spin_at_s_, spin_ms_;
+  std::string spin_file_;
   bool spun_ = false;
 };
 

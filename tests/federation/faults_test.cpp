@@ -314,6 +314,95 @@ TEST_P(Faults, MalformedJoinFromAStrangerIsAnErrorNamingIt) {
   }
 }
 
+// Three hosts in network namespaces made by netns_run.sh (bridge, own addresses, unicast peers;
+// deleted afterwards, also on failure): the multi-rate federation, paced to the wall clock, with
+// liveness_timeout = 3 s (a lossy link repairs by retransmission), host a's launcher running the
+// master.
+bool CanMakeNamespaces() { return geteuid() == 0 && std::system("ip netns list > /dev/null 2>&1") == 0; }
+
+std::string NetnsScenario(const std::string& name, const std::string& duration) {
+  return MultirateWith(name, {{"duration = 5 ", "duration = " + duration + " "},
+                              {"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3"},
+                              {"\\[federates\\.oscillator\\]",
+                               "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n"
+                               "[federates.oscillator]"}});
+}
+
+ProcessResult RunOnThreeHosts(const std::string& scenario, const std::string& vendor, const std::string& loss,
+                              const std::string& delay_us, const std::map<std::string, std::string>& env) {
+  auto e = env;
+  e["RUN_ARGS"] = "--realtime 1";
+  return RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), scenario, vendor, loss, delay_us},
+                    240, e);
+}
+
+// 10 % loss on arrival and 50 ms delay plus up to 30 ms of jitter on departure (packets reordered),
+// on every host, and host b cut off for 2 s in the middle of the run: retransmission repairs
+// everything, and the digest is the in-process one.
+TEST_P(Faults, LossyReorderingNetworkAndAShortPartitionGiveTheInProcessDigest) {
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = NetnsScenario("netns-short-" + GetParam() + ".toml", "8");
+  const auto reference = Avfed({"run", s, "--executive", "inprocess"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.output;
+  const auto r = RunOnThreeHosts(s, GetParam(), "0.10", "50000",
+                                 {{"JITTER_US", "30000"}, {"PARTITION_AT", "4"}, {"PARTITION_S", "2"}});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output)) << r.output;
+  EXPECT_NE(r.output.find("host b reconnected after 2 s"), std::string::npos) << r.output;
+  // The jitter did reorder: every host's delay queue counts packets released out of order.
+  std::smatch m;
+  std::string rest = r.output;
+  int reordering_hosts = 0;
+  while (std::regex_search(rest, m, std::regex("nfq_delay: ([0-9]+) packets, ([0-9]+) released out of arrival order"))) {
+    if (std::stoll(m[2]) > 0) ++reordering_hosts;
+    rest = m.suffix();
+  }
+  EXPECT_EQ(reordering_hosts, 3) << r.output;
+  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+}
+
+// Host b cut off for good: the master ends the run after liveness_timeout naming b's federates,
+// every host's processes end, and the recording (on host a) holds nothing stamped after the last
+// grant, the bound on what any federate may compute.
+TEST_P(Faults, LongPartitionEndsTheRunNamingTheLostFederates) {
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = NetnsScenario("netns-long-" + GetParam() + ".toml", "60");
+  const std::string f = "/tmp/avfed-" + std::to_string(getpid()) + "-partition-" + GetParam() + ".mcap";
+  // The recording scenario (the scenario plus its recorder), written once and read by every host.
+  std::filesystem::remove(f);
+  const auto derive = Avfed({"run", s, "--record", f, "--executive", "inprocess"});
+  ASSERT_EQ(derive.exit_code, 0) << derive.output;
+  std::filesystem::remove(f);
+  const auto r = RunOnThreeHosts(f + ".scenario.toml", GetParam(), "0", "0",
+                                 {{"PARTITION_AT", "4"}, {"PARTITION_S", "-1"}, {"ONLY_A", "oscillator,damper,recorder"}});
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("run failed: federate '(sampler|noise|mixer)' stopped "
+                                                        "responding \\(no heartbeat for [0-9.]+ s; last completed "
+                                                        "instant -?[0-9]+, run frontier -?[0-9]+, granted to instant "
+                                                        "([0-9]+)\\)(.*)")))
+      << r.output;
+  const std::string also = m[3];
+  for (const std::string other : {"sampler", "noise", "mixer"})
+    if (other != m[1].str()) {
+      EXPECT_NE(also.find("'" + other + "'"), std::string::npos) << other << "\n" << r.output;
+    }
+  EXPECT_EQ(also.find("'oscillator'"), std::string::npos) << r.output;
+  // Host b's federates lost the master; everything ended.
+  EXPECT_NE(r.output.find("lost the master"), std::string::npos) << r.output;
+  const double granted_s = std::stod(m[2]) / 40.0;  // base tick 1/40 s
+  const mcap::InfoReport report = mcap::InfoFile(f);
+  EXPECT_FALSE(report.corrupt) << report.error;
+  EXPECT_GT(report.message_count, 0u);
+  const double last_s = static_cast<double>(report.message_end_time) * 1e-9;
+  std::printf("[ faults ] long partition (%s): run ended at the grant of %.3f s; recording up to %.3f s\n",
+              GetParam().c_str(), granted_s, last_s);
+  EXPECT_LE(last_s, granted_s) << r.output;
+  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+  std::filesystem::remove(f);
+  std::filesystem::remove(f + ".scenario.toml");
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, Faults, ::testing::Values("cyclone", "fastdds", "mixed"));
 
 TEST(StepBudget, BadValuesAreScenarioErrorsNamingTheKey) {

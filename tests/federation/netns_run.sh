@@ -7,7 +7,8 @@
 # `avfed run SCENARIO --host NAME` and nothing else (VENDOR is then only a label).
 # Optional environment: JITTER_US (a random extra delay per packet, 0..JITTER_US: reordering),
 # PARTITION_AT / PARTITION_S (host b's link drops everything from PARTITION_AT s after the start
-# for PARTITION_S s; -1: until the end), ONLY_A (host a's federates, default oscillator,damper).
+# for PARTITION_S s; -1: until the end), ONLY_A (host a's federates, default oscillator,damper),
+# RUN_ARGS (more arguments for every host's `avfed run`, e.g. --realtime 1).
 set -euo pipefail
 BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5 MODE=${6:-flags}
 TAG=$(( $$ % 100000 ))
@@ -19,6 +20,7 @@ PIDS=()
 NFQ_PIDS=()
 JITTER_US=${JITTER_US:-0} PARTITION_AT=${PARTITION_AT:-0} PARTITION_S=${PARTITION_S:-0}
 ONLY_A=${ONLY_A:-oscillator,damper}
+read -r -a RUN_ARGS <<< "${RUN_ARGS:-}"
 cleanup() {
   # The delay queues first, politely: each prints how many packets it reordered.
   for p in "${NFQ_PIDS[@]:-}"; do [[ -n "$p" ]] && kill -TERM "$p" 2>/dev/null || true; done
@@ -78,12 +80,12 @@ fi
 V=("$VENDOR" "$VENDOR" "$VENDOR")
 [[ "$VENDOR" == mixed ]] && V=(cyclone fastdds cyclone)
 ip netns exec "${NS[1]}" "$BIN/avfed" run "$SCENARIO" --no-master --only sampler,noise,mixer --dds "${V[1]}" \
-  --run-id "$RUN_ID" --interface "${ADDR[1]}" > "/tmp/$RUN_ID.b.log" 2>&1 & PIDS+=($!)
+  --run-id "$RUN_ID" --interface "${ADDR[1]}" "${RUN_ARGS[@]}" > "/tmp/$RUN_ID.b.log" 2>&1 & PIDS+=($!)
 ip netns exec "${NS[2]}" "$BIN/avfed" run "$SCENARIO" --no-master --only stats,energy --dds "${V[2]}" \
-  --run-id "$RUN_ID" --interface "${ADDR[2]}" > "/tmp/$RUN_ID.c.log" 2>&1 & PIDS+=($!)
+  --run-id "$RUN_ID" --interface "${ADDR[2]}" "${RUN_ARGS[@]}" > "/tmp/$RUN_ID.c.log" 2>&1 & PIDS+=($!)
 set +e
 ip netns exec "${NS[0]}" "$BIN/avfed" run "$SCENARIO" --only "$ONLY_A" --dds "${V[0]}" \
-  --run-id "$RUN_ID" --interface "${ADDR[0]}"
+  --run-id "$RUN_ID" --interface "${ADDR[0]}" "${RUN_ARGS[@]}"
 rc=$?
 wait "${PIDS[-2]}" "${PIDS[-1]}" 2>/dev/null
 echo "--- host b"; cat "/tmp/$RUN_ID.b.log"; echo "--- host c"; cat "/tmp/$RUN_ID.c.log"

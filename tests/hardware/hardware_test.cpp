@@ -224,6 +224,23 @@ INSTANTIATE_TEST_SUITE_P(
                   true}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return i.param.name; });
 
+// The step watchdog allows the proxy's step its timeout_ms on top of the default 1 s budget:
+// replies 1.2 s late (within the 1.5 s timeout) are a slow device, not a hung step, and a
+// federated run gives the software digest.
+TEST(HardwareProxy, SlowRepliesWithinTheTimeoutDoNotTripTheStepWatchdog) {
+  const int port = NextPort();
+  const std::string sc = ProxyScenario("hw_slow.toml", Udp(port), "timeout_ms = 1500\non_fault = \"abort\"");
+  Emulator emu({"--scenario", sc, "--name", "damper", "--udp", "127.0.0.1:" + std::to_string(port), "--delay-every",
+                "50", "--delay-ms", "1200"});
+  const std::string run_id = NextRunId();
+  const auto f = Avfed({"run", sc, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 180);
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(f.output.find("step watchdog"), std::string::npos) << f.output;
+  EXPECT_EQ(RunDigestOf(f.output), Reference()) << f.output;
+  EXPECT_EQ(Count(f.output, "ok"), 101) << f.output;
+  ExpectNothingLeft(run_id);
+}
+
 TEST(HardwareProxy, AbortNamesTheProxyAndTheInstant) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_abort.toml", Udp(port), "timeout_ms = 100\non_fault = \"abort\"");

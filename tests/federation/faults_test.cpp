@@ -58,7 +58,6 @@ struct Spread {
                   s.size());
     return buf;
   }
-  double Max() const { return *std::max_element(v.begin(), v.end()); }
 };
 
 bool AllGone(const std::string& run_id, double timeout_s) {
@@ -213,6 +212,7 @@ TEST_P(Faults, KilledRecorderLosesAtMostOneChunk) {
     }
   }
   ASSERT_TRUE(two_chunks) << "fewer than two chunks within 15 s\n" << run->Output();
+  usleep(600000);  // into the next chunk
   const auto victims = ProcessesMatching("--name recorder --run-id " + run_id);
   ASSERT_EQ(victims.size(), 1u);
   kill(victims.front(), SIGKILL);

@@ -358,7 +358,7 @@ TEST_P(Faults, LossyReorderingNetworkAndAShortPartitionGiveTheInProcessDigest) {
     rest = m.suffix();
   }
   EXPECT_EQ(reordering_hosts, 3) << r.output;
-  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+  ExpectOwnNamespacesGone(r.output);
 }
 
 // Host b cut off for good (clean links otherwise, liveness_timeout = 3 s): the master ends the run
@@ -399,7 +399,7 @@ TEST_P(Faults, LongPartitionEndsTheRunNamingTheLostFederates) {
   std::printf("[ faults ] long partition (%s): run ended at the grant of %.3f s; recording up to %.3f s\n",
               GetParam().c_str(), granted_s, last_s);
   EXPECT_LE(last_s, granted_s) << r.output;
-  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+  ExpectOwnNamespacesGone(r.output);
   std::filesystem::remove(f);
   std::filesystem::remove(f + ".scenario.toml");
 }

@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include "process.hpp"
@@ -52,6 +53,17 @@ inline void ExpectNothingLeft(const std::string& run_id) {
   for (int i = 0; i < 100 && !ProcessesMatching(run_id).empty(); ++i) usleep(20000);
   EXPECT_TRUE(ProcessesMatching(run_id).empty()) << "processes of run " << run_id << " are still running";
   CleanFastddsShm();
+}
+
+// The namespaces netns_run.sh made for this run (it prints their names) are gone; other tests'
+// namespaces may exist at the same time.
+inline void ExpectOwnNamespacesGone(const std::string& output) {
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(output, m, std::regex("netns_run: namespaces ([a-z0-9 ]+)"))) << output;
+  std::istringstream names(m[1].str());
+  const std::string listed = RunProcess({"/usr/bin/ip", "netns", "list"}, 10).output;
+  for (std::string n; names >> n;)
+    EXPECT_FALSE(std::regex_search(listed, std::regex("(^|\\n)" + n + "( |\\n|$)"))) << "namespace " << n << " left behind";
 }
 
 }  // namespace avfed::testing

@@ -29,6 +29,7 @@ cleanup() {
   for n in "${NS[@]}" "$BR"; do ip netns pids "$n" 2>/dev/null | xargs -r kill -9 2>/dev/null || true; ip netns del "$n" 2>/dev/null || true; done
 }
 trap cleanup EXIT
+echo "netns_run: namespaces ${NS[*]} $BR" >&2
 ip netns add "$BR"
 ip -n "$BR" link add br0 type bridge
 ip -n "$BR" link set br0 up

@@ -20,7 +20,7 @@ TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
       RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0.05", "2000"}, 240);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
-  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+  ExpectOwnNamespacesGone(r.output);
 }
 
 // One hosts table, `avfed run S --host NAME` in each namespace and no other flag: each host's
@@ -47,7 +47,7 @@ TEST_P(ThreeHosts, OneHostsTableAndHostNameOnlyGiveTheInProcessDigest) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
   EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
-  EXPECT_EQ(std::system("ip netns list | grep -q '^avf'"), 256) << "namespaces left behind";
+  ExpectOwnNamespacesGone(r.output);
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, ThreeHosts, ::testing::Values("cyclone", "fastdds", "mixed"));

@@ -310,6 +310,12 @@ void ProtocolClient::ReportFailure(const std::string& what) {
   }
 }
 
+// An observer steps on a nice-19 thread that a busy host may starve for seconds while its
+// heartbeat thread (normal nice) runs on: it gets the same longer limit as for the master's beats.
+void ProtocolClient::SetStepBudget(double seconds) {
+  step_budget_s_ = seconds * (observer_ ? kObserverMasterLimitFactor : 1);
+}
+
 void ProtocolClient::BeginStep(Instant t) {
   step_instant_ = t;
   step_began_ns_ = std::max(1LL, SteadyNs());

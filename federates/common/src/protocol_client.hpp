@@ -107,7 +107,7 @@ class ProtocolClient {
 
   // The step watchdog: the heartbeat thread (which keeps running while a step spins) ends the
   // run, and this process, once one Step has computed for longer than the budget.
-  void SetStepBudget(double seconds) { step_budget_s_ = seconds; }
+  void SetStepBudget(double seconds);
   void BeginStep(Instant t);
   void EndStep() { step_began_ns_ = 0; }
 

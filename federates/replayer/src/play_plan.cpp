@@ -60,8 +60,10 @@ PlayPlan LoadPlayPlan(const std::filesystem::path& path, const PlanOptions& opti
       if (!selected) continue;
       const TypeOps* live = &LiveTypeOf(ch);  // errors get the file name below
       // Two channels of one topic (several producers) share one writer when their types agree.
+      // A named reference: clang 14 cannot capture a structured binding in a lambda.
+      const std::string& topic = ch.topic;
       auto same =
-          std::find_if(plan.topics.begin(), plan.topics.end(), [&](const PlayTopic& t) { return t.topic == ch.topic; });
+          std::find_if(plan.topics.begin(), plan.topics.end(), [&](const PlayTopic& t) { return t.topic == topic; });
       if (same != plan.topics.end() && same->type != live)
         throw PlayError(file + ": topic '" + ch.topic + "' is recorded with two types (" + same->type->name + ", " +
                         live->name + ")");

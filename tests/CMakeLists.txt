@@ -44,7 +44,7 @@ avfed_add_test(NAME federation_security_test SOURCES federation/security_test.cp
 add_dependencies(federation_security_test avfed_test_programs security_rogue nfq_delay)
 pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)
 add_executable(nfq_delay tools/nfq_delay.cpp)
-target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ)
+target_link_libraries(nfq_delay PRIVATE PkgConfig::NFQ avfed_base)
 avfed_add_test(NAME federation_netns_test SOURCES federation/netns_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 900)
 add_dependencies(federation_netns_test avfed_test_programs nfq_delay)

@@ -11,12 +11,14 @@
 #include <linux/netfilter.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <random>
+
+#include "avfed/base/random.hpp"
 
 namespace {
 
@@ -30,13 +32,18 @@ struct Pending {
 std::multimap<Clock::time_point, Pending> g_queue;  // by due time
 std::chrono::microseconds g_delay{0};
 long g_jitter_us = 0;
-std::mt19937_64 g_random{20261216};
+// The project's counter-based stream: the same jitter sequence on every machine and library.
+const avfed::base::RandomStream g_jitter_stream{20261216, "nfq_delay", "jitter"};
+std::uint64_t g_jitter_draws = 0;
 volatile std::sig_atomic_t g_stop = 0;
 std::uint64_t g_arrived = 0, g_released = 0, g_reordered = 0, g_latest_released = 0;
 
 int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void*) {
   if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa)) {
-    const long jitter = g_jitter_us > 0 ? std::uniform_int_distribution<long>(0, g_jitter_us)(g_random) : 0;
+    // Uniform on 0..jitter_us whole microseconds.
+    const long jitter = g_jitter_us > 0 ? std::min(g_jitter_us, static_cast<long>(g_jitter_stream.Uniform(g_jitter_draws++) *
+                                                                                   static_cast<double>(g_jitter_us + 1)))
+                                        : 0;
     g_queue.emplace(Clock::now() + g_delay + std::chrono::microseconds(jitter), Pending{ntohl(h->packet_id), ++g_arrived});
   }
   return 0;

@@ -60,6 +60,27 @@ ProcessResult RunInProcess(const std::string& scenario) {
   return Avfed({"run", scenario, "--executive", "inprocess"}, 120);
 }
 
+// The memo example with its control computer behind a hardware proxy on `link` (the proxy's
+// link keys, e.g. `address = "127.0.0.1:P"`), written to a temporary file.
+std::string MemoWithControlProxy(const std::string& name, const std::string& link) {
+  const std::string text = std::regex_replace(
+      ReadFile(Source("scenarios/tmx3491-example.toml")),
+      std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
+      "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", " + link +
+          ", timeout_ms = 2000, model = { model = \"velocity\" } }");
+  EXPECT_NE(text.find("replaces = \"control\""), std::string::npos) << "the memo example's control table changed";
+  return WriteTemp(name, text);
+}
+
+// A federated run of `scenario` in its own run id and domain gives `digest` and leaves nothing.
+void ExpectFederatedDigest(const std::string& scenario, const std::string& digest) {
+  const std::string run_id = NextRunId();
+  const auto f = Avfed({"run", scenario, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 240);
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(RunDigestOf(f.output), digest) << f.output;
+  ExpectNothingLeft(run_id);
+}
+
 TEST(HardwareProxy, HwemuOverUdpGivesTheSoftwareDigestInProcessAndFederated) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_udp.toml", Udp(port), "timeout_ms = 1000");
@@ -78,16 +99,9 @@ TEST(HardwareProxy, HwemuOverUdpGivesTheSoftwareDigestInProcessAndFederated) {
 }
 
 TEST(HardwareProxy, MemoExampleWithControlReplacedGivesTheSoftwareDigest) {
-  std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
-  const std::string software = WriteTemp("memo_sw.toml", text);
+  const std::string software = WriteTemp("memo_sw.toml", ReadFile(Source("scenarios/tmx3491-example.toml")));
   const int port = NextPort();
-  text = std::regex_replace(
-      text, std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
-      "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", "
-      "address = \"127.0.0.1:" +
-          std::to_string(port) + "\", timeout_ms = 2000, model = { model = \"velocity\" } }");
-  ASSERT_NE(text.find("replaces = \"control\""), std::string::npos);
-  const std::string hw = WriteTemp("memo_hw.toml", text);
+  const std::string hw = MemoWithControlProxy("memo_hw.toml", "address = \"127.0.0.1:" + std::to_string(port) + "\"");
   const auto ref = RunInProcess(software);
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
   BackgroundProcess emu(
@@ -97,11 +111,7 @@ TEST(HardwareProxy, MemoExampleWithControlReplacedGivesTheSoftwareDigest) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
   EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
-  const std::string run_id = NextRunId();
-  const auto f = Avfed({"run", hw, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 240);
-  ASSERT_EQ(f.exit_code, 0) << f.output;
-  EXPECT_EQ(RunDigestOf(f.output), RunDigestOf(ref.output)) << f.output;
-  ExpectNothingLeft(run_id);
+  ExpectFederatedDigest(hw, RunDigestOf(ref.output));
 }
 
 TEST(HardwareProxy, PythonEmulatorGivesTheSoftwareDigest) {
@@ -138,11 +148,7 @@ TEST(HardwareProxy, PythonEmulatorAsTheMemoWindsGivesTheSoftwareDigest) {
   ASSERT_EQ(r.exit_code, 0) << r.output << emu.Output();
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
   EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
-  const std::string run_id = NextRunId();
-  const auto f = Avfed({"run", hw, "--run-id", run_id, "--domain", std::to_string(NextDomain())}, 240);
-  ASSERT_EQ(f.exit_code, 0) << f.output;
-  EXPECT_EQ(RunDigestOf(f.output), RunDigestOf(ref.output)) << f.output;
-  ExpectNothingLeft(run_id);
+  ExpectFederatedDigest(hw, RunDigestOf(ref.output));
 }
 
 TEST(HardwareProxy, PythonEmulatorDropsAreSubstituted) {
@@ -182,20 +188,14 @@ TEST(HardwareProxy, SerialOverAPseudoTerminal) {
 // The memo example's control computer on a serial line (a pseudo-terminal pair): the same bytes,
 // cut from a stream at the magic, give the all-software digest.
 TEST(HardwareProxy, MemoControlComputerOverAPseudoTerminal) {
-  std::string text = ReadFile(Source("scenarios/tmx3491-example.toml"));
-  const auto ref = RunInProcess(WriteTemp("memo_sw_pty.toml", text));
+  const auto ref = RunInProcess(WriteTemp("memo_sw_pty.toml", ReadFile(Source("scenarios/tmx3491-example.toml"))));
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
   BackgroundProcess emu(
       {Bin("avfed-hwemu"), "--scenario", Source("scenarios/tmx3491-example.toml"), "--name", "control", "--pty"});
   ASSERT_TRUE(emu.WaitForOutput("avfed-hwemu: control on", 10)) << emu.Output();
   const std::string path = PtyPath(emu);
   ASSERT_FALSE(path.empty()) << emu.Output();
-  text = std::regex_replace(
-      text, std::regex(R"(\[federates\.control\]\nkind = "control"\nrate = 32\nconfig = \{ model = "velocity" \})"),
-      "[federates.control]\nkind = \"hardware\"\nrate = 32\nconfig = { replaces = \"control\", link = \"serial\", "
-      "device = \"" + path + "\", timeout_ms = 2000, model = { model = \"velocity\" } }");
-  ASSERT_NE(text.find("link = \"serial\""), std::string::npos);
-  const auto r = RunInProcess(WriteTemp("memo_hw_pty.toml", text));
+  const auto r = RunInProcess(MemoWithControlProxy("memo_hw_pty.toml", "link = \"serial\", device = \"" + path + "\""));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
   EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;

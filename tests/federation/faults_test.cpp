@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <regex>
+#include <thread>
 
 #include "avfed/fedkit/protocol.hpp"
 #include "avfed/fedkit/transport.hpp"
@@ -23,6 +25,45 @@ namespace {
 // What every failure must take at most: from the fault to the run's report and to the exit of
 // every process of the run.
 constexpr double kDetectLimitS = 1.5;
+
+// A trial during which this test process itself could not run for this long was stalled by the
+// host (a shared VM descheduled, a neighbour's burst), not by the run: it is repeated, not counted.
+constexpr double kHostStallS = 0.25;
+
+// Wakes every 5 ms and keeps the longest gap between two wake-ups: how long the host kept the
+// test's own processes off the CPU.
+class HostStallWatch {
+ public:
+  HostStallWatch() : ticker_([this] { Tick(); }) {}
+  ~HostStallWatch() {
+    stop_ = true;
+    ticker_.join();
+  }
+  void Reset() { max_gap_ns_ = 0; }
+  double MaxGapS() const { return static_cast<double>(max_gap_ns_.load()) * 1e-9; }
+  // True (and says so) when the trial since Reset() is not to be counted.
+  bool Stalled(const std::string& trial) const {
+    if (MaxGapS() <= kHostStallS) return false;
+    std::printf("[ faults ] %s not counted: the test's own 5 ms ticker was held off the CPU for %.3f s\n",
+                trial.c_str(), MaxGapS());
+    return true;
+  }
+
+ private:
+  void Tick() {
+    auto last = std::chrono::steady_clock::now();
+    while (!stop_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      const auto now = std::chrono::steady_clock::now();
+      const auto gap = std::chrono::duration_cast<std::chrono::nanoseconds>(now - last).count();
+      if (gap > max_gap_ns_) max_gap_ns_ = gap;
+      last = now;
+    }
+  }
+  std::atomic<bool> stop_{false};
+  std::atomic<std::int64_t> max_gap_ns_{0};
+  std::thread ticker_;
+};
 
 double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
@@ -77,106 +118,137 @@ class Faults : public ::testing::TestWithParam<std::string> {};
 TEST_P(Faults, KilledFederateEndsTheRunWithinTheLimitTenTimesInTen) {
   const std::string s = TwoFederates("killed-" + GetParam() + ".toml");
   Spread reported, exited;
-  for (int rep = 0; rep < 10; ++rep) {
+  HostStallWatch watch;
+  int not_counted = 0;
+  for (int rep = 0; rep < 10;) {
     const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
     auto run = StartRun({s, "--dds", GetParam(), "--realtime", "1", "--run-id", run_id, "--domain", domain});
     usleep(static_cast<useconds_t>(100000 + rep * 23000));  // another phase of the heartbeats each time
     const auto victims = ProcessesMatching("--name damper --run-id " + run_id);
     ASSERT_EQ(victims.size(), 1u) << run->Output();
+    watch.Reset();
     const double killed_at = Now();
     kill(victims.front(), SIGKILL);
     ASSERT_TRUE(run->WaitForOutput("run failed:", 10)) << run->Output();
-    reported.Add(Now() - killed_at);
+    const double report_s = Now() - killed_at;
     const auto r = run->Wait(20);
     ASSERT_TRUE(AllGone(run_id, 5));
-    exited.Add(Now() - killed_at);
+    const double exit_s = Now() - killed_at;
     EXPECT_NE(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("run failed: federate 'damper' stopped responding"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("last completed instant"), std::string::npos) << r.output;
-    EXPECT_LT(exited.v.back(), kDetectLimitS) << "repetition " << rep << "\n" << r.output;
     ExpectNothingLeft(run_id);
+    if (watch.Stalled("repetition " + std::to_string(rep) + " (every process gone after " +
+                      std::to_string(exit_s).substr(0, 5) + " s)")) {
+      ASSERT_LT(++not_counted, 5) << "the host stalled in five repetitions: too noisy to time anything";
+      continue;
+    }
+    reported.Add(report_s);
+    exited.Add(exit_s);
+    EXPECT_LT(exit_s, kDetectLimitS) << "repetition " << rep << "\n" << r.output;
+    ++rep;
   }
-  std::printf("[ faults ] killed %s federate: reported %s; every process gone %s\n", GetParam().c_str(),
-              reported.Describe().c_str(), exited.Describe().c_str());
+  std::printf("[ faults ] killed %s federate: reported %s; every process gone %s; %d repetition(s) not counted\n",
+              GetParam().c_str(), reported.Describe().c_str(), exited.Describe().c_str(), not_counted);
 }
 
 // The master killed: every federate notices (no master beat for liveness_timeout) and exits.
 TEST_P(Faults, KilledMasterEndsEveryFederateWithinTheLimit) {
-  const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
-  const std::string s = TwoFederates("killed-master-" + GetParam() + ".toml");
-  BackgroundProcess feds({Bin("avfed"), "run", s, "--dds", GetParam(), "--no-master", "--run-id", run_id, "--domain",
-                          domain, "--realtime", "1"});
-  auto master = StartRun({s, "--master-only", "--realtime", "1", "--run-id", run_id, "--domain", domain});
-  usleep(300000);
-  ASSERT_EQ(ProcessesMatching("--name oscillator --run-id " + run_id).size(), 1u);
-  const double killed_at = Now();
-  kill(master->pid(), SIGKILL);
-  ASSERT_TRUE(AllGone(run_id, 10)) << feds.Output();
-  const double exited = Now() - killed_at;
-  const auto r = feds.Wait(5);
-  std::printf("[ faults ] killed master (%s federates): every federate gone after %.3f s\n", GetParam().c_str(),
-              exited);
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("avfed federate 'oscillator': error: lost the master"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("avfed federate 'damper': error: lost the master"), std::string::npos) << r.output;
-  EXPECT_LT(exited, kDetectLimitS) << r.output;
-  master->Wait(1);
-  ExpectNothingLeft(run_id);
+  HostStallWatch watch;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
+    const std::string s = TwoFederates("killed-master-" + GetParam() + ".toml");
+    BackgroundProcess feds({Bin("avfed"), "run", s, "--dds", GetParam(), "--no-master", "--run-id", run_id,
+                            "--domain", domain, "--realtime", "1"});
+    auto master = StartRun({s, "--master-only", "--realtime", "1", "--run-id", run_id, "--domain", domain});
+    usleep(300000);
+    ASSERT_EQ(ProcessesMatching("--name oscillator --run-id " + run_id).size(), 1u);
+    watch.Reset();
+    const double killed_at = Now();
+    kill(master->pid(), SIGKILL);
+    ASSERT_TRUE(AllGone(run_id, 10)) << feds.Output();
+    const double exited = Now() - killed_at;
+    const auto r = feds.Wait(5);
+    std::printf("[ faults ] killed master (%s federates): every federate gone after %.3f s\n", GetParam().c_str(),
+                exited);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("avfed federate 'oscillator': error: lost the master"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("avfed federate 'damper': error: lost the master"), std::string::npos) << r.output;
+    master->Wait(1);
+    ExpectNothingLeft(run_id);
+    if (attempt < 3 && watch.Stalled("attempt " + std::to_string(attempt))) continue;
+    EXPECT_LT(exited, kDetectLimitS) << r.output;
+    break;
+  }
 }
 
 // A federate stopped whole (SIGSTOP: its DDS threads stop too) stops sending heartbeats; SIGCONT
 // after the abort does not bring the run back.
 TEST_P(Faults, StoppedFederateIsReportedWithinTheLimit) {
-  const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
-  const std::string s = TwoFederates("stopped-" + GetParam() + ".toml");
-  auto run = StartRun({s, "--dds", GetParam(), "--realtime", "1", "--run-id", run_id, "--domain", domain});
-  usleep(300000);
-  const auto victims = ProcessesMatching("--name damper --run-id " + run_id);
-  ASSERT_EQ(victims.size(), 1u);
-  const double stopped_at = Now();
-  kill(victims.front(), SIGSTOP);
-  ASSERT_TRUE(run->WaitForOutput("run failed:", 10)) << run->Output();
-  const double reported = Now() - stopped_at;
-  kill(victims.front(), SIGCONT);
-  const auto r = run->Wait(20);
-  std::printf("[ faults ] stopped %s federate: reported after %.3f s\n", GetParam().c_str(), reported);
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_LT(reported, kDetectLimitS) << r.output;
-  EXPECT_NE(r.output.find("run failed: federate 'damper' stopped responding"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("last completed instant"), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("run digest:"), std::string::npos) << r.output;
-  ExpectNothingLeft(run_id);
+  HostStallWatch watch;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
+    const std::string s = TwoFederates("stopped-" + GetParam() + ".toml");
+    auto run = StartRun({s, "--dds", GetParam(), "--realtime", "1", "--run-id", run_id, "--domain", domain});
+    usleep(300000);
+    const auto victims = ProcessesMatching("--name damper --run-id " + run_id);
+    ASSERT_EQ(victims.size(), 1u);
+    watch.Reset();
+    const double stopped_at = Now();
+    kill(victims.front(), SIGSTOP);
+    ASSERT_TRUE(run->WaitForOutput("run failed:", 10)) << run->Output();
+    const double reported = Now() - stopped_at;
+    kill(victims.front(), SIGCONT);
+    const auto r = run->Wait(20);
+    std::printf("[ faults ] stopped %s federate: reported after %.3f s\n", GetParam().c_str(), reported);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("run failed: federate 'damper' stopped responding"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("last completed instant"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("run digest:"), std::string::npos) << r.output;
+    ExpectNothingLeft(run_id);
+    if (attempt < 3 && watch.Stalled("attempt " + std::to_string(attempt))) continue;
+    EXPECT_LT(reported, kDetectLimitS) << r.output;
+    break;
+  }
 }
 
 // A step that spins on the CPU while the federate's middleware and heartbeat threads run on: the
 // step watchdog ends the run (default budget 1 s), naming the federate and the instant, and the
 // spinning process ends itself.
 TEST_P(Faults, SpinningStepIsEndedByTheStepWatchdog) {
-  const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
-  const std::string trigger = "/tmp/avfed-" + std::to_string(getpid()) + "-spin-" + GetParam();
-  std::filesystem::remove(trigger);
-  const std::string s = TwoFederates("spin-" + GetParam() + ".toml", "damping = 0.2, spin_when_exists = \"" + trigger + "\"");
-  auto run = StartRun({s, "--dds", GetParam(), "--realtime", "1", "--run-id", run_id, "--domain", domain});
-  usleep(300000);
-  const double spun_at = Now();
-  std::ofstream(trigger) << "spin\n";  // the damper's next step (within 50 ms) spins for ever
-  ASSERT_TRUE(run->WaitForOutput("run failed:", 10)) << run->Output();
-  const double reported = Now() - spun_at;
-  const auto r = run->Wait(20);
-  ASSERT_TRUE(AllGone(run_id, 5));
-  const double exited = Now() - spun_at;
-  std::filesystem::remove(trigger);
-  std::printf("[ faults ] spinning %s federate: reported after %.3f s, every process gone after %.3f s\n",
-              GetParam().c_str(), reported, exited);
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_LT(reported, kDetectLimitS) << r.output;
-  EXPECT_LT(exited, kDetectLimitS + 0.5) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("run failed: federate 'damper' failed after instant [0-9]+: step "
-                                                     "watchdog: federate 'damper' has computed instant [0-9]+ "
-                                                     "\\(logical time [0-9.]+ s\\) for 1[0-9]{3} ms, over its step "
-                                                     "budget of 1000 ms")))
-      << r.output;
-  ExpectNothingLeft(run_id);
+  HostStallWatch watch;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    const std::string run_id = NextRunId(), domain = std::to_string(NextDomain());
+    const std::string trigger = "/tmp/avfed-" + std::to_string(getpid()) + "-spin-" + GetParam();
+    std::filesystem::remove(trigger);
+    const std::string s =
+        TwoFederates("spin-" + GetParam() + ".toml", "damping = 0.2, spin_when_exists = \"" + trigger + "\"");
+    auto run = StartRun({s, "--dds", GetParam(), "--realtime", "1", "--run-id", run_id, "--domain", domain});
+    usleep(300000);
+    watch.Reset();
+    const double spun_at = Now();
+    std::ofstream(trigger) << "spin\n";  // the damper's next step (within 50 ms) spins for ever
+    ASSERT_TRUE(run->WaitForOutput("run failed:", 10)) << run->Output();
+    const double reported = Now() - spun_at;
+    const auto r = run->Wait(20);
+    ASSERT_TRUE(AllGone(run_id, 5));
+    const double exited = Now() - spun_at;
+    std::filesystem::remove(trigger);
+    std::printf("[ faults ] spinning %s federate: reported after %.3f s, every process gone after %.3f s\n",
+                GetParam().c_str(), reported, exited);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output,
+                                  std::regex("run failed: federate 'damper' failed after instant [0-9]+: step "
+                                             "watchdog: federate 'damper' has computed instant [0-9]+ "
+                                             "\\(logical time [0-9.]+ s\\) for 1[0-9]{3} ms, over its step "
+                                             "budget of 1000 ms")))
+        << r.output;
+    ExpectNothingLeft(run_id);
+    if (attempt < 3 && watch.Stalled("attempt " + std::to_string(attempt))) continue;
+    EXPECT_LT(reported, kDetectLimitS) << r.output;
+    EXPECT_LT(exited, kDetectLimitS + 0.5) << r.output;
+    break;
+  }
 }
 
 // A federate that declares a longer budget may take it: a 1.3 s step under a 3 s budget completes

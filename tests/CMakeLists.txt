@@ -221,6 +221,6 @@ avfed_add_test(NAME hardware_wire_test SOURCES unit/hardware/wire_test.cpp unit/
 target_include_directories(hardware_wire_test PRIVATE support)
 avfed_add_test(NAME hardware_test SOURCES hardware/hardware_test.cpp LIBS avfed_test_support avfed_mcap avfed_types_hardware
   LABELS hardware TIMEOUT 900)
-add_dependencies(hardware_test avfed_test_programs avfed_hardware avfed-hwemu)
+add_dependencies(hardware_test avfed_test_programs avfed_hardware avfed-hwemu avfed-control-gains)
 avfed_add_test(NAME realtime_test SOURCES realtime/realtime_test.cpp LIBS avfed_test_support LABELS realtime TIMEOUT 600)
 add_dependencies(realtime_test avfed_test_programs avfed_hardware avfed-hwemu)

@@ -17,3 +17,8 @@ avfed_plugin(NAME avfed_avionics
   avfed_types_helicopter_cyclone avfed_types_sensors_cyclone avfed_types_loop_cyclone
   avfed_models_fixedwing avfed_models_fixedwing_autopilot avfed_types_fixedwing_cyclone)
 target_include_directories(avfed_avionics PRIVATE include)
+
+# The control computer's gain schedule for equipment that stands in for it (docs/hardware-proxy.md).
+add_executable(avfed-control-gains src/control_gains_main.cpp)
+target_link_libraries(avfed-control-gains PRIVATE avfed_fedkit avfed_model_config avfed_models_control CLI11::CLI11)
+install(TARGETS avfed-control-gains RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -151,6 +151,43 @@ TEST(HardwareProxy, PythonEmulatorAsTheMemoWindsGivesTheSoftwareDigest) {
   ExpectFederatedDigest(hw, RunDigestOf(ref.output));
 }
 
+// The memo example's control computer in the Python emulator: trim, sideslip feed-forward (a 3 x 3
+// full-pivoting LU every frame), gain interpolation and -K z in the C++ model's order of
+// operations, with the gain schedule avfed-control-gains wrote: the all-software digest,
+// in-process and federated.
+TEST(HardwareProxy, PythonEmulatorAsTheMemoControlComputerGivesTheSoftwareDigest) {
+  const std::string software = WriteTemp("memo_sw_pyctl.toml", ReadFile(Source("scenarios/tmx3491-example.toml")));
+  const int port = NextPort();
+  const std::string hw =
+      MemoWithControlProxy("memo_hw_pyctl.toml", "address = \"127.0.0.1:" + std::to_string(port) + "\"");
+  const std::string gains = WriteTemp("memo_gains.toml", "");
+  const auto g = RunProcess({Bin("avfed-control-gains"), "--scenario", hw, "--name", "control", "-o", gains}, 60);
+  ASSERT_EQ(g.exit_code, 0) << g.output;
+  EXPECT_NE(ReadFile(gains).find("[schedule]"), std::string::npos);
+  const auto ref = RunInProcess(software);
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  BackgroundProcess emu({"/usr/bin/python3", Source("tools/hwemu.py"), "--udp", "127.0.0.1:" + std::to_string(port),
+                         "--device", "control", "--gains", gains});
+  ASSERT_TRUE(emu.WaitForOutput("hwemu.py: control on", 10)) << emu.Output();
+  const auto r = RunInProcess(hw);
+  ASSERT_EQ(r.exit_code, 0) << r.output << emu.Output();
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
+  EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
+  ExpectFederatedDigest(hw, RunDigestOf(ref.output));
+}
+
+// avfed-control-gains names what it cannot do: a federate that is not a control computer, or none.
+TEST(HardwareProxy, ControlGainsRefusesWhatIsNotAControlComputer) {
+  const std::string memo = Source("scenarios/tmx3491-example.toml");
+  const auto winds = RunProcess({Bin("avfed-control-gains"), "--scenario", memo, "--name", "winds"}, 30);
+  EXPECT_EQ(winds.exit_code, 1) << winds.output;
+  EXPECT_NE(winds.output.find("federate 'winds' is a 'winds', not a control computer"), std::string::npos)
+      << winds.output;
+  const auto none = RunProcess({Bin("avfed-control-gains"), "--scenario", memo, "--name", "autopilot"}, 30);
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find("no federate named 'autopilot'"), std::string::npos) << none.output;
+}
+
 TEST(HardwareProxy, PythonEmulatorDropsAreSubstituted) {
   const int port = NextPort();
   const std::string sc = ProxyScenario("hw_py_drop.toml", Udp(port), "timeout_ms = 100\non_fault = \"substitute\"");

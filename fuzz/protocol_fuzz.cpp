@@ -38,7 +38,7 @@ const fedkit::Scenario& TwoFederates() {
 template <class T>
 bool Decode(const std::uint8_t* data, std::size_t size, T& out) {
   try {
-    OpsOf<T>().decode(data, size, &out);
+    RawEnumOpsOf<T>().decode(data, size, &out);  // as the transports deliver protocol messages
     return true;
   } catch (const CdrError&) {
     return false;

@@ -39,7 +39,7 @@ add_dependencies(federation_memory_test avfed_test_programs)
 # DDS Security: artefacts from `avfed security init`, secured runs, rogue participants, the wire.
 add_executable(security_rogue tools/security_rogue.cpp)
 target_link_libraries(security_rogue PRIVATE avfed_fedkit avfed_types_test avfed_types_test_cyclone CLI11::CLI11)
-avfed_add_test(NAME federation_security_test SOURCES federation/security_test.cpp LIBS avfed_test_support
+avfed_add_test(NAME federation_security_test SOURCES federation/security_test.cpp LIBS avfed_test_support avfed_fedkit
   LABELS "security;federation" TIMEOUT 900)
 add_dependencies(federation_security_test avfed_test_programs security_rogue nfq_delay)
 pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)

@@ -223,19 +223,21 @@ struct Access {
   std::map<std::string, std::set<std::string>> subscribe;
 };
 
-std::string Rules(const char* element, const std::map<std::string, std::set<std::string>>& rules) {
+// Topics by their DDS names (fedkit::OpaqueTopicName under the run's topic-name key).
+std::string Rules(const char* element, const std::map<std::string, std::set<std::string>>& rules,
+                  const std::string& topic_key) {
   std::string out;
   for (const auto& [partition, topics] : rules) {
     if (topics.empty()) continue;
     out += std::string("        <") + element + "><topics>";
-    for (const auto& t : topics) out += "<topic>" + XmlText(t) + "</topic>";
+    for (const auto& t : topics) out += "<topic>" + XmlText(fedkit::OpaqueTopicName(t, topic_key)) + "</topic>";
     out += "</topics><partitions><partition>" + XmlText(partition) + "</partition></partitions></" + element + ">\n";
   }
   return out;
 }
 
 std::string Permissions(const std::vector<std::pair<std::string, std::string>>& grants /* name, subject */,
-                        const Access& access, int days) {
+                        const Access& access, const std::string& topic_key, int days) {
   const std::time_t now = std::time(nullptr);
   std::string out = R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
@@ -246,7 +248,7 @@ std::string Permissions(const std::vector<std::pair<std::string, std::string>>& 
            "</subject_name>\n      <validity><not_before>" + IsoTime(now - 3600) + "</not_before><not_after>" +
            IsoTime(now + static_cast<std::time_t>(days) * 86400) +
            "</not_after></validity>\n      <allow_rule>\n        " + kDomains + "\n" +
-           Rules("publish", access.publish) + Rules("subscribe", access.subscribe) +
+           Rules("publish", access.publish, topic_key) + Rules("subscribe", access.subscribe, topic_key) +
            "      </allow_rule>\n      <default>DENY</default>\n    </grant>\n";
   }
   out += "  </permissions>\n</dds>\n";
@@ -321,6 +323,15 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
   WriteFile(dir / "ca" / "identity_ca_key.pem", Pem(identity_ca_key.get()), true);
   WriteFile(dir / "ca" / "permissions_ca_key.pem", Pem(permissions_ca_key.get()), true);
   WriteFile(dir / "governance.p7s", Signed(Governance(), permissions_ca.get(), permissions_ca_key.get()));
+  // The topic-name key: every participant of the run needs it, no one else should have it.
+  std::string topic_key;
+  {
+    unsigned char bytes[32];
+    if (RAND_bytes(bytes, sizeof bytes) != 1) Fail("no random topic-name key");
+    static const char* hex = "0123456789abcdef";
+    for (const unsigned char b : bytes) topic_key += {hex[b >> 4], hex[b & 15]};
+  }
+  WriteFile(dir / "topic_key", topic_key + "\n", true);
 
   std::string listing;
   for (const auto& [id, access] : identities) {
@@ -347,7 +358,7 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
       WriteFile(dir / id / (vendor + "_key.pem"), Pem(key.get()), true);
     }
     WriteFile(dir / id / "permissions.p7s",
-              Signed(Permissions(grants, access, o.days), permissions_ca.get(), permissions_ca_key.get()));
+              Signed(Permissions(grants, access, topic_key, o.days), permissions_ca.get(), permissions_ca_key.get()));
   }
   // What was written must pass the run's own check, for every identity and vendor.
   for (const auto& [id, access] : identities)

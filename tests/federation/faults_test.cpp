@@ -320,12 +320,11 @@ TEST_P(Faults, KilledRecorderLosesAtMostOneChunk) {
   std::filesystem::remove(f + ".scenario.toml");
 }
 
-// A stranger on the run's partition sends a Join with a count beyond its array: the master ends
-// the run with an error naming the sender (name, pid, host) and the field, and does not crash.
-// An enum value its type does not have never reaches the master: Cyclone refuses to write it,
-// and both vendors' decoders drop it on receipt (Cyclone's normalization, avfed's codec under
-// Fast DDS), so a Fast DDS stranger's such Join changes nothing, and the same stranger's next,
-// well-formed Join is still refused by name. (Against an ASan build of avfed: AVFED_BIN_DIR.)
+// A stranger on the run's partition sends a Join with a count beyond its array, or with an
+// enumerator its enum does not have: the master ends the run with an error naming the sender
+// (name, pid, host) and the field, and does not crash. (The protocol's enums pass both vendors'
+// decoders raw and are checked by the master: RawEnumOpsOf.) Against an ASan build of avfed:
+// AVFED_BIN_DIR.
 TEST_P(Faults, MalformedJoinFromAStrangerIsAnErrorNamingIt) {
   const std::string s = TwoFederates("stranger-" + GetParam() + ".toml");
   const std::string master_vendor = GetParam() == "mixed" ? "cyclone" : GetParam();
@@ -343,8 +342,8 @@ TEST_P(Faults, MalformedJoinFromAStrangerIsAnErrorNamingIt) {
     return j;
   };
   for (const std::string what : {"port_count", "enum"}) {
-    // The stranger speaks Fast DDS when mixed (against a Cyclone master), and always for the enum.
-    const std::string vendor = what == "enum" || GetParam() == "mixed" ? "fastdds" : GetParam();
+    // The stranger speaks Fast DDS when mixed (against a Cyclone master).
+    const std::string vendor = GetParam() == "mixed" ? "fastdds" : GetParam();
     const std::string run_id = NextRunId();
     const int domain = NextDomain();
     BackgroundProcess master({Bin("avfed"), "run", s, "--master-only", "--dds", master_vendor, "--run-id", run_id,
@@ -355,7 +354,8 @@ TEST_P(Faults, MalformedJoinFromAStrangerIsAnErrorNamingIt) {
     pc.partition = fedkit::protocol::Partition(run_id);
     pc.name = "stranger";
     auto transport = fedkit::MakeTransport(pc);
-    auto join = transport->CreateWriter(fedkit::protocol::kJoinTopic, OpsOf<msg::Join>(), fedkit::protocol::Durable());
+    auto join =
+        transport->CreateWriter(fedkit::protocol::kJoinTopic, RawEnumOpsOf<msg::Join>(), fedkit::protocol::Durable());
     for (int i = 0; i < 500 && join->MatchedReaders() == 0; ++i) usleep(20000);
     ASSERT_GT(join->MatchedReaders(), 0) << "the master's join reader never matched\n" << master.Output();
     msg::Join j = stranger_join(run_id, vendor);
@@ -368,14 +368,10 @@ TEST_P(Faults, MalformedJoinFromAStrangerIsAnErrorNamingIt) {
       j.ports[0].topic.assign("force");
       j.ports[0].type_name.assign("avfed::msg::test::Force");
       j.ports[0].direction = static_cast<msg::PortDirection>(7);
-      expect = "unknown federate 'intruder' (pid 4242 on rogue-host) is not in " + s;
+      expect = "malformed Join from federate 'intruder' (pid 4242 on rogue-host): 'ports[0].direction' holds 7, "
+               "not a value of its enum";
     }
     join->Write(&j);
-    if (what == "enum") {
-      EXPECT_FALSE(master.WaitForOutput("run failed", 1.5)) << master.Output();
-      const msg::Join plain = stranger_join(run_id, vendor);
-      join->Write(&plain);
-    }
     const auto r = master.Wait(20);
     EXPECT_EQ(r.exit_code, 1) << what << ": " << r.output;  // an error, not a signal
     EXPECT_NE(r.output.find("run failed: " + expect), std::string::npos) << what << ": " << r.output;

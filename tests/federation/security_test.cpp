@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "avfed/fedkit/security.hpp"
 #include "federation_support.hpp"
 
 using namespace avfed::testing;
@@ -48,18 +49,6 @@ std::size_t Count(const std::string& haystack, const std::string& needle) {
   return n;
 }
 
-// Occurrences of `name` that are not the text of an XML element (<topic>name</topic> of a
-// permissions document; a datagram boundary may cut one side of the element, never both).
-std::size_t CountOutsideXml(const std::string& haystack, const std::string& name) {
-  std::size_t n = 0;
-  for (auto p = haystack.find(name); p != std::string::npos; p = haystack.find(name, p + 1)) {
-    const bool open_before = p > 0 && haystack[p - 1] == '>';
-    const bool close_after = p + name.size() < haystack.size() && haystack[p + name.size()] == '<';
-    if (!open_before && !close_after) ++n;
-  }
-  return n;
-}
-
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -95,6 +84,15 @@ TEST_F(Security, InitMakesEveryIdentityWithTheVendorPrefixRule) {
     for (const char* f :
          {"cyclone_cert.pem", "cyclone_key.pem", "fastdds_cert.pem", "fastdds_key.pem", "permissions.p7s"})
       EXPECT_TRUE(std::filesystem::exists(dir_ + "/" + id + "/" + f)) << id << "/" << f;
+  // One topic-name key for the run, readable by its owner only; the permissions name topics by
+  // their keyed hashes, never by avfed's names (the handshake shows these documents in clear).
+  const auto key_status = std::filesystem::status(dir_ + "/topic_key");
+  EXPECT_EQ(key_status.permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  EXPECT_TRUE(std::regex_match(ReadFile(dir_ + "/topic_key"), std::regex("[0-9a-f]{64}\n")));
+  const std::string permissions = ReadFile(dir_ + "/master/permissions.p7s");
+  EXPECT_TRUE(std::regex_search(permissions, std::regex("<topic>t[0-9a-f]{32}</topic>"))) << permissions;
+  EXPECT_EQ(permissions.find("avfed_"), std::string::npos) << permissions;
   const std::string again = dir_ + "-again";
   const auto init = Avfed({"security", "init", Source("tests/data/multirate.toml"), "-o", again});
   ASSERT_EQ(init.exit_code, 0) << init.output;
@@ -141,16 +139,17 @@ TEST_F(Security, MissingArtefactEndsTheRunAtOnceNamingTheFile) {
   const std::string broken = dir_ + "-missing";
   std::filesystem::remove_all(broken);
   std::filesystem::copy(dir_, broken, std::filesystem::copy_options::recursive);
-  const std::string gone = broken + "/federates/noise/fastdds_key.pem";
-  std::filesystem::remove(gone);
   const std::string s = Scenario("missing.toml", broken);
-  const std::string run_id = NextRunId();
-  const auto r = Run(s, "fastdds", run_id, NextDomain());
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(gone + " does not exist"), std::string::npos) << r.output;
-  EXPECT_LT(r.seconds, 1.0) << r.output;
-  EXPECT_EQ(r.output.find("run digest"), std::string::npos) << "no run may start: " << r.output;
-  ExpectNothingLeft(run_id);
+  for (const std::string& gone : {broken + "/federates/noise/fastdds_key.pem", broken + "/topic_key"}) {
+    std::filesystem::remove(gone);
+    const std::string run_id = NextRunId();
+    const auto r = Run(s, "fastdds", run_id, NextDomain());
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(gone + " does not exist"), std::string::npos) << r.output;
+    EXPECT_LT(r.seconds, 1.0) << r.output;
+    EXPECT_EQ(r.output.find("run digest"), std::string::npos) << "no run may start: " << r.output;
+    ExpectNothingLeft(run_id);
+  }
   std::filesystem::remove_all(broken);
 }
 
@@ -161,9 +160,11 @@ TEST_F(Security, TamperedArtefactEndsTheRunAtOnceNamingTheFile) {
   // The permissions' text edited after signing: sampler would be allowed to publish 'noise'.
   const std::string file = broken + "/federates/sampler/permissions.p7s";
   std::string text = ReadFile(file);
-  const auto at = text.find("<topic>sample</topic>");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 21, "<topic>noise</topic>");
+  const std::string key = avfed::fedkit::ReadTopicKey(broken + "/topic_key");
+  const std::string sample = avfed::fedkit::OpaqueTopicName("sample", key), noise = avfed::fedkit::OpaqueTopicName("noise", key);
+  const auto at = text.find("<topic>" + sample + "</topic>");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at + 7, sample.size(), noise);
   std::ofstream(file, std::ios::trunc) << text;
   const std::string s = Scenario("tampered.toml", broken);
   for (const char* dds : {"cyclone", "fastdds"}) {
@@ -265,10 +266,9 @@ TEST_F(Security, RoguesDeliverAndReceiveNothing) {
 }
 
 // A capture of the run's ports on loopback: without security the marker value and the topic and
-// type names are on the wire (the control); with it, the marker and the type names never are, and a
-// topic name only inside the permissions documents the participants show each other in the
-// authentication handshake (DDS Security sends them in clear: docs/security.md), never in
-// discovery or data.
+// type names are on the wire (the control); with it, none of them ever is: discovery and data are
+// encrypted, and the permissions documents the participants show each other in clear in the
+// authentication handshake name topics by their keyed hashes (docs/security.md).
 TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
   // Each vendor alone: each one's own traffic, all of it on UDP (a secured run never uses shared
   // memory; the unsecured control is told so).
@@ -297,7 +297,7 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
   EXPECT_GT(Count(plain, MarkerBytes()), 0u);
   EXPECT_GT(Count(plain, "OscillatorState"), 0u);
   for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
-    EXPECT_GT(CountOutsideXml(plain, topic), 0u) << topic;
+    EXPECT_GT(Count(plain, topic), 0u) << topic;
   for (const char* dds : {"cyclone", "fastdds"}) {
     SCOPED_TRACE(dds);
     const std::string secured = capture(scenario_, dds, std::string("secured-") + dds);
@@ -306,8 +306,8 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
     for (const char* type : {"OscillatorState", "Scalar"}) EXPECT_EQ(Count(secured, type), 0u) << type;
     // (Federate names are not among these topics: a participant's certificate subject, which
     // names its federate, is in clear in discovery.)
-    for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control"})
-      EXPECT_EQ(CountOutsideXml(secured, topic), 0u) << topic;
+    for (const char* topic : {"measurement", "statistics", "avfed_progress", "avfed_control", "avfed_join"})
+      EXPECT_EQ(Count(secured, topic), 0u) << topic;
   }
 }
 
@@ -367,3 +367,26 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, SecuredThreeHosts, ::testing::Values("cyclone", "fastdds", "mixed"));
+
+// The DDS topic names of a secured run: "t" and 32 hex digits, one per topic and key, and the key
+// file checked (its path in the error).
+TEST(SecurityNames, OpaqueTopicNamesAreKeyedHashes) {
+  const std::string a(64, 'a'), b(64, 'b');
+  const std::string name = avfed::fedkit::OpaqueTopicName("helicopter", a);
+  EXPECT_TRUE(std::regex_match(name, std::regex("t[0-9a-f]{32}"))) << name;
+  EXPECT_EQ(name, avfed::fedkit::OpaqueTopicName("helicopter", a));
+  EXPECT_NE(name, avfed::fedkit::OpaqueTopicName("helicopter", b));
+  EXPECT_NE(name, avfed::fedkit::OpaqueTopicName("helicopter_", a));
+  EXPECT_EQ(avfed::fedkit::OpaqueTopicName("helicopter", ""), "helicopter");  // unsecured: avfed's names
+  const std::string file = "/tmp/avfed-" + std::to_string(getpid()) + "-topic_key";
+  std::ofstream(file) << "not a key\n";
+  try {
+    avfed::fedkit::ReadTopicKey(file);
+    ADD_FAILURE() << "a malformed key was accepted";
+  } catch (const avfed::fedkit::SecurityError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + " is not 64 lowercase hex digits"), std::string::npos) << e.what();
+  }
+  std::ofstream(file) << a << "\n";
+  EXPECT_EQ(avfed::fedkit::ReadTopicKey(file), a);
+  std::remove(file.c_str());
+}

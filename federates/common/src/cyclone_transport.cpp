@@ -2,6 +2,7 @@
 // structs (checked at compile time by the generated _cyclone.cpp), so samples are written and
 // taken in place.
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <cstdlib>
 
@@ -10,6 +11,7 @@
 #include <mutex>
 #include <vector>
 
+#include "avfed/fedkit/security.hpp"
 #include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit {
@@ -111,9 +113,38 @@ class CycloneReader : public Reader {
   Entity r_;  // deleted first (declared last), so no callback outlives on_data_
 };
 
+// A copy of `desc` whose enum fields accept any value, for TypeOps::raw_enums: Cyclone's
+// deserializer (which drops a sample with an enumerator past its enum's last) passes the raw value
+// to avfed's own checks, which name the sender. Only the ops change; the type information that
+// discovery matches on is the descriptor's own. One copy per descriptor, for the process's life.
+const dds_topic_descriptor_t* RawEnumDescriptor(const dds_topic_descriptor_t* desc) {
+  struct Patched {
+    std::vector<std::uint32_t> ops;
+    std::unique_ptr<dds_topic_descriptor_t> desc;
+  };
+  static std::mutex mu;
+  static std::map<const dds_topic_descriptor_t*, Patched> copies;
+  std::lock_guard lock(mu);
+  Patched& p = copies[desc];
+  if (!p.desc) {
+    const std::uint32_t words = dds_stream_countops(desc->m_ops, desc->m_nkeys, desc->m_keys);
+    p.ops.assign(desc->m_ops, desc->m_ops + words);
+    // DDS_OP_ADR | DDS_OP_TYPE_ENU, offset, largest enumerator: no other word of these types'
+    // ops (offsets, bounds, jumps) has the ADR opcode in its top byte.
+    for (std::size_t i = 0; i + 2 < p.ops.size(); ++i)
+      if (DDS_OP(p.ops[i]) == DDS_OP_ADR && DDS_OP_TYPE(p.ops[i]) == DDS_OP_VAL_ENU) p.ops[i + 2] = 0xffffffffu;
+    p.desc.reset(new dds_topic_descriptor_t{desc->m_size, desc->m_align, desc->m_flagset, desc->m_nkeys,
+                                            desc->m_typename, desc->m_keys, desc->m_nops, p.ops.data(),
+                                            desc->m_meta, desc->type_information, desc->type_mapping,
+                                            desc->restrict_data_representation});
+  }
+  return p.desc.get();
+}
+
 class CycloneTransport : public Transport {
  public:
-  explicit CycloneTransport(const ParticipantConfig& c) : config_(c) {
+  explicit CycloneTransport(const ParticipantConfig& c)
+      : config_(c), topic_key_(c.security.enabled() ? ReadTopicKey(c.security.topic_key) : std::string()) {
     // The user's CYCLONEDDS_URI (XML fragments and file URIs, as Cyclone reads it) comes after
     // avfed's own settings in the same configuration list, so what it sets wins: tracing, socket
     // buffers, interfaces. avfed's loopback/unicast defaults hold for everything it leaves alone.
@@ -194,16 +225,19 @@ class CycloneTransport : public Transport {
     std::lock_guard lock(mu_);
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    const auto* desc = static_cast<const dds_topic_descriptor_t*>(type.cyclone_descriptor());
+    const auto* own = static_cast<const dds_topic_descriptor_t*>(type.cyclone_descriptor());
+    const auto* desc = type.raw_enums ? RawEnumDescriptor(own) : own;
     QosPtr q;
     dds_qset_reliability(q.q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-    const dds_entity_t t = dds_create_topic(participant_.get(), desc, name.c_str(), q.q, nullptr);
+    const dds_entity_t t =
+        dds_create_topic(participant_.get(), desc, OpaqueTopicName(name, topic_key_).c_str(), q.q, nullptr);
     Check(t, "create topic '" + name + "' of type " + type.name);
     topics_.emplace(name, t);
     return t;
   }
 
   ParticipantConfig config_;
+  std::string topic_key_;  // secured: DDS topic names are keyed hashes (OpaqueTopicName)
   Entity domain_;
   Entity participant_;
   Entity publisher_;

@@ -29,6 +29,7 @@
 #include <map>
 #include <mutex>
 
+#include "avfed/fedkit/security.hpp"
 #include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit {
@@ -205,7 +206,8 @@ bool SameDuration(const eprosima::fastrtps::Duration_t& a, const eprosima::fastr
 
 class FastTransport : public Transport {
  public:
-  explicit FastTransport(const ParticipantConfig& c) {
+  explicit FastTransport(const ParticipantConfig& c)
+      : topic_key_(c.security.enabled() ? ReadTopicKey(c.security.topic_key) : std::string()) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // The user's profile is the base; avfed's settings (loopback or the given interface, unicast
     // peers only, its transports, its lease) fill in what the profile leaves at Fast DDS's own
@@ -322,12 +324,13 @@ class FastTransport : public Transport {
         throw TransportError(std::string("Fast DDS: cannot register type ") + type.name);
       registered_.emplace(type.name, true);
     }
-    dds::Topic* t = participant_->create_topic(name, type.name, dds::TOPIC_QOS_DEFAULT);
+    dds::Topic* t = participant_->create_topic(OpaqueTopicName(name, topic_key_), type.name, dds::TOPIC_QOS_DEFAULT);
     if (!t) throw TransportError("Fast DDS: cannot create topic '" + name + "'");
     topics_.emplace(name, t);
     return t;
   }
 
+  std::string topic_key_;  // secured: DDS topic names are keyed hashes (OpaqueTopicName)
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -118,23 +118,23 @@ class Master {
       announcer_ = pc.security.enabled() && !opt_.make_transport
                        ? std::make_unique<RunAnnouncer>(sc_, *transport_, opt_.run_id)
                        : std::make_unique<RunAnnouncer>(sc_, pc, opt_.run_id, opt_.make_transport);
-    join_r_ = transport_->CreateReader(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable(), nullptr);
+    join_r_ = transport_->CreateReader(protocol::kJoinTopic, RawEnumOpsOf<msg::Join>(), protocol::Durable(), nullptr);
     progress_r_ =
-        transport_->CreateReader(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream(), [this] {
+        transport_->CreateReader(protocol::kProgressTopic, RawEnumOpsOf<msg::Progress>(), protocol::Stream(), [this] {
           {
             std::lock_guard l(wake_mu_);
             wake_ = true;
           }
           wake_cv_.notify_one();
         });
-    control_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable());
+    control_w_ = transport_->CreateWriter(protocol::kControlTopic, RawEnumOpsOf<msg::Control>(), protocol::Durable());
     // Grants and the stop on the same topic from a second writer that keeps only the latest for late
     // joiners: a grant supersedes every earlier one (horizons only grow) and the stop comes after the
     // last, so nobody needs the older ones, and the master's history stays one sample however long
     // the run (keep-all kept every 4 KiB grant: +1 MiB per 4 minutes of logical time at 4 grants/s).
-    grant_w_ = transport_->CreateWriter(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::LatestDurable());
-    topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable());
-    beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest());
+    grant_w_ = transport_->CreateWriter(protocol::kControlTopic, RawEnumOpsOf<msg::Control>(), protocol::LatestDurable());
+    topics_w_ = transport_->CreateWriter(protocol::kTopicsTopic, RawEnumOpsOf<msg::TopicCatalog>(), protocol::Durable());
+    beat_w_ = transport_->CreateWriter(protocol::kMasterBeatTopic, RawEnumOpsOf<msg::Control>(), protocol::Latest());
     admission_.SetWriters(*control_w_, *topics_w_);
     beat_ = std::thread([this] {
       while (!beat_stop_) {

@@ -46,17 +46,17 @@ void ProtocolClient::StartHeartbeatThread() {
 
 void ProtocolClient::Open(Transport& transport, const std::function<void()>& on_activity) {
   vendor_ = transport.vendor();
-  join_w_ = transport.CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
+  join_w_ = transport.CreateWriter(protocol::kJoinTopic, RawEnumOpsOf<msg::Join>(), protocol::Durable());
   control_r_ =
-      transport.CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), [this, on_activity] {
+      transport.CreateReader(protocol::kControlTopic, RawEnumOpsOf<msg::Control>(), protocol::Durable(), [this, on_activity] {
         control_dirty_ = true;
         on_activity();
       });
-  progress_w_ = transport.CreateWriter(protocol::kProgressTopic, OpsOf<msg::Progress>(), protocol::Stream());
-  beat_r_ = transport.CreateReader(protocol::kMasterBeatTopic, OpsOf<msg::Control>(), protocol::Latest(), on_activity);
+  progress_w_ = transport.CreateWriter(protocol::kProgressTopic, RawEnumOpsOf<msg::Progress>(), protocol::Stream());
+  beat_r_ = transport.CreateReader(protocol::kMasterBeatTopic, RawEnumOpsOf<msg::Control>(), protocol::Latest(), on_activity);
   if (observer_)
     topics_r_ =
-        transport.CreateReader(protocol::kTopicsTopic, OpsOf<msg::TopicCatalog>(), protocol::Durable(), on_activity);
+        transport.CreateReader(protocol::kTopicsTopic, RawEnumOpsOf<msg::TopicCatalog>(), protocol::Durable(), on_activity);
 }
 
 void ProtocolClient::AwaitMaster() {

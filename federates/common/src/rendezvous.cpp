@@ -46,12 +46,12 @@ void Offer(Writer& writer, const Scenario& sc, const std::string& run_id) {
 RunAnnouncer::RunAnnouncer(const Scenario& sc, ParticipantConfig pc, const std::string& run_id,
                            const TransportFactory& make_transport)
     : transport_(Make(std::move(pc), "avfed:rendezvous", make_transport)) {
-  writer_ = transport_->CreateWriter(kRunOfferTopic, OpsOf<msg::RunOffer>(), OfferQos());
+  writer_ = transport_->CreateWriter(kRunOfferTopic, RawEnumOpsOf<msg::RunOffer>(), OfferQos());
   Offer(*writer_, sc, run_id);
 }
 
 RunAnnouncer::RunAnnouncer(const Scenario& sc, Transport& run_participant, const std::string& run_id) {
-  writer_ = run_participant.CreateWriterInPartition(kRendezvousPartition, kRunOfferTopic, OpsOf<msg::RunOffer>(),
+  writer_ = run_participant.CreateWriterInPartition(kRendezvousPartition, kRunOfferTopic, RawEnumOpsOf<msg::RunOffer>(),
                                                     OfferQos());
   Offer(*writer_, sc, run_id);
 }
@@ -64,7 +64,7 @@ RunAnnouncer::~RunAnnouncer() {
 std::string AwaitRunId(const Scenario& sc, ParticipantConfig pc, const std::string& host, double timeout_s,
                        const TransportFactory& make_transport) {
   const auto transport = Make(std::move(pc), "avfed:rendezvous:" + host, make_transport);
-  const auto reader = transport->CreateReader(kRunOfferTopic, OpsOf<msg::RunOffer>(), OfferQos(), nullptr);
+  const auto reader = transport->CreateReader(kRunOfferTopic, RawEnumOpsOf<msg::RunOffer>(), OfferQos(), nullptr);
   const std::uint64_t mine = protocol::ScenarioFingerprint(sc.hash, sc.seed);
   const auto start = std::chrono::steady_clock::now();
   std::string best;

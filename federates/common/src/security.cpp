@@ -2,6 +2,8 @@
 
 #include <openssl/bio.h>
 #include <openssl/err.h>
+#include <openssl/evp.h>
+#include <openssl/hmac.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
 #include <openssl/sha.h>
@@ -9,7 +11,9 @@
 #include <openssl/x509_vfy.h>
 
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 
 namespace avfed::fedkit {
 
@@ -103,11 +107,42 @@ SecurityFiles SecurityFilesOf(const std::string& directory, const std::string& i
   f.identity_certificate = (own / (vendor + "_cert.pem")).string();
   f.private_key = (own / (vendor + "_key.pem")).string();
   f.permissions = (own / "permissions.p7s").string();
+  f.topic_key = (dir / "topic_key").string();
   return f;
+}
+
+std::string ReadTopicKey(const std::string& file) {
+  if (!std::filesystem::exists(file)) throw SecurityError("DDS Security: topic-name key " + file + " does not exist");
+  std::ifstream in(file);
+  if (!in) throw SecurityError("DDS Security: topic-name key " + file + " cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string key = text.str();
+  while (!key.empty() && (key.back() == '\n' || key.back() == '\r')) key.pop_back();
+  if (key.size() != 64 || key.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw SecurityError("DDS Security: topic-name key " + file + " is not 64 lowercase hex digits");
+  return key;
+}
+
+std::string OpaqueTopicName(const std::string& topic, const std::string& key) {
+  if (key.empty()) return topic;
+  unsigned char mac[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (!HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()),
+            reinterpret_cast<const unsigned char*>(topic.data()), topic.size(), mac, &length))
+    throw SecurityError("DDS Security: HMAC-SHA-256 failed: " + OpenSslError());
+  static const char* hex = "0123456789abcdef";
+  std::string name = "t";
+  for (unsigned int i = 0; i < 16; ++i) {
+    name += hex[mac[i] >> 4];
+    name += hex[mac[i] & 15];
+  }
+  return name;
 }
 
 void CheckSecurityFiles(const SecurityFiles& f) {
   ERR_clear_error();
+  (void)ReadTopicKey(f.topic_key);
   const auto identity_ca = ReadCertificate(f.identity_ca, "identity CA");
   const auto cert = ReadCertificate(f.identity_certificate, "identity certificate");
   {

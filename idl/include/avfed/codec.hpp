@@ -76,7 +76,10 @@ class CdrWriter {
 
 class CdrReader {
  public:
-  CdrReader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {
+  // check_enums = false: an enumerator outside its enum passes as the raw value, for a receiver
+  // that checks it itself (the clock protocol's messages: an error naming the sender, not a drop).
+  CdrReader(const std::uint8_t* data, std::size_t size, bool check_enums = true)
+      : data_(data), size_(size), check_enums_(check_enums) {
     if (size_ < 4) throw CdrError("CDR payload shorter than its 4-byte encapsulation header", 0);
     if (data_[0] != 0x00 || data_[1] != 0x01)
       throw CdrError("unsupported encapsulation (want CDR_LE 00 01, got " + Hex(data_[0]) + " " + Hex(data_[1]) + ")",
@@ -101,7 +104,7 @@ class CdrReader {
     std::int32_t raw = 0;
     const std::size_t at = pos_;
     Get(raw, field);
-    if (raw < 0 || raw >= count)
+    if (check_enums_ && (raw < 0 || raw >= count))
       throw CdrError(std::string("field '") + field + "': enumerator " + std::to_string(raw) + " out of range", at);
     v = static_cast<E>(raw);
   }
@@ -137,6 +140,7 @@ class CdrReader {
   }
   const std::uint8_t* data_;
   std::size_t size_;
+  bool check_enums_;
   std::size_t pos_ = 0;
 };
 
@@ -148,8 +152,8 @@ void Encode(const T& value, std::vector<std::uint8_t>& out) {
 }
 
 template <class T>
-T Decode(const std::uint8_t* data, std::size_t size) {
-  CdrReader r(data, size);
+T Decode(const std::uint8_t* data, std::size_t size, bool check_enums = true) {
+  CdrReader r(data, size, check_enums);
   T value{};
   Deserialize(r, value);
   return value;

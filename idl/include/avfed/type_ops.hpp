@@ -22,6 +22,9 @@ struct TypeOps {
   void (*encode)(const void* sample, std::vector<std::uint8_t>& out);
   void (*decode)(const std::uint8_t* data, std::size_t size, void* sample);
   msg::Stamp* (*header)(void* sample);
+  // Enumerators arrive unchecked (decode, and Cyclone's own deserializer): the receiver checks
+  // them (RawEnumOpsOf).
+  bool raw_enums = false;
 };
 
 template <class T>
@@ -37,7 +40,22 @@ const TypeOps& OpsOf() {
       [](const void* s, std::vector<std::uint8_t>& out) { Encode(*static_cast<const T*>(s), out); },
       [](const std::uint8_t* d, std::size_t n, void* s) { *static_cast<T*>(s) = Decode<T>(d, n); },
       [](void* s) { return &static_cast<T*>(s)->header; },
+      false,
   };
+  return ops;
+}
+
+// OpsOf<T>, but an enumerator outside its enum reaches the reader as its raw value on both
+// vendors, for messages whose receiver checks every field itself and names the sender of a bad one
+// (the clock protocol: wire_checks). Every endpoint of a topic in one process uses the same ops.
+template <class T>
+const TypeOps& RawEnumOpsOf() {
+  static const TypeOps ops = [] {
+    TypeOps o = OpsOf<T>();
+    o.decode = [](const std::uint8_t* d, std::size_t n, void* s) { *static_cast<T*>(s) = Decode<T>(d, n, false); };
+    o.raw_enums = true;
+    return o;
+  }();
   return ops;
 }
 

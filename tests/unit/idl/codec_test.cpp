@@ -5,6 +5,7 @@
 
 #include "avfed/clock.hpp"
 #include "avfed/stamp.hpp"
+#include "avfed/type_ops.hpp"
 // Vendor-generated code (build tree only; no model includes these).
 #include "avfed/clock.h"
 #include "clockPubSubTypes.h"
@@ -48,4 +49,27 @@ TEST(TypeTraits, HashesDifferPerTypeAndNamesFollowTheIdl) {
   EXPECT_STREQ(avfed::TypeTraits<avfed::msg::Join>::kName, "avfed::Join");
   EXPECT_NE(avfed::TypeTraits<avfed::msg::Join>::kHash, avfed::TypeTraits<avfed::msg::Progress>::kHash);
   EXPECT_NE(std::string(avfed::TypeTraits<avfed::msg::Join>::kIdl).find("struct Stamp"), std::string::npos);
+}
+
+// The clock protocol's messages are decoded with their enumerators unchecked (the receiver names
+// the sender of a bad one); every other decode rejects an enumerator its enum does not have.
+TEST(Codec, RawEnumOpsPassAnUnknownEnumeratorThatOpsOfRejects) {
+  avfed::msg::Join j{};
+  j.port_count = 1;
+  j.ports[0].direction = static_cast<avfed::msg::PortDirection>(7);
+  std::vector<std::uint8_t> bytes;
+  avfed::Encode(j, bytes);
+  try {
+    avfed::Decode<avfed::msg::Join>(bytes.data(), bytes.size());
+    ADD_FAILURE() << "an enumerator 7 of PortDirection was accepted";
+  } catch (const avfed::CdrError& e) {
+    EXPECT_NE(std::string(e.what()).find("enumerator 7 out of range"), std::string::npos) << e.what();
+  }
+  avfed::msg::Join out{};
+  EXPECT_THROW(avfed::OpsOf<avfed::msg::Join>().decode(bytes.data(), bytes.size(), &out), avfed::CdrError);
+  EXPECT_FALSE(avfed::OpsOf<avfed::msg::Join>().raw_enums);
+  ASSERT_TRUE(avfed::RawEnumOpsOf<avfed::msg::Join>().raw_enums);
+  avfed::RawEnumOpsOf<avfed::msg::Join>().decode(bytes.data(), bytes.size(), &out);
+  EXPECT_EQ(static_cast<int>(out.ports[0].direction), 7);
+  EXPECT_EQ(out.port_count, 1);
 }

@@ -32,6 +32,13 @@ SecurityFiles SecurityFilesOf(const std::string& directory, const std::string& i
 // certificate's subject granted in the permissions. Throws SecurityError naming the file.
 void CheckSecurityFiles(const SecurityFiles& files);
 
+// The topic-name key of a run (SecurityFiles::topic_key): 64 hex digits; throws SecurityError
+// naming the file when it is missing or malformed.
+std::string ReadTopicKey(const std::string& file);
+// The DDS topic name of avfed topic `topic` under `key` (ReadTopicKey): "t" and the first 128 bits
+// of HMAC-SHA-256(key, topic) in hex; `topic` itself when `key` is empty (no security).
+std::string OpaqueTopicName(const std::string& topic, const std::string& key);
+
 // The first six bytes of the GUID prefix both vendors give a participant under DDS Security:
 // 0x80 | (SHA-256 of the certificate's DER subject) >> 1 (the spec's adjusted participant GUID).
 // The participant with the lower prefix starts the handshake.

@@ -25,6 +25,10 @@ struct SecurityFiles {
   std::string permissions_ca;        // PEM, signs the two documents below
   std::string governance;            // S/MIME signed XML
   std::string permissions;           // S/MIME signed XML
+  // 32 random bytes (hex) shared by every participant of the run: DDS topic names are keyed
+  // hashes of avfed's topic names, so neither the wire nor the permissions documents (which the
+  // handshake shows in clear) name a topic.
+  std::string topic_key;
   bool enabled() const { return !identity_certificate.empty(); }
 };
 

@@ -8,7 +8,8 @@
 # Optional environment: JITTER_US (a random extra delay per packet, 0..JITTER_US: reordering),
 # PARTITION_AT / PARTITION_S (host b's link drops everything from PARTITION_AT s after the start
 # for PARTITION_S s; -1: until the end), ONLY_A (host a's federates, default oscillator,damper),
-# RUN_ARGS (more arguments for every host's `avfed run`, e.g. --realtime 1).
+# RUN_ARGS (more arguments for every host's `avfed run`, e.g. --realtime 1), CAPTURE (a pcap
+# file: every UDP packet crossing the bridge, captured in the bridge's namespace).
 set -euo pipefail
 BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5 MODE=${6:-flags}
 TAG=$(( $$ % 100000 ))
@@ -22,7 +23,13 @@ NFQ_PIDS=()
 JITTER_US=${JITTER_US:-0} PARTITION_AT=${PARTITION_AT:-0} PARTITION_S=${PARTITION_S:-0}
 ONLY_A=${ONLY_A:-oscillator,damper}
 read -r -a RUN_ARGS <<< "${RUN_ARGS:-}"
+TCPDUMP_PID=""
 cleanup() {
+  # The capture ends first and cleanly (SIGINT flushes the file).
+  if [[ -n "$TCPDUMP_PID" ]]; then
+    kill -INT "$TCPDUMP_PID" 2>/dev/null || true
+    timeout 3 tail --pid="$TCPDUMP_PID" -f /dev/null 2>/dev/null || true
+  fi
   # The delay queues first, politely: each prints how many packets it reordered.
   for p in "${NFQ_PIDS[@]:-}"; do [[ -n "$p" ]] && kill -TERM "$p" 2>/dev/null || true; done
   for p in "${NFQ_PIDS[@]:-}"; do [[ -n "$p" ]] && timeout 2 tail --pid="$p" -f /dev/null 2>/dev/null || true; done
@@ -34,6 +41,10 @@ echo "netns_run: namespaces ${NS[*]} $BR" >&2
 ip netns add "$BR"
 ip -n "$BR" link add br0 type bridge
 ip -n "$BR" link set br0 up
+if [[ -n "${CAPTURE:-}" ]]; then
+  ip netns exec "$BR" tcpdump -i any -U -s 0 -w "$CAPTURE" udp > "$CAPTURE.log" 2>&1 & TCPDUMP_PID=$!
+  for _ in $(seq 100); do grep -q "listening on" "$CAPTURE.log" 2>/dev/null && break; sleep 0.05; done
+fi
 for i in 0 1 2; do
   n=${NS[$i]}
   ip netns add "$n"

@@ -327,6 +327,7 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   const std::string dir = "/tmp/avfed-" + std::to_string(getpid()) + "-netns-security-" + vendor;
   std::filesystem::remove_all(dir);
   std::vector<std::pair<std::string, std::string>> edits = {
+      {"x0 = 1\\.0", "x0 = 1.2345678901234567"},  // the marker (MarkerBytes) in the first sample
       {"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3\nmaster_host = \"a\""},
       {"\\[federates\\.oscillator\\]", hosts + "[security]\ndirectory = \"" + dir + "\"\n\n[federates.oscillator]"}};
   for (const auto& [fed, host] : std::vector<std::pair<std::string, std::string>>{{"oscillator", "a"},
@@ -347,9 +348,13 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   // Mixed only: a Cyclone/Fast DDS pair whose secure endpoint matching never completes ends the run
   // with a clear error (never a wrong digest) in some runs across the bridge; that failure, and
   // only it, is retried once. Any other failure, or a wrong digest, fails at once.
+  // Every UDP packet that crosses the bridge is captured: no sample value, no topic or type name.
+  const std::string pcap = "/tmp/avfed-" + std::to_string(getpid()) + "-bridge-" + vendor + ".pcap";
   for (int attempt = 1;; ++attempt) {
-    const auto r =
-        RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
+    std::remove(pcap.c_str());
+    const auto r = RunProcess(
+        {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240,
+        {{"CAPTURE", pcap}});
     if (vendor == "mixed" && attempt == 1 && MixedPairStall(r)) {
       std::printf("secured mixed three-host run: a Cyclone/Fast DDS pair did not match; once more\n");
       continue;
@@ -361,8 +366,16 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(r.output, m, std::regex("namespaces: (avf[0-9]+)"))) << r.output;
     EXPECT_EQ(std::system(("ip netns list | grep -q '^" + m[1].str() + "'").c_str()), 256) << "namespaces left behind";
+    const std::string bytes = ReadFile(pcap);
+    EXPECT_GT(bytes.size(), 10000u) << ReadFile(pcap + ".log");
+    EXPECT_EQ(Count(bytes, MarkerBytes()), 0u);
+    for (const char* name : {"OscillatorState", "Scalar", "measurement", "statistics", "avfed_progress",
+                             "avfed_control", "avfed_join", "avfed_run_offer"})
+      EXPECT_EQ(Count(bytes, name), 0u) << name;
     break;
   }
+  std::remove(pcap.c_str());
+  std::remove((pcap + ".log").c_str());
   std::filesystem::remove_all(dir);
 }
 

@@ -63,12 +63,11 @@ class PlainType : public dds::TopicDataType {
       return false;  // a malformed sample is dropped, never half-applied
     }
   }
-  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [this, data] {
-      std::vector<std::uint8_t> buf;
-      ops_.encode(data, buf);
-      return static_cast<uint32_t>(buf.size());
-    };
+  // Fast DDS asks this before each write to reserve the payload: the type's bound (every avfed
+  // type has one) instead of the sample's exact size, which took encoding every sample twice.
+  // (is_bounded() stays false: it would also switch on Fast DDS data sharing.)
+  std::function<uint32_t()> getSerializedSizeProvider(void*) override {
+    return [this] { return static_cast<uint32_t>(ops_.max_cdr_size); };
   }
   void* createData() override { return std::calloc(1, ops_.size); }
   void deleteData(void* data) override { std::free(data); }

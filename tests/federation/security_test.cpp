@@ -17,6 +17,10 @@ namespace {
 
 // How a mixed run's stalled Cyclone/Fast DDS pair shows (docs/security.md): one federate never
 // joins (its pair with the master stalled) or never matches a data topic (a pair of federates).
+// How many mixed runs a test makes before a stall (below) fails it: the race hit 1 of 6 runs here
+// on a quiet machine and two runs in a row on a loaded CI machine.
+constexpr int kMixedStallAttempts = 5;
+
 bool MixedPairStall(const ProcessResult& r) {
   return r.exit_code != 0 && (r.output.find("did not match their data topics") != std::string::npos ||
                               r.output.find("did not join within") != std::string::npos);
@@ -119,13 +123,21 @@ TEST_F(Security, InitMakesEveryIdentityWithTheVendorPrefixRule) {
 TEST_F(Security, SecuredRunsGiveTheInProcessDigest) {
   for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
     SCOPED_TRACE(dds);
-    // Mixed: the rare unmatched Cyclone/Fast DDS pair (MixedPairStall) is retried once.
+    // Mixed: a Cyclone/Fast DDS pair that never matches (MixedPairStall, a known interop race of
+    // Cyclone 0.10.2 and Fast DDS 2.9.1: docs/security.md) is retried, with fresh identities, up
+    // to kMixedStallAttempts runs in all. Any other failure, or a wrong digest, fails at once.
+    std::string scenario = scenario_;
     for (int attempt = 1;; ++attempt) {
       const std::string run_id = NextRunId();
-      const auto r = Run(scenario_, dds, run_id, NextDomain());
+      const auto r = Run(scenario, dds, run_id, NextDomain());
       ExpectNothingLeft(run_id);
-      if (std::string(dds) == "mixed" && attempt == 1 && MixedPairStall(r)) {
-        std::printf("secured mixed run: a Cyclone/Fast DDS pair did not match; once more\n");
+      if (std::string(dds) == "mixed" && attempt < kMixedStallAttempts && MixedPairStall(r)) {
+        std::printf("secured mixed run %d: a Cyclone/Fast DDS pair did not match; again with fresh identities\n",
+                    attempt);
+        const std::string fresh = dir_ + "-fresh";
+        const auto init = Avfed({"security", "init", Source("tests/data/multirate.toml"), "-o", fresh, "--force"});
+        ASSERT_EQ(init.exit_code, 0) << init.output;
+        scenario = Scenario("secured-fresh.toml", fresh);
         continue;
       }
       EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -133,6 +145,7 @@ TEST_F(Security, SecuredRunsGiveTheInProcessDigest) {
       break;
     }
   }
+  std::filesystem::remove_all(dir_ + "-fresh");
 }
 
 TEST_F(Security, MissingArtefactEndsTheRunAtOnceNamingTheFile) {
@@ -347,7 +360,8 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
   // Mixed only: a Cyclone/Fast DDS pair whose secure endpoint matching never completes ends the run
   // with a clear error (never a wrong digest) in some runs across the bridge; that failure, and
-  // only it, is retried once. Any other failure, or a wrong digest, fails at once.
+  // only it, is retried with fresh identities, kMixedStallAttempts runs in all. Any other failure,
+  // or a wrong digest, fails at once.
   // Every UDP packet that crosses the bridge is captured: no sample value, no topic or type name.
   const std::string pcap = "/tmp/avfed-" + std::to_string(getpid()) + "-bridge-" + vendor + ".pcap";
   for (int attempt = 1;; ++attempt) {
@@ -355,8 +369,12 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
     const auto r = RunProcess(
         {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240,
         {{"CAPTURE", pcap}});
-    if (vendor == "mixed" && attempt == 1 && MixedPairStall(r)) {
-      std::printf("secured mixed three-host run: a Cyclone/Fast DDS pair did not match; once more\n");
+    if (vendor == "mixed" && attempt < kMixedStallAttempts && MixedPairStall(r)) {
+      std::printf("secured mixed three-host run %d: a Cyclone/Fast DDS pair did not match; again with fresh "
+                  "identities\n",
+                  attempt);
+      const auto again = Avfed({"security", "init", s, "-o", dir, "--force"});
+      ASSERT_EQ(again.exit_code, 0) << again.output;
       continue;
     }
     ASSERT_EQ(r.exit_code, 0) << r.output;

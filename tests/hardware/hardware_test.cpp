@@ -158,8 +158,10 @@ TEST(HardwareProxy, PythonEmulatorAsTheMemoWindsGivesTheSoftwareDigest) {
 TEST(HardwareProxy, PythonEmulatorAsTheMemoControlComputerGivesTheSoftwareDigest) {
   const std::string software = WriteTemp("memo_sw_pyctl.toml", ReadFile(Source("scenarios/tmx3491-example.toml")));
   const int port = NextPort();
-  const std::string hw =
-      MemoWithControlProxy("memo_hw_pyctl.toml", "address = \"127.0.0.1:" + std::to_string(port) + "\"");
+  // on_fault = "substitute": the proxy also runs the C++ control computer every frame and counts
+  // the frames whose outputs differ from the device's (stamps aside).
+  const std::string hw = MemoWithControlProxy(
+      "memo_hw_pyctl.toml", "address = \"127.0.0.1:" + std::to_string(port) + "\", on_fault = \"substitute\"");
   const std::string gains = WriteTemp("memo_gains.toml", "");
   const auto g = RunProcess({Bin("avfed-control-gains"), "--scenario", hw, "--name", "control", "-o", gains}, 60);
   ASSERT_EQ(g.exit_code, 0) << g.output;
@@ -173,6 +175,8 @@ TEST(HardwareProxy, PythonEmulatorAsTheMemoControlComputerGivesTheSoftwareDigest
   ASSERT_EQ(r.exit_code, 0) << r.output << emu.Output();
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
   EXPECT_EQ(Count(r.output, "ok"), 641) << r.output;
+  EXPECT_EQ(Count(r.output, "differs"), 0) << r.output;
+  EXPECT_EQ(Count(r.output, "substituted"), 0) << r.output;
   ExpectFederatedDigest(hw, RunDigestOf(ref.output));
 }
 

@@ -148,7 +148,7 @@ class HardwareProxy : public fedkit::Core {
       for (std::size_t k = 0; k < outputs_.size(); ++k) {
         outputs_[k].Write(replies_[k].data());
         held_[k] = replies_[k];
-        if (on_fault_ == OnFault::kSubstitute && Encoded(k, replies_[k].data()) != shadow_cdr_[k]) ++counts_.differs;
+        if (on_fault_ == OnFault::kSubstitute && !SameAsSoftware(k)) ++counts_.differs;
       }
       have_held_ = true;
       WriteAudit(kFromDevice);
@@ -221,6 +221,15 @@ class HardwareProxy : public fedkit::Core {
     return out;
   }
 
+  // The device's output k against the software core's, stamps aside: a device may leave its
+  // stamps zero (avfed stamps what the proxy publishes), and the core's carry its own.
+  bool SameAsSoftware(std::size_t k) const {
+    std::vector<std::uint8_t> device = replies_[k], software = shadow_[k];
+    *outputs_[k].type().header(device.data()) = msg::Stamp{};
+    *outputs_[k].type().header(software.data()) = msg::Stamp{};
+    return Encoded(k, device.data()) == Encoded(k, software.data());
+  }
+
   // HELLO until the device answers with its ports, which must be exactly the replaced kind's.
   void Handshake() {
     Hello h;
@@ -279,11 +288,9 @@ class HardwareProxy : public fedkit::Core {
   void RunModel(clock::Instant t) {
     auto& ins = model_->ports().inputs();
     for (std::size_t i = 0; i < ins.size(); ++i) ins[i]->current = inputs_[i].Get();
-    shadow_cdr_.assign(outputs_.size(), {});
     std::size_t k = 0;
-    model_->Step(t, ticks_, period_ticks_, [&](fedkit::OutputSlot& slot, const std::vector<std::uint8_t>& cdr) {
+    model_->Step(t, ticks_, period_ticks_, [&](fedkit::OutputSlot& slot, const std::vector<std::uint8_t>&) {
       shadow_[k] = slot.staged;
-      shadow_cdr_[k] = cdr;
       ++k;
     });
   }
@@ -385,7 +392,7 @@ class HardwareProxy : public fedkit::Core {
   std::vector<fedkit::RawInput> inputs_;
   std::vector<fedkit::RawOutput> outputs_;
   std::unique_ptr<Link> link_;
-  std::vector<std::vector<std::uint8_t>> replies_, held_, shadow_, shadow_cdr_;
+  std::vector<std::vector<std::uint8_t>> replies_, held_, shadow_;
   bool have_held_ = false;
   std::uint32_t sequence_ = 0, last_seq_ = 0xFFFFFFFFu, highest_accepted_ = 0;
   bool have_accepted_ = false;

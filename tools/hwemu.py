@@ -196,6 +196,15 @@ def full_piv_lu_solve(a, b):
     return c
 
 
+def bracket(grid, x):
+    """(i, f): x clamped to the grid, in [grid[i], grid[i + 1]] at fraction f (the C++ models' loop)."""
+    x = min(max(x, grid[0]), grid[-1])
+    i = 0
+    while i + 2 < len(grid) and x > grid[i + 1]:
+        i += 1
+    return i, (x - grid[i]) / (grid[i + 1] - grid[i])
+
+
 class StabderTable:
     """The STABDER table's cubic fits (TOML written by avfed-stabder), evaluated like
     StabderTable::Evaluate: Horner in x = airspeed_kt / 100 on the two bracketing descent rates,
@@ -213,12 +222,7 @@ class StabderTable:
         """Items in the table's order: pitch, roll, 4 sticks, 3 air velocities, then X..N x u..dR."""
         v_kt = airspeed_mps * (3600.0 / 1852.0)
         v_kt = min(max(v_kt, self.airspeeds_kt[0]), self.airspeeds_kt[-1])
-        hd = min(max(descent_rate_mps, self.descent_rates[0]), self.descent_rates[-1])
-        d = self.descent_rates
-        j = 0
-        while j + 2 < len(d) and hd > d[j + 1]:
-            j += 1
-        f = (hd - d[j]) / (d[j + 1] - d[j])
+        j, f = bracket(self.descent_rates, descent_rate_mps)
         x = v_kt / 100.0
         values = []
         for rows in self.fits:
@@ -239,7 +243,7 @@ class Control:
     GRAVITY = 9.80665
     KV, KP, KR, KPHI = 1, 3, 5, 6  # state indices u v w p q r phi theta psi
 
-    def __init__(self, gains_file, dt=0.0):
+    def __init__(self, gains_file):
         with open(gains_file, "rb") as f:
             doc = tomllib.load(f)
         design, schedule = doc["design"], doc["schedule"]
@@ -251,25 +255,16 @@ class Control:
         self.airspeeds = [float(v) for v in schedule["airspeeds_mps"]]
         self.descents = [float(v) for v in schedule["descent_rates_mps"]]
         self.gains = [[float(v) for v in k] for k in schedule["gains"]]
-        self.dt = dt
-        self.integral = [0.0, 0.0, 0.0]
+        self.start(0.0)
 
     def start(self, dt):
         """A new run (HELLO): its frame period, integrators from zero."""
         self.dt = dt
         self.integral = [0.0, 0.0, 0.0]
 
-    @staticmethod
-    def bracket(grid, x):
-        x = min(max(x, grid[0]), grid[-1])
-        i = 0
-        while i + 2 < len(grid) and x > grid[i + 1]:
-            i += 1
-        return i, (x - grid[i]) / (grid[i + 1] - grid[i])
-
     def scheduled_gain(self, airspeed, descent):
-        i, fx = self.bracket(self.airspeeds, airspeed)
-        j, fy = self.bracket(self.descents, descent)
+        i, fx = bracket(self.airspeeds, airspeed)
+        j, fy = bracket(self.descents, descent)
         n = len(self.airspeeds)
         k00, k01 = self.gains[j * n + i], self.gains[j * n + i + 1]
         k10, k11 = self.gains[(j + 1) * n + i], self.gains[(j + 1) * n + i + 1]

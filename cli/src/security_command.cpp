@@ -324,13 +324,7 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
   WriteFile(dir / "ca" / "permissions_ca_key.pem", Pem(permissions_ca_key.get()), true);
   WriteFile(dir / "governance.p7s", Signed(Governance(), permissions_ca.get(), permissions_ca_key.get()));
   // The topic-name key: every participant of the run needs it, no one else should have it.
-  std::string topic_key;
-  {
-    unsigned char bytes[32];
-    if (RAND_bytes(bytes, sizeof bytes) != 1) Fail("no random topic-name key");
-    static const char* hex = "0123456789abcdef";
-    for (const unsigned char b : bytes) topic_key += {hex[b >> 4], hex[b & 15]};
-  }
+  const std::string topic_key = fedkit::NewTopicKey();
   WriteFile(dir / "topic_key", topic_key + "\n", true);
 
   std::string listing;

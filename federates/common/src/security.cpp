@@ -6,6 +6,7 @@
 #include <openssl/hmac.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
+#include <openssl/rand.h>
 #include <openssl/sha.h>
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
@@ -111,6 +112,21 @@ SecurityFiles SecurityFilesOf(const std::string& directory, const std::string& i
   return f;
 }
 
+namespace {
+std::string LowerHex(const unsigned char* bytes, std::size_t n) {
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) s += {hex[bytes[i] >> 4], hex[bytes[i] & 15]};
+  return s;
+}
+}  // namespace
+
+std::string NewTopicKey() {
+  unsigned char bytes[32];
+  if (RAND_bytes(bytes, sizeof bytes) != 1) throw SecurityError("DDS Security: no random topic-name key: " + OpenSslError());
+  return LowerHex(bytes, sizeof bytes);
+}
+
 std::string ReadTopicKey(const std::string& file) {
   if (!std::filesystem::exists(file)) throw SecurityError("DDS Security: topic-name key " + file + " does not exist");
   std::ifstream in(file);
@@ -131,13 +147,7 @@ std::string OpaqueTopicName(const std::string& topic, const std::string& key) {
   if (!HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()),
             reinterpret_cast<const unsigned char*>(topic.data()), topic.size(), mac, &length))
     throw SecurityError("DDS Security: HMAC-SHA-256 failed: " + OpenSslError());
-  static const char* hex = "0123456789abcdef";
-  std::string name = "t";
-  for (unsigned int i = 0; i < 16; ++i) {
-    name += hex[mac[i] >> 4];
-    name += hex[mac[i] & 15];
-  }
-  return name;
+  return "t" + LowerHex(mac, 16);
 }
 
 void CheckSecurityFiles(const SecurityFiles& f) {

@@ -32,8 +32,9 @@ SecurityFiles SecurityFilesOf(const std::string& directory, const std::string& i
 // certificate's subject granted in the permissions. Throws SecurityError naming the file.
 void CheckSecurityFiles(const SecurityFiles& files);
 
-// The topic-name key of a run (SecurityFiles::topic_key): 64 hex digits; throws SecurityError
-// naming the file when it is missing or malformed.
+// The topic-name key of a run (SecurityFiles::topic_key): 32 random bytes as 64 lowercase hex
+// digits. ReadTopicKey throws SecurityError naming the file when it is missing or malformed.
+std::string NewTopicKey();
 std::string ReadTopicKey(const std::string& file);
 // The DDS topic name of avfed topic `topic` under `key` (ReadTopicKey): "t" and the first 128 bits
 // of HMAC-SHA-256(key, topic) in hex; `topic` itself when `key` is empty (no security).

@@ -244,17 +244,23 @@ class Control:
     KV, KP, KR, KPHI = 1, 3, 5, 6  # state indices u v w p q r phi theta psi
 
     def __init__(self, gains_file):
-        with open(gains_file, "rb") as f:
-            doc = tomllib.load(f)
-        design, schedule = doc["design"], doc["schedule"]
-        self.table = StabderTable(design["table"])
-        self.coupled = bool(design["coupled"])
-        self.ixx, _, self.izz, self.ixz = (float(v) for v in design["inertia_kgm2"])
-        self.stick_limit = [float(v) for v in design["stick_limit_m"]]
-        self.max_integral = float(design["max_integral_abs_m"])
-        self.airspeeds = [float(v) for v in schedule["airspeeds_mps"]]
-        self.descents = [float(v) for v in schedule["descent_rates_mps"]]
-        self.gains = [[float(v) for v in k] for k in schedule["gains"]]
+        try:
+            with open(gains_file, "rb") as f:
+                doc = tomllib.load(f)
+            design, schedule = doc["design"], doc["schedule"]
+            self.table = StabderTable(design["table"])
+            self.coupled = bool(design["coupled"])
+            self.ixx, _, self.izz, self.ixz = (float(v) for v in design["inertia_kgm2"])
+            self.stick_limit = [float(v) for v in design["stick_limit_m"]]
+            self.max_integral = float(design["max_integral_abs_m"])
+            self.airspeeds = [float(v) for v in schedule["airspeeds_mps"]]
+            self.descents = [float(v) for v in schedule["descent_rates_mps"]]
+            self.gains = [[float(v) for v in k] for k in schedule["gains"]]
+        except (OSError, tomllib.TOMLDecodeError, KeyError, TypeError, ValueError) as e:
+            sys.exit(f"hwemu.py: {gains_file}: not a gain schedule of avfed-control-gains "
+                     f"({type(e).__name__}: {e})")
+        if len(self.gains) != len(self.airspeeds) * len(self.descents) or any(len(k) != 48 for k in self.gains):
+            sys.exit(f"hwemu.py: {gains_file}: [schedule] gains needs one 48-number row per grid point")
         self.start(0.0)
 
     def start(self, dt):

@@ -188,6 +188,12 @@ std::string IsoTime(std::time_t t) {
 // accepts in these documents.
 const char* kDomains = "<domains><id_range><min>0</min><max>230</max></id_range></domains>";
 
+// RTPS protection stays off: with it, Cyclone 0.10.2's initiator counts its peer's crypto tokens
+// as received the moment it registers the peer, finishes and forgets the handshake 100 ms after
+// sending the final message, and drops the peer's later resends of its reply; a lost final message
+// then leaves that pair authenticated on one side only, for good (1 pair in about 10 mixed runs).
+// Discovery, liveliness, metadata and data stay encrypted, so the wire shows no topic name and no
+// sample (docs/security.md).
 std::string Governance() {
   return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -199,7 +205,7 @@ std::string Governance() {
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>

@@ -15,17 +15,6 @@ using namespace avfed::testing;
 
 namespace {
 
-// How a mixed run's stalled Cyclone/Fast DDS pair shows (docs/security.md): one federate never
-// joins (its pair with the master stalled) or never matches a data topic (a pair of federates).
-// How many mixed runs a test makes before a stall (below) fails it: the race hit 1 of 6 runs here
-// on a quiet machine and two runs in a row on a loaded CI machine.
-constexpr int kMixedStallAttempts = 5;
-
-bool MixedPairStall(const ProcessResult& r) {
-  return r.exit_code != 0 && (r.output.find("did not match their data topics") != std::string::npos ||
-                              r.output.find("did not join within") != std::string::npos);
-}
-
 // The oscillator's initial position: its first sample carries these 8 bytes (little-endian double),
 // which nothing else on the wire is likely to contain.
 constexpr double kMarker = 1.2345678901234567;
@@ -40,7 +29,7 @@ std::string MarkerBytes() {
 // directory = dir.
 std::string Scenario(const std::string& name, const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> edits = {{"x0 = 1\\.0", "x0 = 1.2345678901234567"}};
-  // A stalled mixed pair (MixedPairStall) ends the run after join_timeout: 10 s rather than 30.
+  // A pair that never matched would end the run after join_timeout: 10 s rather than 30.
   std::string run_settings = "lookahead = 0.25\njoin_timeout = 10";
   if (!dir.empty()) run_settings += "\n\n[security]\ndirectory = \"" + dir + "\"";
   edits.push_back({"lookahead = 0\\.25", run_settings});
@@ -123,29 +112,12 @@ TEST_F(Security, InitMakesEveryIdentityWithTheVendorPrefixRule) {
 TEST_F(Security, SecuredRunsGiveTheInProcessDigest) {
   for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
     SCOPED_TRACE(dds);
-    // Mixed: a Cyclone/Fast DDS pair that never matches (MixedPairStall, a known interop race of
-    // Cyclone 0.10.2 and Fast DDS 2.9.1: docs/security.md) is retried, with fresh identities, up
-    // to kMixedStallAttempts runs in all. Any other failure, or a wrong digest, fails at once.
-    std::string scenario = scenario_;
-    for (int attempt = 1;; ++attempt) {
-      const std::string run_id = NextRunId();
-      const auto r = Run(scenario, dds, run_id, NextDomain());
-      ExpectNothingLeft(run_id);
-      if (std::string(dds) == "mixed" && attempt < kMixedStallAttempts && MixedPairStall(r)) {
-        std::printf("secured mixed run %d: a Cyclone/Fast DDS pair did not match; again with fresh identities\n",
-                    attempt);
-        const std::string fresh = dir_ + "-fresh";
-        const auto init = Avfed({"security", "init", Source("tests/data/multirate.toml"), "-o", fresh, "--force"});
-        ASSERT_EQ(init.exit_code, 0) << init.output;
-        scenario = Scenario("secured-fresh.toml", fresh);
-        continue;
-      }
-      EXPECT_EQ(r.exit_code, 0) << r.output;
-      EXPECT_EQ(RunDigestOf(r.output), reference_) << r.output;
-      break;
-    }
+    const std::string run_id = NextRunId();
+    const auto r = Run(scenario_, dds, run_id, NextDomain());
+    ExpectNothingLeft(run_id);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), reference_) << r.output;
   }
-  std::filesystem::remove_all(dir_ + "-fresh");
 }
 
 TEST_F(Security, MissingArtefactEndsTheRunAtOnceNamingTheFile) {
@@ -358,40 +330,25 @@ TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
   EXPECT_NE(init.output.find("hosts/b (cyclone)"), std::string::npos) << init.output;
   const auto ref = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
-  // Mixed only: a Cyclone/Fast DDS pair whose secure endpoint matching never completes ends the run
-  // with a clear error (never a wrong digest) in some runs across the bridge; that failure, and
-  // only it, is retried with fresh identities, kMixedStallAttempts runs in all. Any other failure,
-  // or a wrong digest, fails at once.
   // Every UDP packet that crosses the bridge is captured: no sample value, no topic or type name.
   const std::string pcap = "/tmp/avfed-" + std::to_string(getpid()) + "-bridge-" + vendor + ".pcap";
-  for (int attempt = 1;; ++attempt) {
-    std::remove(pcap.c_str());
-    const auto r = RunProcess(
-        {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240,
-        {{"CAPTURE", pcap}});
-    if (vendor == "mixed" && attempt < kMixedStallAttempts && MixedPairStall(r)) {
-      std::printf("secured mixed three-host run %d: a Cyclone/Fast DDS pair did not match; again with fresh "
-                  "identities\n",
-                  attempt);
-      const auto again = Avfed({"security", "init", s, "-o", dir, "--force"});
-      ASSERT_EQ(again.exit_code, 0) << again.output;
-      continue;
-    }
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
-    EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
-    // This run's namespaces only: other tests on the machine may have theirs.
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("namespaces: (avf[0-9]+)"))) << r.output;
-    EXPECT_EQ(std::system(("ip netns list | grep -q '^" + m[1].str() + "'").c_str()), 256) << "namespaces left behind";
-    const std::string bytes = ReadFile(pcap);
-    EXPECT_GT(bytes.size(), 10000u) << ReadFile(pcap + ".log");
-    EXPECT_EQ(Count(bytes, MarkerBytes()), 0u);
-    for (const char* name : {"OscillatorState", "Scalar", "measurement", "statistics", "avfed_progress",
-                             "avfed_control", "avfed_join", "avfed_run_offer"})
-      EXPECT_EQ(Count(bytes, name), 0u) << name;
-    break;
-  }
+  std::remove(pcap.c_str());
+  const auto r = RunProcess(
+      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240,
+      {{"CAPTURE", pcap}});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(ref.output)) << r.output;
+  EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
+  // This run's namespaces only: other tests on the machine may have theirs.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("namespaces: (avf[0-9]+)"))) << r.output;
+  EXPECT_EQ(std::system(("ip netns list | grep -q '^" + m[1].str() + "'").c_str()), 256) << "namespaces left behind";
+  const std::string bytes = ReadFile(pcap);
+  EXPECT_GT(bytes.size(), 10000u) << ReadFile(pcap + ".log");
+  EXPECT_EQ(Count(bytes, MarkerBytes()), 0u);
+  for (const char* name : {"OscillatorState", "Scalar", "measurement", "statistics", "avfed_progress",
+                           "avfed_control", "avfed_join", "avfed_run_offer"})
+    EXPECT_EQ(Count(bytes, name), 0u) << name;
   std::remove(pcap.c_str());
   std::remove((pcap + ".log").c_str());
   std::filesystem::remove_all(dir);

@@ -1,4 +1,4 @@
-// The STABDER tool against independent truths (ch47b.md section 5): tier A self-consistency
+// The STABDER tool against independent truths (docs/ch47b-data.md section 5): tier A self-consistency
 // (trims, step independence, linear vs nonlinear doublets, fits, continuity, symmetry), sign
 // conventions, tier B published points and tier C order-of-magnitude gates.
 #include <gtest/gtest.h>

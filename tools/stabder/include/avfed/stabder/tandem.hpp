@@ -1,5 +1,5 @@
 // Nonlinear quasi-static tandem-rotor helicopter model (the offline model behind the STABDER
-// table; ch47b.md section 6.1). Two rotors, each with its own hub position, forward shaft tilt and
+// table; docs/ch47b-data.md section 6.1). Two rotors, each with its own hub position, forward shaft tilt and
 // rotation sense; numerical blade-element loads over radius and azimuth; rigid articulated blades
 // whose coning and first-harmonic flapping are solved to equilibrium (harmonic balance of the exact
 // rigid-blade flap equation, so hinge offset stiffness and p, q gyroscopic terms come out of the

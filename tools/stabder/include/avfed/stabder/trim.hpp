@@ -1,4 +1,4 @@
-// Trim and quasi-static linearization of the tandem model (ch47b.md sections 6.2, 6.3) and the
+// Trim and quasi-static linearization of the tandem model (docs/ch47b-data.md sections 6.2, 6.3) and the
 // 11 x 9 STABDER table with its cubic-in-airspeed fits (section 6.5).
 #pragma once
 #include <Eigen/Dense>

@@ -99,7 +99,7 @@ f7=$(tr ' ' '\n' <<<"${FPS[bench/alltoall7.toml,fastdds]}" | grep -v '^$' | medi
 awk -v a="$a7" -v f="$f7" 'BEGIN { printf "alltoall7: Fast DDS / Cyclone = %.2f (target >= 0.8)\n", f/a }'
 
 echo
-echo "shared memory (same-host peers; Fast DDS SHM transport; Cyclone: none, see docs/time-protocol.md):"
+echo "shared memory (same-host peers; Fast DDS SHM transport; Cyclone through iceoryx, docs/time-protocol.md):"
 printf "%-28s %-8s %12s %12s %8s %14s %10s\n" scenario dds "shm fps" "no-shm fps" ratio "inprocess fps" "fed/inproc"
 for s in "${SHM_SCEN[@]}"; do
   ip=$(tr ' ' '\n' <<<"${INPROC[$s]}" | grep -v '^$' | median)

@@ -36,6 +36,10 @@ add_dependencies(federation_fault_test avfed_test_programs)
 avfed_add_test(NAME federation_memory_test SOURCES federation/memory_test.cpp LIBS avfed_test_support
   LABELS federation TIMEOUT 600)
 add_dependencies(federation_memory_test avfed_test_programs)
+# Shared memory on one host: Cyclone through iceoryx (this host's RouDi), Fast DDS's own transport.
+avfed_add_test(NAME federation_shared_memory_test SOURCES federation/shared_memory_test.cpp LIBS avfed_test_support
+  LABELS federation TIMEOUT 600)
+add_dependencies(federation_shared_memory_test avfed_test_programs)
 # DDS Security: artefacts from `avfed security init`, secured runs, rogue participants, the wire.
 add_executable(security_rogue tools/security_rogue.cpp)
 target_link_libraries(security_rogue PRIVATE avfed_fedkit avfed_types_test avfed_types_test_cyclone CLI11::CLI11)

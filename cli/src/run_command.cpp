@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "avfed/fedkit/executive.hpp"
+#include "avfed/fedkit/iceoryx.hpp"
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
 #include "avfed/fedkit/rendezvous.hpp"
@@ -222,6 +223,12 @@ int RunCommand(RunOptions o) {
       fedkit::CheckSecurityFiles(
           fedkit::SecurityFilesOf(sc.security_directory, fedkit::FederateIdentity(to_start[k]->name), vendor_of(k)));
   }
+
+  // Cyclone's shared memory needs this host's RouDi (iceoryx): started unless one answers, and
+  // stopped when the last run that uses it ends.
+  std::unique_ptr<fedkit::iceoryx::RoudiLease> roudi;
+  if (o.dds != "fastdds" && sc.UsesSharedMemory(o.no_shm) && !to_start.empty())
+    roudi = fedkit::iceoryx::RoudiLease::Acquire();
 
   ChildProcesses children;
   for (std::size_t k : order) {

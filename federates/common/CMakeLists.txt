@@ -4,7 +4,7 @@ add_library(avfed_fedkit SHARED
   src/scenario.cpp src/core.cpp src/log.cpp src/plugins.cpp src/transport.cpp src/cyclone_transport.cpp src/fastdds_transport.cpp
   src/runner.cpp src/protocol_client.cpp src/input_cache.cpp src/stepper.cpp src/wire_checks.cpp
   src/memory_transport.cpp src/master.cpp src/master_admission.cpp src/inprocess.cpp src/rendezvous.cpp src/realtime.cpp
-  src/security.cpp)
+  src/security.cpp src/iceoryx.cpp)
 target_include_directories(avfed_fedkit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(avfed_fedkit PRIVATE AVFED_PLUGIN_SUBDIR="${AVFED_PLUGIN_SUBDIR}"

@@ -4,6 +4,7 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 #include <map>
@@ -11,6 +12,7 @@
 #include <mutex>
 #include <vector>
 
+#include "avfed/fedkit/iceoryx.hpp"
 #include "avfed/fedkit/security.hpp"
 #include "avfed/fedkit/transport.hpp"
 
@@ -41,6 +43,22 @@ struct QosPtr {
   dds_qos_t* q = dds_create_qos();
   ~QosPtr() { dds_delete_qos(q); }
 };
+
+// Cyclone's shared memory (iceoryx) serves KEEP_LAST endpoints only, through per-reader queues of
+// at most 256 samples that drop the oldest when full. A lockstep data writer uses it when the
+// grants bound its lead to that (EndpointQos::lead_bound), with a history as deep as the bound (a
+// UDP reader, of another vendor, is never further behind); a data reader takes KEEP_LAST so deep
+// that it never drops, so that it can be fed from such a writer. Everything else stays KEEP_ALL,
+// over UDP.
+constexpr int kIceoryxQueueCapacity = 256;
+constexpr int kNeverFullDepth = 1 << 20;
+
+EndpointQos SharedMemoryQos(const EndpointQos& e, bool writer) {
+  if (!e.keep_all || e.transient_local || e.lead_bound <= 0) return e;
+  if (!writer) return {false, false, kNeverFullDepth, e.lead_bound};
+  if (e.lead_bound > kIceoryxQueueCapacity) return e;
+  return {false, false, e.lead_bound, e.lead_bound};
+}
 
 void ApplyEndpointQos(dds_qos_t* q, const EndpointQos& e) {
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
@@ -145,10 +163,19 @@ class CycloneTransport : public Transport {
  public:
   explicit CycloneTransport(const ParticipantConfig& c)
       : config_(c), topic_key_(c.security.enabled() ? ReadTopicKey(c.security.topic_key) : std::string()) {
+    // Shared memory only through a RouDi that answers (`avfed run` starts one), held for the
+    // participant's life so that no run stops it meanwhile; without one, UDP.
+    if (config_.shared_memory) {
+      roudi_use_ = std::make_unique<iceoryx::RoudiUse>();
+      if (!iceoryx::RoudiAnswers()) {
+        roudi_use_.reset();
+        config_.shared_memory = false;
+      }
+    }
     // The user's CYCLONEDDS_URI (XML fragments and file URIs, as Cyclone reads it) comes after
     // avfed's own settings in the same configuration list, so what it sets wins: tracing, socket
     // buffers, interfaces. avfed's loopback/unicast defaults hold for everything it leaves alone.
-    std::string xml = CycloneConfigXml(c);
+    std::string xml = CycloneConfigXml(config_);
     const char* user = std::getenv("CYCLONEDDS_URI");
     if (user && *user) xml += std::string(",") + user;
     const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(c.domain), xml.c_str());
@@ -180,7 +207,7 @@ class CycloneTransport : public Transport {
 
   std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& e) override {
     QosPtr q;
-    ApplyEndpointQos(q.q, e);
+    ApplyEndpointQos(q.q, config_.shared_memory ? SharedMemoryQos(e, true) : e);
     const dds_entity_t w = dds_create_writer(publisher_.get(), Topic(topic, type), q.q, nullptr);
     Check(w, "create writer for '" + topic + "'");
     return std::make_unique<CycloneWriter>(w, topic);
@@ -190,7 +217,7 @@ class CycloneTransport : public Transport {
                                        std::function<void()> on_data) override {
     auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data));
     QosPtr q;
-    ApplyEndpointQos(q.q, e);
+    ApplyEndpointQos(q.q, config_.shared_memory ? SharedMemoryQos(e, false) : e);
     // No callback wanted (a polled reader): no listener, so the receive thread only stores samples.
     dds_listener_t* l = nullptr;
     if (reader->HasCallback()) {
@@ -238,6 +265,7 @@ class CycloneTransport : public Transport {
 
   ParticipantConfig config_;
   std::string topic_key_;  // secured: DDS topic names are keyed hashes (OpaqueTopicName)
+  std::unique_ptr<iceoryx::RoudiUse> roudi_use_;  // released after the domain (declared before it)
   Entity domain_;
   Entity participant_;
   Entity publisher_;
@@ -259,6 +287,18 @@ std::string XmlEscaped(const std::string& text) {
     }
   }
   return out;
+}
+
+// iceoryx matches Cyclone's writers and readers by service, type and topic name only, across
+// DDS domains and partitions: two runs on one host would exchange samples. The service is
+// therefore the run's partition (iceoryx allows 100 characters; a longer one is hashed).
+std::string IceoryxService(const std::string& partition) {
+  if (partition.size() <= 90) return partition;
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64
+  for (unsigned char ch : partition) h = (h ^ ch) * 0x100000001b3ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return "avfed." + std::string(buf);
 }
 
 // DDS Security's three built-in plugins (Debian's libddsc finds them by these short names) and
@@ -310,6 +350,9 @@ std::string CycloneConfigXml(const ParticipantConfig& c) {
          // consumed before the stop), so the writers that linger are those whose reader is gone: with
          // the default, a dead federate delayed the master's exit by 1 s per protocol writer.
          "<WriterLingerDuration>20ms</WriterLingerDuration></Internal><Tracing><Verbosity>warning</Verbosity></Tracing>" +
+         (c.shared_memory ? "<SharedMemory><Enable>true</Enable><Prefix>" + XmlEscaped(IceoryxService(c.partition)) +
+                                "</Prefix><LogLevel>warn</LogLevel></SharedMemory>"
+                          : std::string()) +
          (c.security.enabled() ? SecurityXml(c.security) : std::string()) + "</Domain></CycloneDDS>";
 }
 

@@ -108,7 +108,9 @@ class Master {
     // already report in time.
     pc.lease_ms = static_cast<int>(std::max(2000.0, 2000.0 * sc_.liveness_timeout_s));
     pc.interface_address = opt_.interface_address.empty() ? sc_.interface_address : opt_.interface_address;
-    pc.shared_memory = sc_.UsesSharedMemory(opt_.no_shared_memory);
+    // On Cyclone the master stays on UDP: its process (avfed run) must never be a client of the
+    // RouDi it stops at the end, since RouDi ends its clients with SIGTERM as it stops.
+    pc.shared_memory = sc_.UsesSharedMemory(opt_.no_shared_memory) && pc.vendor != "cyclone";
     if (!sc_.security_directory.empty()) {
       pc.security = SecurityFilesOf(sc_.security_directory, MasterIdentity(), pc.vendor);
       CheckSecurityFiles(pc.security);
@@ -385,15 +387,15 @@ class Master {
     for (const auto& f : schedule_.federates()) periods.push_back(f.period);
     summary.frames = CountFrames(periods, end);
     // Two windows in flight: federates never wait for the master's round trip in batch mode.
-    constexpr int kWindowsInFlight = 2;
+    constexpr int kWindowsInFlight = protocol::kWindowsInFlight;
     // Sinks (federates nobody reads: the recorder, the printer) may fall one second of logical time
     // (at least two windows) behind the others: they then take and compute in batches, off the
     // critical path. Their inputs are reliable KEEP_ALL, so what they read is the same; the bound
     // caps the samples they queue and, in real time, what a recorder can hold unwritten when the
     // whole federation is killed. The end of the run (their digests, the stop) still waits for them.
     const clock::Rational per_second = clock::Rational{1, 1} / schedule_.ticks().tick();
-    const std::int64_t sink_lag_windows =
-        std::max<std::int64_t>(kWindowsInFlight, (per_second.num / per_second.den + window_ - 1) / window_);
+    // The bound writers size their shared-memory queues by (protocol::SamplesAheadBound).
+    const std::int64_t sink_lag_windows = protocol::SinkLagWindows(per_second.num / per_second.den, window_);
     bool any_sink = false;
     for (const auto& [n, m] : members_) any_sink = any_sink || m.sink;
     if (any_sink) summary.sink_lag_limit_windows = sink_lag_windows;

@@ -134,13 +134,14 @@ class FederateRunner {
   }
 
   void CreateDataEndpoints() {
+    const int ahead = protocol::SamplesAheadBound(spec_->rate, scenario_.lookahead);
     for (auto& o : instance_->ports().outputs())
-      outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::Stream()), 0});
+      outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)), 0});
     // An observer polls its inputs (Stepper::Loop): it reads every topic of the run, and a callback
     // per sample would cost more than the observer's own work; nobody waits for it (the master
     // lets sinks lag), so a poll's latency costs nothing.
     for (auto& i : instance_->ports().inputs())
-      inputs_.Add(*i, *transport_, protocol::Stream(), observer_ ? std::function<void()>() : notify_);
+      inputs_.Add(*i, *transport_, protocol::DataStream(1), observer_ ? std::function<void()>() : notify_);
   }
 
   std::vector<DeclaredPort> DeclaredPorts() const {

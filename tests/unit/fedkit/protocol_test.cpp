@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "avfed/clock.hpp"
+#include "avfed/clock/ticks.hpp"
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/memory_transport.hpp"
 #include "avfed/fedkit/protocol.hpp"
@@ -715,4 +716,39 @@ TEST(MasterProgress, AReportOfAnInstantThatIsNotTheFederatesEndsTheRun) {
       s.error.find("malformed Progress from federate 'c': completed instant 6 is not one of its instants (period 4)"),
       std::string::npos)
       << s.error;
+}
+
+// protocol::SamplesAheadBound against the master's grant rule worked out in ticks, for rates and
+// lookaheads from one tick to seconds: a writer's samples in the windows granted past the last
+// window every reader completed (SinkLagWindows of them), plus the previous-instant sample, never
+// exceed the bound (Cyclone's shared memory sizes its queues by it).
+TEST(GrantBound, SamplesAheadBoundCoversTheMastersGrantRule) {
+  using clock::Rational;
+  const std::vector<Rational> rates = {Rational::Parse("1"),  Rational::Parse("5"),   Rational::Parse("8"),
+                                       Rational::Parse("10"), Rational::Parse("32"),  Rational::Parse("40"),
+                                       Rational::Parse("100"), Rational::Parse("200"), Rational::Parse("1000"),
+                                       Rational::Parse("0.5"), Rational::Parse("64")};
+  const std::vector<Rational> lookaheads = {Rational::Parse("0.001"), Rational::Parse("0.025"), Rational::Parse("0.1"),
+                                            Rational::Parse("0.25"),  Rational::Parse("1"),     Rational::Parse("3")};
+  int checked = 0;
+  for (const auto& r : rates)
+    for (const auto& other : rates)
+      for (const auto& lookahead : lookaheads) {
+        const auto ticks = clock::TickBase::Choose({{"writer", r}, {"other", other}}, Rational::Parse("600"));
+        const Rational w = lookahead / ticks.tick();
+        const std::int64_t window = std::max<std::int64_t>(1, w.num / w.den);
+        const Rational per_second = Rational{1, 1} / ticks.tick();
+        const std::int64_t lag = protocol::SinkLagWindows(per_second.num / per_second.den, window);
+        const std::int64_t period = ticks.PeriodTicks(r);
+        const std::int64_t worst = (lag * window) / period + 1 + 1;
+        EXPECT_LE(worst, protocol::SamplesAheadBound(r, lookahead))
+            << "rate " << r.ToString() << " beside " << other.ToString() << ", lookahead " << lookahead.ToString();
+        ++checked;
+      }
+  EXPECT_EQ(checked, 11 * 11 * 6);
+  // The examples of docs/deploy.md.
+  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("32"), Rational::Parse("0.25")), 42);
+  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("100"), Rational::Parse("1")), 202);
+  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("200"), Rational::Parse("0.25")), 252);
+  EXPECT_GT(protocol::SamplesAheadBound(Rational::Parse("1000"), Rational::Parse("0.25")), 256);
 }

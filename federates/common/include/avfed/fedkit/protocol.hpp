@@ -1,11 +1,14 @@
 // Topic names, QoS and small helpers of the clock protocol (docs/time-protocol.md).
 #pragma once
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <thread>
 
 #include "avfed/clock.hpp"
+#include "avfed/clock/rational.hpp"
 #include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit::protocol {
@@ -19,9 +22,32 @@ inline constexpr const char* kTopicsTopic = "avfed_topics";  // TopicCatalog, ma
 
 inline EndpointQos Durable() { return {true, true, 1}; }
 inline EndpointQos Stream() { return {false, true, 1}; }
+// A lockstep data topic: Stream, with the writer's bound on samples ahead of any reader's take
+// (EndpointQos::lead_bound; a reader passes 1).
+inline EndpointQos DataStream(int lead_bound) { return {false, true, 1, lead_bound}; }
 inline EndpointQos Latest() { return {false, false, 1}; }
 // Transient-local keep-last 1: a late joiner gets the latest sample only (the master's grants).
 inline EndpointQos LatestDurable() { return {true, false, 1}; }
+
+// Grant windows the master keeps in flight past the slowest federate that others read; sinks may
+// lag further, by SinkLagWindows.
+inline constexpr int kWindowsInFlight = 2;
+// Windows a sink (a federate nobody reads: the recorder, a printer) may lag: one second of logical
+// time rounded up to whole windows, at least kWindowsInFlight.
+inline std::int64_t SinkLagWindows(std::int64_t ticks_per_second, std::int64_t window_ticks) {
+  return std::max<std::int64_t>(kWindowsInFlight, (ticks_per_second + window_ticks - 1) / window_ticks);
+}
+// The most samples a federate at `rate` can have written beyond what any reader has taken, as the
+// grants above bound it: its writes stop at the granted horizon, at most SinkLagWindows windows
+// past the last window every reader completed, plus the previous-instant sample at the boundary.
+// A window is `lookahead` floored to whole ticks, at least one tick, and a tick is at most one
+// period, so a window w <= max(lookahead, period) and the lag <= max(2 w, 1 s + w).
+inline int SamplesAheadBound(const avfed::clock::Rational& rate, const avfed::clock::Rational& lookahead) {
+  const double r = rate.ToDouble();
+  const double w = std::max(lookahead.ToDouble(), 1.0 / r);
+  const double bound = std::ceil(r * std::max(2.0 * w, 1.0 + w)) + 2.0;
+  return bound > 1e9 ? 1'000'000'000 : static_cast<int>(bound);
+}
 
 inline std::string Partition(const std::string& run_id) { return "avfed." + run_id; }
 

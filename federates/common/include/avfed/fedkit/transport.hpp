@@ -53,6 +53,11 @@ struct EndpointQos {
   bool transient_local = false;  // late joiners get history (clock protocol topics)
   bool keep_all = true;          // reliable KEEP_ALL: nothing is ever overwritten
   int depth = 1;                 // KEEP_LAST depth when keep_all is false
+  // A data stream of the lockstep (keep_all): the master's grants bound how far its writer can get
+  // ahead of every reader's take. On a writer, that bound in samples (0: unknown); on a reader,
+  // any value > 0. A transport whose shared memory is a bounded queue that drops the oldest
+  // (Cyclone's iceoryx) uses it for writers whose bound fits the queue, over UDP otherwise.
+  int lead_bound = 0;
 };
 
 class Writer {

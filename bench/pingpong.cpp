@@ -35,7 +35,13 @@ int main(int argc, char** argv) {
   pc.domain = domain;
   pc.partition = "avfed.pingpong";
   pc.name = "avfed:pingpong-" + role;
-  auto transport = fedkit::MakeTransport(pc);
+  std::unique_ptr<fedkit::Transport> transport;
+  try {
+    transport = fedkit::MakeTransport(pc);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "avfed-pingpong: %s\n", e.what());
+    return 1;
+  }
   const auto& ops = fedkit::OpsOf<Vec>();
   const auto qos = fedkit::protocol::Stream();
   std::mutex mu;

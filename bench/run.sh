@@ -15,12 +15,14 @@ BIN=$BUILD/bin
 export AVFED_PLUGIN_PATH=$BUILD/lib/avfed/test-plugins
 [[ -x $BIN/avfed && -x $BIN/avfed-pingpong ]] || { echo "build first: cmake --build $BUILD" >&2; exit 1; }
 DOMAIN=77
-export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'
+# ddsperf's own configuration (avfed's processes get theirs from avfed: a CYCLONEDDS_URI in their
+# environment would be layered over it, selecting loopback twice).
+DDSPERF_URI='<General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'
 
 ddsperf_rtt() {  # count-weighted mean RTT in microseconds over 5 s of ddsperf ping-pong (size 200)
-  ddsperf -i $DOMAIN -D 7 pong > /dev/null 2>&1 &
+  CYCLONEDDS_URI=$DDSPERF_URI ddsperf -i $DOMAIN -D 7 pong > /dev/null 2>&1 &
   local pong=$!
-  ddsperf -i $DOMAIN -D 5 ping size 200 2>/dev/null | awk '/ size 200 mean /{ for(i=1;i<=NF;i++){ if($i=="mean"){m=$(i+1)} if($i=="cnt"){c=$(i+1)} } sub("us","",m); s+=m*c; n+=c } END { if(n>0) printf "%.2f", s/n; else print "nan" }'
+  CYCLONEDDS_URI=$DDSPERF_URI ddsperf -i $DOMAIN -D 5 ping size 200 2>/dev/null | awk '/ size 200 mean /{ for(i=1;i<=NF;i++){ if($i=="mean"){m=$(i+1)} if($i=="cnt"){c=$(i+1)} } sub("us","",m); s+=m*c; n+=c } END { if(n>0) printf "%.2f", s/n; else print "nan" }'
   kill $pong 2>/dev/null || true; wait $pong 2>/dev/null || true
 }
 

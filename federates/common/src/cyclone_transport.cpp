@@ -4,7 +4,8 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
 
-#include <cstdio>
+#include <xxhash.h>
+
 #include <cstdlib>
 
 #include <map>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <vector>
 
+#include "avfed/fedkit/core.hpp"
 #include "avfed/fedkit/iceoryx.hpp"
 #include "avfed/fedkit/security.hpp"
 #include "avfed/fedkit/transport.hpp"
@@ -294,11 +296,7 @@ std::string XmlEscaped(const std::string& text) {
 // therefore the run's partition (iceoryx allows 100 characters; a longer one is hashed).
 std::string IceoryxService(const std::string& partition) {
   if (partition.size() <= 90) return partition;
-  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64
-  for (unsigned char ch : partition) h = (h ^ ch) * 0x100000001b3ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return "avfed." + std::string(buf);
+  return "avfed." + Hex(XXH3_64bits(partition.data(), partition.size()));
 }
 
 // DDS Security's three built-in plugins (Debian's libddsc finds them by these short names) and

@@ -32,36 +32,21 @@ constexpr const char* kRoudiSocket = "/tmp/roudi";
 // chunk and Cyclone's headers) and the queues the grants bound (protocol::SamplesAheadBound: at
 // most 256 samples per writer and reader), in 77 MB of /dev/shm instead of the built-in
 // configuration's 149 MB (RouDi adds 67 MB of management either way).
-constexpr const char* kRoudiConfig = R"(# Written by avfed run: RouDi for Cyclone DDS's shared memory (docs/time-protocol.md).
-[general]
-version = 1
+struct Mempool {
+  int chunk_bytes;
+  int chunks;
+};
+constexpr Mempool kMempools[] = {{512, 16384}, {2048, 8192}, {8192, 2048}, {32768, 512}, {131072, 64}, {1048576, 8}};
 
-[[segment]]
-
-[[segment.mempool]]
-size = 512
-count = 16384
-
-[[segment.mempool]]
-size = 2048
-count = 8192
-
-[[segment.mempool]]
-size = 8192
-count = 2048
-
-[[segment.mempool]]
-size = 32768
-count = 512
-
-[[segment.mempool]]
-size = 131072
-count = 64
-
-[[segment.mempool]]
-size = 1048576
-count = 8
-)";
+std::string RoudiConfig() {
+  std::string toml =
+      "# Written by avfed run: RouDi for Cyclone DDS's shared memory (docs/time-protocol.md).\n"
+      "[general]\nversion = 1\n\n[[segment]]\n";
+  for (const auto& pool : kMempools)
+    toml += "\n[[segment.mempool]]\nsize = " + std::to_string(pool.chunk_bytes) +
+            "\ncount = " + std::to_string(pool.chunks) + "\n";
+  return toml;
+}
 
 std::string PathIn(const char* name) { return StateDirectory() + "/" + name; }
 
@@ -222,7 +207,7 @@ std::unique_ptr<RoudiLease> RoudiLease::Acquire(double timeout_s) {
   const std::string log_path = PathIn("roudi.log");
   {
     std::ofstream out(config, std::ios::trunc);
-    out << kRoudiConfig;
+    out << RoudiConfig();
     if (!out) throw TransportError("iceoryx: cannot write " + config);
   }
   const pid_t pid = Spawn(program, config, log_path);
@@ -237,8 +222,6 @@ std::unique_ptr<RoudiLease> RoudiLease::Acquire(double timeout_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::ofstream(PathIn("roudi.pid"), std::ios::trunc) << pid << "\n";
-  lease->started_pid_ = pid;
-  lease->started_ = true;
   log::Debug("avfed", "started iceoryx RouDi (pid " + std::to_string(pid) + ") for Cyclone DDS's shared memory");
   return lease;
 }

@@ -36,13 +36,10 @@ class RoudiLease {
   ~RoudiLease();
   RoudiLease(const RoudiLease&) = delete;
   RoudiLease& operator=(const RoudiLease&) = delete;
-  bool started() const { return started_; }
 
  private:
   RoudiLease() = default;
   std::unique_ptr<RoudiUse> use_;
-  int started_pid_ = -1;  // the RouDi this lease started (a child of this process), or -1
-  bool started_ = false;
 };
 
 // Where the locks, the pid file, the configuration and RouDi's log live.

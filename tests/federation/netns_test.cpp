@@ -23,6 +23,30 @@ TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
   ExpectOwnNamespacesGone(r.output);
 }
 
+// Every packet of an application writer from host b to host c is dropped for the first 1.5 s
+// (nfq_delay's DROP_WRITERS_MS), discovery unharmed: each data session's first heartbeats and
+// samples are lost. A volatile reader starts a session at the first heartbeat it sees, so without
+// the opening sample (runner's OpenDataStreams) a Cyclone reader of a Fast DDS writer skipped
+// every sample written before it and the mixed run stalled at instant 0.
+TEST_P(ThreeHosts, DataSessionsWhoseFirstPacketsAreLostGiveTheInProcessDigest) {
+  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = MultirateWith(
+      "netns-start-drop.toml",
+      {{"\\[federates\\.oscillator\\]",
+        "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"}});
+  const auto r = RunProcess(
+      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0", "2000"}, 240,
+      {{"START_DROP_MS", "1500"}});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  // The drop did happen: its queue counts the packets it dropped.
+  const auto at = r.output.find(" packets of application writers dropped");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const auto begin = r.output.rfind(' ', at - 1) + 1;
+  EXPECT_GT(std::stoi(r.output.substr(begin, at - begin)), 0) << r.output;
+  ExpectOwnNamespacesGone(r.output);
+}
+
 // One hosts table, `avfed run S --host NAME` in each namespace and no other flag: each host's
 // federates, the master on host a, DDS on the host's address, peers and run id derived. (Clean
 // links: loss and delay are the test above's subject.)

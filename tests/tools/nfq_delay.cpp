@@ -1,8 +1,11 @@
-// nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US]: holds every packet of an iptables NFQUEUE for
-// DELAY_US plus a uniform random 0..JITTER_US, then accepts it (a stand-in for tc netem, which this
-// kernel lacks). A jitter larger than the gap between packets reorders them; the number released
-// out of arrival order is printed at exit. Exits by itself after MAX_SECONDS, accepting whatever
-// is still queued.
+// nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US [DROP_WRITERS_MS]]: holds every packet of an
+// iptables NFQUEUE for DELAY_US plus a uniform random 0..JITTER_US, then accepts it (a stand-in for
+// tc netem, which this kernel lacks). A jitter larger than the gap between packets reorders them;
+// the number released out of arrival order is printed at exit. Exits by itself after MAX_SECONDS,
+// accepting whatever is still queued.
+// With DROP_WRITERS_MS, every RTPS packet that carries a DATA, DATA_FRAG or HEARTBEAT submessage of
+// an application (non-builtin) writer is dropped for DROP_WRITERS_MS from the first such packet:
+// a reliable session whose first heartbeats and samples are all lost, while discovery goes on.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -16,7 +19,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
+#include <optional>
 
 #include "avfed/base/random.hpp"
 
@@ -37,9 +42,47 @@ const avfed::base::RandomStream g_jitter_stream{20261216, "nfq_delay", "jitter"}
 std::uint64_t g_jitter_draws = 0;
 volatile std::sig_atomic_t g_stop = 0;
 std::uint64_t g_arrived = 0, g_released = 0, g_reordered = 0, g_latest_released = 0;
+std::chrono::milliseconds g_drop_writers{0};
+std::optional<Clock::time_point> g_drop_until;
+std::uint64_t g_dropped = 0;
 
-int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void*) {
+// RTPS 2.x (OMG formal/2019-04-03): a 20-byte header ("RTPS", version, vendor, GUID prefix), then
+// submessages of a 4-byte header (id, flags with bit 0 = little endian, octetsToNextHeader). The
+// writer's EntityId is 12 bytes from the start of a DATA (0x15) or DATA_FRAG (0x16) submessage,
+// 8 from that of a HEARTBEAT (0x07). An EntityId's last octet is its kind: 0x02/0x03 an application writer, with the
+// builtin bit 0xc0 clear (9.3.1.2).
+bool CarriesApplicationWriterTraffic(const unsigned char* ip, int length) {
+  if (length < 20 || (ip[0] >> 4) != 4 || ip[9] != IPPROTO_UDP) return false;
+  const int udp = (ip[0] & 0x0f) * 4;
+  const unsigned char* rtps = ip + udp + 8;
+  const int n = length - udp - 8;
+  if (n < 20 || std::memcmp(rtps, "RTPS", 4) != 0) return false;
+  for (int at = 20; at + 4 <= n;) {
+    const unsigned char id = rtps[at], flags = rtps[at + 1];
+    const int size = (flags & 1) ? rtps[at + 2] | (rtps[at + 3] << 8) : (rtps[at + 2] << 8) | rtps[at + 3];
+    const int writer_at = id == 0x07 ? 8 : (id == 0x15 || id == 0x16) ? 12 : -1;
+    if (writer_at >= 0 && at + writer_at + 4 <= n) {
+      const unsigned char kind = rtps[at + writer_at + 3];
+      if ((kind & 0xc0) == 0 && (kind == 0x02 || kind == 0x03)) return true;
+    }
+    if (size == 0) break;  // the last submessage extends to the end of the packet
+    at += 4 + size;
+  }
+  return false;
+}
+
+int OnPacket(nfq_q_handle* qh, nfgenmsg*, nfq_data* nfa, void*) {
   if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa)) {
+    unsigned char* payload = nullptr;
+    const int length = g_drop_writers.count() > 0 ? nfq_get_payload(nfa, &payload) : -1;
+    if (length > 0 && CarriesApplicationWriterTraffic(payload, length)) {
+      if (!g_drop_until) g_drop_until = Clock::now() + g_drop_writers;
+      if (Clock::now() < *g_drop_until) {
+        nfq_set_verdict(qh, ntohl(h->packet_id), NF_DROP, 0, nullptr);
+        ++g_dropped;
+        return 0;
+      }
+    }
     // Uniform on 0..jitter_us whole microseconds.
     const long jitter = g_jitter_us > 0 ? std::min(g_jitter_us, static_cast<long>(g_jitter_stream.Uniform(g_jitter_draws++) *
                                                                                    static_cast<double>(g_jitter_us + 1)))
@@ -59,11 +102,12 @@ void Release(nfq_q_handle* qh, const Pending& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US]\n");
+  if (argc < 4 || argc > 6) {
+    std::fprintf(stderr, "usage: nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US [DROP_WRITERS_MS]]\n");
     return 2;
   }
-  if (argc == 5) g_jitter_us = std::atol(argv[4]);
+  if (argc >= 5) g_jitter_us = std::atol(argv[4]);
+  if (argc == 6) g_drop_writers = std::chrono::milliseconds(std::atol(argv[5]));
   const int queue = std::atoi(argv[1]);
   g_delay = std::chrono::microseconds(std::atol(argv[2]));
   const auto end = Clock::now() + std::chrono::seconds(std::atol(argv[3]));
@@ -73,7 +117,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   nfq_q_handle* qh = nfq_create_queue(h, static_cast<std::uint16_t>(queue), &OnPacket, nullptr);
-  if (!qh || nfq_set_mode(qh, NFQNL_COPY_META, 0) < 0) {
+  if (!qh || nfq_set_mode(qh, g_drop_writers.count() > 0 ? NFQNL_COPY_PACKET : NFQNL_COPY_META, 0xffff) < 0) {
     std::perror("nfq_create_queue");
     return 1;
   }
@@ -102,6 +146,9 @@ int main(int argc, char** argv) {
   for (const auto& [due, p] : g_queue) Release(qh, p);
   std::fprintf(stderr, "nfq_delay: %llu packets, %llu released out of arrival order\n",
                static_cast<unsigned long long>(g_released), static_cast<unsigned long long>(g_reordered));
+  if (g_drop_writers.count() > 0)
+    std::fprintf(stderr, "nfq_delay: %llu packets of application writers dropped\n",
+                 static_cast<unsigned long long>(g_dropped));
   nfq_destroy_queue(qh);
   nfq_close(h);
   return 0;

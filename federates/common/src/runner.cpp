@@ -93,6 +93,7 @@ class FederateRunner {
     plan_ = client_->AwaitAccept();
     ApplyPlan();
     AwaitDataMatches();
+    OpenDataStreams();
     instance_->Start();
     client_->SendReady();
     stepper_ = std::make_unique<Stepper>(
@@ -197,6 +198,28 @@ class FederateRunner {
     };
     if (!protocol::WaitUntil(done, scenario_.join_timeout_s) || client_->master_lost())
       throw FederateError("federate '" + opt_.name + "': data endpoints did not match in time: " + missing);
+  }
+
+  // Writes one opening sample (stamped protocol::kOpeningInstant) on every output and waits until
+  // every reader has acknowledged it. RTPS leaves undefined where a reliable session with a
+  // volatile reader starts: Cyclone DDS starts it at the last sequence number of the first
+  // heartbeat the reader sees, so samples lost on the wire before that heartbeat would be skipped
+  // for good (a lossy link's first instants). A reader acknowledges only in answer to a heartbeat,
+  // so once the opening sample is acknowledged every later sample is repaired.
+  void OpenDataStreams() {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(scenario_.join_timeout_s);
+    for (auto& o : outputs_) {
+      std::vector<std::uint8_t> opening(o.slot->type->size, 0);
+      o.slot->type->header(opening.data())->instant = protocol::kOpeningInstant;
+      o.writer->Write(opening.data());
+    }
+    for (auto& o : outputs_) {
+      const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+      if (!o.writer->WaitForAcknowledgments(std::max(left, 0.0)))
+        throw FederateError("federate '" + opt_.name + "': output '" + o.slot->topic +
+                            "': its readers did not acknowledge the opening sample within join_timeout (" +
+                            std::to_string(scenario_.join_timeout_s) + " s)");
+    }
   }
 
   const Registry& registry_;

@@ -403,6 +403,7 @@ int EchoMain(int argc, char** argv) {
         pending = false;
       }
       while ((count == 0 || received < count) && reader->Take(plain.data())) {
+        if (type->header(plain.data())->instant == protocol::kOpeningInstant) continue;  // before the run
         cdr.clear();
         type->encode(plain.data(), cdr);
         schema.DecodeToText(cdr, values);

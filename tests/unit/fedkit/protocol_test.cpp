@@ -413,6 +413,9 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
       [](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_DONE && p.completed > 3; }, 0.02));
   EXPECT_EQ(m.max_completed, 3);
   msg::test::Scalar s{};
+  // First the opening sample, written before Ready (runner's OpenDataStreams), then instants 0..3.
+  ASSERT_TRUE(data->Take(&s));
+  EXPECT_EQ(s.header.instant, protocol::kOpeningInstant);
   Instant last = -1;
   while (data->Take(&s)) {
     EXPECT_EQ(s.header.instant, last + 1);

@@ -9,6 +9,7 @@
 
 #include "avfed/clock.hpp"
 #include "avfed/clock/rational.hpp"
+#include "avfed/clock/ticks.hpp"
 #include "avfed/fedkit/transport.hpp"
 
 namespace avfed::fedkit::protocol {
@@ -25,6 +26,10 @@ inline EndpointQos Stream() { return {false, true, 1}; }
 // A lockstep data topic: Stream, with the writer's bound on samples ahead of any reader's take
 // (EndpointQos::lead_bound; a reader passes 1).
 inline EndpointQos DataStream(int lead_bound) { return {false, true, 1, lead_bound}; }
+// The stamp of the opening sample a federate writes on each output before the run: a reader drops
+// it with every sample stamped before the instants it needs (docs/time-protocol.md, "Opening the
+// data streams").
+inline constexpr avfed::clock::Instant kOpeningInstant = -1;
 inline EndpointQos Latest() { return {false, false, 1}; }
 // Transient-local keep-last 1: a late joiner gets the latest sample only (the master's grants).
 inline EndpointQos LatestDurable() { return {true, false, 1}; }

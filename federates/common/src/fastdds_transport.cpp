@@ -65,7 +65,9 @@ class PlainType : public dds::TopicDataType {
   }
   // Fast DDS asks this before each write to reserve the payload: the type's bound (every avfed
   // type has one) instead of the sample's exact size, which took encoding every sample twice.
-  // (is_bounded() stays false: it would also switch on Fast DDS data sharing.)
+  // (is_bounded() stays false: it would also switch on Fast DDS data sharing, which ran alltoall7
+  // at 0.65x its UDP frame rate where the SHM transport runs it at 1.6x, and whose readers did not
+  // acknowledge the opening sample before taking it.)
   std::function<uint32_t()> getSerializedSizeProvider(void*) override {
     return [this] { return static_cast<uint32_t>(ops_.max_cdr_size); };
   }

@@ -9,7 +9,9 @@
 # PARTITION_AT / PARTITION_S (host b's link drops everything from PARTITION_AT s after the start
 # for PARTITION_S s; -1: until the end), ONLY_A (host a's federates, default oscillator,damper),
 # START_DROP_MS (every packet of an application writer from host b to host c is dropped for that
-# long from the first: the data sessions' opening heartbeats and samples lost), RUN_ARGS (more arguments for every host's `avfed run`, e.g. --realtime 1), CAPTURE (a pcap
+# long from the first: the data sessions' opening heartbeats and samples lost), READERS_DROP_MS
+# (host b's announcements of its readers to host a dropped for that long: the master matches them
+# late), RUN_ARGS (more arguments for every host's `avfed run`, e.g. --realtime 1), CAPTURE (a pcap
 # file: every UDP packet crossing the bridge, captured in the bridge's namespace).
 set -euo pipefail
 BIN=$1 SCENARIO=$2 VENDOR=$3 LOSS=$4 DELAY=$5 MODE=${6:-flags}
@@ -21,7 +23,7 @@ ADDR=(10.231.0.1 10.231.0.2 10.231.0.3)
 RUN_ID=netns$TAG
 PIDS=()
 NFQ_PIDS=()
-JITTER_US=${JITTER_US:-0} PARTITION_AT=${PARTITION_AT:-0} PARTITION_S=${PARTITION_S:-0} START_DROP_MS=${START_DROP_MS:-0}
+JITTER_US=${JITTER_US:-0} PARTITION_AT=${PARTITION_AT:-0} PARTITION_S=${PARTITION_S:-0} START_DROP_MS=${START_DROP_MS:-0} READERS_DROP_MS=${READERS_DROP_MS:-0}
 ONLY_A=${ONLY_A:-oscillator,damper}
 read -r -a RUN_ARGS <<< "${RUN_ARGS:-}"
 TCPDUMP_PID=""
@@ -68,6 +70,11 @@ for i in 0 1 2; do
     # Host b -> host c through a queue of its own that drops the application writers' first packets.
     ip netns exec "$n" iptables -I OUTPUT 1 -o eth0 -d "${ADDR[2]}" -j NFQUEUE --queue-num 1 --queue-bypass
     ip netns exec "$n" "$BIN/nfq_delay" 1 "$DELAY" 300 "$JITTER_US" "$START_DROP_MS" & NFQ_PIDS+=($!)
+  fi
+  if [[ "$i" == 1 && "$READERS_DROP_MS" != 0 ]]; then
+    # Host b -> host a (the master) through a queue that drops host b's reader announcements.
+    ip netns exec "$n" iptables -I OUTPUT 1 -o eth0 -d "${ADDR[0]}" -j NFQUEUE --queue-num 2 --queue-bypass
+    ip netns exec "$n" "$BIN/nfq_delay" 2 "$DELAY" 300 "$JITTER_US" "$READERS_DROP_MS" subscriptions & NFQ_PIDS+=($!)
   fi
 done
 if [[ "$PARTITION_AT" != 0 ]]; then

@@ -47,6 +47,30 @@ TEST_P(ThreeHosts, DataSessionsWhoseFirstPacketsAreLostGiveTheInProcessDigest) {
   ExpectOwnNamespacesGone(r.output);
 }
 
+// Host b's announcements of its readers to host a (the master) are dropped for 3.5 s, longer than
+// liveness_timeout (3 s): the master matches them, and can beat to them, only then, while host b's
+// federates have waited since their Join. The first grant is proof that the master lives; before,
+// a federate measured the strict limit from its Join and reported a live master lost on it.
+TEST_P(ThreeHosts, ReadersTheMasterDiscoversLateGiveTheInProcessDigest) {
+  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = MultirateWith(
+      "netns-readers-late.toml",
+      {{"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3"},
+       {"\\[federates\\.oscillator\\]",
+        "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"}});
+  const auto r = RunProcess(
+      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0", "2000"}, 240,
+      {{"READERS_DROP_MS", "3500"}});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_EQ(r.output.find("lost the master"), std::string::npos) << r.output;
+  const auto at = r.output.find(" packets of subscription-announcing writers dropped");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const auto begin = r.output.rfind(' ', at - 1) + 1;
+  EXPECT_GT(std::stoi(r.output.substr(begin, at - begin)), 0) << r.output;
+  ExpectOwnNamespacesGone(r.output);
+}
+
 // One hosts table, `avfed run S --host NAME` in each namespace and no other flag: each host's
 // federates, the master on host a, DDS on the host's address, peers and run id derived. (Clean
 // links: loss and delay are the test above's subject.)

@@ -1,11 +1,13 @@
-// nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US [DROP_WRITERS_MS]]: holds every packet of an
+// nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US [DROP_WRITERS_MS [WHICH]]]: holds every packet of an
 // iptables NFQUEUE for DELAY_US plus a uniform random 0..JITTER_US, then accepts it (a stand-in for
 // tc netem, which this kernel lacks). A jitter larger than the gap between packets reorders them;
 // the number released out of arrival order is printed at exit. Exits by itself after MAX_SECONDS,
 // accepting whatever is still queued.
 // With DROP_WRITERS_MS, every RTPS packet that carries a DATA, DATA_FRAG or HEARTBEAT submessage of
-// an application (non-builtin) writer is dropped for DROP_WRITERS_MS from the first such packet:
-// a reliable session whose first heartbeats and samples are all lost, while discovery goes on.
+// the chosen writers is dropped for DROP_WRITERS_MS from the first such packet. WHICH is
+// "application" (the default: every non-builtin writer; a reliable session whose first heartbeats
+// and samples are all lost, while discovery goes on) or "subscriptions" (the SEDP writer that
+// announces the sender's readers: its peers match those readers late, all else flows).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -51,7 +53,17 @@ std::uint64_t g_dropped = 0;
 // writer's EntityId is 12 bytes from the start of a DATA (0x15) or DATA_FRAG (0x16) submessage,
 // 8 from that of a HEARTBEAT (0x07). An EntityId's last octet is its kind: 0x02/0x03 an application writer, with the
 // builtin bit 0xc0 clear (9.3.1.2).
-bool CarriesApplicationWriterTraffic(const unsigned char* ip, int length) {
+bool g_subscriptions_only = false;
+
+bool IsChosenWriter(const unsigned char* entity_id) {
+  // ENTITYID_SEDP_BUILTIN_SUBSCRIPTIONS_ANNOUNCER = {00,00,04,c2} (9.3.1.4).
+  if (g_subscriptions_only)
+    return entity_id[0] == 0 && entity_id[1] == 0 && entity_id[2] == 4 && entity_id[3] == 0xc2;
+  const unsigned char kind = entity_id[3];
+  return (kind & 0xc0) == 0 && (kind == 0x02 || kind == 0x03);
+}
+
+bool CarriesChosenWriterTraffic(const unsigned char* ip, int length) {
   if (length < 20 || (ip[0] >> 4) != 4 || ip[9] != IPPROTO_UDP) return false;
   const int udp = (ip[0] & 0x0f) * 4;
   const unsigned char* rtps = ip + udp + 8;
@@ -61,10 +73,7 @@ bool CarriesApplicationWriterTraffic(const unsigned char* ip, int length) {
     const unsigned char id = rtps[at], flags = rtps[at + 1];
     const int size = (flags & 1) ? rtps[at + 2] | (rtps[at + 3] << 8) : (rtps[at + 2] << 8) | rtps[at + 3];
     const int writer_at = id == 0x07 ? 8 : (id == 0x15 || id == 0x16) ? 12 : -1;
-    if (writer_at >= 0 && at + writer_at + 4 <= n) {
-      const unsigned char kind = rtps[at + writer_at + 3];
-      if ((kind & 0xc0) == 0 && (kind == 0x02 || kind == 0x03)) return true;
-    }
+    if (writer_at >= 0 && at + writer_at + 4 <= n && IsChosenWriter(rtps + at + writer_at)) return true;
     if (size == 0) break;  // the last submessage extends to the end of the packet
     at += 4 + size;
   }
@@ -75,7 +84,7 @@ int OnPacket(nfq_q_handle* qh, nfgenmsg*, nfq_data* nfa, void*) {
   if (const nfqnl_msg_packet_hdr* h = nfq_get_msg_packet_hdr(nfa)) {
     unsigned char* payload = nullptr;
     const int length = g_drop_writers.count() > 0 ? nfq_get_payload(nfa, &payload) : -1;
-    if (length > 0 && CarriesApplicationWriterTraffic(payload, length)) {
+    if (length > 0 && CarriesChosenWriterTraffic(payload, length)) {
       if (!g_drop_until) g_drop_until = Clock::now() + g_drop_writers;
       if (Clock::now() < *g_drop_until) {
         nfq_set_verdict(qh, ntohl(h->packet_id), NF_DROP, 0, nullptr);
@@ -102,12 +111,15 @@ void Release(nfq_q_handle* qh, const Pending& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4 || argc > 6) {
-    std::fprintf(stderr, "usage: nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US [DROP_WRITERS_MS]]\n");
+  if (argc < 4 || argc > 7 || (argc == 7 && std::strcmp(argv[6], "application") != 0 &&
+                                std::strcmp(argv[6], "subscriptions") != 0)) {
+    std::fprintf(stderr,
+                 "usage: nfq_delay QUEUE DELAY_US MAX_SECONDS [JITTER_US [DROP_WRITERS_MS [application|subscriptions]]]\n");
     return 2;
   }
+  g_subscriptions_only = argc == 7 && std::strcmp(argv[6], "subscriptions") == 0;
   if (argc >= 5) g_jitter_us = std::atol(argv[4]);
-  if (argc == 6) g_drop_writers = std::chrono::milliseconds(std::atol(argv[5]));
+  if (argc >= 6) g_drop_writers = std::chrono::milliseconds(std::atol(argv[5]));
   const int queue = std::atoi(argv[1]);
   g_delay = std::chrono::microseconds(std::atol(argv[2]));
   const auto end = Clock::now() + std::chrono::seconds(std::atol(argv[3]));
@@ -147,8 +159,8 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "nfq_delay: %llu packets, %llu released out of arrival order\n",
                static_cast<unsigned long long>(g_released), static_cast<unsigned long long>(g_reordered));
   if (g_drop_writers.count() > 0)
-    std::fprintf(stderr, "nfq_delay: %llu packets of application writers dropped\n",
-                 static_cast<unsigned long long>(g_dropped));
+    std::fprintf(stderr, "nfq_delay: %llu packets of %s writers dropped\n", static_cast<unsigned long long>(g_dropped),
+                 g_subscriptions_only ? "subscription-announcing" : "application");
   nfq_destroy_queue(qh);
   nfq_close(h);
   return 0;

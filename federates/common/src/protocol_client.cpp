@@ -134,6 +134,7 @@ void ProtocolClient::Join(const std::vector<DeclaredPort>& ports) { SendJoin(por
 void ProtocolClient::HandlePreRunControl(const msg::Control& c) {
   if (!ForMe(c.run_id, c.target, c.target_pid, c.target_host)) return;
   CheckControl(c);
+  NoteMasterAlive();
   switch (c.kind) {
     case msg::ControlKind::CONTROL_REJECT:
     case msg::ControlKind::CONTROL_ABORT:
@@ -244,6 +245,7 @@ void ProtocolClient::DrainControl(bool all) {
     control_dirty_ = true;
     if (!ForMe(c.run_id, c.target, c.target_pid, c.target_host)) continue;
     CheckControl(c);
+    NoteMasterAlive();
     switch (c.kind) {
       case msg::ControlKind::CONTROL_GRANT:
         granted_ = std::max(granted_, c.horizon);
@@ -399,6 +401,15 @@ void ProtocolClient::DrainBeats() {
     std::lock_guard l(beat_mu_);
     last_master_beat_ = Clock::now();
   }
+}
+
+// A lost discovery message can keep the master's beat writer from matching this federate's reader
+// for seconds (a lossy link; Fast DDS repairs discovery every 3 s), while the grants already come:
+// without this, the first grant switched to the strict limit against the time of the Join, and a
+// live master was reported lost.
+void ProtocolClient::NoteMasterAlive() {
+  std::lock_guard l(beat_mu_);
+  last_master_beat_ = Clock::now();
 }
 
 void ProtocolClient::Close() {

@@ -128,6 +128,8 @@ class ProtocolClient {
   void CheckStepWatchdog();
   void WaitForActivity(int ms);
   void DrainBeats();
+  // Any message of this run from the master proves it alive, as its beats do (NoteMasterAlive).
+  void NoteMasterAlive();
 
   const Scenario& scenario_;
   const FederateOptions& opt_;

@@ -385,8 +385,6 @@ TEST_P(Faults, MalformedJoinFromAStrangerIsAnErrorNamingIt) {
 // Three hosts in network namespaces made by netns_run.sh (bridge, own addresses, unicast peers;
 // deleted afterwards, also on failure): the multi-rate federation, paced to the wall clock, with a
 // liveness timeout long enough for a lossy link's repairs, host a's launcher running the master.
-bool CanMakeNamespaces() { return geteuid() == 0 && std::system("ip netns list > /dev/null 2>&1") == 0; }
-
 std::string NetnsScenario(const std::string& name, const std::string& duration, const std::string& liveness_s) {
   return MultirateWith(name, {{"duration = 5 ", "duration = " + duration + " "},
                               {"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = " + liveness_s},
@@ -395,12 +393,11 @@ std::string NetnsScenario(const std::string& name, const std::string& duration, 
                                "[federates.oscillator]"}});
 }
 
-ProcessResult RunOnThreeHosts(const std::string& scenario, const std::string& vendor, const std::string& loss,
-                              const std::string& delay_us, const std::map<std::string, std::string>& env) {
+ProcessResult RunPacedOnThreeHosts(const std::string& scenario, const std::string& vendor, const std::string& loss,
+                                   const std::string& delay_us, const std::map<std::string, std::string>& env) {
   auto e = env;
   e["RUN_ARGS"] = "--realtime 1";
-  return RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), scenario, vendor, loss, delay_us},
-                    240, e);
+  return RunOnThreeHosts(scenario, vendor, loss, delay_us, e);
 }
 
 // 10 % loss on arrival and 50 ms delay plus up to 10 ms of jitter on departure (packets sent less
@@ -412,7 +409,7 @@ TEST_P(Faults, LossyReorderingNetworkAndAShortPartitionGiveTheInProcessDigest) {
   const std::string s = NetnsScenario("netns-short-" + GetParam() + ".toml", "6", "5");
   const auto reference = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(reference.exit_code, 0) << reference.output;
-  const auto r = RunOnThreeHosts(s, GetParam(), "0.10", "50000",
+  const auto r = RunPacedOnThreeHosts(s, GetParam(), "0.10", "50000",
                                  {{"JITTER_US", "10000"}, {"PARTITION_AT", "4"}, {"PARTITION_S", "2"}});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output)) << r.output;
@@ -442,7 +439,7 @@ TEST_P(Faults, LongPartitionEndsTheRunNamingTheLostFederates) {
   const auto derive = Avfed({"run", s, "--record", f, "--executive", "inprocess"});
   ASSERT_EQ(derive.exit_code, 0) << derive.output;
   std::filesystem::remove(f);
-  const auto r = RunOnThreeHosts(f + ".scenario.toml", GetParam(), "0", "0",
+  const auto r = RunPacedOnThreeHosts(f + ".scenario.toml", GetParam(), "0", "0",
                                  {{"PARTITION_AT", "4"}, {"PARTITION_S", "-1"}, {"ONLY_A", "oscillator,damper,recorder"}});
   EXPECT_NE(r.exit_code, 0) << r.output;
   std::smatch m;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -53,6 +54,17 @@ inline void ExpectNothingLeft(const std::string& run_id) {
   for (int i = 0; i < 100 && !ProcessesMatching(run_id).empty(); ++i) usleep(20000);
   EXPECT_TRUE(ProcessesMatching(run_id).empty()) << "processes of run " << run_id << " are still running";
   CleanFastddsShm();
+}
+
+// Root and `ip netns`: what netns_run.sh needs to make its three hosts.
+inline bool CanMakeNamespaces() { return geteuid() == 0 && std::system("ip netns list > /dev/null 2>&1") == 0; }
+
+// netns_run.sh: the scenario split over three hosts in network namespaces, each host's arriving
+// packets lost with `loss` and its departing ones delayed by `delay_us`; `env` sets its options.
+inline ProcessResult RunOnThreeHosts(const std::string& scenario, const std::string& vendor, const std::string& loss,
+                                     const std::string& delay_us, const std::map<std::string, std::string>& env = {}) {
+  return RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), scenario, vendor, loss, delay_us},
+                    240, env);
 }
 
 // The namespaces netns_run.sh made for this run (it prints their names) are gone; other tests'

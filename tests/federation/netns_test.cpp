@@ -6,20 +6,35 @@
 
 using namespace avfed::testing;
 
+namespace {
+
+const std::pair<std::string, std::string> kThreePeers = {
+    "\\[federates\\.oscillator\\]",
+    "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"};
+// A lossy network repairs by retransmission: allow more silence than on loopback.
+const std::pair<std::string, std::string> kLivenessForLoss = {"lookahead = 0\\.25",
+                                                              "lookahead = 0.25\nliveness_timeout = 3"};
+
+std::string GoldenDigest() { return ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16); }
+
+// How many packets nfq_delay reported dropping of the given writers ("application", ...).
+int DroppedPackets(const std::string& output, const std::string& writers) {
+  const auto at = output.find(" packets of " + writers + " writers dropped");
+  if (at == std::string::npos) return -1;
+  const auto begin = output.rfind(' ', at - 1) + 1;
+  return std::stoi(output.substr(begin, at - begin));
+}
+
+}  // namespace
+
 class ThreeHosts : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
-  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
-  // A lossy network repairs by retransmission: allow more silence than on loopback.
-  const std::string s = MultirateWith(
-      "netns.toml",
-      {{"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3"},
-       {"\\[federates\\.oscillator\\]",
-        "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"}});
-  const auto r =
-      RunProcess({"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0.05", "2000"}, 240);
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = MultirateWith("netns.toml", {kLivenessForLoss, kThreePeers});
+  const auto r = RunOnThreeHosts(s, GetParam(), "0.05", "2000");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), GoldenDigest()) << r.output;
   ExpectOwnNamespacesGone(r.output);
 }
 
@@ -29,21 +44,13 @@ TEST_P(ThreeHosts, LossyDelayedLinksGiveTheInProcessDigest) {
 // the opening sample (runner's OpenDataStreams) a Cyclone reader of a Fast DDS writer skipped
 // every sample written before it and the mixed run stalled at instant 0.
 TEST_P(ThreeHosts, DataSessionsWhoseFirstPacketsAreLostGiveTheInProcessDigest) {
-  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
-  const std::string s = MultirateWith(
-      "netns-start-drop.toml",
-      {{"\\[federates\\.oscillator\\]",
-        "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"}});
-  const auto r = RunProcess(
-      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0", "2000"}, 240,
-      {{"START_DROP_MS", "1500"}});
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = MultirateWith("netns-start-drop.toml", {kThreePeers});
+  const auto r = RunOnThreeHosts(s, GetParam(), "0", "2000", {{"START_DROP_MS", "1500"}});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), GoldenDigest()) << r.output;
   // The drop did happen: its queue counts the packets it dropped.
-  const auto at = r.output.find(" packets of application writers dropped");
-  ASSERT_NE(at, std::string::npos) << r.output;
-  const auto begin = r.output.rfind(' ', at - 1) + 1;
-  EXPECT_GT(std::stoi(r.output.substr(begin, at - begin)), 0) << r.output;
+  EXPECT_GT(DroppedPackets(r.output, "application"), 0) << r.output;
   ExpectOwnNamespacesGone(r.output);
 }
 
@@ -52,22 +59,13 @@ TEST_P(ThreeHosts, DataSessionsWhoseFirstPacketsAreLostGiveTheInProcessDigest) {
 // federates have waited since their Join. The first grant is proof that the master lives; before,
 // a federate measured the strict limit from its Join and reported a live master lost on it.
 TEST_P(ThreeHosts, ReadersTheMasterDiscoversLateGiveTheInProcessDigest) {
-  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
-  const std::string s = MultirateWith(
-      "netns-readers-late.toml",
-      {{"lookahead = 0\\.25", "lookahead = 0.25\nliveness_timeout = 3"},
-       {"\\[federates\\.oscillator\\]",
-        "[network]\npeers = [\"10.231.0.1\", \"10.231.0.2\", \"10.231.0.3\"]\n\n[federates.oscillator]"}});
-  const auto r = RunProcess(
-      {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, GetParam(), "0", "2000"}, 240,
-      {{"READERS_DROP_MS", "3500"}});
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
+  const std::string s = MultirateWith("netns-readers-late.toml", {kLivenessForLoss, kThreePeers});
+  const auto r = RunOnThreeHosts(s, GetParam(), "0", "2000", {{"READERS_DROP_MS", "3500"}});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), GoldenDigest()) << r.output;
   EXPECT_EQ(r.output.find("lost the master"), std::string::npos) << r.output;
-  const auto at = r.output.find(" packets of subscription-announcing writers dropped");
-  ASSERT_NE(at, std::string::npos) << r.output;
-  const auto begin = r.output.rfind(' ', at - 1) + 1;
-  EXPECT_GT(std::stoi(r.output.substr(begin, at - begin)), 0) << r.output;
+  EXPECT_GT(DroppedPackets(r.output, "subscription-announcing"), 0) << r.output;
   ExpectOwnNamespacesGone(r.output);
 }
 
@@ -75,7 +73,7 @@ TEST_P(ThreeHosts, ReadersTheMasterDiscoversLateGiveTheInProcessDigest) {
 // federates, the master on host a, DDS on the host's address, peers and run id derived. (Clean
 // links: loss and delay are the test above's subject.)
 TEST_P(ThreeHosts, OneHostsTableAndHostNameOnlyGiveTheInProcessDigest) {
-  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
   const std::string vendor = GetParam();
   const std::string dds_b = vendor == "cyclone" ? "cyclone" : "fastdds";
   const std::string dds_ac = vendor == "fastdds" ? "fastdds" : "cyclone";
@@ -93,7 +91,7 @@ TEST_P(ThreeHosts, OneHostsTableAndHostNameOnlyGiveTheInProcessDigest) {
   const auto r = RunProcess(
       {"/bin/bash", Source("tests/federation/netns_run.sh"), BinDir(), s, vendor, "0", "0", "hosts"}, 240);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(RunDigestOf(r.output), ReadFile(Source("tests/data/golden/multirate.digest")).substr(0, 16)) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), GoldenDigest()) << r.output;
   EXPECT_NE(r.output.find("joining run"), std::string::npos) << r.output;
   ExpectOwnNamespacesGone(r.output);
 }

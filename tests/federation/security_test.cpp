@@ -302,7 +302,7 @@ TEST_F(Security, TheWireShowsNoTopicNamesAndNoSampleValues) {
 class SecuredThreeHosts : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SecuredThreeHosts, HostNameOnlyGivesTheInProcessDigest) {
-  if (geteuid() != 0 || std::system("ip netns list > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs root and ip netns";
+  if (!CanMakeNamespaces()) GTEST_SKIP() << "needs root and ip netns";
   const std::string vendor = GetParam();
   const std::string dds_b = vendor == "cyclone" ? "cyclone" : "fastdds";
   const std::string dds_ac = vendor == "fastdds" ? "fastdds" : "cyclone";

@@ -45,16 +45,12 @@ std::uint64_t g_jitter_draws = 0;
 volatile std::sig_atomic_t g_stop = 0;
 std::uint64_t g_arrived = 0, g_released = 0, g_reordered = 0, g_latest_released = 0;
 std::chrono::milliseconds g_drop_writers{0};
+bool g_subscriptions_only = false;
 std::optional<Clock::time_point> g_drop_until;
 std::uint64_t g_dropped = 0;
 
-// RTPS 2.x (OMG formal/2019-04-03): a 20-byte header ("RTPS", version, vendor, GUID prefix), then
-// submessages of a 4-byte header (id, flags with bit 0 = little endian, octetsToNextHeader). The
-// writer's EntityId is 12 bytes from the start of a DATA (0x15) or DATA_FRAG (0x16) submessage,
-// 8 from that of a HEARTBEAT (0x07). An EntityId's last octet is its kind: 0x02/0x03 an application writer, with the
-// builtin bit 0xc0 clear (9.3.1.2).
-bool g_subscriptions_only = false;
-
+// An EntityId's last octet is its kind: 0x02/0x03 an application writer, with the builtin bit 0xc0
+// clear (RTPS 2.x, OMG formal/2019-04-03, 9.3.1.2).
 bool IsChosenWriter(const unsigned char* entity_id) {
   // ENTITYID_SEDP_BUILTIN_SUBSCRIPTIONS_ANNOUNCER = {00,00,04,c2} (9.3.1.4).
   if (g_subscriptions_only)
@@ -63,6 +59,10 @@ bool IsChosenWriter(const unsigned char* entity_id) {
   return (kind & 0xc0) == 0 && (kind == 0x02 || kind == 0x03);
 }
 
+// RTPS: a 20-byte header ("RTPS", version, vendor, GUID prefix), then submessages of a 4-byte
+// header (id, flags with bit 0 = little endian, octetsToNextHeader). The writer's EntityId is 12
+// bytes from the start of a DATA (0x15) or DATA_FRAG (0x16) submessage, 8 from that of a HEARTBEAT
+// (0x07).
 bool CarriesChosenWriterTraffic(const unsigned char* ip, int length) {
   if (length < 20 || (ip[0] >> 4) != 4 || ip[9] != IPPROTO_UDP) return false;
   const int udp = (ip[0] & 0x0f) * 4;

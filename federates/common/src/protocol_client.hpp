@@ -128,7 +128,7 @@ class ProtocolClient {
   void CheckStepWatchdog();
   void WaitForActivity(int ms);
   void DrainBeats();
-  // Any message of this run from the master proves it alive, as its beats do (NoteMasterAlive).
+  // Any message of this run from the master proves it alive, as its beats do.
   void NoteMasterAlive();
 
   const Scenario& scenario_;

@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # bench/run.sh: the lockstep benchmark, in one sitting. Prints frames per second per
 # scenario and vendor next to the DDS round-trip time measured in the same run (ddsperf and
-# avfed's own ping-pong), as ratios, and peak memory. Baseline: OpenRTI 0.10, 7 federates,
-# ~1,250 steps/s on this machine class = 0.019 frames per Cyclone round trip;
-# target 0.056 (3x). Also: shared memory on vs off (--no-shm) and the in-process executive as
-# the compute floor, and peak memory of every process at two run lengths (flat memory).
+# avfed's own ping-pong), as ratios, and peak memory. Baselines, OpenRTI 0.10 on this machine
+# class with 7 federates (OpenRTI is not a Debian package, so it is not rerun here): over TCP
+# ~1,250 steps/s = 0.019 frames per Cyclone round trip (target 0.056, 3x); with its federates as
+# threads of one process 0.09 frames per round trip (target: alltoall7 on Cyclone >= 1.0x that).
+# Also: shared memory on vs off (--no-shm), the memo example with callbacks computing
+# (callback_stepping "auto", the default) vs not (false), the in-process executive as the compute
+# floor (targets: memo federated >= 0.10x in-process, Fast DDS >= 0.8x Cyclone on alltoall7), and
+# peak memory of every process at two run lengths (flat memory).
 # Usage: bench/run.sh [BUILD_DIR] [REPEATS]   (default 5 repeats, medians, every variant interleaved)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -53,6 +57,11 @@ SCEN=(bench/alltoall2.toml bench/alltoall4.toml bench/alltoall7.toml bench/chain
 # memo example in-process (the compute floor).
 SHM_SCEN=(bench/alltoall7.toml scenarios/tmx3491-example.toml)
 declare -A SHM NOSHM INPROC
+MEMO=scenarios/tmx3491-example.toml
+tmpdir=$(mktemp -d)
+trap 'rm -rf "$tmpdir"' EXIT
+sed 's/^\[run\]$/[run]\ncallback_stepping = false/' $MEMO > "$tmpdir/memo-own-thread.toml"
+AUTO="" OWN=""
 for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every variant alike
   for s in "${SCEN[@]}"; do
     for v in cyclone fastdds; do
@@ -68,6 +77,9 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
     done
     INPROC[$s]+="$($BIN/avfed run "$s" --executive inprocess 2>&1 | sed -n 's/^frames per second: //p') "
   done
+  # Paired: the memo example computing on each federate's own thread, then in the callbacks (Cyclone).
+  read -r f _ <<<"$(fps_of "$tmpdir/memo-own-thread.toml" cyclone)"; OWN+="$f "
+  read -r f _ <<<"$(fps_of $MEMO cyclone)"; AUTO+="$f "
 done
 rtt_after=$(ddsperf_rtt)
 echo "load average after: $(cut -d" " -f1-3 /proc/loadavg)"
@@ -93,12 +105,12 @@ a7=$(tr ' ' '\n' <<<"${FPS[bench/alltoall7.toml,cyclone]}" | grep -v '^$' | medi
 c7=$(tr ' ' '\n' <<<"${FPS[bench/chain7.toml,cyclone]}" | grep -v '^$' | median)
 awk -v a="$a7" -v c="$c7" -v r="$rtt" -v o="$own_cyc" 'BEGIN {
   x = a*r*1e-6;
-  printf "alltoall7 on Cyclone: fps x RTT = %.4f; OpenRTI baseline 0.019 -> ratio %.2f; target 0.056 -> %s\n", x, x/0.019, (x >= 0.056 ? "met" : "NOT met");
+  printf "alltoall7 on Cyclone: fps x RTT = %.4f; OpenRTI over TCP 0.019 -> ratio %.2f (target 3: %s); OpenRTI threads 0.09 -> ratio %.2f (target 1: %s)\n", x, x/0.019, (x >= 0.056 ? "met" : "NOT met"), x/0.09, (x >= 0.09 ? "met" : "NOT met");
   layer = 1e6/c/7;
   printf "chain7 on Cyclone: %.1f us per layer = %.2f ddsperf RTT = %.2f avfed-pingpong RTT (target <= 2 RTT)\n", layer, layer/r, layer/o;
 }'
 f7=$(tr ' ' '\n' <<<"${FPS[bench/alltoall7.toml,fastdds]}" | grep -v '^$' | median)
-awk -v a="$a7" -v f="$f7" 'BEGIN { printf "alltoall7: Fast DDS / Cyclone = %.2f (target >= 0.8)\n", f/a }'
+awk -v a="$a7" -v f="$f7" 'BEGIN { printf "alltoall7: Fast DDS / Cyclone = %.2f (target >= 0.8: %s)\n", f/a, (f/a >= 0.8 ? "met" : "NOT met") }'
 
 echo
 echo "shared memory (same-host peers; Fast DDS SHM transport; Cyclone through iceoryx, docs/time-protocol.md):"
@@ -112,13 +124,18 @@ for s in "${SHM_SCEN[@]}"; do
       "$(awk -v a="$on" -v b="$off" 'BEGIN{print a/b}')" "$ip" "$(awk -v a="$on" -v b="$ip" 'BEGIN{print a/b}')"
   done
 done
+auto=$(tr ' ' '\n' <<<"$AUTO" | grep -v '^$' | median)
+own=$(tr ' ' '\n' <<<"$OWN" | grep -v '^$' | median)
+ip=$(tr ' ' '\n' <<<"${INPROC[$MEMO]}" | grep -v '^$' | median)
+awk -v a="$auto" -v o="$own" -v i="$ip" 'BEGIN {
+  printf "memo example, Cyclone, paired: callbacks compute (auto) %.0f fps, own threads (false) %.0f fps: %.2fx\n", a, o, a/o;
+  printf "memo example federated / in-process = %.3f (target >= 0.10: %s)\n", a/i, (a/i >= 0.10 ? "met" : "NOT met") }'
 
 # Flat memory: the approach scenario for 20 and for 80 s of logical time; every process's peak
 # resident set (VmHWM) in the longer run over its peak in the shorter one (1.00 = flat).
 echo
 echo "peak memory, approach scenario 20 s vs 80 s (largest ratio over every process; 1.00 = flat):"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+tmp=$tmpdir
 for d in 20 80; do
   sed -E "s/^duration = [0-9]+/duration = $d/" scenarios/tmx3491-approach.toml > "$tmp/approach$d.toml"
 done

@@ -3,7 +3,8 @@
 // it), Fast DDS through its own transport. The digest is the same with it on and off; samples do go
 // through iceoryx; a writer far ahead of a slow reader loses nothing through the bounded queues;
 // RouDi is never left behind, one avfed did not start is used and left alone, one left by a killed
-// run is reused and then stopped; without iox-roudi a Cyclone run says how to go on.
+// run is reused and then stopped; without iox-roudi a Cyclone run says how to go on; federates
+// compute in iceoryx's callbacks, not in Cyclone's receive threads'.
 #include <csignal>
 #include <filesystem>
 #include <functional>
@@ -85,6 +86,42 @@ TEST_F(SharedMemory, CycloneDataGoesThroughIceoryx) {
     EXPECT_EQ(traces.find("Reader's topic name will be DDS:Cyclone:oscillator") != std::string::npos, !off);
   }
   std::filesystem::remove_all(dir);
+}
+
+// `callback_stepping = "auto"` (the default): a Cyclone federate computes in the callback of
+// iceoryx's listener thread, which handles no acknowledgments; over UDP a callback would run on
+// Cyclone's receive thread, so it wakes the federate's own thread instead; `false` never computes
+// in a callback. Each federate says at debug level how many of its instants a callback computed.
+TEST_F(SharedMemory, CycloneComputesInSharedMemoryCallbacksOnly) {
+  const std::string never = MultirateWith("never_in_callbacks.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\ncallback_stepping = false"}});
+  struct Case {
+    std::string scenario;
+    bool no_shm;
+    bool expect_callbacks;
+  };
+  for (const Case& c : {Case{Source("tests/data/multirate.toml"), false, true},
+                        Case{Source("tests/data/multirate.toml"), true, false}, Case{never, false, false}}) {
+    SCOPED_TRACE(c.scenario + (c.no_shm ? " --no-shm" : ""));
+    const std::string run_id = NextRunId();
+    std::vector<std::string> args = {"--log-level", "debug", "run", c.scenario, "--dds", "cyclone",
+                                     "--run-id", run_id, "--domain", std::to_string(NextDomain())};
+    if (c.no_shm) args.push_back("--no-shm");
+    const auto r = Avfed(args, 120);
+    ExpectNothingLeft(run_id);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), Golden());
+    const std::regex line("federate '([a-z_]+)': (\\d+) of (\\d+) instants computed in middleware callbacks");
+    long in_callbacks = 0, instants = 0, federates = 0;
+    for (std::sregex_iterator m(r.output.begin(), r.output.end(), line), end; m != end; ++m, ++federates) {
+      in_callbacks += std::stol((*m)[2]);
+      instants += std::stol((*m)[3]);
+    }
+    EXPECT_GE(federates, 5) << r.output;
+    if (c.expect_callbacks)
+      EXPECT_GT(in_callbacks, instants / 2) << r.output;
+    else
+      EXPECT_EQ(in_callbacks, 0) << r.output;
+  }
 }
 
 // iceoryx's queues hold at most 256 samples and drop the oldest: a writer uses them only if the

@@ -3,6 +3,7 @@
 // taken in place.
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
+#include <dds/ddsi/q_thread.h>
 
 #include <xxhash.h>
 
@@ -248,6 +249,12 @@ class CycloneTransport : public Transport {
   }
 
   std::string vendor() const override { return "cyclone"; }
+
+  // Cyclone's own threads (recv, recvUC, dq.*, tev) are registered ALIVE; they process the
+  // acknowledgments a writer's history waits for. Shared-memory samples are delivered by
+  // iceoryx's listener thread, which Cyclone only registers lazily (as it does application
+  // threads), and which handles nothing else: a write there never waits for itself.
+  bool CallbackThreadMayPublish() const override { return lookup_thread_state()->state != THREAD_STATE_ALIVE; }
 
  private:
   dds_entity_t Topic(const std::string& name, const TypeOps& type) {

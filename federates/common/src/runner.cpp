@@ -99,10 +99,14 @@ class FederateRunner {
     stepper_ = std::make_unique<Stepper>(
         Stepper::Settings{opt_.name, scenario_.step_timeout_s, observer_, scenario_.callback_stepping,
                           // Observers (a recorder) never skip: they would lose what they observe.
-                          realtime && !observer_ && scenario_.realtime.overrun == OverrunPolicy::kSkip},
+                          realtime && !observer_ && scenario_.realtime.overrun == OverrunPolicy::kSkip,
+                          [t = transport_.get()] { return t->CallbackThreadMayPublish(); }},
         plan_, *instance_, *client_, inputs_, outputs_, wake_);
     stepper_ready_ = true;
     stepper_->Loop();
+    log::Debug("avfed-" + spec_->kind, "federate '" + opt_.name + "': " + std::to_string(stepper_->callback_steps()) +
+                                           " of " + std::to_string(instance_->steps()) +
+                                           " instants computed in middleware callbacks");
     instance_->SetRunDigest(Hex(client_->run_digest()));
     instance_->Finish();
     client_->SendStopped(client_->completed(), PeakRssKib());

@@ -70,6 +70,11 @@ const toml::node* Config::Find(const std::string& key) const {
 
 bool Config::Has(const std::string& key) const { return Find(key) != nullptr; }
 
+bool Config::IsString(const std::string& key) const {
+  const toml::node* n = Find(key);
+  return n && n->is_string();
+}
+
 bool Config::IsArray(const std::string& key) const {
   const toml::node* n = Find(key);
   return n && n->is_array();
@@ -385,7 +390,12 @@ Scenario ParseScenario(const std::string& text, const std::string& file, const s
     *value = run.Number(key, fallback);
     if (*value <= 0) run.Fail(key, "must be positive");
   }
-  s.callback_stepping = run.Bool("callback_stepping", false);
+  if (run.IsString("callback_stepping")) {
+    if (run.String("callback_stepping") != "auto") run.Fail("callback_stepping", "must be true, false or \"auto\"");
+    s.callback_stepping = CallbackStepping::kShared;
+  } else if (run.Has("callback_stepping")) {
+    s.callback_stepping = run.Bool("callback_stepping") ? CallbackStepping::kAlways : CallbackStepping::kNever;
+  }
   s.shared_memory = run.Bool("shared_memory", true);
   for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
     if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");

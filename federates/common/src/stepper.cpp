@@ -57,6 +57,7 @@ Stepper::Progress Stepper::Advance(bool may_step) {
       const Instant t = next_;
       client_.SetWaitingFor(-1);
       instance_.Repeat(t, publish_);
+      if (advancing_in_callback_) ++callback_steps_;
       client_.SetStepNs(-1);
       client_.CountSkipped();
       client_.SetCompleted(t);
@@ -69,6 +70,7 @@ Stepper::Progress Stepper::Advance(bool may_step) {
       const Instant t = next_;
       client_.SetWaitingFor(-1);
       TimedStep(t);
+      if (advancing_in_callback_) ++callback_steps_;
       client_.SetCompleted(t);
       next_ = t + plan_.period;
       if (next_ > plan_.end || next_ / plan_.report_every != t / plan_.report_every || next_ > granted)
@@ -101,10 +103,10 @@ void Stepper::TimedStep(Instant t) {
 }
 
 // Exactly one thread advances the federate at a time; a call that finds another one busy leaves
-// a note so the busy one goes round again. Callbacks (may_step false) take samples and wake the
+// a note so the busy one goes round again. Callbacks that may not step take samples and wake the
 // federate's thread once the next instant can be computed: one wake-up per instant, not one per
 // sample.
-void Stepper::Pump(bool may_step) {
+void Stepper::Pump(bool may_step, bool in_callback) {
   if (!running_ || closing_) return;
   pending_ = true;
   bool ready = false;
@@ -114,6 +116,7 @@ void Stepper::Pump(bool may_step) {
     while (pending_.exchange(false) && !closing_) {
       try {
         if (!finished_ && !failed_) {
+          advancing_in_callback_ = in_callback;
           const Progress p = Advance(may_step);
           if (p == Progress::kFinished) finished_ = true;
           ready = p == Progress::kReady;

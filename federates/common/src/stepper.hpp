@@ -1,10 +1,11 @@
 // Advances a federate through its granted instants: who computes on which thread. Exactly one
 // thread advances at a time; middleware callbacks take samples and wake the federate's own thread
-// (or, with [run] callback_stepping, compute themselves); the federate's thread loops in Loop().
+// (or, per [run] callback_stepping, compute themselves); the federate's thread loops in Loop().
 #pragma once
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,8 +29,10 @@ class Stepper {
     std::string name;
     double step_timeout_s;
     bool observer;              // polls its inputs every kObserverPollMs instead of waiting for callbacks
-    bool step_in_callback;      // [run] callback_stepping: callbacks compute and publish themselves
-    bool skip_overdue = false;  // real time with [realtime] overrun = "skip"
+    CallbackStepping callback_stepping;  // [run] callback_stepping: which callbacks compute and publish
+    bool skip_overdue = false;           // real time with [realtime] overrun = "skip"
+    // kShared: asked in each callback whether its thread may publish (Transport::CallbackThreadMayPublish).
+    std::function<bool()> callback_thread_may_publish = [] { return false; };
   };
   Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client,
           InputCache& inputs, std::vector<OutputPort>& outputs, Wake& wake);
@@ -37,9 +40,17 @@ class Stepper {
   bool running() const { return running_; }
   // Advances as far as possible on the calling thread: the federate's own (may_step) or a
   // middleware callback (may compute only with callback stepping).
-  void Pump(bool may_step);
-  // A middleware data or control callback: takes samples, and computes only with callback stepping.
-  void OnData() { Pump(settings_.step_in_callback); }
+  void Pump(bool may_step, bool in_callback = false);
+  // A middleware data or control callback: takes samples, and computes where callback stepping
+  // allows it.
+  void OnData() {
+    const CallbackStepping mode = settings_.callback_stepping;
+    Pump(mode == CallbackStepping::kAlways ||
+             (mode == CallbackStepping::kShared && settings_.callback_thread_may_publish()),
+         true);
+  }
+  // Instants computed (or, skipping, repeated) by a middleware callback rather than the federate's thread.
+  std::int64_t callback_steps() const { return callback_steps_; }
   // Steps until the master's stop has arrived after the last instant; throws the first error.
   void Loop();
   // No thread advances after this returns (or a warning on stderr says one still did).
@@ -67,6 +78,8 @@ class Stepper {
   std::string waiting_on_;
   std::atomic<bool> running_{false}, closing_{false}, busy_{false}, pending_{false}, finished_{false}, failed_{false};
   std::atomic<bool> sweep_{true};
+  bool advancing_in_callback_ = false;  // set by the one thread that advances (busy_)
+  std::atomic<std::int64_t> callback_steps_{0};
   std::exception_ptr error_;  // guarded by wake_.mu
 };
 

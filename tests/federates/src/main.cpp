@@ -49,6 +49,7 @@ class TypeHashFault : public fedkit::Transport {
     return inner_->CreateReader(topic, type, qos, std::move(on_data));
   }
   std::string vendor() const override { return inner_->vendor(); }
+  bool CallbackThreadMayPublish() const override { return inner_->CallbackThreadMayPublish(); }
 
  private:
   std::unique_ptr<fedkit::Transport> inner_;

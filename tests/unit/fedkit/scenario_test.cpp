@@ -46,6 +46,27 @@ TEST(Scenario, ParsesRunNetworkAndFederates) {
   EXPECT_TRUE(s.peers.empty());  // loopback by default
 }
 
+TEST(Scenario, CallbackSteppingIsAutoUnlessSaidOtherwise) {
+  using avfed::fedkit::CallbackStepping;
+  auto with = [](const std::string& line) {
+    std::string text = kMinimal;
+    return ParseScenario(text.replace(text.find("seed = 5"), 8, "seed = 5\n" + line), "s.toml").callback_stepping;
+  };
+  EXPECT_EQ(ParseScenario(kMinimal, "s.toml").callback_stepping, CallbackStepping::kShared);
+  EXPECT_EQ(with("callback_stepping = \"auto\""), CallbackStepping::kShared);
+  EXPECT_EQ(with("callback_stepping = true"), CallbackStepping::kAlways);
+  EXPECT_EQ(with("callback_stepping = false"), CallbackStepping::kNever);
+  std::string bad = kMinimal;
+  bad.replace(bad.find("seed = 5"), 8, "seed = 5\ncallback_stepping = \"sometimes\"");
+  const std::string e = ErrorOf(bad);
+  EXPECT_NE(e.find("s.toml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'run.callback_stepping'"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be true, false or \"auto\""), std::string::npos) << e;
+  bad = kMinimal;
+  EXPECT_NE(ErrorOf(bad.replace(bad.find("seed = 5"), 8, "seed = 5\ncallback_stepping = 1")).find("must be true or false"),
+            std::string::npos);
+}
+
 TEST(Scenario, SyntaxErrorsNameFileLineAndColumn) {
   const auto e = ErrorOf("[run]\nduration = 20\n[federates.a\n");
   EXPECT_EQ(e.rfind("s.toml:3:", 0), 0u) << e;

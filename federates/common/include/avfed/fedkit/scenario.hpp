@@ -43,6 +43,7 @@ class Config {
   bool Has(const std::string& key) const;
   bool IsArray(const std::string& key) const;  // present and an array (for "a number or an array" keys)
   bool IsTable(const std::string& key) const;
+  bool IsString(const std::string& key) const;  // present and a string (for "true, false or a word" keys)
   std::vector<std::string> Keys() const;                            // the table's keys, sorted (claims none)
   void Claim(const std::string& key) const { used_->insert(key); }  // read by someone else
   // The whole table, for a model's own loader that checks its keys itself (every key is claimed).
@@ -110,6 +111,8 @@ struct RealtimeSettings {
 };
 const char* OverrunPolicyName(OverrunPolicy p);
 
+enum class CallbackStepping { kNever, kShared, kAlways };
+
 struct Scenario {
   std::string file;
   std::string name;
@@ -120,10 +123,12 @@ struct Scenario {
   double join_timeout_s = 30;
   double step_timeout_s = 30;       // no federate advanced for this long: abort
   double liveness_timeout_s = 1.0;  // no heartbeat for this long: the peer is gone
-  // Federates compute inside the DDS receive callback instead of on their own thread: about 1.3x
-  // the frame rate of an all-to-all lockstep, at the price of publishing from the receive thread
-  // (docs/time-protocol.md, "Where a federate computes").
-  bool callback_stepping = false;
+  // [run] callback_stepping (docs/time-protocol.md, "Where a federate computes"): whether the
+  // middleware callback that delivers a federate's last input computes and publishes the instant
+  // itself, instead of waking the federate's own thread. kShared ("auto", the default): only on a
+  // thread that handles no acknowledgments a write could wait for (Cyclone's shared-memory
+  // delivery); kAlways (true): on any delivering thread; kNever (false).
+  CallbackStepping callback_stepping = CallbackStepping::kShared;
   // [run] shared_memory (default true): same-host federates of one vendor exchange data through
   // shared memory in a loopback-only run (no [network] peers). `avfed run --no-shm` turns it off.
   bool shared_memory = true;

@@ -86,6 +86,10 @@ class Transport {
   virtual std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
                                                std::function<void()> on_data) = 0;
   virtual std::string vendor() const = 0;
+  // Asked from inside a reader's on_data callback: whether the calling thread may write. It may if
+  // the middleware processes nothing on it that a write could wait for (acknowledgments): a write
+  // that waited there would wait for itself. Unknown threads: false.
+  virtual bool CallbackThreadMayPublish() const { return false; }
   // A writer in another partition of this same participant (the master's run announcement under
   // DDS Security: one secured participant per process, see RunAnnouncer). Transports without it
   // throw TransportError.

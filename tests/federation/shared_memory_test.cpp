@@ -3,8 +3,9 @@
 // it), Fast DDS through its own transport. The digest is the same with it on and off; samples do go
 // through iceoryx; a writer far ahead of a slow reader loses nothing through the bounded queues;
 // RouDi is never left behind, one avfed did not start is used and left alone, one left by a killed
-// run is reused and then stopped; without iox-roudi a Cyclone run says how to go on; federates
+// run is replaced and the new one stopped; without iox-roudi a Cyclone run says how to go on; federates
 // compute in iceoryx's callbacks, not in Cyclone's receive threads'.
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <functional>
@@ -158,7 +159,9 @@ TEST_F(SharedMemory, ARoudiAvfedDidNotStartIsUsedAndLeftRunning) {
 
 // A run killed outright (SIGKILL: no destructor runs) leaves the RouDi it started; the next run
 // uses it and, being the last user, stops it.
-TEST_F(SharedMemory, ARoudiLeftByAKilledRunIsReusedAndThenStopped) {
+// A RouDi left by a killed run may still be removing that run's dead clients, and then answers
+// no registration for tens of seconds: the next run replaces it rather than using it.
+TEST_F(SharedMemory, ARoudiLeftByAKilledRunIsReplacedAndTheNewOneStopped) {
   const std::string run_id = NextRunId();
   const std::string s = MultirateWith("shm_long.toml", {{"duration = 5 ", "duration = 600 "}});
   BackgroundProcess run({Bin("avfed"), "run", s, "--dds", "cyclone", "--realtime", "1", "--run-id", run_id,
@@ -168,10 +171,23 @@ TEST_F(SharedMemory, ARoudiLeftByAKilledRunIsReusedAndThenStopped) {
   kill(run.pid(), SIGKILL);
   run.Wait(10);
   ExpectNothingLeft(run_id);  // the federates end by themselves: their master is gone
-  ASSERT_TRUE(RoudiRunning()) << "a killed run cannot stop its RouDi";
-  const auto next = RunMultirate(Source("tests/data/multirate.toml"), "cyclone");
-  EXPECT_EQ(next.exit_code, 0) << next.output;
-  EXPECT_EQ(RunDigestOf(next.output), Golden()) << next.output;
+  const std::vector<int> left = ProcessesMatching("iox-roudi");
+  ASSERT_EQ(left.size(), 1u) << "a killed run cannot stop its RouDi";
+  // While the next run's federates run, the RouDi they use is a new one (a used RouDi would live
+  // until that run's end; ProcessesMatching skips zombies, as which a stopped RouDi may linger).
+  const std::string next_id = NextRunId();
+  BackgroundProcess next({Bin("avfed"), "run", Source("tests/data/multirate.toml"), "--dds", "cyclone", "--realtime",
+                          "1", "--run-id", next_id, "--domain", std::to_string(NextDomain())});
+  ASSERT_TRUE(WaitUntil([&] { return !ProcessesMatching("--name oscillator --run-id " + next_id).empty(); }, 20))
+      << next.Output();
+  const std::vector<int> serving = ProcessesMatching("iox-roudi");
+  EXPECT_EQ(serving.size(), 1u);
+  EXPECT_EQ(std::find(serving.begin(), serving.end(), left[0]), serving.end())
+      << "the RouDi left by the killed run was used, not replaced";
+  const auto r = next.Wait(60);
+  ExpectNothingLeft(next_id);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
 }
 
 TEST_F(SharedMemory, WithoutIoxRoudiACycloneRunSaysHowToGoOn) {

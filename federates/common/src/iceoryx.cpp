@@ -196,8 +196,24 @@ std::unique_ptr<RoudiLease> RoudiLease::Acquire(double timeout_s) {
   if (!LockWithin(control, LOCK_EX, timeout_s))
     throw TransportError("iceoryx: another avfed run held " + PathIn("control.lock") + " for " +
                          std::to_string(timeout_s) + " s while starting or stopping RouDi");
+  if (RoudiAnswers()) {
+    // A RouDi an avfed run started that nobody uses was left by a killed run (a run that ends
+    // stops it). It may still be removing that run's dead clients, and then for tens of seconds
+    // answers no registration (seen after an interrupted recording run: every federate of the next
+    // run failed to join). Replace it; a RouDi in use, or one avfed did not start, is used as is.
+    const pid_t left = ReadPid();
+    const int users = OpenLockFile(PathIn("users.lock"));
+    const bool unused = flock(users, LOCK_EX | LOCK_NB) == 0;
+    close(users);
+    if (left > 0 && unused && IsRoudi(left)) {
+      Stop(left);
+      std::error_code ec;
+      std::filesystem::remove(PathIn("roudi.pid"), ec);
+      log::Debug("avfed", "stopped iceoryx RouDi (pid " + std::to_string(left) + ") left by a killed run");
+    }
+  }
   lease->use_ = std::make_unique<RoudiUse>();
-  if (RoudiAnswers()) return lease;  // a RouDi runs (ours or not): use it
+  if (RoudiAnswers()) return lease;  // a RouDi runs (one in use, or not ours): use it
   const std::string program = FindOnPath("iox-roudi");
   if (program.empty())
     throw TransportError(

@@ -135,17 +135,16 @@ awk -v a="$auto" -v o="$own" -v i="$ip" 'BEGIN {
 # resident set (VmHWM) in the longer run over its peak in the shorter one (1.00 = flat).
 echo
 echo "peak memory, approach scenario 20 s vs 80 s (largest ratio over every process; 1.00 = flat):"
-tmp=$tmpdir
 for d in 20 80; do
-  sed -E "s/^duration = [0-9]+/duration = $d/" scenarios/tmx3491-approach.toml > "$tmp/approach$d.toml"
+  sed -E "s/^duration = [0-9]+/duration = $d/" scenarios/tmx3491-approach.toml > "$tmpdir/approach$d.toml"
 done
 peaks() {  # summary -> "name MiB" lines (the master as (master))
   sed -nE 's/^ +federate (\S+) .* peak ([0-9.]+) MiB$/\1 \2/p; s/^peak memory: master ([0-9.]+) MiB.*/(master) \1/p'
 }
 for v in cyclone fastdds; do
-  $BIN/avfed run "$tmp/approach20.toml" --dds $v --domain $DOMAIN 2>&1 | peaks > "$tmp/p20"
-  $BIN/avfed run "$tmp/approach80.toml" --dds $v --domain $DOMAIN 2>&1 | peaks > "$tmp/p80"
-  join <(sort "$tmp/p20") <(sort "$tmp/p80") | awk -v v=$v '
+  $BIN/avfed run "$tmpdir/approach20.toml" --dds $v --domain $DOMAIN 2>&1 | peaks > "$tmpdir/p20"
+  $BIN/avfed run "$tmpdir/approach80.toml" --dds $v --domain $DOMAIN 2>&1 | peaks > "$tmpdir/p80"
+  join <(sort "$tmpdir/p20") <(sort "$tmpdir/p80") | awk -v v=$v '
     { r = $3 / $2; if (r > worst) { worst = r; who = $1; a = $2; b = $3 } if ($3 > big) big = $3 }
     END { printf "  %-8s largest process %.1f MiB; worst growth %s %.1f -> %.1f MiB (ratio %.2f, target <= 1.10)\n", v, big, who, a, b, worst }'
 done

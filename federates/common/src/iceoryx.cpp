@@ -154,6 +154,22 @@ pid_t ReadPid() {
   return in ? static_cast<pid_t>(pid) : -1;
 }
 
+// With control.lock held: if nobody holds users.lock, stops the RouDi an avfed run started (its
+// pid in roudi.pid; a RouDi avfed did not start has none), holding users.lock meanwhile.
+void StopIfUnused(const std::string& why) {
+  const int users = OpenLockFile(PathIn("users.lock"));
+  if (flock(users, LOCK_EX | LOCK_NB) == 0) {
+    const pid_t pid = ReadPid();
+    if (pid > 0) {
+      Stop(pid);
+      std::error_code ec;
+      std::filesystem::remove(PathIn("roudi.pid"), ec);
+      log::Debug("avfed", "stopped iceoryx RouDi (pid " + std::to_string(pid) + ")" + why);
+    }
+  }
+  close(users);
+}
+
 }  // namespace
 
 std::string StateDirectory() { return "/tmp/avfed-iceoryx"; }
@@ -201,16 +217,7 @@ std::unique_ptr<RoudiLease> RoudiLease::Acquire(double timeout_s) {
     // stops it). It may still be removing that run's dead clients, and then for tens of seconds
     // answers no registration (seen after an interrupted recording run: every federate of the next
     // run failed to join). Replace it; a RouDi in use, or one avfed did not start, is used as is.
-    const pid_t left = ReadPid();
-    const int users = OpenLockFile(PathIn("users.lock"));
-    const bool unused = flock(users, LOCK_EX | LOCK_NB) == 0;
-    close(users);
-    if (left > 0 && unused && IsRoudi(left)) {
-      Stop(left);
-      std::error_code ec;
-      std::filesystem::remove(PathIn("roudi.pid"), ec);
-      log::Debug("avfed", "stopped iceoryx RouDi (pid " + std::to_string(left) + ") left by a killed run");
-    }
+    StopIfUnused(" left by a killed run");
   }
   lease->use_ = std::make_unique<RoudiUse>();
   if (RoudiAnswers()) return lease;  // a RouDi runs (one in use, or not ours): use it
@@ -247,20 +254,7 @@ RoudiLease::~RoudiLease() {
     const int control = OpenLockFile(PathIn("control.lock"));
     const bool locked = LockWithin(control, LOCK_EX, 10.0);
     use_.reset();  // our own shared lock would block the check below (locks are per open file)
-    if (locked) {
-      const int users = OpenLockFile(PathIn("users.lock"));
-      if (flock(users, LOCK_EX | LOCK_NB) == 0) {
-        // Nobody uses the daemon: stop it if an avfed run started it.
-        const pid_t pid = ReadPid();
-        if (pid > 0) {
-          Stop(pid);
-          std::error_code ec;
-          std::filesystem::remove(PathIn("roudi.pid"), ec);
-          log::Debug("avfed", "stopped iceoryx RouDi (pid " + std::to_string(pid) + ")");
-        }
-      }
-      close(users);
-    }
+    if (locked) StopIfUnused("");
     close(control);
   } catch (const std::exception& e) {
     log::Warning("avfed", std::string("iceoryx: ") + e.what());

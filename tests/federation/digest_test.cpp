@@ -2,6 +2,7 @@
 // over Cyclone DDS, over Fast DDS, with both vendors mixed on the wire, and whatever the start
 // order and timing of the processes.
 #include <cstdio>
+#include <filesystem>
 
 #include "federation_support.hpp"
 
@@ -123,6 +124,32 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
     EXPECT_LE(lag, limit);
     ExpectNothingLeft(run_id);
   }
+}
+
+// A run writes nothing into the directory it is started from, so it also runs from one it may not
+// write (a service's read-only root, a shared checkout): Cyclone with any tracing verbosity opens
+// its trace file, by default ./cyclonedds.log, in every process, and fails to create its domain if
+// it cannot.
+TEST(Determinism, ARunLeavesItsWorkingDirectoryAsItFoundIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("avfed-cwd-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
+    SCOPED_TRACE(dds);
+    const std::string run_id = NextRunId();
+    const std::string command = "cd '" + dir.string() + "' && exec '" + Bin("avfed") + "' run '" +
+                                Source("tests/data/multirate.toml") + "' --dds " + dds + " --run-id " + run_id +
+                                " --domain " + std::to_string(NextDomain());
+    const auto r = RunProcess({"/bin/sh", "-c", command}, 120);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
+    ExpectNothingLeft(run_id);
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      ADD_FAILURE() << "the run left " << entry.path() << " in its working directory";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // The user's CYCLONEDDS_URI is layered over avfed's settings: a tracing file it asks for is

@@ -354,7 +354,10 @@ std::string CycloneConfigXml(const ParticipantConfig& c) {
          // end of a run is awaited explicitly (the stop and every STOPPED are acknowledged, data is
          // consumed before the stop), so the writers that linger are those whose reader is gone: with
          // the default, a dead federate delayed the master's exit by 1 s per protocol writer.
-         "<WriterLingerDuration>20ms</WriterLingerDuration></Internal><Tracing><Verbosity>warning</Verbosity></Tracing>" +
+         "<WriterLingerDuration>20ms</WriterLingerDuration></Internal>" +
+         // No <Tracing>: any verbosity makes every process open ./cyclonedds.log for writing (each
+         // truncating the others' file) and fails the domain where the working directory is
+         // read-only. Warnings and errors reach stderr through Cyclone's log sink regardless.
          (c.shared_memory ? "<SharedMemory><Enable>true</Enable><Prefix>" + XmlEscaped(IceoryxService(c.partition)) +
                                 "</Prefix><LogLevel>warn</LogLevel></SharedMemory>"
                           : std::string()) +

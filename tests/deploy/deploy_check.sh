@@ -3,7 +3,8 @@
 # cluster): the systemd unit passes systemd-analyze verify; the compose file and the Kubernetes
 # manifests parse and start exactly the hosts of deploy/hosts-example.toml with --host; and that
 # hosts file, with its DNS names replaced by loopback, runs the memo example on three "hosts" with
-# `--hosts FILE --host NAME` only, giving the in-process digest.
+# `--hosts FILE --host NAME` only, giving the in-process digest; a host whose scenario file differs
+# is refused, naming it.
 # usage: deploy_check.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 SRC=$1 BIN=$2
@@ -54,4 +55,19 @@ wait "${PIDS[@]}" || { cat "$TMP/b.log" "$TMP/c.log"; echo "FAIL: a host failed"
 PIDS=()
 echo "hosts file: in-process digest $ref, three hosts $fed"
 [[ -n "$ref" && "$ref" == "$fed" ]] || { cat "$TMP/b.log" "$TMP/c.log"; echo "FAIL: digests differ"; exit 1; }
+# 4. A host whose scenario differs from the master's by one byte (a comment) is refused, naming
+#    itself and the master's host, before it starts anything.
+{ cat "$SCEN"; echo "# one byte more on this host"; } > "$TMP/tmx3491-example.toml"
+"$BIN/avfed" -q run "$SCEN" --hosts "$TMP/hosts.toml" --host avfed-a > "$TMP/a.log" 2>&1 & PIDS+=($!)
+set +e
+out=$(timeout 60 "$BIN/avfed" run "$TMP/tmx3491-example.toml" --hosts "$TMP/hosts.toml" --host avfed-b 2>&1)
+rc=$?
+set -e
+kill -TERM "${PIDS[0]}" 2>/dev/null || true   # the master's host stops its own federates
+timeout 10 tail --pid="${PIDS[0]}" -f /dev/null || true
+PIDS=()
+echo "host with another scenario: exit $rc: $out"
+[[ $rc -eq 1 ]] || { echo "FAIL: exit $rc, expected 1"; exit 1; }
+[[ "$out" == *"host 'avfed-b': its scenario $TMP/tmx3491-example.toml (fingerprint "*") differs from the one the master on host 'avfed-a' runs"* ]] ||
+  { echo "FAIL: the refusal does not name both hosts"; exit 1; }
 echo "PASS"

@@ -7,8 +7,10 @@
 # threads of one process 0.09 frames per round trip (target: alltoall7 on Cyclone >= 1.0x that).
 # Also: shared memory on vs off (--no-shm), the memo example with callbacks computing
 # (callback_stepping "auto", the default) vs not (false), the in-process executive as the compute
-# floor (targets: memo federated >= 0.10x in-process, Fast DDS >= 0.8x Cyclone on alltoall7), and
-# peak memory of every process at two run lengths (flat memory).
+# floor (targets: memo federated >= 0.10x in-process, Fast DDS >= 0.8x Cyclone on alltoall7), the
+# memo example's CPU and context switches per frame over all its processes (and the frame rate one
+# switch per process and frame would leave), and peak memory of every process at two run lengths
+# (flat memory).
 # Usage: bench/run.sh [BUILD_DIR] [REPEATS]   (default 5 repeats, medians, every variant interleaved)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -48,6 +50,25 @@ fps_of() {  # scenario vendor [extra avfed run options] -> "fps master_MiB fed_M
 
 median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2) }'; }
 
+# scenario -> "frames context_switches cpu_seconds processes" of a federated Cyclone run, every
+# process of it counted: wait4's resource usage of `avfed run` includes the federates it waited for.
+rusage_of() {
+  python3 - "$BIN/avfed" run "$1" --dds cyclone --domain $DOMAIN <<'PY'
+import os, re, subprocess, sys
+p = subprocess.Popen(sys.argv[1:], stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+out = p.stdout.read().decode(errors="replace")
+_, status, ru = os.wait4(p.pid, 0)
+p.returncode = 0  # reaped here, with its usage
+frames = re.search(r"^frames: (\d+)$", out, re.M)
+if status != 0 or not frames:
+    sys.stderr.write("run of %s failed:\n%s" % (sys.argv[3], out))
+    print("nan nan nan nan")
+else:
+    federates = len(re.findall(r"^  federate ", out, re.M))
+    print(frames.group(1), ru.ru_nvcsw + ru.ru_nivcsw, ru.ru_utime + ru.ru_stime, federates + 1)
+PY
+}
+
 echo "avfed lockstep benchmark — $(date -u +%FT%TZ), $(nproc) cores, $REPS repeats (median), load average before: $(cut -d" " -f1-3 /proc/loadavg)"
 echo "(a shared machine: other load inflates every figure; compare ratios measured in one sitting)"
 rtt_before=$(ddsperf_rtt)
@@ -61,7 +82,8 @@ MEMO=scenarios/tmx3491-example.toml
 tmpdir=$(mktemp -d)
 trap 'rm -rf "$tmpdir"' EXIT
 sed 's/^\[run\]$/[run]\ncallback_stepping = false/' $MEMO > "$tmpdir/memo-own-thread.toml"
-AUTO="" OWN=""
+sed -E 's/^duration = [0-9]+/duration = 120/' $MEMO > "$tmpdir/memo120.toml"
+AUTO="" OWN="" PER_FRAME="" MEMO_PROCS=0
 for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every variant alike
   for s in "${SCEN[@]}"; do
     for v in cyclone fastdds; do
@@ -80,6 +102,13 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
   # Paired: the memo example computing on each federate's own thread, then in the callbacks (Cyclone).
   read -r f _ <<<"$(fps_of "$tmpdir/memo-own-thread.toml" cyclone)"; OWN+="$f "
   read -r f _ <<<"$(fps_of $MEMO cyclone)"; AUTO+="$f "
+  # What a frame of the memo example costs every process of the run together: a 120 s run minus
+  # the 20 s one (the start-up cancels), paired.
+  read -r f1 s1 c1 n1 <<<"$(rusage_of $MEMO)"
+  read -r f2 s2 c2 _ <<<"$(rusage_of "$tmpdir/memo120.toml")"
+  PER_FRAME+="$(awk -v f1="$f1" -v s1="$s1" -v c1="$c1" -v f2="$f2" -v s2="$s2" -v c2="$c2" \
+    'BEGIN { printf "%.2f/%.1f", (s2-s1)/(f2-f1), (c2-c1)/(f2-f1)*1e6 }') "
+  MEMO_PROCS=$n1
 done
 rtt_after=$(ddsperf_rtt)
 echo "load average after: $(cut -d" " -f1-3 /proc/loadavg)"
@@ -130,6 +159,14 @@ ip=$(tr ' ' '\n' <<<"${INPROC[$MEMO]}" | grep -v '^$' | median)
 awk -v a="$auto" -v o="$own" -v i="$ip" 'BEGIN {
   printf "memo example, Cyclone, paired: callbacks compute (auto) %.0f fps, own threads (false) %.0f fps: %.2fx\n", a, o, a/o;
   printf "memo example federated / in-process = %.3f (target >= 0.10: %s)\n", a/i, (a/i >= 0.10 ? "met" : "NOT met") }'
+# The floor of one process per module on this machine: every process woken once per frame, at what a
+# context switch costs here (the run's CPU per frame over its switches per frame).
+sw=$(tr ' ' '\n' <<<"$PER_FRAME" | grep -v '^$' | cut -d/ -f1 | median)
+cpu=$(tr ' ' '\n' <<<"$PER_FRAME" | grep -v '^$' | cut -d/ -f2 | median)
+awk -v sw="$sw" -v cpu="$cpu" -v n="$MEMO_PROCS" -v cores="$(nproc)" -v i="$ip" 'BEGIN {
+  per = cpu / sw; floor = cores * 1e6 / (n * per);
+  printf "memo example, Cyclone, per frame (120 s run minus 20 s run, all processes): %.0f us of CPU, %.1f context switches (%.1f us of CPU each)\n", cpu, sw, per;
+  printf "  one switch per process (%d) per frame at that cost: %.0f fps = %.3fx in-process (the floor of one process per module here)\n", n, floor, floor / i }'
 
 # Flat memory: the approach scenario for 20 and for 80 s of logical time; every process's peak
 # resident set (VmHWM) in the longer run over its peak in the shorter one (1.00 = flat).

@@ -50,7 +50,7 @@ fps_of() {  # scenario vendor [extra avfed run options] -> "fps master_MiB fed_M
 
 median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2) }'; }
 
-# scenario -> "frames context_switches cpu_seconds processes" of a federated Cyclone run, every
+# scenario -> "fps frames context_switches cpu_seconds processes" of a federated Cyclone run, every
 # process of it counted: wait4's resource usage of `avfed run` includes the federates it waited for.
 rusage_of() {
   python3 - "$BIN/avfed" run "$1" --dds cyclone --domain $DOMAIN <<'PY'
@@ -60,12 +60,13 @@ out = p.stdout.read().decode(errors="replace")
 _, status, ru = os.wait4(p.pid, 0)
 p.returncode = 0  # reaped here, with its usage
 frames = re.search(r"^frames: (\d+)$", out, re.M)
-if status != 0 or not frames:
+fps = re.search(r"^frames per second: (\S+)$", out, re.M)
+if status != 0 or not frames or not fps:
     sys.stderr.write("run of %s failed:\n%s" % (sys.argv[3], out))
-    print("nan nan nan nan")
+    print("nan nan nan nan nan")
 else:
     federates = len(re.findall(r"^  federate ", out, re.M))
-    print(frames.group(1), ru.ru_nvcsw + ru.ru_nivcsw, ru.ru_utime + ru.ru_stime, federates + 1)
+    print(fps.group(1), frames.group(1), ru.ru_nvcsw + ru.ru_nivcsw, ru.ru_utime + ru.ru_stime, federates + 1)
 PY
 }
 
@@ -99,13 +100,12 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
     done
     INPROC[$s]+="$($BIN/avfed run "$s" --executive inprocess 2>&1 | sed -n 's/^frames per second: //p') "
   done
-  # Paired: the memo example computing on each federate's own thread, then in the callbacks (Cyclone).
+  # Paired: the memo example computing on each federate's own thread, then in the callbacks (Cyclone);
+  # the latter run, with a 120 s one after it, also gives what a frame costs every process of the run
+  # together (the 120 s run minus the 20 s one: the start-up cancels).
   read -r f _ <<<"$(fps_of "$tmpdir/memo-own-thread.toml" cyclone)"; OWN+="$f "
-  read -r f _ <<<"$(fps_of $MEMO cyclone)"; AUTO+="$f "
-  # What a frame of the memo example costs every process of the run together: a 120 s run minus
-  # the 20 s one (the start-up cancels), paired.
-  read -r f1 s1 c1 n1 <<<"$(rusage_of $MEMO)"
-  read -r f2 s2 c2 _ <<<"$(rusage_of "$tmpdir/memo120.toml")"
+  read -r f f1 s1 c1 n1 <<<"$(rusage_of $MEMO)"; AUTO+="$f "
+  read -r _ f2 s2 c2 _ <<<"$(rusage_of "$tmpdir/memo120.toml")"
   PER_FRAME+="$(awk -v f1="$f1" -v s1="$s1" -v c1="$c1" -v f2="$f2" -v s2="$s2" -v c2="$c2" \
     'BEGIN { printf "%.2f/%.1f", (s2-s1)/(f2-f1), (c2-c1)/(f2-f1)*1e6 }') "
   MEMO_PROCS=$n1

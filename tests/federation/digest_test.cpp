@@ -132,22 +132,20 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
 // it cannot.
 TEST(Determinism, ARunLeavesItsWorkingDirectoryAsItFoundIt) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("avfed-cwd-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
   for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
     SCOPED_TRACE(dds);
+    const std::filesystem::path cwd = dir / dds;  // empty, one per run
+    std::filesystem::create_directories(cwd);
     const std::string run_id = NextRunId();
-    const std::string command = "cd '" + dir.string() + "' && exec '" + Bin("avfed") + "' run '" +
+    const std::string command = "cd '" + cwd.string() + "' && exec '" + Bin("avfed") + "' run '" +
                                 Source("tests/data/multirate.toml") + "' --dds " + dds + " --run-id " + run_id +
                                 " --domain " + std::to_string(NextDomain());
     const auto r = RunProcess({"/bin/sh", "-c", command}, 120);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
     ExpectNothingLeft(run_id);
-    for (const auto& entry : std::filesystem::directory_iterator(dir))
+    for (const auto& entry : std::filesystem::directory_iterator(cwd))
       ADD_FAILURE() << "the run left " << entry.path() << " in its working directory";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
   }
   std::filesystem::remove_all(dir);
 }

@@ -137,10 +137,23 @@ class RecordVendor : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
   const std::string f = TempPath("fed-" + GetParam() + ".mcap");
-  const auto r = RecordRun(f, {"--dds", GetParam()});
+  const auto r = RecordRun(f, {"--dds", GetParam(), "--verbose"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
   ExpectCountsMatch(f, r.output);
+  if (GetParam() == "cyclone") {
+    // The recorder's shared-memory samples arrive in batches: iceoryx's listener thread, woken,
+    // waits before storing the rest, so it is woken fewer times than it stores samples.
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m,
+                                  std::regex("participant 'avfed:recorder': (\\d+) samples in (\\d+) shared-memory "
+                                             "delivery batches")))
+        << r.output;
+    const long samples = std::stol(m[1]), batches = std::stol(m[2]);
+    std::printf("[ record ] cyclone: %ld samples in %ld delivery batches\n", samples, batches);
+    EXPECT_GT(batches, 0);
+    EXPECT_LT(batches, samples);
+  }
   std::printf("[ record ] %s: %ju bytes\n", GetParam().c_str(),
               static_cast<std::uintmax_t>(std::filesystem::file_size(f)));
   // The same messages as the in-process recording, byte for byte (log times, sequences, payloads).

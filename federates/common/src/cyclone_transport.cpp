@@ -7,15 +7,19 @@
 
 #include <xxhash.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
 
 #include <map>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "avfed/fedkit/core.hpp"
 #include "avfed/fedkit/iceoryx.hpp"
+#include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/security.hpp"
 #include "avfed/fedkit/transport.hpp"
 
@@ -56,8 +60,10 @@ struct QosPtr {
 constexpr int kIceoryxQueueCapacity = 256;
 constexpr int kNeverFullDepth = 1 << 20;
 
+bool MayUseIceoryx(const EndpointQos& e) { return e.keep_all && !e.transient_local && e.lead_bound > 0; }
+
 EndpointQos SharedMemoryQos(const EndpointQos& e, bool writer) {
-  if (!e.keep_all || e.transient_local || e.lead_bound <= 0) return e;
+  if (!MayUseIceoryx(e)) return e;
   if (!writer) return {false, false, kNeverFullDepth, e.lead_bound};
   if (e.lead_bound > kIceoryxQueueCapacity) return e;
   return {false, false, e.lead_bound, e.lead_bound};
@@ -102,10 +108,49 @@ class CycloneWriter : public Writer {
   std::string topic_;
 };
 
+// An observer's samples reach it through iceoryx's listener thread, which wakes for every sample
+// or burst that finds it asleep: an observer reading every topic of the memo example was woken 1.7
+// times a frame, each wake-up costing the writer a futex wake and the host a context switch. With
+// EndpointQos::delivery_batch_s, that thread, woken, stores the first sample, then waits the
+// batch time and calls the reader's on_data: the writers' posts meanwhile find nobody waiting on
+// iceoryx's semaphore and cost no wake, and the thread then stores them all in one go. Only that
+// thread waits: Cyclone's receive threads (registered ALIVE) also carry acknowledgments and
+// heartbeats, and a reader they feed is polled.
+class DeliveryBatcher {
+ public:
+  explicit DeliveryBatcher(double batch_s) : batch_(std::chrono::nanoseconds(static_cast<std::int64_t>(batch_s * 1e9))) {}
+  void Deliver(const std::function<void()>& on_data) {
+    if (lookup_thread_state()->state == THREAD_STATE_ALIVE) return;  // a receive thread: never wait
+    samples_.fetch_add(1, std::memory_order_relaxed);
+    if (Clock::now().time_since_epoch() - std::chrono::nanoseconds(last_return_ns_.load(std::memory_order_relaxed)) >
+        kIdleGap) {
+      std::this_thread::sleep_for(batch_);
+      batches_.fetch_add(1, std::memory_order_relaxed);
+      if (on_data) on_data();
+    }
+    last_return_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count(),
+                          std::memory_order_relaxed);
+  }
+  std::uint64_t batches() const { return batches_.load(); }
+  long batch_us() const { return static_cast<long>(batch_.count() / 1000); }
+  std::uint64_t samples() const { return samples_.load(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  // A callback this long after the previous one returned follows a wake-up: within a batch, the
+  // listener stores sample after sample, a few microseconds each.
+  static constexpr std::chrono::microseconds kIdleGap{100};
+
+  const std::chrono::nanoseconds batch_;
+  std::atomic<std::int64_t> last_return_ns_{0};
+  std::atomic<std::uint64_t> batches_{0};
+  std::atomic<std::uint64_t> samples_{0};
+};
+
 class CycloneReader : public Reader {
  public:
-  CycloneReader(std::string topic, std::function<void()> on_data)
-      : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
+  CycloneReader(std::string topic, std::function<void()> on_data, DeliveryBatcher* batcher)
+      : topic_(std::move(topic)), on_data_(std::move(on_data)), batcher_(batcher) {}
   bool HasCallback() const { return static_cast<bool>(on_data_); }
   void Attach(dds_entity_t r) { r_.reset(r); }
   bool Take(void* sample) override {
@@ -127,11 +172,16 @@ class CycloneReader : public Reader {
     auto* me = static_cast<CycloneReader*>(self);
     if (me->on_data_) me->on_data_();
   }
+  static void OnBatchedData(dds_entity_t, void* self) {
+    auto* me = static_cast<CycloneReader*>(self);
+    me->batcher_->Deliver(me->on_data_);
+  }
 
  private:
   std::string topic_;
   std::function<void()> on_data_;
-  Entity r_;  // deleted first (declared last), so no callback outlives on_data_
+  DeliveryBatcher* batcher_;  // the transport's, which outlives the reader's participant
+  Entity r_;                  // deleted first (declared last), so no callback outlives on_data_
 };
 
 // A copy of `desc` whose enum fields accept any value, for TypeOps::raw_enums: Cyclone's
@@ -206,6 +256,10 @@ class CycloneTransport : public Transport {
   ~CycloneTransport() override {
     // Children first: deleting the participant deletes every endpoint it still has.
     topics_.clear();
+    if (batcher_)
+      log::Debug("avfed participant '" + config_.name + "'",
+                 std::to_string(batcher_->samples()) + " samples in " + std::to_string(batcher_->batches()) +
+                     " shared-memory delivery batches of " + std::to_string(batcher_->batch_us()) + " us");
   }
 
   std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& e) override {
@@ -218,12 +272,27 @@ class CycloneTransport : public Transport {
 
   std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& e,
                                        std::function<void()> on_data) override {
-    auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data));
+    // Batched delivery (EndpointQos::delivery_batch_s) for a reader fed through shared memory;
+    // without it, such a reader is polled.
+    DeliveryBatcher* batcher = nullptr;
+    if (e.delivery_batch_s > 0) {
+      if (config_.shared_memory && MayUseIceoryx(e)) {
+        std::lock_guard lock(mu_);
+        if (!batcher_) batcher_ = std::make_unique<DeliveryBatcher>(e.delivery_batch_s);  // one listener thread
+        batcher = batcher_.get();
+      } else {
+        on_data = nullptr;
+      }
+    }
+    auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data), batcher);
     QosPtr q;
     ApplyEndpointQos(q.q, config_.shared_memory ? SharedMemoryQos(e, false) : e);
     // No callback wanted (a polled reader): no listener, so the receive thread only stores samples.
     dds_listener_t* l = nullptr;
-    if (reader->HasCallback()) {
+    if (batcher) {
+      l = dds_create_listener(reader.get());
+      dds_lset_data_available(l, &CycloneReader::OnBatchedData);
+    } else if (reader->HasCallback()) {
       l = dds_create_listener(reader.get());
       dds_lset_data_available(l, &CycloneReader::OnData);
     }
@@ -275,6 +344,7 @@ class CycloneTransport : public Transport {
   ParticipantConfig config_;
   std::string topic_key_;  // secured: DDS topic names are keyed hashes (OpaqueTopicName)
   std::unique_ptr<iceoryx::RoudiUse> roudi_use_;  // released after the domain (declared before it)
+  std::unique_ptr<DeliveryBatcher> batcher_;       // outlives the readers whose listener it is
   Entity domain_;
   Entity participant_;
   Entity publisher_;

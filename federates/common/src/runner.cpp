@@ -27,6 +27,10 @@ namespace {
 // middleware threads run at this nice, so its receive thread stops preempting them at every sample
 // (recording cost of the memo example: 18 % of the frame rate at nice 0, 10 % at nice 19).
 constexpr int kObserverNice = 19;
+// An observer's transport delivers its samples in batches of this long (EndpointQos::
+// delivery_batch_s). Short enough to keep it well inside its lag when a fast federation runs at
+// 15,000 frames/s: there one second of logical time, the sinks' lag limit, is a few milliseconds.
+constexpr double kObserverDeliveryBatchS = 0.0005;
 
 // One federate process: the protocol client, the core's instance with its data endpoints (the
 // input cache and the outputs) and the stepper that advances it.
@@ -142,11 +146,13 @@ class FederateRunner {
     const int ahead = protocol::SamplesAheadBound(spec_->rate, scenario_.lookahead);
     for (auto& o : instance_->ports().outputs())
       outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)), 0});
-    // An observer polls its inputs (Stepper::Loop): it reads every topic of the run, and a callback
-    // per sample would cost more than the observer's own work; nobody waits for it (the master
-    // lets sinks lag), so a poll's latency costs nothing.
+    // An observer reads every topic of the run, and a callback per sample would cost more than its
+    // own work: its transport delivers in batches and wakes its thread once per batch, or never
+    // and the thread polls (Stepper::Loop, every kObserverPollMs); the master lets sinks lag.
+    EndpointQos input_qos = protocol::DataStream(1);
+    if (observer_) input_qos.delivery_batch_s = kObserverDeliveryBatchS;
     for (auto& i : instance_->ports().inputs())
-      inputs_.Add(*i, *transport_, protocol::DataStream(1), observer_ ? std::function<void()>() : notify_);
+      inputs_.Add(*i, *transport_, input_qos, observer_ ? wake_loop_ : notify_);
   }
 
   std::vector<DeclaredPort> DeclaredPorts() const {
@@ -241,6 +247,14 @@ class FederateRunner {
   std::unique_ptr<Stepper> stepper_;
   std::atomic<bool> stepper_ready_{false};
   std::function<void()> notify_ = [this] { Notify(); };
+  // An observer's batch of samples has arrived: its own thread sweeps every input (Stepper::Loop).
+  std::function<void()> wake_loop_ = [this] {
+    {
+      std::lock_guard l(wake_.mu);
+      wake_.step = true;
+    }
+    wake_.cv.notify_one();
+  };
 };
 
 }  // namespace

@@ -58,6 +58,12 @@ struct EndpointQos {
   // any value > 0. A transport whose shared memory is a bounded queue that drops the oldest
   // (Cyclone's iceoryx) uses it for writers whose bound fits the queue, over UDP otherwise.
   int lead_bound = 0;
+  // A reader nobody waits for (an observer's): > 0 asks for its samples in batches. A transport
+  // that can, calls the reader's on_data once per batch, this long after the sample that woke its
+  // delivery thread (Cyclone: iceoryx's listener, which delivers shared memory only). Where it
+  // cannot (Fast DDS, whose delivery threads also carry acknowledgments; any UDP path), on_data is
+  // never called and the reader is polled.
+  double delivery_batch_s = 0;
 };
 
 class Writer {
@@ -82,7 +88,8 @@ class Transport {
   virtual ~Transport() = default;
   virtual std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type,
                                                const EndpointQos& qos) = 0;
-  // on_data is called from a middleware thread whenever samples may be available.
+  // on_data is called from a middleware thread whenever samples may be available (once per
+  // batch, or never, with EndpointQos::delivery_batch_s).
   virtual std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
                                                std::function<void()> on_data) = 0;
   virtual std::string vendor() const = 0;

@@ -122,24 +122,25 @@ class DeliveryBatcher {
   void Deliver(const std::function<void()>& on_data) {
     if (lookup_thread_state()->state == THREAD_STATE_ALIVE) return;  // a receive thread: never wait
     samples_.fetch_add(1, std::memory_order_relaxed);
-    if (Clock::now().time_since_epoch() - std::chrono::nanoseconds(last_return_ns_.load(std::memory_order_relaxed)) >
-        kIdleGap) {
+    if (NowNs() - last_return_ns_.load(std::memory_order_relaxed) > kIdleGapNs) {
       std::this_thread::sleep_for(batch_);
       batches_.fetch_add(1, std::memory_order_relaxed);
       if (on_data) on_data();
     }
-    last_return_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count(),
-                          std::memory_order_relaxed);
+    last_return_ns_.store(NowNs(), std::memory_order_relaxed);
   }
   std::uint64_t batches() const { return batches_.load(); }
   long batch_us() const { return static_cast<long>(batch_.count() / 1000); }
   std::uint64_t samples() const { return samples_.load(); }
 
  private:
-  using Clock = std::chrono::steady_clock;
   // A callback this long after the previous one returned follows a wake-up: within a batch, the
   // listener stores sample after sample, a few microseconds each.
-  static constexpr std::chrono::microseconds kIdleGap{100};
+  static constexpr std::int64_t kIdleGapNs = 100'000;
+  static std::int64_t NowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
 
   const std::chrono::nanoseconds batch_;
   std::atomic<std::int64_t> last_return_ns_{0};

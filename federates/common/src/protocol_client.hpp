@@ -31,6 +31,18 @@ struct Wake {
   std::condition_variable cv;
   bool activity = false;  // before the run: a protocol message may be available
   bool step = false;      // during the run: the next instant can be computed, or the run ended
+
+  void RaiseActivity() { Raise(activity); }
+  void RaiseStep() { Raise(step); }
+
+ private:
+  void Raise(bool& flag) {
+    {
+      std::lock_guard l(mu);
+      flag = true;
+    }
+    cv.notify_one();
+  }
 };
 
 // A port as the federate declares it in its join.

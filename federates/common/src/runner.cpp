@@ -135,11 +135,7 @@ class FederateRunner {
       stepper_->OnData();
       return;
     }
-    {
-      std::lock_guard l(wake_.mu);
-      wake_.activity = true;
-    }
-    wake_.cv.notify_one();
+    wake_.RaiseActivity();
   }
 
   void CreateDataEndpoints() {
@@ -248,13 +244,7 @@ class FederateRunner {
   std::atomic<bool> stepper_ready_{false};
   std::function<void()> notify_ = [this] { Notify(); };
   // An observer's batch of samples has arrived: its own thread sweeps every input (Stepper::Loop).
-  std::function<void()> wake_loop_ = [this] {
-    {
-      std::lock_guard l(wake_.mu);
-      wake_.step = true;
-    }
-    wake_.cv.notify_one();
-  };
+  std::function<void()> wake_loop_ = [this] { wake_.RaiseStep(); };
 };
 
 }  // namespace

@@ -129,11 +129,7 @@ void Stepper::Pump(bool may_step, bool in_callback) {
     }
     busy_ = false;
   }
-  if (ready || finished_ || failed_) {
-    std::lock_guard l(wake_.mu);
-    wake_.step = true;
-    wake_.cv.notify_one();
-  }
+  if (ready || finished_ || failed_) wake_.RaiseStep();
 }
 
 void Stepper::Loop() {

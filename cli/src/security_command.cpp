@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "avfed/clock/schedule.hpp"
 #include "avfed/fedkit/executive.hpp"
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
@@ -284,7 +285,8 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
   const std::string run_partition = p::Partition("*");
   std::map<std::string, Access> identities;  // identity directory -> access
   std::set<std::string> all_topics;
-  for (const auto& inst : fedkit::ConstructFederates(sc, registry)) {
+  const auto instances = fedkit::ConstructFederates(sc, registry);
+  for (const auto& inst : instances) {
     Access& a = identities[fedkit::FederateIdentity(inst->name())];
     for (const auto& out : inst->ports().outputs()) {
       a.publish[run_partition].insert(out->topic);
@@ -295,6 +297,27 @@ int SecurityInitCommand(const SecurityInitOptions& o) {
     a.publish[run_partition].insert({p::kJoinTopic, p::kProgressTopic});
     a.subscribe[run_partition].insert({p::kControlTopic, p::kMasterBeatTopic});
     if (registry.IsObserver(inst->spec().kind)) a.subscribe[run_partition].insert(p::kTopicsTopic);
+  }
+  // The decimated copies that the master's plan will have producers publish for slower readers
+  // (clock::Schedule::DecimatedStreams, from the same scenario).
+  {
+    std::vector<clock::FederateDecl> decls;
+    for (const auto& inst : instances) decls.push_back(inst->Declaration());
+    clock::Schedule schedule;
+    try {
+      schedule = clock::Schedule::Derive(decls, sc.duration);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(sc.file + ": " + e.what());
+    }
+    for (const auto& f : schedule.federates())
+      for (const auto& in : f.inputs)
+        if (in.producer >= 0 && clock::Schedule::Decimates(in.producer_period, f.period)) {
+          const std::string copy = p::DecimatedTopic(in.topic, f.period);
+          identities[fedkit::FederateIdentity(f.name)].subscribe[run_partition].insert(copy);
+          identities[fedkit::FederateIdentity(schedule.federates()[static_cast<std::size_t>(in.producer)].name)]
+              .publish[run_partition]
+              .insert(copy);
+        }
   }
   // `avfed run --record` adds an observer named "recorder" that reads every topic.
   if (!sc.Find("recorder")) {

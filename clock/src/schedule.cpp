@@ -138,6 +138,30 @@ std::optional<Instant> Schedule::SourceInstant(Instant t, std::int64_t producer_
   return latest - latest % producer_period;
 }
 
+bool Schedule::Decimates(std::int64_t producer_period, std::int64_t reader_period) {
+  return producer_period > 0 && reader_period > 2 * producer_period;
+}
+
+bool Schedule::DecimatedStreamCarries(Instant s, std::int64_t producer_period, std::int64_t reader_period) {
+  if (s < 0) return true;
+  auto first_multiple_from = [&](Instant from) { return (from + reader_period - 1) / reader_period * reader_period; };
+  // Same instant: a reader instant in [s, s + P) reads s; previous instant: one in (s, s + P].
+  return first_multiple_from(s) < s + producer_period || first_multiple_from(s + 1) <= s + producer_period;
+}
+
+std::vector<DecimatedStream> Schedule::DecimatedStreams() const {
+  std::map<std::pair<std::string, std::int64_t>, DecimatedStream> streams;
+  for (const auto& f : feds_)
+    for (const auto& in : f.inputs) {
+      if (in.producer < 0 || !Decimates(in.producer_period, f.period)) continue;
+      auto& d = streams[{in.topic, f.period}];
+      d = {in.topic, in.producer, in.producer_period, f.period, d.readers + 1};
+    }
+  std::vector<DecimatedStream> out;
+  for (auto& [key, d] : streams) out.push_back(std::move(d));
+  return out;
+}
+
 std::string Schedule::Describe() const {
   std::ostringstream o;
   o << "base tick " << ticks_.tick().ToString() << " s, " << end_ + 1 << " ticks (0.." << end_ << "), " << layers_
@@ -150,6 +174,9 @@ std::string Schedule::Describe() const {
         o << "  feedback<-" << feds_[in.producer].name << ":" << in.topic;
     o << "\n";
   }
+  for (const auto& d : DecimatedStreams())
+    o << "  decimated copy of '" << d.topic << "' (every " << d.producer_period << " ticks) for " << d.readers
+      << " reader(s) every " << d.reader_period << " ticks\n";
   return o.str();
 }
 

@@ -86,6 +86,29 @@ TEST(Determinism, TwoConcurrentRunsInOneDomainDoNotMix) {
   ExpectNothingLeft(b);
 }
 
+// stats (1 Hz) reads sampler's `measurement` (10 Hz, every 4 ticks of 1/40 s) over 5 s: its
+// reads name the instants = 0 (same instant) and = 36 (the previous instant's sample) mod 40 of
+// 0..200, 6 + 5 of them, and the copy carries those and the opening sample alone: 12 samples
+// instead of the full stream's 52.
+TEST(Determinism, ASlowReaderTakesOnlyTheSamplesItNamesFromADecimatedCopy) {
+  for (const char* dds : {"cyclone", "fastdds", "mixed"}) {
+    SCOPED_TRACE(dds);
+    const std::string run_id = NextRunId();
+    const auto r = Avfed({"run", Source("tests/data/multirate.toml"), "--dds", dds, "--run-id", run_id, "--domain",
+                          std::to_string(NextDomain()), "--verbose"});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), Golden());
+    EXPECT_NE(r.output.find("federate 'stats': input 'measurement' took 12 samples from its decimated copy "
+                            "'measurement/every40'"),
+              std::string::npos)
+        << r.output;
+    // sampler (every 4 ticks) reads oscillator's copy; damper, at twice its period, the full stream.
+    EXPECT_NE(r.output.find("federate 'sampler': input 'oscillator' took"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("federate 'damper': input 'oscillator' took"), std::string::npos) << r.output;
+    ExpectNothingLeft(run_id);
+  }
+}
+
 TEST(Determinism, ComputingInTheReceiveCallbackGivesTheSameDigest) {
   const std::string s =
       MultirateWith("callback.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\ncallback_stepping = true"}});

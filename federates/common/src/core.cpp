@@ -5,10 +5,21 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 
 namespace avfed::fedkit {
 
+namespace {
+// '/' names a topic's decimated copies on DDS (protocol::DecimatedTopic), never a declared topic.
+void CheckTopicName(const std::string& topic) {
+  if (topic.empty()) throw std::invalid_argument("a port has an empty topic name");
+  if (topic.find('/') != std::string::npos)
+    throw std::invalid_argument("topic '" + topic + "': '/' is reserved for avfed's decimated copies of topics");
+}
+}  // namespace
+
 InputSlot& PortSet::AddInput(std::string topic, const TypeOps& type, Timing timing) {
+  CheckTopicName(topic);
   for (const auto& i : inputs_)
     if (i->topic == topic) throw std::logic_error("input '" + topic + "' declared twice");
   inputs_.push_back(std::make_unique<InputSlot>(InputSlot{std::move(topic), &type, timing, nullptr}));
@@ -16,6 +27,7 @@ InputSlot& PortSet::AddInput(std::string topic, const TypeOps& type, Timing timi
 }
 
 OutputSlot& PortSet::AddOutput(std::string topic, const TypeOps& type) {
+  CheckTopicName(topic);
   for (const auto& o : outputs_)
     if (o->topic == topic) throw std::logic_error("output '" + topic + "' declared twice");
   outputs_.push_back(

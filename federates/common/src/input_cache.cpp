@@ -5,7 +5,7 @@
 
 namespace avfed::fedkit {
 
-void InputCache::Add(InputSlot& slot, Transport& transport, const EndpointQos& qos,
+void InputCache::Add(InputSlot& slot, Transport& transport, const std::string& dds_topic, const EndpointQos& qos,
                      const std::function<void()>& notify) {
   Port p;
   p.slot = &slot;
@@ -15,7 +15,8 @@ void InputCache::Add(InputSlot& slot, Transport& transport, const EndpointQos& q
       flag->store(true);
       notify();
     };
-  p.reader = transport.CreateReader(slot.topic, *slot.type, qos, std::move(on_data));
+  p.reader = transport.CreateReader(dds_topic, *slot.type, qos, std::move(on_data));
+  p.dds_topic = dds_topic;
   p.scratch.resize(slot.type->size);
   ports_.push_back(std::move(p));
 }
@@ -28,6 +29,7 @@ void InputCache::Take(bool all) {
       if (!i.cache.empty() && t <= i.cache.back().instant)
         throw FederateError("input '" + i.slot->topic + "': sample stamped " + std::to_string(t) + " arrived after " +
                             std::to_string(i.cache.back().instant));
+      ++i.taken;
       std::vector<std::uint8_t> buf;
       if (!i.spare.empty()) {
         buf = std::move(i.spare.back());

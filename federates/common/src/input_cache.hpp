@@ -23,6 +23,8 @@ class InputCache {
   struct Port {
     InputSlot* slot;
     std::unique_ptr<Reader> reader;
+    std::string dds_topic;             // the slot's topic, or its decimated copy
+    std::int64_t taken = 0;            // samples taken, the opening one included
     std::int64_t producer_period = 0;  // from the master's accept
     int peer_count = 0;
     std::deque<CachedSample> cache;                // ordered by instant (one reliable writer)
@@ -31,9 +33,11 @@ class InputCache {
     std::shared_ptr<std::atomic<bool>> dirty = std::make_shared<std::atomic<bool>>(true);
   };
 
-  // Creates the input's reader. With `notify`, the reader's callback flags the input and calls
-  // it; without, the input is only polled.
-  void Add(InputSlot& slot, Transport& transport, const EndpointQos& qos, const std::function<void()>& notify);
+  // Creates the input's reader on DDS topic `dds_topic` (the slot's topic or its decimated copy).
+  // With `notify`, the reader's callback flags the input and calls it; without, the input is
+  // only polled.
+  void Add(InputSlot& slot, Transport& transport, const std::string& dds_topic, const EndpointQos& qos,
+           const std::function<void()>& notify);
 
   // Takes every sample of the inputs flagged by their callbacks (of every input when `all`).
   // Throws if a producer's samples arrive out of instant order.

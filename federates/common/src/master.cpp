@@ -216,6 +216,10 @@ class Master {
     std::map<std::string, int> consumers;
     for (const auto& f : schedule_.federates())
       for (const auto& in : f.inputs) consumers[in.topic]++;
+    // A reader much slower than its producer reads a decimated copy of the topic, which the
+    // producer publishes besides the full stream: per topic, the copies and their readers.
+    std::map<std::string, std::vector<clock::DecimatedStream>> copies;
+    for (auto& d : schedule_.DecimatedStreams()) copies[d.topic].push_back(std::move(d));
     for (const auto& f : schedule_.federates()) {
       Member& m = members_.at(f.name);
       m.sched = &f;
@@ -243,6 +247,7 @@ class Master {
         p.producer_period = in.producer_period;
         p.producer_index = in.producer;
         p.peer_count = in.producer >= 0 ? 1 : 0;
+        if (in.producer >= 0 && clock::Schedule::Decimates(in.producer_period, f.period)) p.stream_period = f.period;
         plans.push_back(p);
       }
       for (const auto& out : f.outputs) {
@@ -251,7 +256,13 @@ class Master {
         p.direction = msg::PortDirection::PORT_OUTPUT;
         p.producer_index = f.index;
         p.peer_count = consumers[out];
+        for (const auto& d : copies[out]) p.peer_count -= d.readers;
         plans.push_back(p);
+        for (const auto& d : copies[out]) {
+          p.peer_count = d.readers;
+          p.stream_period = d.reader_period;
+          plans.push_back(p);
+        }
       }
       // Up to 32 port plans a message, as the federate declared them; always one message at least.
       const int total = static_cast<int>(plans.size());

@@ -150,7 +150,7 @@ void ProtocolClient::HandlePreRunControl(const msg::Control& c) {
       for (int k = 0; k < c.port_count; ++k) {
         const auto& p = c.ports[k];
         auto& slot = accept_parts_[static_cast<std::size_t>(c.first_port + k)];
-        if (!slot) slot = AcceptPlan::Port{p.topic.str(), p.direction, p.producer_period, p.peer_count};
+        if (!slot) slot = AcceptPlan::Port{p.topic.str(), p.direction, p.producer_period, p.peer_count, p.stream_period};
       }
       for (const auto& part : accept_parts_)
         if (!part) return;

@@ -60,6 +60,7 @@ struct AcceptPlan {
     msg::PortDirection direction;
     std::int64_t producer_period;  // inputs: ticks; 0 = no active producer
     int peer_count;                // writers (input) or readers (output) expected to match
+    std::int64_t stream_period;    // 0: the full stream; else its decimated copy for readers of this period
   };
   clock::TickBase ticks = clock::TickBase::FromTick({1, 1});
   std::int64_t period = 1;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <thread>
@@ -85,17 +86,16 @@ class FederateRunner {
     transport_ = opt_.make_transport ? opt_.make_transport(pc) : MakeTransport(pc);
     if (opt_.decorate_transport) transport_ = opt_.decorate_transport(std::move(transport_));
     client_->Open(*transport_, notify_);
-    if (instance_) CreateDataEndpoints();
     client_->AwaitMaster();
-    if (!instance_) {
+    if (!instance_)
       instance_ = std::make_unique<FederateInstance>(scenario_, *spec_, registry_, client_->AwaitTopics());
-      CreateDataEndpoints();
-    }
     client_->SetInstance(instance_.get());
     client_->SetStepBudget(instance_->step_budget_s());
     client_->Join(DeclaredPorts());
     plan_ = client_->AwaitAccept();
-    ApplyPlan();
+    // Data endpoints follow the plan: which inputs read a decimated copy, which copies the
+    // outputs publish besides their full streams.
+    CreateDataEndpoints();
     AwaitDataMatches();
     OpenDataStreams();
     instance_->Start();
@@ -111,6 +111,11 @@ class FederateRunner {
     log::Debug("avfed-" + spec_->kind, "federate '" + opt_.name + "': " + std::to_string(stepper_->callback_steps()) +
                                            " of " + std::to_string(instance_->steps()) +
                                            " instants computed in middleware callbacks");
+    for (const auto& i : inputs_.ports())
+      if (i.dds_topic != i.slot->topic)
+        log::Debug("avfed-" + spec_->kind, "federate '" + opt_.name + "': input '" + i.slot->topic + "' took " +
+                                               std::to_string(i.taken) + " samples from its decimated copy '" +
+                                               i.dds_topic + "'");
     instance_->SetRunDigest(Hex(client_->run_digest()));
     instance_->Finish();
     client_->SendStopped(client_->completed(), PeakRssKib());
@@ -138,48 +143,59 @@ class FederateRunner {
     wake_.RaiseActivity();
   }
 
+  const AcceptPlan::Port* PlanOf(const std::string& topic, msg::PortDirection direction,
+                                 std::int64_t stream_period) const {
+    for (const auto& p : plan_.ports)
+      if (p.topic == topic && p.direction == direction && p.stream_period == stream_period) return &p;
+    return nullptr;
+  }
+
   void CreateDataEndpoints() {
+    for (const auto& p : plan_.ports) {
+      const bool known =
+          p.direction == msg::PortDirection::PORT_INPUT
+              ? std::any_of(instance_->ports().inputs().begin(), instance_->ports().inputs().end(),
+                            [&](const auto& i) { return i->topic == p.topic; })
+              : std::any_of(instance_->ports().outputs().begin(), instance_->ports().outputs().end(),
+                            [&](const auto& o) { return o->topic == p.topic; });
+      if (!known) throw FederateError("the master's plan names a port '" + p.topic + "' that '" + opt_.name + "' lacks");
+    }
     const int ahead = protocol::SamplesAheadBound(spec_->rate, scenario_.lookahead);
-    for (auto& o : instance_->ports().outputs())
-      outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)), 0});
+    for (auto& o : instance_->ports().outputs()) {
+      const auto* full = PlanOf(o->topic, msg::PortDirection::PORT_OUTPUT, 0);
+      outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)),
+                          full ? full->peer_count : 0, 0});
+      for (const auto& p : plan_.ports)
+        if (p.topic == o->topic && p.direction == msg::PortDirection::PORT_OUTPUT && p.stream_period > 0)
+          outputs_.push_back({o.get(),
+                              transport_->CreateWriter(protocol::DecimatedTopic(o->topic, p.stream_period), *o->type,
+                                                       protocol::DataStream(ahead)),
+                              p.peer_count, p.stream_period});
+    }
     // An observer reads every topic of the run, and a callback per sample would cost more than its
     // own work: its transport delivers in batches and wakes its thread once per batch, or never
     // and the thread polls (Stepper::Loop, every kObserverPollMs); the master lets sinks lag.
     EndpointQos input_qos = protocol::DataStream(1);
     if (observer_) input_qos.delivery_batch_s = kObserverDeliveryBatchS;
-    for (auto& i : instance_->ports().inputs())
-      inputs_.Add(*i, *transport_, input_qos, observer_ ? wake_loop_ : notify_);
+    for (auto& i : instance_->ports().inputs()) {
+      const AcceptPlan::Port* p = nullptr;
+      for (const auto& q : plan_.ports)
+        if (q.topic == i->topic && q.direction == msg::PortDirection::PORT_INPUT) p = &q;
+      const std::int64_t stream = p ? p->stream_period : 0;
+      inputs_.Add(*i, *transport_, stream > 0 ? protocol::DecimatedTopic(i->topic, stream) : i->topic, input_qos,
+                  observer_ ? wake_loop_ : notify_);
+      inputs_.ports().back().producer_period = p ? p->producer_period : 0;
+      inputs_.ports().back().peer_count = p ? p->peer_count : 0;
+    }
   }
 
   std::vector<DeclaredPort> DeclaredPorts() const {
     std::vector<DeclaredPort> ports;
-    for (const auto& o : outputs_)
-      ports.push_back({o.slot->topic, o.slot->type, msg::PortDirection::PORT_OUTPUT, Timing::kSameInstant});
-    for (const auto& i : inputs_.ports())
-      ports.push_back({i.slot->topic, i.slot->type, msg::PortDirection::PORT_INPUT, i.slot->timing});
+    for (const auto& o : instance_->ports().outputs())
+      ports.push_back({o->topic, o->type, msg::PortDirection::PORT_OUTPUT, Timing::kSameInstant});
+    for (const auto& i : instance_->ports().inputs())
+      ports.push_back({i->topic, i->type, msg::PortDirection::PORT_INPUT, i->timing});
     return ports;
-  }
-
-  void ApplyPlan() {
-    for (const auto& p : plan_.ports) {
-      bool found = false;
-      if (p.direction == msg::PortDirection::PORT_INPUT) {
-        for (auto& i : inputs_.ports())
-          if (i.slot->topic == p.topic) {
-            i.producer_period = p.producer_period;
-            i.peer_count = p.peer_count;
-            found = true;
-          }
-      } else {
-        for (auto& o : outputs_)
-          if (o.slot->topic == p.topic) {
-            o.peer_count = p.peer_count;
-            found = true;
-          }
-      }
-      if (!found)
-        throw FederateError("the master's plan names a port '" + p.topic + "' that '" + opt_.name + "' lacks");
-    }
   }
 
   void AwaitDataMatches() {

@@ -4,6 +4,7 @@
 #include <mutex>
 #include <thread>
 
+#include "avfed/clock/schedule.hpp"
 #include "avfed/fedkit/protocol.hpp"
 
 namespace avfed::fedkit {
@@ -23,8 +24,11 @@ Stepper::Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& in
         // The core has computed: the step watchdog stops here. A write that waits is the
         // middleware's flow control (a slow or cut-off reader), not a stuck step.
         client_.EndStep();
+        const Instant t = slot.type->header(slot.staged.data())->instant;
         for (auto& o : outputs_)
-          if (o.slot == &slot) o.writer->Write(slot.staged.data());
+          if (o.slot == &slot &&
+              (o.stream_period == 0 || clock::Schedule::DecimatedStreamCarries(t, plan_.period, o.stream_period)))
+            o.writer->Write(slot.staged.data());
       }) {}
 
 // Computes every instant that is granted and whose inputs are present; returns kFinished once the

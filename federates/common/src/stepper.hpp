@@ -17,10 +17,12 @@
 
 namespace avfed::fedkit {
 
+// One DDS writer of an output: its full stream, or a decimated copy for slower readers.
 struct OutputPort {
   OutputSlot* slot;
   std::unique_ptr<Writer> writer;
-  int peer_count = 0;  // from the master's accept
+  int peer_count = 0;             // from the master's accept
+  std::int64_t stream_period = 0;  // 0: the full stream; else the copy's readers' period (ticks)
 };
 
 class Stepper {

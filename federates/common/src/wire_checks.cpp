@@ -53,6 +53,7 @@ std::string ControlProblem(const msg::Control& c) {
         if (p.topic.view().empty()) return at + " has an empty topic";
         if (p.producer_period < 0) return at + " producer_period " + std::to_string(p.producer_period) + " is negative";
         if (p.peer_count < 0) return at + " peer_count " + std::to_string(p.peer_count) + " is negative";
+        if (p.stream_period < 0) return at + " stream_period " + std::to_string(p.stream_period) + " is negative";
       }
       return "";
     case msg::ControlKind::CONTROL_GRANT:

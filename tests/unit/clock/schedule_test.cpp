@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "avfed/clock/schedule.hpp"
 
 using namespace avfed::clock;
@@ -86,4 +88,54 @@ TEST(Schedule, ConfigurationErrors) {
   // An off producer leaves its consumers without a source, which is not an error.
   auto s = Schedule::Derive({Fed("p", {0, 1}, {}, {"x"}), Fed("c", {1, 1}, {{"x", Timing::kSameInstant}}, {})}, {1, 1});
   EXPECT_EQ(s.federates().at(0).inputs.at(0).producer, -1);
+}
+
+// Independent truth: a brute-force walk over every reader instant, with SourceInstant itself
+// naming the samples a slower reader needs.
+TEST(Schedule, ADecimatedCopyCarriesEverySampleASlowerReaderNamesAndFewOthers) {
+  for (std::int64_t producer = 1; producer <= 7; ++producer)
+    for (std::int64_t reader = 1; reader <= 40; ++reader) {
+      if (!Schedule::Decimates(producer, reader)) {
+        EXPECT_LE(reader, 2 * producer);
+        continue;
+      }
+      const Instant horizon = 50 * reader;
+      std::set<Instant> needed;
+      for (Instant t = 0; t <= horizon; t += reader)
+        for (Timing timing : {Timing::kSameInstant, Timing::kPreviousInstant})
+          if (auto s = Schedule::SourceInstant(t, producer, timing)) needed.insert(*s);
+      std::int64_t carried = 0;
+      for (Instant s = 0; s + producer <= horizon; s += producer) {
+        const bool c = Schedule::DecimatedStreamCarries(s, producer, reader);
+        carried += c ? 1 : 0;
+        EXPECT_EQ(c, needed.count(s) == 1) << "producer every " << producer << ", reader every " << reader
+                                           << ", sample " << s;
+      }
+      // Two samples per reader period at most: fewer than the full stream's.
+      EXPECT_LE(carried, 2 * (horizon / reader) + 2);
+      EXPECT_LT(carried, horizon / producer);
+    }
+  EXPECT_TRUE(Schedule::DecimatedStreamCarries(-1, 1, 320));  // the opening sample
+  // A reader period that is a multiple k > 2 of the producer's: the instants = 0 and = -P (mod kP).
+  for (Instant s = 0; s < 2000; ++s)
+    EXPECT_EQ(Schedule::DecimatedStreamCarries(s, 1, 320), s % 320 == 0 || (s + 1) % 320 == 0) << s;
+}
+
+TEST(Schedule, PrinterAndSlowReadersGetOneCopyPerTopicAndPeriod) {
+  // The memo's printer at 0.1 Hz reads two 32 Hz topics; a cockpit at 32 Hz reads the same ones;
+  // two 1 Hz monitors share one copy of "nav"; a recorder-like reader at 64 Hz reads everything.
+  auto s = Schedule::Derive({Fed("imu", {32, 1}, {}, {"imu"}), Fed("navigator", {32, 1}, {{"imu", Timing::kSameInstant}}, {"nav"}),
+                             Fed("printer", {Rational{1, 10}}, {{"imu", Timing::kSameInstant}, {"nav", Timing::kSameInstant}}, {}),
+                             Fed("cockpit", {32, 1}, {{"imu", Timing::kSameInstant}, {"nav", Timing::kPreviousInstant}}, {}),
+                             Fed("monitor_a", {1, 1}, {{"nav", Timing::kSameInstant}}, {}),
+                             Fed("monitor_b", {1, 1}, {{"nav", Timing::kPreviousInstant}}, {}),
+                             Fed("recorder", {64, 1}, {{"imu", Timing::kSameInstant}, {"nav", Timing::kSameInstant}}, {})},
+                            {20, 1});
+  const auto streams = s.DecimatedStreams();
+  std::vector<std::string> got;
+  for (const auto& d : streams)
+    got.push_back(d.topic + "@" + std::to_string(d.reader_period / d.producer_period) + "x" + std::to_string(d.readers) +
+                  " from " + s.federates()[d.producer].name);
+  EXPECT_EQ(got, (std::vector<std::string>{"imu@320x1 from imu", "nav@32x2 from navigator", "nav@320x1 from navigator"}));
+  EXPECT_NE(s.Describe().find("decimated copy of 'nav'"), std::string::npos);
 }

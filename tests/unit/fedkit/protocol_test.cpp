@@ -391,7 +391,7 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
   EXPECT_FALSE(j.observer);
   ASSERT_EQ(j.port_count, 1);
   EXPECT_EQ(j.ports[0].topic.view(), "noise");
-  EXPECT_EQ(j.protocol_version, 3);  // 3: Progress carries step_ns and skipped
+  EXPECT_EQ(j.protocol_version, 4);  // 3: Progress carries step_ns and skipped; 4: PortPlan.stream_period
   // A grant that overtakes the accept is kept, not lost.
   m.Send(m.Grant(1));
   m.Send(m.Accept(j, 8));
@@ -436,6 +436,42 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
   }));
   EXPECT_GT(stopped.peak_rss_kib, 0);
   EXPECT_EQ(stopped.completed, 8);
+  bus.JoinAll();
+  EXPECT_EQ(bus.Code("noise"), 0);
+}
+
+// An accept with one more output plan, a decimated copy for readers every 3 ticks: the federate
+// publishes the full stream and, on "noise/every3", the opening sample and the instants a reader
+// every 3 ticks names: = 0 (same instant) and = 2 (previous instant) mod 3, of 0..8.
+TEST(ScriptedMaster, AnOutputPlanForADecimatedCopyIsPublishedBesidesTheFullStream) {
+  OneFederate f;
+  Bus bus;
+  ScriptedMaster m(bus);
+  auto full = m.transport().CreateReader("noise", OpsOf<msg::test::Scalar>(), protocol::Stream(), nullptr);
+  auto copy = m.transport().CreateReader(protocol::DecimatedTopic("noise", 3), OpsOf<msg::test::Scalar>(),
+                                         protocol::Stream(), nullptr);
+  bus.StartFederate(f.file, "noise", f.registry);
+  const msg::Join j = m.AwaitJoin();
+  msg::Control c = m.Accept(j, 8);
+  c.port_total = c.port_count = 2;
+  c.ports[1] = c.ports[0];
+  c.ports[1].stream_period = 3;
+  c.ports[1].peer_count = 1;
+  m.Send(c);
+  ASSERT_TRUE(m.AwaitProgress(Ready));
+  m.Send(m.Grant(8));
+  ASSERT_TRUE(m.AwaitProgress(Done(8)));
+  auto instants = [](Reader& r) {
+    std::vector<Instant> out;
+    msg::test::Scalar s{};
+    while (r.Take(&s)) out.push_back(s.header.instant);
+    return out;
+  };
+  EXPECT_EQ(instants(*copy), (std::vector<Instant>{protocol::kOpeningInstant, 0, 2, 3, 5, 6, 8}));
+  EXPECT_EQ(instants(*full), (std::vector<Instant>{protocol::kOpeningInstant, 0, 1, 2, 3, 4, 5, 6, 7, 8}));
+  msg::Control stop = m.Addressed(j, msg::ControlKind::CONTROL_STOP);
+  m.Send(stop);
+  ASSERT_TRUE(m.AwaitProgress([](const msg::Progress& p) { return p.kind == msg::ProgressKind::PROGRESS_STOPPED; }));
   bus.JoinAll();
   EXPECT_EQ(bus.Code("noise"), 0);
 }

@@ -40,6 +40,17 @@ struct ScheduledFederate {
   std::vector<std::string> outputs;
 };
 
+// A copy of a topic for its readers of one period much longer than the producer's: a printer at
+// 0.1 Hz reading a 32 Hz topic needs 2 of every 320 samples (the ones its same-instant and
+// previous-instant reads name), so its producer also publishes those alone, under another topic.
+struct DecimatedStream {
+  std::string topic;                 // the full stream's topic
+  int producer = -1;                 // schedule index of the producer
+  std::int64_t producer_period = 0;  // ticks
+  std::int64_t reader_period = 0;    // ticks; every reader of the copy has this period
+  int readers = 0;
+};
+
 class Schedule {
  public:
   // Throws std::invalid_argument with a message naming the federates involved: duplicate
@@ -56,6 +67,17 @@ class Schedule {
   // The instant whose sample a consumer at t reads from a producer of that period: the latest
   // producer instant <= t (same instant) or < t (previous instant); nullopt if there is none.
   static std::optional<Instant> SourceInstant(Instant t, std::int64_t producer_period, Timing timing);
+  // Whether readers of `reader_period` get a decimated copy of a `producer_period` topic: only
+  // when the period is more than twice the producer's (at twice, the copy would carry every sample).
+  static bool Decimates(std::int64_t producer_period, std::int64_t reader_period);
+  // Whether the copy carries the producer's sample at instant s: true when a reader instant
+  // (a multiple of reader_period) names it by SourceInstant, with either timing; also for the
+  // opening sample (s < 0).
+  static bool DecimatedStreamCarries(Instant s, std::int64_t producer_period, std::int64_t reader_period);
+  // Every copy the run's producers publish, by topic, then reader period. Readers of a period
+  // that Decimates reads the copy; the others read the full stream (so does a recorder: it runs
+  // at least as fast as what it records).
+  std::vector<DecimatedStream> DecimatedStreams() const;
   // Human-readable listing of the schedule (layers, periods, feedback edges).
   std::string Describe() const;
 

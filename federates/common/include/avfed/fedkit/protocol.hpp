@@ -14,7 +14,7 @@
 
 namespace avfed::fedkit::protocol {
 
-inline constexpr int kVersion = 3;
+inline constexpr int kVersion = 4;
 inline constexpr const char* kJoinTopic = "avfed_join";
 inline constexpr const char* kControlTopic = "avfed_control";
 inline constexpr const char* kProgressTopic = "avfed_progress";
@@ -55,6 +55,13 @@ inline int SamplesAheadBound(const avfed::clock::Rational& rate, const avfed::cl
 }
 
 inline std::string Partition(const std::string& run_id) { return "avfed." + run_id; }
+
+// The DDS topic of `topic`'s decimated copy for readers every `reader_period` ticks
+// (clock::DecimatedStream; PortPlan::stream_period). '/' is the one character a DDS topic name
+// may hold that avfed's declared topics may not.
+inline std::string DecimatedTopic(const std::string& topic, std::int64_t reader_period) {
+  return topic + "/every" + std::to_string(reader_period);
+}
 
 // A Join's scenario_hash: the scenario file's hash mixed with the run's seed (times the 64-bit
 // golden ratio), so a federate started with another seed is refused like one with another file.

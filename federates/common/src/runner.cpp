@@ -143,10 +143,14 @@ class FederateRunner {
     wake_.RaiseActivity();
   }
 
+  // The master's plan for a port: an input has one; an output one per stream it publishes (its
+  // full stream, stream_period 0, and a decimated copy per slower reader period).
   const AcceptPlan::Port* PlanOf(const std::string& topic, msg::PortDirection direction,
-                                 std::int64_t stream_period) const {
+                                 std::int64_t stream_period = 0) const {
     for (const auto& p : plan_.ports)
-      if (p.topic == topic && p.direction == direction && p.stream_period == stream_period) return &p;
+      if (p.topic == topic && p.direction == direction &&
+          (direction == msg::PortDirection::PORT_INPUT || p.stream_period == stream_period))
+        return &p;
     return nullptr;
   }
 
@@ -162,7 +166,7 @@ class FederateRunner {
     }
     const int ahead = protocol::SamplesAheadBound(spec_->rate, scenario_.lookahead);
     for (auto& o : instance_->ports().outputs()) {
-      const auto* full = PlanOf(o->topic, msg::PortDirection::PORT_OUTPUT, 0);
+      const auto* full = PlanOf(o->topic, msg::PortDirection::PORT_OUTPUT);
       outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)),
                           full ? full->peer_count : 0, 0});
       for (const auto& p : plan_.ports)
@@ -178,9 +182,7 @@ class FederateRunner {
     EndpointQos input_qos = protocol::DataStream(1);
     if (observer_) input_qos.delivery_batch_s = kObserverDeliveryBatchS;
     for (auto& i : instance_->ports().inputs()) {
-      const AcceptPlan::Port* p = nullptr;
-      for (const auto& q : plan_.ports)
-        if (q.topic == i->topic && q.direction == msg::PortDirection::PORT_INPUT) p = &q;
+      const auto* p = PlanOf(i->topic, msg::PortDirection::PORT_INPUT);
       const std::int64_t stream = p ? p->stream_period : 0;
       inputs_.Add(*i, *transport_, stream > 0 ? protocol::DecimatedTopic(i->topic, stream) : i->topic, input_qos,
                   observer_ ? wake_loop_ : notify_);

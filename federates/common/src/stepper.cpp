@@ -140,7 +140,7 @@ void Stepper::Loop() {
   blocked_since_ = Clock::now();
   running_ = true;
   auto last_sweep = Clock::now();
-  const auto wait = std::chrono::milliseconds(settings_.observer ? kObserverPollMs : 20);
+  const auto wait = std::chrono::milliseconds(settings_.observer ? settings_.observer_poll_ms : 20);
   for (;;) {
     if (settings_.observer || protocol::Since(last_sweep) > 0.02) {
       sweep_ = true;  // a periodic full sweep: no notification can be lost for long

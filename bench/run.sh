@@ -11,6 +11,11 @@
 # memo example's CPU and context switches per frame over all its processes (and the frame rate one
 # switch per process and frame would leave), and peak memory of every process at two run lengths
 # (flat memory).
+# OpenRTI in the same sitting: with OPENRTI_PREFIX naming an OpenRTI 0.10 install (its
+# include/rti1516e, lib and bin/rtinode), bench/openrti/alltoall.cpp (the same 7-member lockstep on
+# the HLA 1516-2010 API) is built against it and run in every repeat, its members as threads of one
+# process (thread:///) and as processes over TCP through rtinode on 127.0.0.1; alltoall7 on Cyclone
+# is then compared with those figures directly. Without it, the quoted ones above are used.
 # Usage: bench/run.sh [BUILD_DIR] [REPEATS]   (default 5 repeats, medians, every variant interleaved)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -82,6 +87,30 @@ declare -A SHM NOSHM INPROC
 MEMO=scenarios/tmx3491-example.toml
 tmpdir=$(mktemp -d)
 trap 'rm -rf "$tmpdir"' EXIT
+ORTI=""
+if [[ -n ${OPENRTI_PREFIX:-} ]]; then
+  ORTI=$tmpdir/openrti-alltoall
+  g++ -O2 -std=c++17 -isystem "$OPENRTI_PREFIX/include/rti1516e" bench/openrti/alltoall.cpp -o "$ORTI" \
+    -L"$OPENRTI_PREFIX/lib" -lrti1516e -lfedtime1516e -Wl,-rpath,"$OPENRTI_PREFIX/lib" -pthread ||
+    { echo "OPENRTI_PREFIX=$OPENRTI_PREFIX: building bench/openrti/alltoall.cpp against it failed" >&2; exit 1; }
+fi
+ORTI_FOM=$PWD/bench/openrti/alltoall-fom.xml
+ORTI_STEPS=5001  # as many frames as bench/alltoall7.toml
+openrti_threads() { timeout 120 "$ORTI" thread:/// "$ORTI_FOM" 7 $ORTI_STEPS | sed -n 's/^steps per second: //p'; }
+openrti_tcp() {  # 7 member processes through one rtinode on loopback; the slowest member's rate
+  local port=14321 node pids=() i
+  "$OPENRTI_PREFIX/bin/rtinode" -i 127.0.0.1:$port > /dev/null 2>&1 &
+  node=$!
+  sleep 0.5
+  for i in 0 1 2 3 4 5 6; do
+    timeout 120 "$ORTI" rti://127.0.0.1:$port/ "$ORTI_FOM" 7 $ORTI_STEPS $i > "$tmpdir/openrti$i.out" 2>&1 &
+    pids+=($!)
+  done
+  for i in "${pids[@]}"; do wait "$i" || true; done
+  kill $node 2>/dev/null || true; wait $node 2>/dev/null || true
+  cat "$tmpdir"/openrti?.out | sed -n 's/^steps per second: //p' | sort -g | head -1
+}
+ORTI_THR="" ORTI_TCP=""
 sed 's/^\[run\]$/[run]\ncallback_stepping = false/' $MEMO > "$tmpdir/memo-own-thread.toml"
 sed -E 's/^duration = [0-9]+/duration = 120/' $MEMO > "$tmpdir/memo120.toml"
 AUTO="" OWN="" PER_FRAME="" MEMO_PROCS=0
@@ -92,6 +121,7 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
       FPS[$s,$v]+="$f "; MEMM[$s,$v]="$mm"; MEMF[$s,$v]="$mf"
     done
   done
+  if [[ -n $ORTI ]]; then ORTI_THR+="$(openrti_threads) "; ORTI_TCP+="$(openrti_tcp) "; fi
   for s in "${SHM_SCEN[@]}"; do
     for v in cyclone fastdds; do
       # Paired, back to back: a figure of the main loop above would meet another load.
@@ -138,6 +168,13 @@ awk -v a="$a7" -v c="$c7" -v r="$rtt" -v o="$own_cyc" 'BEGIN {
   layer = 1e6/c/7;
   printf "chain7 on Cyclone: %.1f us per layer = %.2f ddsperf RTT = %.2f avfed-pingpong RTT (target <= 2 RTT)\n", layer, layer/r, layer/o;
 }'
+if [[ -n $ORTI ]]; then
+  thr=$(tr ' ' '\n' <<<"$ORTI_THR" | grep -v '^$' | median)
+  tcp=$(tr ' ' '\n' <<<"$ORTI_TCP" | grep -v '^$' | median)
+  awk -v a="$a7" -v t="$thr" -v c="$tcp" -v r="$rtt" 'BEGIN {
+    printf "OpenRTI 0.10 in this sitting (bench/openrti/alltoall.cpp, 7 members, %d steps): threads %.0f steps/s (fps x RTT %.4f), TCP %.0f (%.4f)\n", '"$ORTI_STEPS"', t, t*r*1e-6, c, c*r*1e-6;
+    printf "alltoall7 on Cyclone / OpenRTI threads = %.2f (target 1: %s); / OpenRTI TCP = %.2f (target 3: %s)\n", a/t, (a >= t ? "met" : "NOT met"), a/c, (a >= 3*c ? "met" : "NOT met") }'
+fi
 f7=$(tr ' ' '\n' <<<"${FPS[bench/alltoall7.toml,fastdds]}" | grep -v '^$' | median)
 awk -v a="$a7" -v f="$f7" 'BEGIN { printf "alltoall7: Fast DDS / Cyclone = %.2f (target >= 0.8: %s)\n", f/a, (f/a >= 0.8 ? "met" : "NOT met") }'
 

@@ -105,7 +105,7 @@ class FederateRunner {
                           // Observers (a recorder) never skip: they would lose what they observe.
                           realtime && !observer_ && scenario_.realtime.overrun == OverrunPolicy::kSkip,
                           [t = transport_.get()] { return t->CallbackThreadMayPublish(); },
-                          Stepper::ObserverPollMs(scenario_.realtime_factor)},
+                          protocol::ObserverPollMs(scenario_.realtime_factor)},
         plan_, *instance_, *client_, inputs_, outputs_, wake_);
     stepper_ready_ = true;
     stepper_->Loop();
@@ -179,7 +179,7 @@ class FederateRunner {
     }
     // An observer reads every topic of the run, and a callback per sample would cost more than its
     // own work: its transport delivers in batches and wakes its thread once per batch, or never
-    // and the thread polls (Stepper::Loop, every Stepper::ObserverPollMs); the master lets sinks lag.
+    // and the thread polls (Stepper::Loop, every protocol::ObserverPollMs); the master lets sinks lag.
     EndpointQos input_qos = protocol::DataStream(1);
     if (observer_) input_qos.delivery_batch_s = kObserverDeliveryBatchS;
     for (auto& i : instance_->ports().inputs()) {

@@ -2,7 +2,6 @@
 // thread advances at a time; middleware callbacks take samples and wake the federate's own thread
 // (or, per [run] callback_stepping, compute themselves); the federate's thread loops in Loop().
 #pragma once
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "avfed/fedkit/core.hpp"
+#include "avfed/fedkit/protocol.hpp"
 #include "avfed/fedkit/transport.hpp"
 #include "input_cache.hpp"
 #include "protocol_client.hpp"
@@ -36,7 +36,7 @@ class Stepper {
     bool skip_overdue = false;           // real time with [realtime] overrun = "skip"
     // kShared: asked in each callback whether its thread may publish (Transport::CallbackThreadMayPublish).
     std::function<bool()> callback_thread_may_publish = [] { return false; };
-    int observer_poll_ms = kObserverPollMs;  // ObserverPollMs(the run's real-time factor)
+    int observer_poll_ms = protocol::kObserverBatchPollMs;  // protocol::ObserverPollMs(the real-time factor)
   };
   Stepper(Settings settings, const AcceptPlan& plan, FederateInstance& instance, ProtocolClient& client,
           InputCache& inputs, std::vector<OutputPort>& outputs, Wake& wake);
@@ -60,15 +60,6 @@ class Stepper {
   // No thread advances after this returns (or a warning on stderr says one still did).
   void Close();
 
-  static constexpr int kObserverPollMs = 2;
-  // In batch an observer polls every 2 ms so that it keeps up with thousands of frames a second.
-  // In real time samples come at the wall-clock rate: polling every 50 ms of logical time over the
-  // factor (20 ms at most, 2 ms at least) still takes them within a twentieth of the second of
-  // logical time the master lets a sink lag, at a tenth of the wake-ups at factor 1.
-  static int ObserverPollMs(double realtime_factor) {
-    if (realtime_factor <= 0) return kObserverPollMs;
-    return std::clamp(static_cast<int>(50.0 / realtime_factor), kObserverPollMs, 20);
-  }
 
  private:
   enum class Progress { kBlocked, kReady, kFinished };

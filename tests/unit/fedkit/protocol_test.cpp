@@ -791,3 +791,23 @@ TEST(GrantBound, SamplesAheadBoundCoversTheMastersGrantRule) {
   EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("200"), Rational::Parse("0.25")), 252);
   EXPECT_GT(protocol::SamplesAheadBound(Rational::Parse("1000"), Rational::Parse("0.25")), 256);
 }
+
+// protocol::ObserverPollMs: in real time an observer's poll interval stays within a twentieth of
+// the wall time of the one second of logical time a sink may lag (1000 ms over the factor), so its
+// polling alone never makes the master hold the grants; it is never under the batch interval nor
+// over 20 ms, and batch keeps the 2 ms that lets it follow thousands of frames a second.
+TEST(GrantBound, AnObserverPollsWellWithinTheLagASinkIsAllowed) {
+  EXPECT_EQ(protocol::ObserverPollMs(0), protocol::kObserverBatchPollMs);
+  EXPECT_EQ(protocol::ObserverPollMs(1), 20);
+  EXPECT_EQ(protocol::ObserverPollMs(10), 5);
+  for (double factor : {0.01, 0.1, 0.5, 1.0, 2.0, 2.5, 4.0, 10.0, 24.0, 25.0, 26.0, 100.0, 1000.0}) {
+    const int poll = protocol::ObserverPollMs(factor);
+    EXPECT_GE(poll, protocol::kObserverBatchPollMs) << "factor " << factor;
+    EXPECT_LE(poll, 20) << "factor " << factor;
+    // Above factor 25 the 2 ms floor wins: the lag allowed is then under 40 ms of wall time, and
+    // the observer polls as in batch.
+    if (factor <= 25.0) {
+      EXPECT_LE(poll * 20.0, 1000.0 / factor + 1e-9) << "factor " << factor;
+    }
+  }
+}

@@ -42,6 +42,16 @@ inline constexpr int kWindowsInFlight = 2;
 inline std::int64_t SinkLagWindows(std::int64_t ticks_per_second, std::int64_t window_ticks) {
   return std::max<std::int64_t>(kWindowsInFlight, (ticks_per_second + window_ticks - 1) / window_ticks);
 }
+// How often an observer (a sink: the recorder, the printout) polls its inputs, in milliseconds of
+// wall time. In batch every 2 ms, to keep up with thousands of frames a second; in real time,
+// samples come at the wall-clock rate, so every 50 ms of logical time over the real-time factor,
+// 2 to 20 ms: within a twentieth of the second of logical time a sink may lag (SinkLagWindows), so
+// its polling never holds the grants, with a tenth of the batch wake-ups at factor 1.
+inline constexpr int kObserverBatchPollMs = 2;
+inline int ObserverPollMs(double realtime_factor) {
+  if (realtime_factor <= 0) return kObserverBatchPollMs;
+  return std::clamp(static_cast<int>(50.0 / realtime_factor), kObserverBatchPollMs, 20);
+}
 // The most samples a federate at `rate` can have written beyond what any reader has taken, as the
 // grants above bound it: its writes stop at the granted horizon, at most SinkLagWindows windows
 // past the last window every reader completed, plus the previous-instant sample at the boundary.

@@ -205,12 +205,16 @@ TEST_F(SharedMemory, WithoutIoxRoudiACycloneRunSaysHowToGoOn) {
 // Two runs at once on one host: one RouDi serves both (each run has its own iceoryx service, so
 // their samples never mix), the run that ends first leaves it to the other, and the last stops it.
 TEST_F(SharedMemory, ConcurrentRunsShareOneRoudiAndTheLastStopsIt) {
-  const std::string s = MultirateWith("shm_longer.toml", {{"duration = 5 ", "duration = 200 "}});
+  // The longer run is paced (100 s of logical time at 20x: 5 s of wall time on any machine; in
+  // batch a fast host finished 200 s before the shorter run had started). Pacing leaves the digest
+  // as in batch (overrun "continue").
+  const std::string s = MultirateWith("shm_longer.toml", {{"duration = 5 ", "duration = 100 "}});
   const auto reference = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(reference.exit_code, 0) << reference.output;
   const std::string run_id = NextRunId();
   const std::string domain = std::to_string(NextDomain());
-  BackgroundProcess longer({Bin("avfed"), "run", s, "--dds", "cyclone", "--run-id", run_id, "--domain", domain});
+  BackgroundProcess longer(
+      {Bin("avfed"), "run", s, "--dds", "cyclone", "--realtime", "20", "--run-id", run_id, "--domain", domain});
   ASSERT_TRUE(WaitUntil([&] { return !ProcessesMatching("--name oscillator --run-id " + run_id).empty(); }, 20));
   // Same domain, same topics: only the run (partition, iceoryx service) differs.
   const std::string short_id = NextRunId();

@@ -101,7 +101,10 @@ openrti_tcp() {  # 7 member processes through one rtinode on loopback; the slowe
   local port=14321 node pids=() i
   "$OPENRTI_PREFIX/bin/rtinode" -i 127.0.0.1:$port > /dev/null 2>&1 &
   node=$!
-  sleep 0.5
+  for i in $(seq 50); do  # until it listens (5 s at most)
+    ss -Hltn "sport = :$port" | grep -q . && break
+    sleep 0.1
+  done
   for i in 0 1 2 3 4 5 6; do
     timeout 120 "$ORTI" rti://127.0.0.1:$port/ "$ORTI_FOM" 7 $ORTI_STEPS $i > "$tmpdir/openrti$i.out" 2>&1 &
     pids+=($!)
@@ -121,7 +124,11 @@ for rep in $(seq "$REPS"); do   # interleaved, so a slow period hits every varia
       FPS[$s,$v]+="$f "; MEMM[$s,$v]="$mm"; MEMF[$s,$v]="$mf"
     done
   done
-  if [[ -n $ORTI ]]; then ORTI_THR+="$(openrti_threads) "; ORTI_TCP+="$(openrti_tcp) "; fi
+  if [[ -n $ORTI ]]; then
+    thr=$(openrti_threads); tcp=$(openrti_tcp)
+    [[ -n $thr && -n $tcp ]] || { echo "OpenRTI run of repeat $rep failed (threads: '$thr', TCP through rtinode on 127.0.0.1:14321: '$tcp')" >&2; exit 1; }
+    ORTI_THR+="$thr "; ORTI_TCP+="$tcp "
+  fi
   for s in "${SHM_SCEN[@]}"; do
     for v in cyclone fastdds; do
       # Paired, back to back: a figure of the main loop above would meet another load.

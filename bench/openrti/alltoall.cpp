@@ -166,8 +166,8 @@ int main(int argc, char** argv) {
     // Each member reflects the others' updates of steps 1..steps-1 before its last grant, and
     // usually the last as well.
     if (r.reflects < static_cast<long long>(members - 1) * (steps - 1)) {
-      std::fprintf(stderr, "alltoall: %lld updates reflected, expected %lld\n", r.reflects,
-                   static_cast<long long>(members - 1) * steps);
+      std::fprintf(stderr, "alltoall: %lld updates reflected, expected at least %lld\n", r.reflects,
+                   static_cast<long long>(members - 1) * (steps - 1));
       return 1;
     }
     slowest = std::max(slowest, r.seconds);

@@ -3,6 +3,8 @@
 // order and timing of the processes.
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "federation_support.hpp"
 
@@ -146,6 +148,84 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
     EXPECT_GT(lag, 8) << "the others should have run ahead of the slow sink";
     EXPECT_LE(lag, limit);
     ExpectNothingLeft(run_id);
+  }
+}
+
+// Scheduling policy of every thread of each of the run's federate processes (field 41 of
+// /proc/<pid>/task/<tid>/stat: 0 normal, 3 SCHED_BATCH), by federate, read once each has created
+// its participant (Cyclone's "recvUC" thread exists).
+static std::map<int, std::set<int>> FederatePolicies(const std::string& run_id, int launcher, double timeout_s) {
+  std::map<int, std::set<int>> policies;
+  const auto start = std::chrono::steady_clock::now();
+  std::set<int> pending;
+  do {
+    for (int pid : ProcessesMatching("--run-id " + run_id))
+      if (pid != launcher && !policies.count(pid)) pending.insert(pid);
+    for (auto it = pending.begin(); it != pending.end();) {
+      std::set<int> seen;
+      bool has_participant = false;
+      std::error_code ec;
+      for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(*it) + "/task", ec)) {
+        const std::string stat = ReadFile(task.path().string() + "/stat");
+        if (stat.empty()) continue;
+        has_participant = has_participant || stat.find("(recvUC)") != std::string::npos;
+        std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+        std::string field;
+        for (int k = 3; k <= 41 && rest >> field; ++k) {
+        }
+        seen.insert(std::stoi(field));
+      }
+      if (has_participant) {
+        policies[*it] = seen;
+        it = pending.erase(it);
+      } else if (ec || seen.empty()) {
+        it = pending.erase(it);  // gone before it had a participant (or no federate at all)
+      } else {
+        ++it;
+      }
+    }
+    if (policies.size() >= 9) break;  // multirate's seven, the sink, the recorder
+    usleep(10000);
+  } while (std::chrono::steady_clock::now() - start < std::chrono::duration<double>(timeout_s));
+  return policies;
+}
+
+// A batch run is a chain of hand-overs where throughput counts, not one wake-up's latency: every
+// thread of every federate runs SCHED_BATCH, so a reader woken by a producer's first sample never
+// preempts it before its other samples are out; an observer's threads but its heartbeat run
+// SCHED_IDLE (5), the one policy such a woken federate preempts. A paced run keeps normal
+// scheduling, where the latency of each wake-up is an overrun or not.
+TEST(Scheduling, FederatesRunSchedBatchAndObserversSchedIdleInBatchRunsAndNormallyWhenPaced) {
+  // The slow sink keeps the batch run going for about a second of wall time.
+  const std::string s = MultirateWith(
+      "sched.toml", {{"\\[federates\\.spare_noise\\]",
+                      "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
+                      "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+  const auto reference = Avfed({"run", s, "--executive", "inprocess"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.output;
+  for (const bool paced : {false, true}) {
+    SCOPED_TRACE(paced ? "paced" : "batch");
+    const std::string run_id = NextRunId();
+    const std::string recording = std::filesystem::temp_directory_path() /
+                                  ("avfed-sched-" + std::to_string(getpid()) + (paced ? "-paced" : "-batch") + ".mcap");
+    std::vector<std::string> args = {Bin("avfed"), "run",    s, "--dds", "cyclone", "--run-id", run_id, "--domain",
+                                     std::to_string(NextDomain()), "--record", recording};
+    if (paced) args.insert(args.end(), {"--realtime", "5"});
+    BackgroundProcess run(args);
+    const auto policies = FederatePolicies(run_id, run.pid(), 30);
+    const auto recorder = ProcessesMatching("--name recorder --run-id " + run_id);
+    const auto r = run.Wait(60);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output));
+    ASSERT_EQ(recorder.size(), 1u);
+    EXPECT_EQ(policies.size(), 9u) << "every federate process seen, the slow sink and the recorder included";
+    for (const auto& [pid, seen] : policies) {
+      const bool observer = pid == recorder.front();
+      const std::set<int> expected = paced ? std::set<int>{0} : observer ? std::set<int>{3, 5} : std::set<int>{3};
+      EXPECT_EQ(seen, expected) << "process " << pid << (observer ? " (the recorder)" : "");
+    }
+    ExpectNothingLeft(run_id);
+    std::filesystem::remove(recording);
   }
 }
 

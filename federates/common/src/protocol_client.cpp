@@ -240,7 +240,8 @@ AcceptPlan ProtocolClient::AwaitAccept() {
 }
 
 void ProtocolClient::DrainControl(bool all) {
-  msg::Control c{};
+  if (!all && !control_dirty_.load()) return;
+  msg::Control& c = *control_scratch_;
   while ((control_dirty_.exchange(false) || all) && control_r_->Take(&c)) {
     control_dirty_ = true;
     if (!ForMe(c.run_id, c.target, c.target_pid, c.target_host)) continue;

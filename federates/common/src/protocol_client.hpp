@@ -165,6 +165,8 @@ class ProtocolClient {
   std::atomic<Instant> waiting_for_{-1};
   std::atomic<long long> step_ns_{-1}, skipped_{0};
   std::atomic<bool> control_dirty_{true}, aborted_by_master_{false}, ready_sent_{false};
+  // DrainControl's buffer: a Control is 3.5 KiB, and DrainControl runs at every delivery.
+  std::unique_ptr<msg::Control> control_scratch_ = std::make_unique<msg::Control>();
   std::atomic<bool> first_grant_seen_{false};  // the run has started for this federate
   std::atomic<double> step_budget_s_{0};         // 0: no watchdog
   std::atomic<long long> step_began_ns_{0};      // steady clock; 0: not inside a step

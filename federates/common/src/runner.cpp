@@ -61,12 +61,16 @@ class FederateRunner {
     // heartbeat, the middleware's receive and event threads and the stepping thread all inherit
     // it: a frame is a chain of DDS hand-overs, and any of them waiting behind other work of the
     // host is an overrun (observers keep their low priority: they are off the critical path).
-    if (realtime && !observer_) ApplyRealtimeSettings("avfed federate '" + opt_.name + "'", scenario_.realtime, true);
+    const std::string who = "avfed federate '" + opt_.name + "'";
+    if (realtime && !observer_) ApplyRealtimeSettings(who, scenario_.realtime, true);
+    // In batch every thread runs SCHED_BATCH (the same inheritance).
+    if (!realtime) ApplyBatchScheduling(who, BatchRole::kFederate);
     // The heartbeat thread first, at the original nice: starving the observer never makes it look
     // dead. Then this thread, which creates the participant and with it every middleware thread,
-    // drops to kObserverNice (Linux nice is per thread and inherited).
+    // drops to kObserverNice (Linux nice is per thread and inherited), and in batch to SCHED_IDLE.
     client_->StartHeartbeatThread();
     if (observer_) setpriority(PRIO_PROCESS, 0, kObserverNice);
+    if (observer_ && !realtime) ApplyBatchScheduling(who, BatchRole::kObserver);
     ParticipantConfig pc;
     pc.vendor = opt_.vendor;
     pc.domain = scenario_.domain;

@@ -191,11 +191,10 @@ static std::map<int, std::set<int>> FederatePolicies(const std::string& run_id, 
 }
 
 // A batch run is a chain of hand-overs where throughput counts, not one wake-up's latency: every
-// thread of every federate runs SCHED_BATCH, so a reader woken by a producer's first sample never
-// preempts it before its other samples are out; an observer's threads but its heartbeat run
-// SCHED_IDLE (5), the one policy such a woken federate preempts. A paced run keeps normal
-// scheduling, where the latency of each wake-up is an overrun or not.
-TEST(Scheduling, FederatesRunSchedBatchAndObserversSchedIdleInBatchRunsAndNormallyWhenPaced) {
+// thread of every federate, observers included, runs SCHED_BATCH, so a reader woken by a
+// producer's first sample never preempts it before its other samples are out. A paced run keeps
+// normal scheduling, where the latency of each wake-up is an overrun or not.
+TEST(Scheduling, FederatesAndObserversRunSchedBatchInBatchRunsAndNormallyWhenPaced) {
   // The slow sink keeps the batch run going for about a second of wall time.
   const std::string s = MultirateWith(
       "sched.toml", {{"\\[federates\\.spare_noise\\]",
@@ -219,11 +218,8 @@ TEST(Scheduling, FederatesRunSchedBatchAndObserversSchedIdleInBatchRunsAndNormal
     EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output));
     ASSERT_EQ(recorder.size(), 1u);
     EXPECT_EQ(policies.size(), 9u) << "every federate process seen, the slow sink and the recorder included";
-    for (const auto& [pid, seen] : policies) {
-      const bool observer = pid == recorder.front();
-      const std::set<int> expected = paced ? std::set<int>{0} : observer ? std::set<int>{3, 5} : std::set<int>{3};
-      EXPECT_EQ(seen, expected) << "process " << pid << (observer ? " (the recorder)" : "");
-    }
+    EXPECT_TRUE(policies.count(recorder.front())) << "the recorder";
+    for (const auto& [pid, seen] : policies) EXPECT_EQ(seen, std::set<int>{paced ? 0 : 3}) << "process " << pid;
     ExpectNothingLeft(run_id);
     std::filesystem::remove(recording);
   }

@@ -81,12 +81,10 @@ void ApplyRealtimeSettings(const std::string& who, const RealtimeSettings& setti
     log::Warning(who, std::string("mlockall refused (") + std::strerror(errno) + "); memory stays pageable");
 }
 
-void ApplyBatchScheduling(const std::string& who, BatchRole role) {
-  const bool observer = role == BatchRole::kObserver;
+void ApplyBatchScheduling(const std::string& who) {
   sched_param sp{};
-  if (sched_setscheduler(0, observer ? SCHED_IDLE : SCHED_BATCH, &sp) != 0)
-    log::Warning(who, std::string(observer ? "SCHED_IDLE" : "SCHED_BATCH") + " refused (" + std::strerror(errno) +
-                          "); running at normal scheduling");
+  if (sched_setscheduler(0, SCHED_BATCH, &sp) != 0)
+    log::Warning(who, std::string("SCHED_BATCH refused (") + std::strerror(errno) + "); running at normal scheduling");
 }
 
 }  // namespace avfed::fedkit

@@ -64,13 +64,12 @@ class FederateRunner {
     const std::string who = "avfed federate '" + opt_.name + "'";
     if (realtime && !observer_) ApplyRealtimeSettings(who, scenario_.realtime, true);
     // In batch every thread runs SCHED_BATCH (the same inheritance).
-    if (!realtime) ApplyBatchScheduling(who, BatchRole::kFederate);
+    if (!realtime) ApplyBatchScheduling(who);
     // The heartbeat thread first, at the original nice: starving the observer never makes it look
     // dead. Then this thread, which creates the participant and with it every middleware thread,
-    // drops to kObserverNice (Linux nice is per thread and inherited), and in batch to SCHED_IDLE.
+    // drops to kObserverNice (Linux nice is per thread and inherited).
     client_->StartHeartbeatThread();
     if (observer_) setpriority(PRIO_PROCESS, 0, kObserverNice);
-    if (observer_ && !realtime) ApplyBatchScheduling(who, BatchRole::kObserver);
     ParticipantConfig pc;
     pc.vendor = opt_.vendor;
     pc.domain = scenario_.domain;

@@ -49,12 +49,10 @@ void ApplyRealtimeSettings(const std::string& who, const RealtimeSettings& setti
 
 // A batch run (not paced to the wall clock) is a chain of hand-overs between processes where
 // throughput counts, not the latency of one wake-up (docs/time-protocol.md, "Scheduling of batch
-// runs"). kFederate: SCHED_BATCH. A woken SCHED_BATCH task never preempts the running one, so a
-// producer writing several topics finishes its frame before the readers it woke, one per sample,
-// take the CPU. kObserver: SCHED_IDLE, the one policy such a woken federate does preempt, so a sink
-// taking its batch of samples never holds up the frame. Applies to the calling thread and every
-// thread it starts afterwards; needs no privilege. If refused: one warning naming `who`, and on.
-enum class BatchRole { kFederate, kObserver };
-void ApplyBatchScheduling(const std::string& who, BatchRole role);
+// runs"): SCHED_BATCH for the calling thread and every thread it starts afterwards. A woken
+// SCHED_BATCH task never preempts the running one, so a producer writing several topics finishes
+// its frame before the readers it woke, one per sample, take the CPU. Needs no privilege and keeps
+// the nice value. If refused: one warning naming `who`, and the run goes on.
+void ApplyBatchScheduling(const std::string& who);
 
 }  // namespace avfed::fedkit

@@ -89,10 +89,25 @@ TEST_F(SharedMemory, CycloneDataGoesThroughIceoryx) {
   std::filesystem::remove_all(dir);
 }
 
+// Instants computed in middleware callbacks and instants in all, over the federates of a run
+// with `--log-level debug` (each says at the end how many of its instants a callback computed).
+struct CallbackShare {
+  long in_callbacks = 0, instants = 0, federates = 0;
+};
+CallbackShare CallbackShareOf(const std::string& output) {
+  const std::regex line("federate '([a-z_]+)': (\\d+) of (\\d+) instants computed in middleware callbacks");
+  CallbackShare c;
+  for (std::sregex_iterator m(output.begin(), output.end(), line), end; m != end; ++m, ++c.federates) {
+    c.in_callbacks += std::stol((*m)[2]);
+    c.instants += std::stol((*m)[3]);
+  }
+  return c;
+}
+
 // `callback_stepping = "auto"` (the default): a Cyclone federate computes in the callback of
 // iceoryx's listener thread, which handles no acknowledgments; over UDP a callback would run on
 // Cyclone's receive thread, so it wakes the federate's own thread instead; `false` never computes
-// in a callback. Each federate says at debug level how many of its instants a callback computed.
+// in a callback.
 TEST_F(SharedMemory, CycloneComputesInSharedMemoryCallbacksOnly) {
   const std::string never = MultirateWith("never_in_callbacks.toml", {{"lookahead = 0\\.25", "lookahead = 0.25\ncallback_stepping = false"}});
   struct Case {
@@ -111,17 +126,37 @@ TEST_F(SharedMemory, CycloneComputesInSharedMemoryCallbacksOnly) {
     ExpectNothingLeft(run_id);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), Golden());
-    const std::regex line("federate '([a-z_]+)': (\\d+) of (\\d+) instants computed in middleware callbacks");
-    long in_callbacks = 0, instants = 0, federates = 0;
-    for (std::sregex_iterator m(r.output.begin(), r.output.end(), line), end; m != end; ++m, ++federates) {
-      in_callbacks += std::stol((*m)[2]);
-      instants += std::stol((*m)[3]);
-    }
-    EXPECT_GE(federates, 5) << r.output;
+    const CallbackShare share = CallbackShareOf(r.output);
+    EXPECT_GE(share.federates, 5) << r.output;
     if (c.expect_callbacks)
-      EXPECT_GT(in_callbacks, instants / 2) << r.output;
+      EXPECT_GT(share.in_callbacks, share.instants / 2) << r.output;
     else
-      EXPECT_EQ(in_callbacks, 0) << r.output;
+      EXPECT_EQ(share.in_callbacks, 0) << r.output;
+  }
+}
+
+// Fast DDS delivers data and acknowledgments on the same receive threads, but its data writers'
+// histories have no limit, so a write there never waits for an acknowledgment: under "auto" its
+// federates compute in their receive callbacks, with shared memory and without (UDP), alone and
+// beside Cyclone federates, and the digest is the reference's.
+TEST_F(SharedMemory, FastddsComputesInItsReceiveCallbacks) {
+  struct Case {
+    const char* dds;
+    bool no_shm;
+  };
+  for (const Case& c : {Case{"fastdds", false}, Case{"fastdds", true}, Case{"mixed", false}}) {
+    SCOPED_TRACE(std::string(c.dds) + (c.no_shm ? " --no-shm" : ""));
+    const std::string run_id = NextRunId();
+    std::vector<std::string> args = {"--log-level", "debug", "run", Source("tests/data/multirate.toml"), "--dds", c.dds,
+                                     "--run-id", run_id, "--domain", std::to_string(NextDomain())};
+    if (c.no_shm) args.push_back("--no-shm");
+    const auto r = Avfed(args, 120);
+    ExpectNothingLeft(run_id);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(RunDigestOf(r.output), Golden());
+    const CallbackShare share = CallbackShareOf(r.output);
+    EXPECT_GE(share.federates, 5) << r.output;
+    EXPECT_GT(share.in_callbacks, share.instants / 2) << r.output;
   }
 }
 

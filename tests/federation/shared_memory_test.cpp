@@ -135,28 +135,24 @@ TEST_F(SharedMemory, CycloneComputesInSharedMemoryCallbacksOnly) {
   }
 }
 
-// Fast DDS delivers data and acknowledgments on the same receive threads, but its data writers'
-// histories have no limit, so a write there never waits for an acknowledgment: under "auto" its
-// federates compute in their receive callbacks, with shared memory and without (UDP), alone and
-// beside Cyclone federates, and the digest is the reference's.
-TEST_F(SharedMemory, FastddsComputesInItsReceiveCallbacks) {
-  struct Case {
-    const char* dds;
-    bool no_shm;
-  };
-  for (const Case& c : {Case{"fastdds", false}, Case{"fastdds", true}, Case{"mixed", false}}) {
-    SCOPED_TRACE(std::string(c.dds) + (c.no_shm ? " --no-shm" : ""));
+// Fast DDS delivers data, acknowledgments and the clock protocol's beats on the same receive
+// threads: a federate computing a long step there (within its declared step budget) would hold
+// its own process's control traffic, and the run would fail its liveness checks. Under "auto" its
+// federates therefore compute on their own threads, with shared memory and without.
+TEST_F(SharedMemory, FastddsComputesOnItsOwnThreadsUnderAuto) {
+  for (const bool no_shm : {false, true}) {
+    SCOPED_TRACE(no_shm ? "--no-shm" : "shared memory");
     const std::string run_id = NextRunId();
-    std::vector<std::string> args = {"--log-level", "debug", "run", Source("tests/data/multirate.toml"), "--dds", c.dds,
-                                     "--run-id", run_id, "--domain", std::to_string(NextDomain())};
-    if (c.no_shm) args.push_back("--no-shm");
+    std::vector<std::string> args = {"--log-level", "debug", "run", Source("tests/data/multirate.toml"), "--dds",
+                                     "fastdds", "--run-id", run_id, "--domain", std::to_string(NextDomain())};
+    if (no_shm) args.push_back("--no-shm");
     const auto r = Avfed(args, 120);
     ExpectNothingLeft(run_id);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), Golden());
     const CallbackShare share = CallbackShareOf(r.output);
     EXPECT_GE(share.federates, 5) << r.output;
-    EXPECT_GT(share.in_callbacks, share.instants / 2) << r.output;
+    EXPECT_EQ(share.in_callbacks, 0) << r.output;
   }
 }
 

@@ -279,11 +279,6 @@ class FastTransport : public Transport {
     dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
     Apply(q.reliability(), q.history(), q.durability(), e);
     q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-    // A volatile KEEP_ALL writer drops each sample once every reader has acknowledged it, so its
-    // history holds only what is unacknowledged: bounded by the grants and the heartbeat period,
-    // and with no limit a write never waits for acknowledgments (CallbackThreadMayPublish). With
-    // Fast's default limit (5000) a write from the thread that processes them could wait for itself.
-    if (e.keep_all && !e.transient_local) q.resource_limits().max_samples = dds::LENGTH_UNLIMITED;
     // Fast's default heartbeat period is 3 s: a lost datagram would stall the lockstep that long.
     // 100 ms matches Cyclone's default, so repair after loss takes about the same on both.
     q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
@@ -321,11 +316,6 @@ class FastTransport : public Transport {
   }
 
   std::string vendor() const override { return "fastdds"; }
-  // Fast DDS delivers data and acknowledgments on the same receive threads; a data write there
-  // never waits for an acknowledgment (its history has no limit, above), so any delivering thread
-  // may publish. The clock protocol's transient-local writers keep the default limit: their
-  // history is the late joiners', and acknowledged samples are dropped from it when it is full.
-  bool CallbackThreadMayPublish() const override { return true; }
 
  private:
   dds::Topic* Topic(const std::string& name, const TypeOps& type) {

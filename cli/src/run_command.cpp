@@ -12,6 +12,7 @@
 #include "avfed/fedkit/iceoryx.hpp"
 #include "avfed/fedkit/log.hpp"
 #include "avfed/fedkit/plugins.hpp"
+#include "avfed/fedkit/realtime.hpp"
 #include "avfed/fedkit/rendezvous.hpp"
 #include "avfed/fedkit/security.hpp"
 #include "avfed/base/random.hpp"
@@ -56,6 +57,9 @@ void AddExecutionOptions(CLI::App* cmd, RunOptions& o) {
   cmd->add_flag("--no-shm", o.no_shm,
                 "UDP even between federates on this host (default: shared memory, [run] shared_memory)");
   cmd->add_option("--record", o.record, "record every topic to this MCAP file (adds a recorder federate)");
+  cmd->add_option("--idle-poll", o.idle_poll,
+                  "when idle CPUs poll instead of halting while the run lasts (default: [run] idle_poll = batch)")
+      ->check(CLI::IsMember({"batch", "always", "never"}));
 }
 
 }  // namespace
@@ -230,6 +234,19 @@ int RunCommand(RunOptions o) {
   if (o.dds != "fastdds" && sc.UsesSharedMemory(o.no_shm) && !to_start.empty())
     roudi = fedkit::iceoryx::RoudiLease::Acquire();
 
+  // Idle CPUs poll rather than halt while the run lasts, so that a federate woken on one runs at
+  // once: held from before the first federate starts until after the last has been reaped.
+  if (o.idle_poll == "batch") sc.idle_poll = fedkit::IdlePoll::kBatch;
+  if (o.idle_poll == "always") sc.idle_poll = fedkit::IdlePoll::kAlways;
+  if (o.idle_poll == "never") sc.idle_poll = fedkit::IdlePoll::kNever;
+  std::unique_ptr<fedkit::IdlePollRequest> idle_poll;
+  std::string idle_state = "the kernel's default ([run] idle_poll)";
+  if (sc.idle_poll == fedkit::IdlePoll::kAlways || (sc.idle_poll == fedkit::IdlePoll::kBatch && o.realtime <= 0)) {
+    std::string why;
+    idle_poll = fedkit::IdlePollRequest::Acquire(why);
+    idle_state = idle_poll ? "polling while the run lasts (/dev/cpu_dma_latency 0)" : "the kernel's default (" + why + ")";
+  }
+
   ChildProcesses children;
   for (std::size_t k : order) {
     const FederateSpec& f = *to_start[k];
@@ -273,7 +290,7 @@ int RunCommand(RunOptions o) {
     mo.status_line = o.realtime > 0 && isatty(STDOUT_FILENO);
     mo.external_failure = [&children] { return children.PollFailure(); };
     const fedkit::RunSummary s = fedkit::RunMaster(sc, mo, [&](const fedkit::RunSummary& summary) {
-      std::printf("run id: %s\ndds: %s\n", run_id.c_str(), o.dds.c_str());
+      std::printf("run id: %s\ndds: %s\ncpu idle: %s\n", run_id.c_str(), o.dds.c_str(), idle_state.c_str());
       fedkit::PrintSummary(summary, "federated");
     });
     rc = s.ok ? 0 : 1;

@@ -29,6 +29,7 @@ struct RunOptions {
   std::string hosts;   // --hosts FILE: the hosts instead of the scenario's
   std::string units;   // printout units for printer federates: si | us
   bool no_shm = false;  // --no-shm: UDP even between federates on this host
+  std::string idle_poll;  // --idle-poll batch|always|never (default: [run] idle_poll)
   std::string record;  // --record FILE.mcap: add a recorder federate (derived scenario beside FILE)
 };
 

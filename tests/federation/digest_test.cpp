@@ -1,6 +1,10 @@
 // The core property: the run digest of the multi-rate test federation is identical in-process,
 // over Cyclone DDS, over Fast DDS, with both vendors mixed on the wire, and whatever the start
 // order and timing of the processes.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -222,6 +226,58 @@ TEST(Scheduling, FederatesAndObserversRunSchedBatchInBatchRunsAndNormallyWhenPac
     for (const auto& [pid, seen] : policies) EXPECT_EQ(seen, std::set<int>{paced ? 0 : 3}) << "process " << pid;
     ExpectNothingLeft(run_id);
     std::filesystem::remove(recording);
+  }
+}
+
+// The kernel's present PM QoS target for CPU wake-up latency, in microseconds (reading
+// /dev/cpu_dma_latency gives the aggregate of every request); -1 if it cannot be read.
+static std::int32_t CpuLatencyTargetUs() {
+  const int fd = open("/dev/cpu_dma_latency", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  std::int32_t us = -1;
+  if (read(fd, &us, sizeof us) != static_cast<ssize_t>(sizeof us)) us = -1;
+  close(fd);
+  return us;
+}
+
+// `avfed run` asks for zero CPU wake-up latency (idle CPUs poll instead of halting) while a batch
+// run lasts, and withdraws it when the run ends; not when paced by default, not with
+// `--idle-poll never`; `--idle-poll always` also when paced. The summary says which.
+TEST(Scheduling, IdleCpusPollWhileABatchRunLastsAndOnlyThen) {
+  if (access("/dev/cpu_dma_latency", W_OK) != 0) GTEST_SKIP() << "needs write access to /dev/cpu_dma_latency (root)";
+  const std::int32_t before = CpuLatencyTargetUs();
+  ASSERT_GT(before, 0) << "another process of this host already asks for zero wake-up latency";
+  // The slow sink keeps a batch run going for about a second of wall time.
+  const std::string s = MultirateWith(
+      "idle_poll.toml", {{"\\[federates\\.spare_noise\\]",
+                          "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
+                          "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+  struct Case {
+    std::vector<std::string> extra;
+    bool polls;
+  };
+  for (const Case& c : {Case{{}, true}, Case{{"--idle-poll", "never"}, false}, Case{{"--realtime", "5"}, false},
+                        Case{{"--realtime", "5", "--idle-poll", "always"}, true}}) {
+    std::string label;
+    for (const auto& a : c.extra) label += a + " ";
+    SCOPED_TRACE(label.empty() ? "batch, default" : label);
+    const std::string run_id = NextRunId();
+    std::vector<std::string> args = {Bin("avfed"), "run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    BackgroundProcess run(args);
+    std::int32_t lowest = before;
+    const auto start = std::chrono::steady_clock::now();
+    while (run.Output().find("run digest:") == std::string::npos &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(30)) {
+      lowest = std::min(lowest, CpuLatencyTargetUs());
+      usleep(5000);
+    }
+    const auto r = run.Wait(60);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(lowest == 0, c.polls) << "lowest target seen " << lowest << " us";
+    EXPECT_EQ(r.output.find("cpu idle: polling while the run lasts") != std::string::npos, c.polls) << r.output;
+    EXPECT_EQ(CpuLatencyTargetUs(), before) << "the request outlived the run";
+    ExpectNothingLeft(run_id);
   }
 }
 

@@ -1,8 +1,10 @@
 #include "avfed/fedkit/realtime.hpp"
 
+#include <fcntl.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -80,6 +82,24 @@ void ApplyRealtimeSettings(const std::string& who, const RealtimeSettings& setti
   if (settings.lock_memory && lock_memory_here && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     log::Warning(who, std::string("mlockall refused (") + std::strerror(errno) + "); memory stays pageable");
 }
+
+std::unique_ptr<IdlePollRequest> IdlePollRequest::Acquire(std::string& why) {
+  constexpr const char* kDevice = "/dev/cpu_dma_latency";
+  const int fd = open(kDevice, O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    why = std::string(kDevice) + ": " + std::strerror(errno);
+    return nullptr;
+  }
+  const std::int32_t zero_us = 0;
+  if (write(fd, &zero_us, sizeof zero_us) != static_cast<ssize_t>(sizeof zero_us)) {
+    why = std::string(kDevice) + ": writing 0: " + std::strerror(errno);
+    close(fd);
+    return nullptr;
+  }
+  return std::unique_ptr<IdlePollRequest>(new IdlePollRequest(fd));
+}
+
+IdlePollRequest::~IdlePollRequest() { close(fd_); }
 
 void ApplyBatchScheduling(const std::string& who) {
   sched_param sp{};

@@ -397,6 +397,13 @@ Scenario ParseScenario(const std::string& text, const std::string& file, const s
     s.callback_stepping = run.Bool("callback_stepping") ? CallbackStepping::kAlways : CallbackStepping::kNever;
   }
   s.shared_memory = run.Bool("shared_memory", true);
+  if (run.Has("idle_poll")) {
+    const std::string v = run.String("idle_poll");
+    if (v == "batch") s.idle_poll = IdlePoll::kBatch;
+    else if (v == "always") s.idle_poll = IdlePoll::kAlways;
+    else if (v == "never") s.idle_poll = IdlePoll::kNever;
+    else run.Fail("idle_poll", "must be \"batch\", \"always\" or \"never\"");
+  }
   for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
     if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");
     s.plugins.push_back(run.Resolve(plugin));

@@ -67,6 +67,22 @@ TEST(Scenario, CallbackSteppingIsAutoUnlessSaidOtherwise) {
             std::string::npos);
 }
 
+TEST(Scenario, IdlePollIsBatchAlwaysOrNever) {
+  using avfed::fedkit::IdlePoll;
+  auto with = [](const std::string& line) {
+    std::string text = kMinimal;
+    return ParseScenario(text.replace(text.find("seed = 5"), 8, "seed = 5\n" + line), "s.toml").idle_poll;
+  };
+  EXPECT_EQ(ParseScenario(kMinimal, "s.toml").idle_poll, IdlePoll::kBatch);
+  EXPECT_EQ(with("idle_poll = \"batch\""), IdlePoll::kBatch);
+  EXPECT_EQ(with("idle_poll = \"always\""), IdlePoll::kAlways);
+  EXPECT_EQ(with("idle_poll = \"never\""), IdlePoll::kNever);
+  std::string bad = kMinimal;
+  const std::string e = ErrorOf(bad.replace(bad.find("seed = 5"), 8, "seed = 5\nidle_poll = \"often\""));
+  EXPECT_NE(e.find("key 'run.idle_poll'"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be \"batch\", \"always\" or \"never\""), std::string::npos) << e;
+}
+
 TEST(Scenario, SyntaxErrorsNameFileLineAndColumn) {
   const auto e = ErrorOf("[run]\nduration = 20\n[federates.a\n");
   EXPECT_EQ(e.rfind("s.toml:3:", 0), 0u) << e;

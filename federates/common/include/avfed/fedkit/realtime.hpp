@@ -55,4 +55,24 @@ void ApplyRealtimeSettings(const std::string& who, const RealtimeSettings& setti
 // the nice value. If refused: one warning naming `who`, and the run goes on.
 void ApplyBatchScheduling(const std::string& who);
 
+// A PM QoS request for zero CPU wake-up latency, held while the object lives: with
+// /dev/cpu_dma_latency at 0 the kernel's idle loop polls instead of halting the CPU, so a federate
+// woken on an idle CPU runs at once (on a VM a halted vCPU first needs an interrupt through the
+// hypervisor). Idle CPUs then spin for the run's duration: [run] idle_poll says when avfed run
+// asks (docs/time-protocol.md, "Idle CPUs"). Closing the device withdraws the request, also when
+// the process dies.
+class IdlePollRequest {
+ public:
+  // nullptr, with the reason in `why`, if the device cannot be opened for writing (by default only
+  // root may) or refuses the value.
+  static std::unique_ptr<IdlePollRequest> Acquire(std::string& why);
+  ~IdlePollRequest();
+  IdlePollRequest(const IdlePollRequest&) = delete;
+  IdlePollRequest& operator=(const IdlePollRequest&) = delete;
+
+ private:
+  explicit IdlePollRequest(int fd) : fd_(fd) {}
+  int fd_;
+};
+
 }  // namespace avfed::fedkit

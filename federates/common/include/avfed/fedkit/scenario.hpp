@@ -112,6 +112,9 @@ struct RealtimeSettings {
 const char* OverrunPolicyName(OverrunPolicy p);
 
 enum class CallbackStepping { kNever, kShared, kAlways };
+// [run] idle_poll: when `avfed run` holds a request for zero CPU wake-up latency while the run
+// lasts (fedkit::IdlePollRequest): in batch runs only (the default), also when paced, or never.
+enum class IdlePoll { kBatch, kAlways, kNever };
 
 struct Scenario {
   std::string file;
@@ -132,6 +135,7 @@ struct Scenario {
   // [run] shared_memory (default true): same-host federates of one vendor exchange data through
   // shared memory in a loopback-only run (no [network] peers). `avfed run --no-shm` turns it off.
   bool shared_memory = true;
+  IdlePoll idle_poll = IdlePoll::kBatch;  // [run] idle_poll = "batch" | "always" | "never"
   std::vector<std::string> plugins;  // [run] plugins: federate plugin files, resolved against the file's directory
   std::vector<std::string> peers;    // empty: loopback only
   std::string interface_address;     // empty: loopback

@@ -236,9 +236,7 @@ int RunCommand(RunOptions o) {
 
   // Idle CPUs poll rather than halt while the run lasts, so that a federate woken on one runs at
   // once: held from before the first federate starts until after the last has been reaped.
-  if (o.idle_poll == "batch") sc.idle_poll = fedkit::IdlePoll::kBatch;
-  if (o.idle_poll == "always") sc.idle_poll = fedkit::IdlePoll::kAlways;
-  if (o.idle_poll == "never") sc.idle_poll = fedkit::IdlePoll::kNever;
+  if (const auto named = fedkit::IdlePollNamed(o.idle_poll)) sc.idle_poll = *named;  // CLI11 checked the name
   std::unique_ptr<fedkit::IdlePollRequest> idle_poll;
   std::string idle_state = "the kernel's default ([run] idle_poll)";
   if (sc.idle_poll == fedkit::IdlePoll::kAlways || (sc.idle_poll == fedkit::IdlePoll::kBatch && o.realtime <= 0)) {

@@ -155,6 +155,14 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
   }
 }
 
+// multirate.toml plus a sink that sleeps 20 ms per step at 10 Hz: a batch run of it lasts about a
+// second of wall time, long enough to look at its processes.
+static std::string MultirateWithSlowSink(const std::string& name) {
+  return MultirateWith(name, {{"\\[federates\\.spare_noise\\]",
+                               "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
+                               "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+}
+
 // Scheduling policy of every thread of each of the run's federate processes (field 41 of
 // /proc/<pid>/task/<tid>/stat: 0 normal, 3 SCHED_BATCH), by federate, read once each has created
 // its participant (Cyclone's "recvUC" thread exists).
@@ -199,11 +207,7 @@ static std::map<int, std::set<int>> FederatePolicies(const std::string& run_id, 
 // producer's first sample never preempts it before its other samples are out. A paced run keeps
 // normal scheduling, where the latency of each wake-up is an overrun or not.
 TEST(Scheduling, FederatesAndObserversRunSchedBatchInBatchRunsAndNormallyWhenPaced) {
-  // The slow sink keeps the batch run going for about a second of wall time.
-  const std::string s = MultirateWith(
-      "sched.toml", {{"\\[federates\\.spare_noise\\]",
-                      "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
-                      "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+  const std::string s = MultirateWithSlowSink("sched.toml");
   const auto reference = Avfed({"run", s, "--executive", "inprocess"});
   ASSERT_EQ(reference.exit_code, 0) << reference.output;
   for (const bool paced : {false, true}) {
@@ -247,11 +251,7 @@ TEST(Scheduling, IdleCpusPollWhileABatchRunLastsAndOnlyThen) {
   if (access("/dev/cpu_dma_latency", W_OK) != 0) GTEST_SKIP() << "needs write access to /dev/cpu_dma_latency (root)";
   const std::int32_t before = CpuLatencyTargetUs();
   ASSERT_GT(before, 0) << "another process of this host already asks for zero wake-up latency";
-  // The slow sink keeps a batch run going for about a second of wall time.
-  const std::string s = MultirateWith(
-      "idle_poll.toml", {{"\\[federates\\.spare_noise\\]",
-                          "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
-                          "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
+  const std::string s = MultirateWithSlowSink("idle_poll.toml");
   struct Case {
     std::vector<std::string> extra;
     bool polls;

@@ -104,6 +104,22 @@ CallbackShare CallbackShareOf(const std::string& output) {
   return c;
 }
 
+// Runs `scenario` at debug level on `dds`, checks it ends well with the golden digest, and
+// returns its callback share.
+CallbackShare CallbackShareOfRun(const std::string& scenario, const std::string& dds, bool no_shm) {
+  const std::string run_id = NextRunId();
+  std::vector<std::string> args = {"--log-level", "debug", "run", scenario, "--dds", dds,
+                                   "--run-id", run_id, "--domain", std::to_string(NextDomain())};
+  if (no_shm) args.push_back("--no-shm");
+  const auto r = Avfed(args, 120);
+  ExpectNothingLeft(run_id);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), Golden());
+  const CallbackShare share = CallbackShareOf(r.output);
+  EXPECT_GE(share.federates, 5) << r.output;
+  return share;
+}
+
 // `callback_stepping = "auto"` (the default): a Cyclone federate computes in the callback of
 // iceoryx's listener thread, which handles no acknowledgments; over UDP a callback would run on
 // Cyclone's receive thread, so it wakes the federate's own thread instead; `false` never computes
@@ -118,20 +134,11 @@ TEST_F(SharedMemory, CycloneComputesInSharedMemoryCallbacksOnly) {
   for (const Case& c : {Case{Source("tests/data/multirate.toml"), false, true},
                         Case{Source("tests/data/multirate.toml"), true, false}, Case{never, false, false}}) {
     SCOPED_TRACE(c.scenario + (c.no_shm ? " --no-shm" : ""));
-    const std::string run_id = NextRunId();
-    std::vector<std::string> args = {"--log-level", "debug", "run", c.scenario, "--dds", "cyclone",
-                                     "--run-id", run_id, "--domain", std::to_string(NextDomain())};
-    if (c.no_shm) args.push_back("--no-shm");
-    const auto r = Avfed(args, 120);
-    ExpectNothingLeft(run_id);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_EQ(RunDigestOf(r.output), Golden());
-    const CallbackShare share = CallbackShareOf(r.output);
-    EXPECT_GE(share.federates, 5) << r.output;
+    const CallbackShare share = CallbackShareOfRun(c.scenario, "cyclone", c.no_shm);
     if (c.expect_callbacks)
-      EXPECT_GT(share.in_callbacks, share.instants / 2) << r.output;
+      EXPECT_GT(share.in_callbacks, share.instants / 2);
     else
-      EXPECT_EQ(share.in_callbacks, 0) << r.output;
+      EXPECT_EQ(share.in_callbacks, 0);
   }
 }
 
@@ -142,17 +149,7 @@ TEST_F(SharedMemory, CycloneComputesInSharedMemoryCallbacksOnly) {
 TEST_F(SharedMemory, FastddsComputesOnItsOwnThreadsUnderAuto) {
   for (const bool no_shm : {false, true}) {
     SCOPED_TRACE(no_shm ? "--no-shm" : "shared memory");
-    const std::string run_id = NextRunId();
-    std::vector<std::string> args = {"--log-level", "debug", "run", Source("tests/data/multirate.toml"), "--dds",
-                                     "fastdds", "--run-id", run_id, "--domain", std::to_string(NextDomain())};
-    if (no_shm) args.push_back("--no-shm");
-    const auto r = Avfed(args, 120);
-    ExpectNothingLeft(run_id);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_EQ(RunDigestOf(r.output), Golden());
-    const CallbackShare share = CallbackShareOf(r.output);
-    EXPECT_GE(share.federates, 5) << r.output;
-    EXPECT_EQ(share.in_callbacks, 0) << r.output;
+    EXPECT_EQ(CallbackShareOfRun(Source("tests/data/multirate.toml"), "fastdds", no_shm).in_callbacks, 0);
   }
 }
 

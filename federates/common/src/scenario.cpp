@@ -398,11 +398,9 @@ Scenario ParseScenario(const std::string& text, const std::string& file, const s
   }
   s.shared_memory = run.Bool("shared_memory", true);
   if (run.Has("idle_poll")) {
-    const std::string v = run.String("idle_poll");
-    if (v == "batch") s.idle_poll = IdlePoll::kBatch;
-    else if (v == "always") s.idle_poll = IdlePoll::kAlways;
-    else if (v == "never") s.idle_poll = IdlePoll::kNever;
-    else run.Fail("idle_poll", "must be \"batch\", \"always\" or \"never\"");
+    const auto v = IdlePollNamed(run.String("idle_poll"));
+    if (!v) run.Fail("idle_poll", "must be \"batch\", \"always\" or \"never\"");
+    s.idle_poll = *v;
   }
   for (const auto& plugin : run.Strings("plugins", std::vector<std::string>{})) {
     if (plugin.empty()) run.Fail("plugins", "must not contain an empty path");
@@ -488,6 +486,13 @@ const HostSpec* Scenario::FindHost(const std::string& host) const {
   for (const auto& h : hosts)
     if (h.name == host) return &h;
   return nullptr;
+}
+
+std::optional<IdlePoll> IdlePollNamed(const std::string& name) {
+  if (name == "batch") return IdlePoll::kBatch;
+  if (name == "always") return IdlePoll::kAlways;
+  if (name == "never") return IdlePoll::kNever;
+  return std::nullopt;
 }
 
 const char* OverrunPolicyName(OverrunPolicy p) {

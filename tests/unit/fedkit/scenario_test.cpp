@@ -31,6 +31,12 @@ kind = "printer"
 rate = 0.1
 )";
 
+// kMinimal with `line` added to its [run] table.
+std::string MinimalWithRunLine(const std::string& line) {
+  std::string text = kMinimal;
+  return text.replace(text.find("seed = 5"), 8, "seed = 5\n" + line);
+}
+
 }  // namespace
 
 TEST(Scenario, ParsesRunNetworkAndFederates) {
@@ -49,8 +55,7 @@ TEST(Scenario, ParsesRunNetworkAndFederates) {
 TEST(Scenario, CallbackSteppingIsAutoUnlessSaidOtherwise) {
   using avfed::fedkit::CallbackStepping;
   auto with = [](const std::string& line) {
-    std::string text = kMinimal;
-    return ParseScenario(text.replace(text.find("seed = 5"), 8, "seed = 5\n" + line), "s.toml").callback_stepping;
+    return ParseScenario(MinimalWithRunLine(line), "s.toml").callback_stepping;
   };
   EXPECT_EQ(ParseScenario(kMinimal, "s.toml").callback_stepping, CallbackStepping::kShared);
   EXPECT_EQ(with("callback_stepping = \"auto\""), CallbackStepping::kShared);
@@ -69,16 +74,12 @@ TEST(Scenario, CallbackSteppingIsAutoUnlessSaidOtherwise) {
 
 TEST(Scenario, IdlePollIsBatchAlwaysOrNever) {
   using avfed::fedkit::IdlePoll;
-  auto with = [](const std::string& line) {
-    std::string text = kMinimal;
-    return ParseScenario(text.replace(text.find("seed = 5"), 8, "seed = 5\n" + line), "s.toml").idle_poll;
-  };
+  auto with = [](const std::string& line) { return ParseScenario(MinimalWithRunLine(line), "s.toml").idle_poll; };
   EXPECT_EQ(ParseScenario(kMinimal, "s.toml").idle_poll, IdlePoll::kBatch);
   EXPECT_EQ(with("idle_poll = \"batch\""), IdlePoll::kBatch);
   EXPECT_EQ(with("idle_poll = \"always\""), IdlePoll::kAlways);
   EXPECT_EQ(with("idle_poll = \"never\""), IdlePoll::kNever);
-  std::string bad = kMinimal;
-  const std::string e = ErrorOf(bad.replace(bad.find("seed = 5"), 8, "seed = 5\nidle_poll = \"often\""));
+  const std::string e = ErrorOf(MinimalWithRunLine("idle_poll = \"often\""));
   EXPECT_NE(e.find("key 'run.idle_poll'"), std::string::npos) << e;
   EXPECT_NE(e.find("must be \"batch\", \"always\" or \"never\""), std::string::npos) << e;
 }

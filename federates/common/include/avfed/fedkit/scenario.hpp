@@ -115,6 +115,8 @@ enum class CallbackStepping { kNever, kShared, kAlways };
 // [run] idle_poll: when `avfed run` holds a request for zero CPU wake-up latency while the run
 // lasts (fedkit::IdlePollRequest): in batch runs only (the default), also when paced, or never.
 enum class IdlePoll { kBatch, kAlways, kNever };
+// "batch", "always", "never" (the values of [run] idle_poll and `avfed run --idle-poll`).
+std::optional<IdlePoll> IdlePollNamed(const std::string& name);
 
 struct Scenario {
   std::string file;

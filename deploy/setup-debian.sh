@@ -6,7 +6,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools iceoryx
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libgtest-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev libspdlog-dev libxxhash-dev libzstd-dev
+  libtomlplusplus-dev libcli11-dev libspdlog-dev libxxhash-dev libzstd-dev zlib1g-dev
   libgeographiclib-dev
   iproute2 iptables libnetfilter-queue-dev procps tcpdump libssl-dev openssl
   systemd python3-yaml

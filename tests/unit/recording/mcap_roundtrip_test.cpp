@@ -36,7 +36,7 @@ std::vector<ExpectedMessage> Collect(std::span<const std::uint8_t> file, ScanRep
 TEST(Crc32, StandardCheckValue) {
   EXPECT_EQ(ComputeCrc32("123456789", 9), 0xCBF43926u);
   EXPECT_EQ(ComputeCrc32("", 0), 0u);
-  Crc32 pieces;  // incremental == one shot, across the 8-byte stride
+  Crc32 pieces;  // incremental == one shot
   const std::string text = "The quick brown fox jumps over the lazy dog";
   pieces.Update(text.data(), 5);
   pieces.Update(text.data() + 5, text.size() - 5);

@@ -6,14 +6,14 @@
 
 namespace avfed::mcap {
 
-// Incremental form: feed pieces in order, then take value().
+// Incremental form: feed pieces in order, then take value(). Computed by zlib's crc32_z.
 class Crc32 {
  public:
   void Update(const void* data, std::size_t size);
-  std::uint32_t value() const { return state_ ^ 0xFFFFFFFFu; }
+  std::uint32_t value() const { return state_; }
 
  private:
-  std::uint32_t state_ = 0xFFFFFFFFu;
+  std::uint32_t state_ = 0;  // zlib's running CRC (the value so far; 0 for no bytes)
 };
 
 std::uint32_t ComputeCrc32(const void* data, std::size_t size);

@@ -4,6 +4,9 @@
 # in machine load hits both alike). Prints the median frames per second of each, their ratio, the
 # UDP datagrams per run (the recorder is one more reader of every topic: one more datagram per
 # sample is its floor on DDS unicast), and the recording's size.
+# A third variant splits the cost: a recorder that reads every topic as usual but writes none
+# (`include = ["-"]`, so the file holds no messages) costs what taking the samples through DDS
+# costs; the rest of the recording cost is serializing, compressing and writing them.
 # Scenarios: the memo example (scenarios/tmx3491-example.toml lengthened to 120 s of logical time,
 # so start-up does not dominate), the multi-rate test federation (lengthened to 100 s) and alltoall4.
 #   Usage: bench/record_cost.sh [BUILD_DIR] [REPEATS] [VENDOR]
@@ -35,19 +38,28 @@ run_once() {  # scenario [--record FILE] -> "fps datagrams"
 median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2) }'; }
 
 echo "record cost — $(date -u +%FT%TZ), $(nproc) cores, $REPS repeats (median), $DDS, load before: $(cut -d" " -f1-3 /proc/loadavg)"
-printf "%-26s %10s %10s %7s %12s %12s %9s\n" scenario "fps plain" "fps rec" ratio "dgrams plain" "dgrams rec" "mcap KiB"
+printf "%-26s %10s %10s %7s %11s %7s %12s %12s %9s\n" scenario "fps plain" "fps rec" ratio "fps readonly" ratio "dgrams plain" "dgrams rec" "mcap KiB"
 for scenario in "$OUT/tmx3491-example-120s.toml" "$OUT/multirate-100s.toml" bench/alltoall4.toml; do
-  plain=() rec=() dplain=() drec=()
+  plain=() rec=() ronly=() dplain=() drec=()
+  # The read-only variant: the scenario `--record` derives (written beside the recording), its
+  # recorder told to write no topic.
+  $BIN/avfed run "$scenario" --record "$OUT/probe.mcap" --dds "$DDS" --domain $DOMAIN >/dev/null 2>&1 ||
+    { echo "run failed: $scenario --record" >&2; exit 1; }
+  sed "s|^\( *\)file = .*probe.mcap'\$|&\n\1include = ['-']|" "$OUT/probe.mcap.scenario.toml" > "$OUT/readonly.toml"
+  grep -q "include = \['-'\]" "$OUT/readonly.toml" || { echo "no recorder config in $OUT/probe.mcap.scenario.toml" >&2; exit 1; }
   for ((i = 0; i < REPS; i++)); do
     read -r f d <<<"$(run_once "$scenario")"; plain+=("$f"); dplain+=("$d")
     read -r f d <<<"$(run_once "$scenario" --record "$OUT/r.mcap")"; rec+=("$f"); drec+=("$d")
+    read -r f d <<<"$(run_once "$OUT/readonly.toml")"; ronly+=("$f")
   done
   p=$(printf "%s\n" "${plain[@]}" | median)
   r=$(printf "%s\n" "${rec[@]}" | median)
+  ro=$(printf "%s\n" "${ronly[@]}" | median)
   dp=$(printf "%s\n" "${dplain[@]}" | median)
   dr=$(printf "%s\n" "${drec[@]}" | median)
   size=$(( $(stat -c %s "$OUT/r.mcap") / 1024 ))
-  printf "%-26s %10.1f %10.1f %7.3f %12.0f %12.0f %9d\n" "$(basename "$scenario" .toml)" "$p" "$r" \
-    "$(awk -v a="$r" -v b="$p" 'BEGIN { print a / b }')" "$dp" "$dr" "$size"
+  printf "%-26s %10.1f %10.1f %7.3f %11.1f %7.3f %12.0f %12.0f %9d\n" "$(basename "$scenario" .toml)" "$p" "$r" \
+    "$(awk -v a="$r" -v b="$p" 'BEGIN { print a / b }')" "$ro" "$(awk -v a="$ro" -v b="$p" 'BEGIN { print a / b }')" \
+    "$dp" "$dr" "$size"
 done
 echo "load after: $(cut -d" " -f1-3 /proc/loadavg)"

@@ -130,10 +130,12 @@ TEST(Determinism, ComputingInTheReceiveCallbackGivesTheSameDigest) {
 
 TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
   // A federate nobody reads (like the recorder) does not hold the others back: with one-tick
-  // windows and a sink that sleeps 20 ms per step, the others run ahead up to the bound; the
-  // digest stays that of the in-process reference.
+  // windows and a sink that sleeps 20 ms per step, the others run ahead up to the bound, then wait
+  // for it (10 s of logical time, longer than the bound); the digest stays that of the in-process
+  // reference.
   const std::string s = MultirateWith(
       "slow_sink.toml", {{"lookahead = 0\\.25", "lookahead = 0.025"},
+                         {"duration = 5 ", "duration = 10 "},
                          {"\\[federates\\.spare_noise\\]",
                           "[federates.slow_sink]\nkind = \"stats\"\nrate = 10\n"
                           "config = { output = \"slow_statistics\", step_delay_ms = 20 }\n\n[federates.spare_noise]"}});
@@ -146,11 +148,17 @@ TEST(Determinism, ASlowSinkLagsWithinItsBoundAndChangesNothing) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output));
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("sink lag: at most (\\d+) of (\\d+) windows"))) << r.output;
+    ASSERT_TRUE(std::regex_search(r.output, m,
+                                  std::regex("sink lag: at most (\\d+) of (\\d+) windows; the others waited ([0-9.]+) s "
+                                             "for a sink")))
+        << r.output;
     const long lag = std::stol(m[1]), limit = std::stol(m[2]);
-    EXPECT_EQ(limit, 40);  // one second of logical time = 40 one-tick windows
+    // protocol::SinkLagSeconds of the fastest rate (40 Hz) at lookahead 0.025: 6.323 s, as far as
+    // a 40 Hz writer's samples ahead fit iceoryx's 256-sample queues = 253 one-tick windows.
+    EXPECT_EQ(limit, 253);
     EXPECT_GT(lag, 8) << "the others should have run ahead of the slow sink";
     EXPECT_LE(lag, limit);
+    EXPECT_GT(std::stod(m[3]), 0.1) << "the others should have waited for the slow sink at its limit";
     ExpectNothingLeft(run_id);
   }
 }

@@ -155,8 +155,9 @@ TEST_F(SharedMemory, FastddsComputesOnItsOwnThreadsUnderAuto) {
 
 // iceoryx's queues hold at most 256 samples and drop the oldest: a writer uses them only if the
 // grants bound its lead to that (protocol::SamplesAheadBound). Here a 200 Hz producer nobody
-// waits for and a sink that sleeps 20 ms per step: the producer runs a whole second (200 samples)
-// ahead, within its bound of 252, and the sink still reads every sample it needs.
+// waits for and a sink that sleeps 20 ms per step: the producer runs the sink lag the fastest rate
+// allows (protocol::SinkLagSeconds: 1.019 s, 204 samples) ahead, within its bound of 256, and the
+// sink still reads every sample it needs.
 TEST_F(SharedMemory, AWriterFarAheadOfASlowReaderLosesNothing) {
   const std::string s = MultirateWith(
       "shm_slow_sink.toml",

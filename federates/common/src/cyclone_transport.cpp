@@ -20,6 +20,7 @@
 #include "avfed/fedkit/core.hpp"
 #include "avfed/fedkit/iceoryx.hpp"
 #include "avfed/fedkit/log.hpp"
+#include "avfed/fedkit/protocol.hpp"
 #include "avfed/fedkit/security.hpp"
 #include "avfed/fedkit/transport.hpp"
 
@@ -57,7 +58,6 @@ struct QosPtr {
 // UDP reader, of another vendor, is never further behind); a data reader takes KEEP_LAST so deep
 // that it never drops, so that it can be fed from such a writer. Everything else stays KEEP_ALL,
 // over UDP.
-constexpr int kIceoryxQueueCapacity = 256;
 constexpr int kNeverFullDepth = 1 << 20;
 
 bool MayUseIceoryx(const EndpointQos& e) { return e.keep_all && !e.transient_local && e.lead_bound > 0; }
@@ -65,7 +65,7 @@ bool MayUseIceoryx(const EndpointQos& e) { return e.keep_all && !e.transient_loc
 EndpointQos SharedMemoryQos(const EndpointQos& e, bool writer) {
   if (!MayUseIceoryx(e)) return e;
   if (!writer) return {false, false, kNeverFullDepth, e.lead_bound};
-  if (e.lead_bound > kIceoryxQueueCapacity) return e;
+  if (e.lead_bound > protocol::kSharedMemoryQueueSamples) return e;
   return {false, false, e.lead_bound, e.lead_bound};
 }
 

@@ -78,8 +78,9 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
   std::printf("wall time: %.3f s\n", s.wall_s);
   std::printf("frames per second: %.1f\n", s.wall_s > 0 ? static_cast<double>(s.frames) / s.wall_s : 0.0);
   if (s.sink_lag_windows >= 0)
-    std::printf("sink lag: at most %lld of %lld windows\n", static_cast<long long>(s.sink_lag_windows),
-                static_cast<long long>(s.sink_lag_limit_windows));
+    std::printf("sink lag: at most %lld of %lld windows; the others waited %.3f s for a sink\n",
+                static_cast<long long>(s.sink_lag_windows), static_cast<long long>(s.sink_lag_limit_windows),
+                s.sink_held_s);
   if (s.master_peak_rss_kib > 0 && !s.peak_rss_kib.empty()) {
     long worst = 0;
     std::string who;

@@ -399,14 +399,16 @@ class Master {
     summary.frames = CountFrames(periods, end);
     // Two windows in flight: federates never wait for the master's round trip in batch mode.
     constexpr int kWindowsInFlight = protocol::kWindowsInFlight;
-    // Sinks (federates nobody reads: the recorder, the printer) may fall one second of logical time
-    // (at least two windows) behind the others: they then take and compute in batches, off the
-    // critical path. Their inputs are reliable KEEP_ALL, so what they read is the same; the bound
-    // caps the samples they queue and, in real time, what a recorder can hold unwritten when the
-    // whole federation is killed. The end of the run (their digests, the stop) still waits for them.
+    // Sinks (federates nobody reads: the recorder, the printer) may fall protocol::SinkLagSeconds
+    // of logical time (at least two windows) behind the others: they then take and compute in
+    // batches, off the critical path. Their inputs are reliable KEEP_ALL, so what they read is the
+    // same; the bound caps the samples they queue, within the shared-memory queues. The end of the
+    // run (their digests, the stop) still waits for them.
     const clock::Rational per_second = clock::Rational{1, 1} / schedule_.ticks().tick();
     // The bound writers size their shared-memory queues by (protocol::SamplesAheadBound).
-    const std::int64_t sink_lag_windows = protocol::SinkLagWindows(per_second.num / per_second.den, window_);
+    const std::int64_t sink_lag_windows =
+        protocol::SinkLagWindows(per_second.num / per_second.den, window_,
+                                 protocol::SinkLagSeconds(sc_.FastestRate(), sc_.lookahead.ToDouble()));
     bool any_sink = false;
     for (const auto& [n, m] : members_) any_sink = any_sink || m.sink;
     if (any_sink) summary.sink_lag_limit_windows = sink_lag_windows;
@@ -457,7 +459,12 @@ class Master {
         throw MasterError("no progress for " + std::to_string(sc_.step_timeout_s) + " s past instant " +
                           std::to_string(frontier) + "; behind: " + who);
       }
+      // Grants held by the sinks' lag alone: the time the others waited for a sink.
+      const bool sinks_hold = windows_granted < windows_total && windows_granted < windows_ahead + kWindowsInFlight &&
+                              windows_granted >= windows_done + sink_lag_windows;
+      const auto waited_from = Clock::now();
       if (windows_done < windows_total) WaitForProgress(opt_.realtime_factor > 0 ? 1 : 20);
+      if (sinks_hold) summary.sink_held_s += protocol::Since(waited_from);
     }
     summary.wall_s = protocol::Since(start);
   }

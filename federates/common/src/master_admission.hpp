@@ -36,7 +36,7 @@ struct Member {
   clock::Instant completed = -1;
   clock::Instant waiting_for = -1;
   // Nobody reads its outputs (a recorder, a printer): it cannot hold anyone back, so grants do
-  // not wait for it (it may lag by one second of logical time; see Grant()).
+  // not wait for it (it may lag by protocol::SinkLagSeconds; see Grant()).
   bool sink = false;
   std::uint64_t digest = 0;
   std::uint64_t samples = 0;

@@ -30,7 +30,8 @@ namespace {
 constexpr int kObserverNice = 19;
 // An observer's transport delivers its samples in batches of this long (EndpointQos::
 // delivery_batch_s). Short enough to keep it well inside its lag when a fast federation runs at
-// 15,000 frames/s: there one second of logical time, the sinks' lag limit, is a few milliseconds.
+// 15,000 frames/s: there the sinks' lag limit (protocol::SinkLagSeconds, at least one second of
+// logical time) can be a few milliseconds of wall time.
 constexpr double kObserverDeliveryBatchS = 0.0005;
 
 // One federate process: the protocol client, the core's instance with its data endpoints (the
@@ -168,7 +169,9 @@ class FederateRunner {
                             [&](const auto& o) { return o->topic == p.topic; });
       if (!known) throw FederateError("the master's plan names a port '" + p.topic + "' that '" + opt_.name + "' lacks");
     }
-    const int ahead = protocol::SamplesAheadBound(spec_->rate, scenario_.lookahead);
+    const int ahead = protocol::SamplesAheadBound(
+        spec_->rate, scenario_.lookahead,
+        protocol::SinkLagSeconds(scenario_.FastestRate(), scenario_.lookahead.ToDouble()));
     for (auto& o : instance_->ports().outputs()) {
       const auto* full = PlanOf(o->topic, msg::PortDirection::PORT_OUTPUT);
       outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)),

@@ -284,6 +284,12 @@ const FederateSpec* Scenario::Find(const std::string& n) const {
   return nullptr;
 }
 
+double Scenario::FastestRate() const {
+  double fastest = 0;
+  for (const auto& f : federates) fastest = std::max(fastest, f.rate.ToDouble());
+  return fastest;
+}
+
 namespace {
 
 // [hosts.NAME] { address, dds } and the master's host, inline ([run] master_host) or in the file

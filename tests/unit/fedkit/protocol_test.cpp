@@ -758,9 +758,10 @@ TEST(MasterProgress, AReportOfAnInstantThatIsNotTheFederatesEndsTheRun) {
 }
 
 // protocol::SamplesAheadBound against the master's grant rule worked out in ticks, for rates and
-// lookaheads from one tick to seconds: a writer's samples in the windows granted past the last
-// window every reader completed (SinkLagWindows of them), plus the previous-instant sample, never
-// exceed the bound (Cyclone's shared memory sizes its queues by it).
+// lookaheads from one tick to seconds and both sink lags a run can have (the one-second floor and
+// protocol::SinkLagSeconds of the faster rate): a writer's samples in the windows granted past the
+// last window every reader completed (SinkLagWindows of them), plus the previous-instant sample,
+// never exceed the bound (Cyclone's shared memory sizes its queues by it).
 TEST(GrantBound, SamplesAheadBoundCoversTheMastersGrantRule) {
   using clock::Rational;
   const std::vector<Rational> rates = {Rational::Parse("1"),  Rational::Parse("5"),   Rational::Parse("8"),
@@ -773,23 +774,55 @@ TEST(GrantBound, SamplesAheadBoundCoversTheMastersGrantRule) {
   for (const auto& r : rates)
     for (const auto& other : rates)
       for (const auto& lookahead : lookaheads) {
-        const auto ticks = clock::TickBase::Choose({{"writer", r}, {"other", other}}, Rational::Parse("600"));
-        const Rational w = lookahead / ticks.tick();
-        const std::int64_t window = std::max<std::int64_t>(1, w.num / w.den);
-        const Rational per_second = Rational{1, 1} / ticks.tick();
-        const std::int64_t lag = protocol::SinkLagWindows(per_second.num / per_second.den, window);
-        const std::int64_t period = ticks.PeriodTicks(r);
-        const std::int64_t worst = (lag * window) / period + 1 + 1;
-        EXPECT_LE(worst, protocol::SamplesAheadBound(r, lookahead))
-            << "rate " << r.ToString() << " beside " << other.ToString() << ", lookahead " << lookahead.ToString();
-        ++checked;
+        const double fastest = std::max(r.ToDouble(), other.ToDouble());
+        for (const double lag_s : {1.0, protocol::SinkLagSeconds(fastest, lookahead.ToDouble())}) {
+          const auto ticks = clock::TickBase::Choose({{"writer", r}, {"other", other}}, Rational::Parse("600"));
+          const Rational w = lookahead / ticks.tick();
+          const std::int64_t window = std::max<std::int64_t>(1, w.num / w.den);
+          const Rational per_second = Rational{1, 1} / ticks.tick();
+          const std::int64_t lag = protocol::SinkLagWindows(per_second.num / per_second.den, window, lag_s);
+          const std::int64_t period = ticks.PeriodTicks(r);
+          const std::int64_t worst = (lag * window) / period + 1 + 1;
+          EXPECT_LE(worst, protocol::SamplesAheadBound(r, lookahead, lag_s))
+              << "rate " << r.ToString() << " beside " << other.ToString() << ", lookahead " << lookahead.ToString()
+              << ", sink lag " << lag_s << " s";
+          ++checked;
+        }
       }
-  EXPECT_EQ(checked, 11 * 11 * 6);
-  // The examples of docs/deploy.md.
-  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("32"), Rational::Parse("0.25")), 42);
-  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("100"), Rational::Parse("1")), 202);
-  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("200"), Rational::Parse("0.25")), 252);
-  EXPECT_GT(protocol::SamplesAheadBound(Rational::Parse("1000"), Rational::Parse("0.25")), 256);
+  EXPECT_EQ(checked, 11 * 11 * 6 * 2);
+  // The examples of docs/time-protocol.md, with the one-second floor.
+  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("32"), Rational::Parse("0.25"), 1.0), 42);
+  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("100"), Rational::Parse("1"), 1.0), 202);
+  EXPECT_EQ(protocol::SamplesAheadBound(Rational::Parse("200"), Rational::Parse("0.25"), 1.0), 252);
+  EXPECT_GT(protocol::SamplesAheadBound(Rational::Parse("1000"), Rational::Parse("0.25"), 1.0), 256);
+}
+
+// protocol::SinkLagSeconds: a sink may lag as long as the fastest federate's samples ahead still
+// fit iceoryx's queues, within a few milliseconds of the longest such lag, and never less than one
+// second; every slower writer fits a fortiori (its bound grows with its rate).
+TEST(GrantBound, ASinkLagsAsFarAsTheSharedMemoryQueuesAllow) {
+  using clock::Rational;
+  int longer = 0;
+  for (const char* rate : {"0.5", "1", "5", "10", "32", "40", "64", "100", "200", "1000"})
+    for (const char* lookahead : {"0.001", "0.025", "0.1", "0.25", "1", "3"}) {
+      SCOPED_TRACE(std::string("rate ") + rate + ", lookahead " + lookahead);
+      const Rational r = Rational::Parse(rate), la = Rational::Parse(lookahead);
+      const double lag = protocol::SinkLagSeconds(r.ToDouble(), la.ToDouble());
+      EXPECT_GE(lag, 1.0);
+      if (lag == 1.0) continue;
+      ++longer;
+      EXPECT_LE(protocol::SamplesAheadBound(r, la, lag), protocol::kSharedMemoryQueueSamples);
+      EXPECT_GT(protocol::SamplesAheadBound(r, la, lag + 0.002 + 1.0 / r.ToDouble()),
+                protocol::kSharedMemoryQueueSamples);
+    }
+  EXPECT_GT(longer, 30);
+  // The memo example (32 Hz, lookahead 1), the multirate test federation (40 Hz, 0.25), alltoall
+  // (100 Hz, 1), 200 Hz at 0.25; at 1 kHz the floor (those writers are over 256 and use UDP).
+  EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(32, 1), 6.936);
+  EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(40, 0.25), 6.099);
+  EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(100, 1), 1.539);
+  EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(200, 0.25), 1.019);
+  EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(1000, 0.25), 1.0);
 }
 
 // protocol::ObserverPollMs: in real time an observer's poll interval stays within a twentieth of

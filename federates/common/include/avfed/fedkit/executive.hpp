@@ -29,6 +29,7 @@ struct RunSummary {
   // others, and the bound (-1: no sinks).
   std::int64_t sink_lag_windows = -1;
   std::int64_t sink_lag_limit_windows = -1;
+  double sink_held_s = 0;  // wall time the grants waited for a sink at its lag limit
   // Real-time runs (docs/realtime.md): release lateness, and per federate (schedule order) its
   // overruns, skipped frames and step times.
   struct RealtimeFederate {

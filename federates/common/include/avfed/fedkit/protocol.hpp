@@ -37,10 +37,23 @@ inline EndpointQos LatestDurable() { return {true, false, 1}; }
 // Grant windows the master keeps in flight past the slowest federate that others read; sinks may
 // lag further, by SinkLagWindows.
 inline constexpr int kWindowsInFlight = 2;
-// Windows a sink (a federate nobody reads: the recorder, a printer) may lag: one second of logical
-// time rounded up to whole windows, at least kWindowsInFlight.
-inline std::int64_t SinkLagWindows(std::int64_t ticks_per_second, std::int64_t window_ticks) {
-  return std::max<std::int64_t>(kWindowsInFlight, (ticks_per_second + window_ticks - 1) / window_ticks);
+// iceoryx (Cyclone's shared memory) hands each reader its samples through a queue this long.
+inline constexpr int kSharedMemoryQueueSamples = 256;
+// Seconds of logical time a sink (a federate nobody reads: the recorder, a printer) may lag the
+// others in a batch run: the longest lag at which the fastest federate's samples ahead
+// (SamplesAheadBound) still fit iceoryx's queues, in whole milliseconds and one below the limit
+// (so that rounding never tips a writer over it), and at least one second. A sink allowed one
+// second only fell that far behind a fast federation (1.3 ms of wall time at 30,000 frames/s) at
+// every second of logical time, and the run waited for it each time.
+inline double SinkLagSeconds(double fastest_rate, double lookahead_s) {
+  const double w = std::max(lookahead_s, 1.0 / fastest_rate);
+  const double fits_ms = std::floor(((kSharedMemoryQueueSamples - 2) / fastest_rate - w) * 1000.0) - 1.0;
+  return std::max(1.0, fits_ms / 1000.0);
+}
+// Windows a sink may lag: SinkLagSeconds rounded up to whole windows, at least kWindowsInFlight.
+inline std::int64_t SinkLagWindows(std::int64_t ticks_per_second, std::int64_t window_ticks, double sink_lag_s) {
+  const auto lag_ticks = static_cast<std::int64_t>(std::ceil(sink_lag_s * static_cast<double>(ticks_per_second)));
+  return std::max<std::int64_t>(kWindowsInFlight, (lag_ticks + window_ticks - 1) / window_ticks);
 }
 // How often an observer (a sink: the recorder, the printout) polls its inputs, in milliseconds of
 // wall time. In batch every 2 ms, to keep up with thousands of frames a second; in real time,
@@ -56,11 +69,12 @@ inline int ObserverPollMs(double realtime_factor) {
 // grants above bound it: its writes stop at the granted horizon, at most SinkLagWindows windows
 // past the last window every reader completed, plus the previous-instant sample at the boundary.
 // A window is `lookahead` floored to whole ticks, at least one tick, and a tick is at most one
-// period, so a window w <= max(lookahead, period) and the lag <= max(2 w, 1 s + w).
-inline int SamplesAheadBound(const avfed::clock::Rational& rate, const avfed::clock::Rational& lookahead) {
+// period, so a window w <= max(lookahead, period) and the lag <= max(2 w, sink_lag_s + w).
+inline int SamplesAheadBound(const avfed::clock::Rational& rate, const avfed::clock::Rational& lookahead,
+                             double sink_lag_s) {
   const double r = rate.ToDouble();
   const double w = std::max(lookahead.ToDouble(), 1.0 / r);
-  const double bound = std::ceil(r * std::max(2.0 * w, 1.0 + w)) + 2.0;
+  const double bound = std::ceil(r * std::max(2.0 * w, sink_lag_s + w)) + 2.0;
   return bound > 1e9 ? 1'000'000'000 : static_cast<int>(bound);
 }
 

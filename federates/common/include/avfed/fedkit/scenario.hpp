@@ -125,6 +125,9 @@ struct Scenario {
   std::uint64_t seed = 1;
   int domain = 42;
   clock::Rational lookahead{1, 4};  // seconds of logical time granted at once in batch mode
+  // The highest rate of an active federate (0 if none): what the sinks' lag bound is sized by
+  // (protocol::SinkLagSeconds), the same in the master and in every federate.
+  double FastestRate() const;
   double join_timeout_s = 30;
   double step_timeout_s = 30;       // no federate advanced for this long: abort
   double liveness_timeout_s = 1.0;  // no heartbeat for this long: the peer is gone

@@ -7,8 +7,10 @@
 # A third variant splits the cost: a recorder that reads every topic as usual but writes none
 # (`include = ["-"]`, so the file holds no messages) costs what taking the samples through DDS
 # costs; the rest of the recording cost is serializing, compressing and writing them.
-# Scenarios: the memo example (scenarios/tmx3491-example.toml lengthened to 120 s of logical time,
-# so start-up does not dominate), the multi-rate test federation (lengthened to 100 s) and alltoall4.
+# Scenarios, lengthened so that each run lasts seconds of wall time at this machine class's rates
+# (start-up, and the sinks' catch-up at the end, otherwise dominate): the memo example
+# (scenarios/tmx3491-example.toml, 600 s of logical time), the multi-rate test federation (2,000 s)
+# and alltoall4 (500 s).
 #   Usage: bench/record_cost.sh [BUILD_DIR] [REPEATS] [VENDOR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,8 +24,9 @@ export AVFED_PLUGIN_PATH=$BUILD/lib/avfed/test-plugins
 DOMAIN=78
 OUT=$(mktemp -d /tmp/avfed-record-cost.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
-sed 's/^duration = 20$/duration = 120/' scenarios/tmx3491-example.toml > "$OUT/tmx3491-example-120s.toml"
-sed 's/^duration = 5 .*/duration = 100/' tests/data/multirate.toml > "$OUT/multirate-100s.toml"
+sed 's/^duration = 20$/duration = 600/' scenarios/tmx3491-example.toml > "$OUT/tmx3491-example-600s.toml"
+sed 's/^duration = 5 .*/duration = 2000/' tests/data/multirate.toml > "$OUT/multirate-2000s.toml"
+sed 's/^duration = 50 .*/duration = 500/' bench/alltoall4.toml > "$OUT/alltoall4-500s.toml"
 
 datagrams() { awk '/^Udp:/ && $2 ~ /^[0-9]/ { print $2 }' /proc/net/snmp; }
 
@@ -39,7 +42,7 @@ median() { sort -g | awk '{a[NR]=$1} END { print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+
 
 echo "record cost — $(date -u +%FT%TZ), $(nproc) cores, $REPS repeats (median), $DDS, load before: $(cut -d" " -f1-3 /proc/loadavg)"
 printf "%-26s %10s %10s %7s %11s %7s %12s %12s %9s\n" scenario "fps plain" "fps rec" ratio "fps readonly" ratio "dgrams plain" "dgrams rec" "mcap KiB"
-for scenario in "$OUT/tmx3491-example-120s.toml" "$OUT/multirate-100s.toml" bench/alltoall4.toml; do
+for scenario in "$OUT/tmx3491-example-600s.toml" "$OUT/multirate-2000s.toml" "$OUT/alltoall4-500s.toml"; do
   plain=() rec=() ronly=() dplain=() drec=()
   # The read-only variant: the scenario `--record` derives (written beside the recording), its
   # recorder told to write no topic.

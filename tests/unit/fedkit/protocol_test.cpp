@@ -823,6 +823,7 @@ TEST(GrantBound, ASinkLagsAsFarAsTheSharedMemoryQueuesAllow) {
   EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(100, 1), 1.539);
   EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(200, 0.25), 1.019);
   EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(1000, 0.25), 1.0);
+  EXPECT_DOUBLE_EQ(protocol::SinkLagSeconds(0, 0.25), 1.0);  // no active federate
 }
 
 // protocol::ObserverPollMs: in real time an observer's poll interval stays within a twentieth of

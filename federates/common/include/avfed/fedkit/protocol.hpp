@@ -46,6 +46,7 @@ inline constexpr int kSharedMemoryQueueSamples = 256;
 // second only fell that far behind a fast federation (1.3 ms of wall time at 30,000 frames/s) at
 // every second of logical time, and the run waited for it each time.
 inline double SinkLagSeconds(double fastest_rate, double lookahead_s) {
+  if (!(fastest_rate > 0)) return 1.0;  // no active federate
   const double w = std::max(lookahead_s, 1.0 / fastest_rate);
   const double fits_ms = std::floor(((kSharedMemoryQueueSamples - 2) / fastest_rate - w) * 1000.0) - 1.0;
   return std::max(1.0, fits_ms / 1000.0);

@@ -407,8 +407,7 @@ class Master {
     const clock::Rational per_second = clock::Rational{1, 1} / schedule_.ticks().tick();
     // The bound writers size their shared-memory queues by (protocol::SamplesAheadBound).
     const std::int64_t sink_lag_windows =
-        protocol::SinkLagWindows(per_second.num / per_second.den, window_,
-                                 protocol::SinkLagSeconds(sc_.FastestRate(), sc_.lookahead.ToDouble()));
+        protocol::SinkLagWindows(per_second.num / per_second.den, window_, sc_.SinkLagSeconds());
     bool any_sink = false;
     for (const auto& [n, m] : members_) any_sink = any_sink || m.sink;
     if (any_sink) summary.sink_lag_limit_windows = sink_lag_windows;

@@ -169,9 +169,7 @@ class FederateRunner {
                             [&](const auto& o) { return o->topic == p.topic; });
       if (!known) throw FederateError("the master's plan names a port '" + p.topic + "' that '" + opt_.name + "' lacks");
     }
-    const int ahead = protocol::SamplesAheadBound(
-        spec_->rate, scenario_.lookahead,
-        protocol::SinkLagSeconds(scenario_.FastestRate(), scenario_.lookahead.ToDouble()));
+    const int ahead = protocol::SamplesAheadBound(spec_->rate, scenario_.lookahead, scenario_.SinkLagSeconds());
     for (auto& o : instance_->ports().outputs()) {
       const auto* full = PlanOf(o->topic, msg::PortDirection::PORT_OUTPUT);
       outputs_.push_back({o.get(), transport_->CreateWriter(o->topic, *o->type, protocol::DataStream(ahead)),

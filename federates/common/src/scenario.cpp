@@ -1,4 +1,5 @@
 #include "avfed/fedkit/scenario.hpp"
+#include "avfed/fedkit/protocol.hpp"
 
 #include <arpa/inet.h>
 #include <netdb.h>
@@ -284,10 +285,10 @@ const FederateSpec* Scenario::Find(const std::string& n) const {
   return nullptr;
 }
 
-double Scenario::FastestRate() const {
+double Scenario::SinkLagSeconds() const {
   double fastest = 0;
   for (const auto& f : federates) fastest = std::max(fastest, f.rate.ToDouble());
-  return fastest;
+  return protocol::SinkLagSeconds(fastest, lookahead.ToDouble());
 }
 
 namespace {

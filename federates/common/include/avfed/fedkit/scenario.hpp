@@ -125,9 +125,10 @@ struct Scenario {
   std::uint64_t seed = 1;
   int domain = 42;
   clock::Rational lookahead{1, 4};  // seconds of logical time granted at once in batch mode
-  // The highest rate of an active federate (0 if none): what the sinks' lag bound is sized by
-  // (protocol::SinkLagSeconds), the same in the master and in every federate.
-  double FastestRate() const;
+  // Seconds of logical time a sink may lag in this run: protocol::SinkLagSeconds of the highest
+  // rate of an active federate and the lookahead. One definition for the master (the grants) and
+  // every federate (its writers' depth), which must agree.
+  double SinkLagSeconds() const;
   double join_timeout_s = 30;
   double step_timeout_s = 30;       // no federate advanced for this long: abort
   double liveness_timeout_s = 1.0;  // no heartbeat for this long: the peer is gone

@@ -1,7 +1,8 @@
 // The fault matrix (docs/time-protocol.md, "Failure handling"), each case on Cyclone, Fast DDS and
 // mixed: a killed federate or master, a stopped or spinning federate (the step watchdog), a killed
 // recorder, a malformed Join from a stranger, and (in network namespaces this test creates) a
-// degraded network, a short and a long partition. Every time limit here is the one the fault
+// degraded network, a short and a long partition; and (once, on Cyclone) a federate process that
+// will not exit after the run. Every time limit here is the one the fault
 // handling promises; the measured figures are printed.
 #include <signal.h>
 #include <unistd.h>
@@ -479,4 +480,39 @@ TEST(StepBudget, BadValuesAreScenarioErrorsNamingTheKey) {
     EXPECT_NE(r.output.find(s), std::string::npos) << bad << ": " << r.output;
     EXPECT_NE(r.output.find("federates.damper.step_budget_ms"), std::string::npos) << bad << ": " << r.output;
   }
+}
+
+// A federate process that will not exit after the run (here its core sleeps a minute in its
+// destructor, after the federate's last report) is killed by the launcher once its 10 s exit
+// timeout has passed. Before that the launcher says what each of the process's threads was doing:
+// name, state and kernel wait, and the threads' stacks when gdb is installed. The run's results
+// stand (summary and digest printed); the exit status says that a process failed.
+TEST(ExitTimeout, AFederateThatWillNotExitIsDescribedThenKilled) {
+  const std::string s = TwoFederates("hang-at-exit.toml", "damping = 0.2, hang_at_exit_s = 60", "", "1");
+  // The same run without the hang (which changes no value) in-process: its digest.
+  const ProcessResult reference =
+      Avfed({"run", TwoFederates("no-hang-at-exit.toml", "damping = 0.2", "", "1"), "--executive", "inprocess"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.output;
+  const std::string run_id = NextRunId();
+  const double start = Now();
+  const auto r = Avfed({"run", s, "--run-id", run_id, "--domain", std::to_string(NextDomain())});
+  const double took = Now() - start;
+  std::printf("[ faults ] a federate that would not exit: the run ended after %.1f s\n", took);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(RunDigestOf(r.output), RunDigestOf(reference.output)) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("federate 'damper' \\(pid [0-9]+\\) did not exit within 10 s; "
+                                                     "its threads \\(id, name, state, kernel wait\\):\n")))
+      << r.output;
+  // The main thread sleeps: "TID NAME S" (and, where the kernel shows it, "in <function>").
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("\n[^\n]*warning: +[0-9]+ [^ \n]+ S( in [^ \n]+)?\n"))) << r.output;
+  EXPECT_NE(r.output.find("federate 'damper' (pid"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("federate 'damper' \\(pid [0-9]+\\) was killed by signal 9")))
+      << r.output;
+  if (system("command -v gdb > /dev/null 2>&1") == 0) {
+    // gdb names the frame the main thread sleeps in: the core's destructor.
+    EXPECT_NE(r.output.find("its threads' stacks (gdb):"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("~Damper"), std::string::npos) << r.output;
+  }
+  EXPECT_LT(took, 45) << r.output;  // 10 s of exit timeout, gdb's 20 s at most, and the run
+  ExpectNothingLeft(run_id);
 }

@@ -52,7 +52,8 @@ class Oscillator : public Core {
 // Viscous damper: force = -c v from the oscillator's same-instant state. For the step-watchdog
 // tests, `spin_at_s` makes its step at that logical time, or `spin_when_exists` its first step
 // after that file appears, busy-loop on the CPU for `spin_ms` (default: for ever) while the
-// process's other threads run on.
+// process's other threads run on. For the launcher's exit timeout, `hang_at_exit_s` makes the
+// process sleep that long in the core's destructor, after its last report to the master.
 class Damper : public Core {
  public:
   explicit Damper(Context& ctx)
@@ -61,7 +62,11 @@ class Damper : public Core {
         c_(ctx.config().Number("damping", 0.1)),
         spin_at_s_(ctx.config().Number("spin_at_s", -1.0)),
         spin_ms_(ctx.config().Number("spin_ms", -1.0)),
-        spin_file_(ctx.config().String("spin_when_exists", "")) {}
+        spin_file_(ctx.config().String("spin_when_exists", "")),
+        hang_at_exit_s_(ctx.config().Number("hang_at_exit_s", 0)) {}
+  ~Damper() override {
+    if (hang_at_exit_s_ > 0) std::this_thread::sleep_for(std::chrono::duration<double>(hang_at_exit_s_));
+  }
   void Step(const StepInfo& s) override {
     const bool due = (spin_at_s_ >= 0 && s.time_s >= spin_at_s_) ||
                      (!spin_file_.empty() && std::filesystem::exists(spin_file_));
@@ -79,6 +84,7 @@ class Damper : public Core {
   fedkit::Output<t::Force> force_;
   double c_, spin_at_s_, spin_ms_;
   std::string spin_file_;
+  double hang_at_exit_s_;
   bool spun_ = false;
 };
 

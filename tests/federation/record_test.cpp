@@ -62,8 +62,10 @@ void ExpectCountsMatch(const std::string& file, const std::string& run_output) {
   const auto info = Avfed({"mcap", "info", file});
   EXPECT_EQ(info.exit_code, 0) << info.output;
   const auto samples = SamplesOf(run_output);
-  // The recorder is listed with no samples and digest 0: it is left out of the run digest.
-  ASSERT_GE(samples.size(), 7u) << run_output;
+  // The recorder is listed as publishing nothing (it is left out of the run digest), not here.
+  ASSERT_EQ(samples.size(), 7u) << run_output;
+  EXPECT_TRUE(std::regex_search(run_output, std::regex("federate recorder +publishes nothing \\(not in the run digest\\)")))
+      << run_output;
   const mcap::InfoReport report = mcap::InfoFile(file);
   EXPECT_TRUE(report.complete);
   std::uint64_t total = 0;

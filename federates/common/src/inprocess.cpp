@@ -43,10 +43,16 @@ void PrintSummary(const RunSummary& s, const std::string& executive) {
     char peak[48] = "";
     if (i < s.peak_rss_kib.size() && s.peak_rss_kib[i] > 0)
       std::snprintf(peak, sizeof peak, "  peak %.1f MiB", static_cast<double>(s.peak_rss_kib[i]) / 1024.0);
-    std::printf("  federate %-20s digest %s  samples %llu%s%s%s\n", s.digests[i].first.c_str(),
-                Hex(s.digests[i].second).c_str(),
-                static_cast<unsigned long long>(i < s.samples.size() ? s.samples[i] : 0),
-                i < s.vendors.size() ? "  dds " : "", i < s.vendors.size() ? s.vendors[i].c_str() : "", peak);
+    const std::uint64_t samples = i < s.samples.size() ? s.samples[i] : 0;
+    const char* vendor = i < s.vendors.size() ? s.vendors[i].c_str() : "";
+    const char* dds = i < s.vendors.size() ? "  dds " : "";
+    if (s.ok && samples == 0 && s.digests[i].second == 0)
+      // An observer (printer, recorder): it reads, and its digest, 0, is left out of the run's.
+      std::printf("  federate %-20s publishes nothing (not in the run digest)%s%s%s\n", s.digests[i].first.c_str(),
+                  dds, vendor, peak);
+    else
+      std::printf("  federate %-20s digest %s  samples %llu%s%s%s\n", s.digests[i].first.c_str(),
+                  Hex(s.digests[i].second).c_str(), static_cast<unsigned long long>(samples), dds, vendor, peak);
   }
   if (!s.ok) {
     std::printf("run failed: %s\n", s.error.c_str());

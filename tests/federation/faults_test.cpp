@@ -505,7 +505,6 @@ TEST(ExitTimeout, AFederateThatWillNotExitIsDescribedThenKilled) {
       << r.output;
   // The main thread sleeps: "TID NAME S" (and, where the kernel shows it, "in <function>").
   EXPECT_TRUE(std::regex_search(r.output, std::regex("\n[^\n]*warning: +[0-9]+ [^ \n]+ S( in [^ \n]+)?\n"))) << r.output;
-  EXPECT_NE(r.output.find("federate 'damper' (pid"), std::string::npos);
   EXPECT_TRUE(std::regex_search(r.output, std::regex("federate 'damper' \\(pid [0-9]+\\) was killed by signal 9")))
       << r.output;
   if (system("command -v gdb > /dev/null 2>&1") == 0) {

@@ -14,7 +14,9 @@ namespace {
 // "peak memory: master X MiB" line.
 std::map<std::string, double> PeaksOf(const std::string& output) {
   std::map<std::string, double> peaks;
-  const std::regex fed(R"(federate (\S+)\s+digest [0-9a-f]+\s+samples \d+\s+dds \S+\s+peak ([0-9.]+) MiB)");
+  // A publisher's line ("digest X  samples N  dds V  peak P MiB") or an observer's ("publishes nothing
+  // (not in the run digest)  dds V  peak P MiB").
+  const std::regex fed(R"(federate (\S+) [^\n]*\s+dds \S+\s+peak ([0-9.]+) MiB)");
   for (auto it = std::sregex_iterator(output.begin(), output.end(), fed); it != std::sregex_iterator(); ++it)
     peaks[(*it)[1].str()] = std::stod((*it)[2].str());
   std::smatch m;

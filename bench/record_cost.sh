@@ -57,18 +57,19 @@ pin_recorder() {
 }
 
 run_once() {  # scenario [--record FILE] -> "fps datagrams"
-  local out before after pinner=""
+  local out before after pinner="" ok=1 on_cpus=()
   before=$(datagrams)
   if [[ -n $SPARE ]]; then
     taskset -c "$REC_CPU" bash -c "$(declare -f pin_recorder); REC_CPU=$REC_CPU; pin_recorder" &
     pinner=$!
-    out=$(taskset -c "$FED_CPUS" $BIN/avfed run "$@" --dds "$DDS" --domain $DOMAIN 2>&1) ||
-      { kill $pinner 2>/dev/null; echo "run failed: $*" >&2; echo "$out" | tail -5 >&2; echo "nan 0"; return; }
+    on_cpus=(taskset -c "$FED_CPUS")
+  fi
+  out=$("${on_cpus[@]}" $BIN/avfed run "$@" --dds "$DDS" --domain $DOMAIN 2>&1) || ok=0
+  if [[ -n $pinner ]]; then
     kill $pinner 2>/dev/null || true
     wait $pinner 2>/dev/null || true
-  else
-    out=$($BIN/avfed run "$@" --dds "$DDS" --domain $DOMAIN 2>&1) || { echo "run failed: $*" >&2; echo "$out" | tail -5 >&2; echo "nan 0"; return; }
   fi
+  ((ok)) || { echo "run failed: $*" >&2; echo "$out" | tail -5 >&2; echo "nan 0"; return; }
   after=$(datagrams)
   echo "$(sed -n 's/^frames per second: //p' <<<"$out") $((after - before))"
 }

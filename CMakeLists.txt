@@ -31,6 +31,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CycloneDDS REQUIRED)
+# Cyclone's shared memory: observers read writers' iceoryx publishers directly (iceoryx taps).
+find_package(iceoryx_binding_c REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 # DDS Security artefacts: made by `avfed security init`, checked before a participant is created.

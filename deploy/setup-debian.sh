@@ -3,7 +3,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config python3
-  cyclonedds-dev cyclonedds-tools iceoryx
+  cyclonedds-dev cyclonedds-tools iceoryx libiceoryx-binding-c-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libgtest-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libspdlog-dev libxxhash-dev libzstd-dev zlib1g-dev

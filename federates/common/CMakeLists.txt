@@ -11,7 +11,7 @@ target_compile_definitions(avfed_fedkit PRIVATE AVFED_PLUGIN_SUBDIR="${AVFED_PLU
   AVFED_DATA_FROM_LIBDIR="${AVFED_DATA_FROM_LIBDIR}")
 target_link_libraries(avfed_fedkit
   PUBLIC avfed_clock avfed_base avfed_types_core avfed_types_core_cyclone tomlplusplus::tomlplusplus
-  PRIVATE CycloneDDS::ddsc fastrtps fastcdr CLI11::CLI11 PkgConfig::XXHASH spdlog::spdlog OpenSSL::Crypto ${CMAKE_DL_LIBS})
+  PRIVATE CycloneDDS::ddsc iceoryx_binding_c::iceoryx_binding_c fastrtps fastcdr CLI11::CLI11 PkgConfig::XXHASH spdlog::spdlog OpenSSL::Crypto ${CMAKE_DL_LIBS})
 # Reproducible floating point for every core built against the kit, in this tree or outside it.
 target_compile_options(avfed_fedkit INTERFACE -ffp-contract=off -fno-fast-math)
 set_target_properties(avfed_fedkit PROPERTIES EXPORT_NAME fedkit)

@@ -135,26 +135,41 @@ TEST(Record, ReadOnlyCommandsLeaveTheRecordingByteIdentical) {
   EXPECT_TRUE(ReadFile(f) == before) << "the recording changed";
 }
 
-class RecordVendor : public ::testing::TestWithParam<std::string> {};
+// Parameters: a `--dds` value, or "cyclone-udp" (Cyclone with --no-shm).
+class RecordVendor : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::string Vendor() const { return GetParam() == "cyclone-udp" ? "cyclone" : GetParam(); }
+};
 
 TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
   const std::string f = TempPath("fed-" + GetParam() + ".mcap");
-  const auto r = RecordRun(f, {"--dds", GetParam(), "--verbose"});
+  std::vector<std::string> args = {"--dds", Vendor(), "--verbose"};
+  if (GetParam() == "cyclone-udp") args.push_back("--no-shm");
+  const auto r = RecordRun(f, args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
   ExpectCountsMatch(f, r.output);
+  // A Cyclone recorder with shared memory reads every topic whose writer publishes through
+  // iceoryx (a Cyclone writer: all of them here, 40 Hz at most) straight from the writer's iceoryx
+  // publisher, through an iceoryx tap, with no DDS reader; without shared memory, or from a Fast
+  // DDS writer, through DDS.
+  std::smatch m;
+  const bool tapped = std::regex_search(r.output, m, std::regex("participant 'avfed:recorder': (\\d+) iceoryx taps"));
+  const long taps = tapped ? std::stol(m[1]) : 0;
+  std::printf("[ record ] %s: %ld iceoryx taps\n", GetParam().c_str(), taps);
   if (GetParam() == "cyclone") {
-    // The recorder's shared-memory samples arrive in batches: iceoryx's listener thread, woken,
-    // waits before storing the rest, so it is woken fewer times than it stores samples.
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(r.output, m,
-                                  std::regex("participant 'avfed:recorder': (\\d+) samples in (\\d+) shared-memory "
-                                             "delivery batches")))
-        << r.output;
-    const long samples = std::stol(m[1]), batches = std::stol(m[2]);
-    std::printf("[ record ] cyclone: %ld samples in %ld delivery batches\n", samples, batches);
-    EXPECT_GT(batches, 0);
-    EXPECT_LT(batches, samples);
+    EXPECT_EQ(taps, 7) << r.output;
+  } else if (GetParam() == "mixed") {
+    // Each Cyclone writer of this host, if the recorder is a Cyclone federate too.
+    const bool cyclone_recorder = std::regex_search(
+        r.output, std::regex("federate recorder +publishes nothing \\(not in the run digest\\) +dds cyclone"));
+    const auto writers = SamplesOf(r.output);
+    const auto cyclone_writers = std::count_if(writers.begin(), writers.end(), [&](const auto& w) {
+      return std::regex_search(r.output, std::regex("federate " + w.first + " +digest [0-9a-f]+ +samples \\d+ +dds cyclone"));
+    });
+    EXPECT_EQ(taps, cyclone_recorder ? cyclone_writers : 0) << r.output;
+  } else {
+    EXPECT_EQ(taps, 0) << r.output;
   }
   std::printf("[ record ] %s: %ju bytes\n", GetParam().c_str(),
               static_cast<std::uintmax_t>(std::filesystem::file_size(f)));
@@ -179,11 +194,12 @@ TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
       if (k.rfind("vendor.", 0) == 0) vendors[k] = v;
   EXPECT_EQ(vendors.size(), 7u);
   if (GetParam() != "mixed") {
-    for (const auto& [k, v] : vendors) EXPECT_EQ(v, GetParam()) << k;
+    for (const auto& [k, v] : vendors) EXPECT_EQ(v, Vendor()) << k;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Vendors, RecordVendor, ::testing::Values("cyclone", "fastdds", "mixed"));
+INSTANTIATE_TEST_SUITE_P(Vendors, RecordVendor, ::testing::Values("cyclone", "cyclone-udp", "fastdds", "mixed"),
+                         [](const auto& info) { return std::regex_replace(info.param, std::regex("-"), "_"); });
 
 TEST(Replay, InProcessReplayOfOscillatorAndNoiseGivesTheOriginalDigest) {
   const auto r = Avfed({"run", ReplayScenario("replay-inproc.toml", Recording()), "--executive", "inprocess"});

@@ -4,12 +4,19 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/q_thread.h>
+// Cyclone's iceoryx chunk header and iceoryx's C binding (declared without C linkage of their own).
+extern "C" {
+#include <dds/ddsi/ddsi_serdata.h>
+#include <dds/ddsi/ddsi_shm_transport.h>
+#include <iceoryx_binding_c/subscriber.h>
+}
 
 #include <xxhash.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 
 #include <map>
 #include <memory>
@@ -108,50 +115,10 @@ class CycloneWriter : public Writer {
   std::string topic_;
 };
 
-// An observer's samples reach it through iceoryx's listener thread, which wakes for every sample
-// or burst that finds it asleep: an observer reading every topic of the memo example was woken 1.7
-// times a frame, each wake-up costing the writer a futex wake and the host a context switch. With
-// EndpointQos::delivery_batch_s, that thread, woken, stores the first sample, then waits the
-// batch time and calls the reader's on_data: the writers' posts meanwhile find nobody waiting on
-// iceoryx's semaphore and cost no wake, and the thread then stores them all in one go. Only that
-// thread waits: Cyclone's receive threads (registered ALIVE) also carry acknowledgments and
-// heartbeats, and a reader they feed is polled.
-class DeliveryBatcher {
- public:
-  explicit DeliveryBatcher(double batch_s) : batch_(std::chrono::nanoseconds(static_cast<std::int64_t>(batch_s * 1e9))) {}
-  void Deliver(const std::function<void()>& on_data) {
-    if (lookup_thread_state()->state == THREAD_STATE_ALIVE) return;  // a receive thread: never wait
-    samples_.fetch_add(1, std::memory_order_relaxed);
-    if (NowNs() - last_return_ns_.load(std::memory_order_relaxed) > kIdleGapNs) {
-      std::this_thread::sleep_for(batch_);
-      batches_.fetch_add(1, std::memory_order_relaxed);
-      if (on_data) on_data();
-    }
-    last_return_ns_.store(NowNs(), std::memory_order_relaxed);
-  }
-  std::uint64_t batches() const { return batches_.load(); }
-  long batch_us() const { return static_cast<long>(batch_.count() / 1000); }
-  std::uint64_t samples() const { return samples_.load(); }
-
- private:
-  // A callback this long after the previous one returned follows a wake-up: within a batch, the
-  // listener stores sample after sample, a few microseconds each.
-  static constexpr std::int64_t kIdleGapNs = 100'000;
-  static std::int64_t NowNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
-
-  const std::chrono::nanoseconds batch_;
-  std::atomic<std::int64_t> last_return_ns_{0};
-  std::atomic<std::uint64_t> batches_{0};
-  std::atomic<std::uint64_t> samples_{0};
-};
-
 class CycloneReader : public Reader {
  public:
-  CycloneReader(std::string topic, std::function<void()> on_data, DeliveryBatcher* batcher)
-      : topic_(std::move(topic)), on_data_(std::move(on_data)), batcher_(batcher) {}
+  CycloneReader(std::string topic, std::function<void()> on_data)
+      : topic_(std::move(topic)), on_data_(std::move(on_data)) {}
   bool HasCallback() const { return static_cast<bool>(on_data_); }
   void Attach(dds_entity_t r) { r_.reset(r); }
   bool Take(void* sample) override {
@@ -173,16 +140,83 @@ class CycloneReader : public Reader {
     auto* me = static_cast<CycloneReader*>(self);
     if (me->on_data_) me->on_data_();
   }
-  static void OnBatchedData(dds_entity_t, void* self) {
-    auto* me = static_cast<CycloneReader*>(self);
-    me->batcher_->Deliver(me->on_data_);
-  }
 
  private:
   std::string topic_;
   std::function<void()> on_data_;
-  DeliveryBatcher* batcher_;  // the transport's, which outlives the reader's participant
-  Entity r_;                  // deleted first (declared last), so no callback outlives on_data_
+  Entity r_;  // deleted first (declared last), so no callback outlives on_data_
+};
+
+// iceoryx matches Cyclone's writers and readers by service, type and topic name only, across
+// DDS domains and partitions: two runs on one host would exchange samples. The service is
+// therefore the run's partition (iceoryx allows 100 characters; a longer one is hashed).
+std::string IceoryxService(const std::string& partition) {
+  if (partition.size() <= 90) return partition;
+  return "avfed." + Hex(XXH3_64bits(partition.data(), partition.size()));
+}
+
+// An observer's input read straight from its writer's iceoryx publisher (EndpointQos::iceoryx_tap).
+// A Cyclone writer whose type is fixed-size publishes every sample into iceoryx as a chunk holding
+// the plain C struct, with Cyclone's iceoryx_header_t (writer, kind, size) as its user header; a
+// DDS reader of it would be attached to Cyclone's shared-memory listener, which wakes for the
+// reader's samples, moves each into the reader's history and calls back. A tap instead is a plain
+// iceoryx subscriber attached to nothing: the writer's publish only queues the chunk (no
+// notification, no wake-up of the observer's process), and the observer's thread polls it
+// (Stepper, every protocol::ObserverPollMs). Its queue holds 256 samples, like a DDS reader's,
+// and the master's grants bound the writer's lead over the observer's take to that
+// (protocol::FitsSharedMemoryQueues), so it never overflows: an overflow would show as a gap in
+// the samples' seq, which the input cache reports. Cyclone names the service of a writer's
+// publisher after its `SharedMemory/Prefix` (the run's partition here), the instance after the
+// type and the event after the topic, so a tap sees this run's writer of its topic only.
+class IceoryxTap : public Reader {
+ public:
+  IceoryxTap(std::string topic, const std::string& service, const char* type_name, const std::string& dds_topic,
+             std::size_t sample_size)
+      : topic_(std::move(topic)), sample_size_(sample_size) {
+    iox_sub_options_t options;
+    iox_sub_options_init(&options);
+    options.queueCapacity = iox_cfg_max_subscriber_queue_capacity();
+    options.historyRequest = 0;  // volatile: samples from the subscription on
+    sub_ = iox_sub_init(&storage_, service.c_str(), type_name, dds_topic.c_str(), &options);
+    if (!sub_) throw TransportError("iceoryx: cannot subscribe to '" + topic_ + "' (service " + service + ")");
+  }
+  ~IceoryxTap() override { iox_sub_deinit(sub_); }
+  IceoryxTap(const IceoryxTap&) = delete;
+  IceoryxTap& operator=(const IceoryxTap&) = delete;
+
+  bool Take(void* sample) override {
+    for (;;) {
+      const void* chunk = nullptr;
+      const iox_ChunkReceiveResult r = iox_sub_take_chunk(sub_, &chunk);
+      if (r == ChunkReceiveResult_NO_CHUNK_AVAILABLE) return false;
+      if (r != ChunkReceiveResult_SUCCESS)
+        throw TransportError("iceoryx: taking a sample of '" + topic_ + "' failed (iox_ChunkReceiveResult " +
+                             std::to_string(static_cast<int>(r)) + ")");
+      const iceoryx_header_t* h = iceoryx_header_from_chunk(chunk);
+      // Unregistrations and disposals (a writer deleted at the end) carry no sample, as a DDS take
+      // returns them without valid data.
+      const bool data = h->data_kind == SDK_DATA && h->statusinfo == 0;
+      if (data && (h->shm_data_state != IOX_CHUNK_CONTAINS_RAW_DATA || h->data_size != sample_size_)) {
+        const std::string why = "state " + std::to_string(static_cast<int>(h->shm_data_state)) + ", " +
+                                std::to_string(h->data_size) + " bytes";
+        iox_sub_release_chunk(sub_, chunk);
+        throw TransportError("iceoryx: a sample of '" + topic_ + "' is not the plain struct of " +
+                             std::to_string(sample_size_) + " bytes this reader expects (" + why + ")");
+      }
+      if (data) std::memcpy(sample, chunk, sample_size_);
+      iox_sub_release_chunk(sub_, chunk);
+      if (data) return true;
+    }
+  }
+  // Subscribed means RouDi has connected the tap to a publisher offering its topic (a topic has
+  // one producer).
+  int MatchedWriters() const override { return iox_sub_get_subscription_state(sub_) == SubscribeState_SUBSCRIBED; }
+
+ private:
+  std::string topic_;
+  std::size_t sample_size_;
+  iox_sub_storage_t storage_{};
+  iox_sub_t sub_ = nullptr;
 };
 
 // A copy of `desc` whose enum fields accept any value, for TypeOps::raw_enums: Cyclone's
@@ -257,10 +291,8 @@ class CycloneTransport : public Transport {
   ~CycloneTransport() override {
     // Children first: deleting the participant deletes every endpoint it still has.
     topics_.clear();
-    if (batcher_)
-      log::Debug("avfed participant '" + config_.name + "'",
-                 std::to_string(batcher_->samples()) + " samples in " + std::to_string(batcher_->batches()) +
-                     " shared-memory delivery batches of " + std::to_string(batcher_->batch_us()) + " us");
+    if (taps_ > 0)
+      log::Debug("avfed participant '" + config_.name + "'", std::to_string(taps_) + " iceoryx taps");
   }
 
   std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type, const EndpointQos& e) override {
@@ -273,27 +305,21 @@ class CycloneTransport : public Transport {
 
   std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& e,
                                        std::function<void()> on_data) override {
-    // Batched delivery (EndpointQos::delivery_batch_s) for a reader fed through shared memory;
-    // without it, such a reader is polled.
-    DeliveryBatcher* batcher = nullptr;
-    if (e.delivery_batch_s > 0) {
-      if (config_.shared_memory && MayUseIceoryx(e)) {
-        std::lock_guard lock(mu_);
-        if (!batcher_) batcher_ = std::make_unique<DeliveryBatcher>(e.delivery_batch_s);  // one listener thread
-        batcher = batcher_.get();
-      } else {
-        on_data = nullptr;
-      }
+    if (e.iceoryx_tap) {
+      if (!config_.shared_memory)
+        throw TransportError("Cyclone DDS: the master planned an iceoryx tap for '" + topic +
+                             "' but this participant does not use iceoryx");
+      const auto* desc = static_cast<const dds_topic_descriptor_t*>(type.cyclone_descriptor());
+      ++taps_;
+      return std::make_unique<IceoryxTap>(topic, IceoryxService(config_.partition), desc->m_typename,
+                                          OpaqueTopicName(topic, topic_key_), type.size);
     }
-    auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data), batcher);
+    auto reader = std::make_unique<CycloneReader>(topic, std::move(on_data));
     QosPtr q;
     ApplyEndpointQos(q.q, config_.shared_memory ? SharedMemoryQos(e, false) : e);
     // No callback wanted (a polled reader): no listener, so the receive thread only stores samples.
     dds_listener_t* l = nullptr;
-    if (batcher) {
-      l = dds_create_listener(reader.get());
-      dds_lset_data_available(l, &CycloneReader::OnBatchedData);
-    } else if (reader->HasCallback()) {
+    if (reader->HasCallback()) {
       l = dds_create_listener(reader.get());
       dds_lset_data_available(l, &CycloneReader::OnData);
     }
@@ -324,6 +350,7 @@ class CycloneTransport : public Transport {
   // acknowledgments a writer's history waits for. Shared-memory samples are delivered by
   // iceoryx's listener thread, which Cyclone only registers lazily (as it does application
   // threads), and which handles nothing else: a write there never waits for itself.
+  bool UsesIceoryx() const override { return config_.shared_memory; }
   bool CallbackThreadMayPublish() const override { return lookup_thread_state()->state != THREAD_STATE_ALIVE; }
 
  private:
@@ -345,7 +372,7 @@ class CycloneTransport : public Transport {
   ParticipantConfig config_;
   std::string topic_key_;  // secured: DDS topic names are keyed hashes (OpaqueTopicName)
   std::unique_ptr<iceoryx::RoudiUse> roudi_use_;  // released after the domain (declared before it)
-  std::unique_ptr<DeliveryBatcher> batcher_;       // outlives the readers whose listener it is
+  int taps_ = 0;                                   // iceoryx taps made (IceoryxTap)
   Entity domain_;
   Entity participant_;
   Entity publisher_;
@@ -369,13 +396,6 @@ std::string XmlEscaped(const std::string& text) {
   return out;
 }
 
-// iceoryx matches Cyclone's writers and readers by service, type and topic name only, across
-// DDS domains and partitions: two runs on one host would exchange samples. The service is
-// therefore the run's partition (iceoryx allows 100 characters; a longer one is hashed).
-std::string IceoryxService(const std::string& partition) {
-  if (partition.size() <= 90) return partition;
-  return "avfed." + Hex(XXH3_64bits(partition.data(), partition.size()));
-}
 
 // DDS Security's three built-in plugins (Debian's libddsc finds them by these short names) and
 // one participant's artefacts as file: URIs.

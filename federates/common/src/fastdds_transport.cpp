@@ -290,8 +290,7 @@ class FastTransport : public Transport {
 
   std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& e,
                                        std::function<void()> on_data) override {
-    // No delivery batches here (EndpointQos::delivery_batch_s): such a reader is polled.
-    if (e.delivery_batch_s > 0) on_data = nullptr;
+    if (e.iceoryx_tap) throw TransportError("Fast DDS: no iceoryx tap for '" + topic + "' (Cyclone DDS only)");
     auto reader = std::make_unique<FastReader>(topic, std::move(on_data));
     dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
     Apply(q.reliability(), q.history(), q.durability(), e);

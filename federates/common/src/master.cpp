@@ -175,6 +175,19 @@ class Master {
     }
   }
 
+  // Whether observer `f` reads input `in` through an iceoryx tap: both it and the producer say their
+  // data endpoints go through iceoryx, on the same host, and the producer's writers publish there
+  // (their lead fits iceoryx's queues: the rule the Cyclone transport applies to them).
+  bool ReadsThroughIceoryxTap(const clock::ScheduledFederate& f, const clock::ScheduledFederate::Input& in) const {
+    if (in.producer < 0) return false;
+    const Member& reader = members_.at(f.name);
+    const Member& producer = members_.at(schedule_.federates()[static_cast<std::size_t>(in.producer)].name);
+    return reader.observer && reader.join.iceoryx && producer.join.iceoryx &&
+           reader.join.host.view() == producer.join.host.view() &&
+           protocol::FitsSharedMemoryQueues(
+               protocol::SamplesAheadBound(producer.spec->rate, sc_.lookahead, sc_.SinkLagSeconds()));
+  }
+
   void Accept(RunSummary& summary) {
     // Type agreement per topic: every port on a topic must carry the same IDL type and hash.
     struct TopicUse {
@@ -220,6 +233,16 @@ class Master {
     // producer publishes besides the full stream: per topic, the copies and their readers.
     std::map<std::string, std::vector<clock::DecimatedStream>> copies;
     for (auto& d : schedule_.DecimatedStreams()) copies[d.topic].push_back(std::move(d));
+    // An observer's input from a writer of its host that publishes through iceoryx is read
+    // straight from the writer's iceoryx publisher (an iceoryx tap: no DDS reader, so the writer
+    // neither matches nor notifies it). Per stream (topic, stream period), how many taps read it.
+    std::map<std::pair<std::string, std::int64_t>, int> taps;
+    auto stream_of = [](const clock::ScheduledFederate& f, const clock::ScheduledFederate::Input& in) {
+      return clock::Schedule::Decimates(in.producer_period, f.period) ? f.period : std::int64_t{0};
+    };
+    for (const auto& f : schedule_.federates())
+      for (const auto& in : f.inputs)
+        if (ReadsThroughIceoryxTap(f, in)) taps[{in.topic, stream_of(f, in)}]++;
     for (const auto& f : schedule_.federates()) {
       Member& m = members_.at(f.name);
       m.sched = &f;
@@ -247,7 +270,8 @@ class Master {
         p.producer_period = in.producer_period;
         p.producer_index = in.producer;
         p.peer_count = in.producer >= 0 ? 1 : 0;
-        if (in.producer >= 0 && clock::Schedule::Decimates(in.producer_period, f.period)) p.stream_period = f.period;
+        if (in.producer >= 0) p.stream_period = stream_of(f, in);
+        p.iceoryx_tap = ReadsThroughIceoryxTap(f, in);
         plans.push_back(p);
       }
       for (const auto& out : f.outputs) {
@@ -255,11 +279,11 @@ class Master {
         p.topic.assign(out);
         p.direction = msg::PortDirection::PORT_OUTPUT;
         p.producer_index = f.index;
-        p.peer_count = consumers[out];
+        p.peer_count = consumers[out] - taps[{out, 0}];
         for (const auto& d : copies[out]) p.peer_count -= d.readers;
         plans.push_back(p);
         for (const auto& d : copies[out]) {
-          p.peer_count = d.readers;
+          p.peer_count = d.readers - taps[{out, d.reader_period}];
           p.stream_period = d.reader_period;
           plans.push_back(p);
         }

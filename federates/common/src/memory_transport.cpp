@@ -220,8 +220,7 @@ class MemoryParticipant : public Transport {
   }
   std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
                                        std::function<void()> on_data) override {
-    // No delivery batches here (EndpointQos::delivery_batch_s): such a reader is polled.
-    if (qos.delivery_batch_s > 0) on_data = nullptr;
+    if (qos.iceoryx_tap) throw TransportError("memory transport: no iceoryx tap for '" + topic + "'");
     return std::make_unique<MemoryReader>(bus_, Topic(topic, type), type, qos, std::move(on_data), dispatcher_);
   }
   std::string vendor() const override { return "memory"; }

@@ -46,6 +46,7 @@ void ProtocolClient::StartHeartbeatThread() {
 
 void ProtocolClient::Open(Transport& transport, const std::function<void()>& on_activity) {
   vendor_ = transport.vendor();
+  iceoryx_ = transport.UsesIceoryx();
   join_w_ = transport.CreateWriter(protocol::kJoinTopic, RawEnumOpsOf<msg::Join>(), protocol::Durable());
   control_r_ =
       transport.CreateReader(protocol::kControlTopic, RawEnumOpsOf<msg::Control>(), protocol::Durable(), [this, on_activity] {
@@ -103,6 +104,7 @@ void ProtocolClient::SendJoin(const std::vector<DeclaredPort>& ports, bool await
   j.scenario_hash = protocol::ScenarioFingerprint(scenario_.hash, scenario_.seed);
   j.observer = observer_;
   j.awaiting_topics = awaiting_topics;
+  j.iceoryx = iceoryx_;
   const int total = static_cast<int>(ports.size());
   j.port_total = total;
   // Up to 32 ports a message; always at least one message.
@@ -150,7 +152,8 @@ void ProtocolClient::HandlePreRunControl(const msg::Control& c) {
       for (int k = 0; k < c.port_count; ++k) {
         const auto& p = c.ports[k];
         auto& slot = accept_parts_[static_cast<std::size_t>(c.first_port + k)];
-        if (!slot) slot = AcceptPlan::Port{p.topic.str(), p.direction, p.producer_period, p.peer_count, p.stream_period};
+        if (!slot) slot = AcceptPlan::Port{p.topic.str(), p.direction, p.producer_period, p.peer_count, p.stream_period,
+                                             p.iceoryx_tap};
       }
       for (const auto& part : accept_parts_)
         if (!part) return;

@@ -61,6 +61,7 @@ struct AcceptPlan {
     std::int64_t producer_period;  // inputs: ticks; 0 = no active producer
     int peer_count;                // writers (input) or readers (output) expected to match
     std::int64_t stream_period;    // 0: the full stream; else its decimated copy for readers of this period
+    bool iceoryx_tap = false;      // an input read from the producer's iceoryx publisher (EndpointQos::iceoryx_tap)
   };
   clock::TickBase ticks = clock::TickBase::FromTick({1, 1});
   std::int64_t period = 1;
@@ -151,6 +152,7 @@ class ProtocolClient {
   Wake& wake_;
   const std::string host_;
   std::string vendor_;
+  bool iceoryx_ = false;  // the transport's data endpoints go through iceoryx (the Join says so)
 
   std::unique_ptr<Writer> join_w_, progress_w_;
   std::unique_ptr<Reader> control_r_, beat_r_, topics_r_;

@@ -28,11 +28,6 @@ namespace {
 // middleware threads run at this nice, so its receive thread stops preempting them at every sample
 // (recording cost of the memo example: 18 % of the frame rate at nice 0, 10 % at nice 19).
 constexpr int kObserverNice = 19;
-// An observer's transport delivers its samples in batches of this long (EndpointQos::
-// delivery_batch_s). Short enough to keep it well inside its lag when a fast federation runs at
-// 15,000 frames/s: there the sinks' lag limit (protocol::SinkLagSeconds, at least one second of
-// logical time) can be a few milliseconds of wall time.
-constexpr double kObserverDeliveryBatchS = 0.0005;
 
 // One federate process: the protocol client, the core's instance with its data endpoints (the
 // input cache and the outputs) and the stepper that advances it.
@@ -182,15 +177,16 @@ class FederateRunner {
                               p.peer_count, p.stream_period});
     }
     // An observer reads every topic of the run, and a callback per sample would cost more than its
-    // own work: its transport delivers in batches and wakes its thread once per batch, or never
-    // and the thread polls (Stepper::Loop, every protocol::ObserverPollMs); the master lets sinks lag.
-    EndpointQos input_qos = protocol::DataStream(1);
-    if (observer_) input_qos.delivery_batch_s = kObserverDeliveryBatchS;
+    // own work: it takes no callback and its thread polls (Stepper::Loop, every
+    // protocol::ObserverPollMs; the master lets sinks lag), through iceoryx taps where the master
+    // planned them.
     for (auto& i : instance_->ports().inputs()) {
       const auto* p = PlanOf(i->topic, msg::PortDirection::PORT_INPUT);
       const std::int64_t stream = p ? p->stream_period : 0;
-      inputs_.Add(*i, *transport_, stream > 0 ? protocol::DecimatedTopic(i->topic, stream) : i->topic, input_qos,
-                  observer_ ? wake_loop_ : notify_);
+      EndpointQos qos = protocol::DataStream(1);
+      qos.iceoryx_tap = p && p->iceoryx_tap;
+      inputs_.Add(*i, *transport_, stream > 0 ? protocol::DecimatedTopic(i->topic, stream) : i->topic, qos,
+                  observer_ ? std::function<void()>() : notify_);
       inputs_.ports().back().producer_period = p ? p->producer_period : 0;
       inputs_.ports().back().peer_count = p ? p->peer_count : 0;
     }
@@ -267,7 +263,6 @@ class FederateRunner {
   std::atomic<bool> stepper_ready_{false};
   std::function<void()> notify_ = [this] { Notify(); };
   // An observer's batch of samples has arrived: its own thread sweeps every input (Stepper::Loop).
-  std::function<void()> wake_loop_ = [this] { wake_.RaiseStep(); };
 };
 
 }  // namespace

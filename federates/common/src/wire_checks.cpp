@@ -54,6 +54,7 @@ std::string ControlProblem(const msg::Control& c) {
         if (p.producer_period < 0) return at + " producer_period " + std::to_string(p.producer_period) + " is negative";
         if (p.peer_count < 0) return at + " peer_count " + std::to_string(p.peer_count) + " is negative";
         if (p.stream_period < 0) return at + " stream_period " + std::to_string(p.stream_period) + " is negative";
+        if (p.iceoryx_tap && p.direction != msg::PortDirection::PORT_INPUT) return at + " is an output with iceoryx_tap set";
       }
       return "";
     case msg::ControlKind::CONTROL_GRANT:

@@ -391,7 +391,7 @@ TEST(ScriptedMaster, AFederateNeverComputesPastItsGrant) {
   EXPECT_FALSE(j.observer);
   ASSERT_EQ(j.port_count, 1);
   EXPECT_EQ(j.ports[0].topic.view(), "noise");
-  EXPECT_EQ(j.protocol_version, 4);  // 3: Progress carries step_ns and skipped; 4: PortPlan.stream_period
+  EXPECT_EQ(j.protocol_version, 5);  // 3: Progress.step_ns, skipped; 4: PortPlan.stream_period; 5: iceoryx taps
   // A grant that overtakes the accept is kept, not lost.
   m.Send(m.Grant(1));
   m.Send(m.Accept(j, 8));
@@ -844,4 +844,125 @@ TEST(GrantBound, AnObserverPollsWellWithinTheLagASinkIsAllowed) {
       EXPECT_LE(poll * 20.0, 1000.0 / factor + 1e-9) << "factor " << factor;
     }
   }
+}
+
+// --- iceoryx taps: which observer inputs the master plans as read from the writer's publisher --
+
+namespace {
+
+// Raw joins for a scenario of writers 'near' (8/s, same host, iceoryx), 'far' (8/s, other host),
+// 'udp' (8/s, no iceoryx), 'fast' (2 kHz: its lead does not fit iceoryx's queues), a consumer
+// 'stats' of 'near' (not an observer) and the observer 'tally' reading them all.
+struct TapPlan {
+  std::string file = WriteScenario(
+      "taps", Header("taps", "join_timeout = 0.5\nliveness_timeout = 0.5\nstep_timeout = 1") +
+                  Federate("near", "noise", 8, "topic = \"near\"") + Federate("far", "noise", 8, "topic = \"far\"") +
+                  Federate("udp", "noise", 8, "topic = \"udp\"") + Federate("fast", "noise", 2000, "topic = \"fast\"") +
+                  Federate("stats", "stats", 8, "input = \"near\", output = \"s\"") +
+                  Federate("tally", "tally", 8, "max_inputs = 10"));
+  Scenario sc = LoadScenario(file);
+  msg::Join Join(const std::string& name, int rate, const std::string& host, bool iceoryx) const {
+    msg::Join j{};
+    j.header.instant = -1;
+    j.run_id.assign(kRunId);
+    j.federate.assign(name);
+    j.role.assign("noise");
+    j.vendor.assign("cyclone");
+    j.host.assign(host);
+    j.pid = 4000 + rate;
+    j.protocol_version = protocol::kVersion;
+    j.rate_numerator = rate;
+    j.rate_denominator = 1;
+    j.scenario_hash = JoinHash(sc);
+    j.iceoryx = iceoryx;
+    return j;
+  }
+  static void AddPort(msg::Join& j, const std::string& topic, msg::PortDirection direction) {
+    auto& p = j.ports[j.port_count++];
+    j.port_total = j.port_count;
+    p.topic.assign(topic);
+    p.type_name.assign(OpsOf<msg::test::Scalar>().name);
+    p.type_hash = OpsOf<msg::test::Scalar>().hash;
+    p.direction = direction;
+  }
+};
+
+}  // namespace
+
+TEST(MasterPlan, AnObserverReadsThroughAnIceoryxTapOnlyAWriterOnIceoryxOnItsHostWhoseLeadFits) {
+  const TapPlan t;
+  Bus bus;
+  auto raw = bus.Raw();
+  auto join_w = raw->CreateWriter(protocol::kJoinTopic, OpsOf<msg::Join>(), protocol::Durable());
+  auto control_r = raw->CreateReader(protocol::kControlTopic, OpsOf<msg::Control>(), protocol::Durable(), nullptr);
+  std::vector<msg::Join> joins;
+  for (const auto& [name, host, iceoryx] : std::vector<std::tuple<std::string, std::string, bool>>{
+           {"near", "h1", true}, {"far", "h2", true}, {"udp", "h1", false}}) {
+    joins.push_back(t.Join(name, 8, host, iceoryx));
+    TapPlan::AddPort(joins.back(), name, msg::PortDirection::PORT_OUTPUT);
+  }
+  joins.push_back(t.Join("fast", 2000, "h1", true));
+  TapPlan::AddPort(joins.back(), "fast", msg::PortDirection::PORT_OUTPUT);
+  joins.push_back(t.Join("stats", 8, "h1", true));
+  TapPlan::AddPort(joins.back(), "s", msg::PortDirection::PORT_OUTPUT);
+  TapPlan::AddPort(joins.back(), "near", msg::PortDirection::PORT_INPUT);
+  msg::Join asking = t.Join("tally", 8, "h1", true);
+  asking.observer = true;
+  asking.awaiting_topics = true;
+  joins.push_back(asking);
+  msg::Join tally = t.Join("tally", 8, "h1", true);
+  tally.observer = true;
+  for (const std::string topic : {"near", "far", "udp", "fast", "s"})
+    TapPlan::AddPort(tally, topic, msg::PortDirection::PORT_INPUT);
+  bus.StartMaster(t.sc);
+  for (const auto& j : joins) join_w->Write(&j);
+  // The observer declares its ports once it has the catalog (sent once everyone has asked or joined).
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  join_w->Write(&tally);
+  std::map<std::string, std::vector<msg::PortPlan>> plans;
+  ASSERT_TRUE(Eventually([&] {
+    msg::Control c{};
+    while (control_r->Take(&c))
+      if (c.kind == msg::ControlKind::CONTROL_ACCEPT)
+        for (int k = 0; k < c.port_count; ++k) plans[c.target.str()].push_back(c.ports[k]);
+    return plans.size() == 6;
+  })) << plans.size() << " accepts";
+  auto plan = [&](const std::string& who, const std::string& topic, msg::PortDirection direction) {
+    for (const auto& p : plans[who])
+      if (p.topic.view() == topic && p.direction == direction) return p;
+    ADD_FAILURE() << who << " has no plan for " << topic;
+    return msg::PortPlan{};
+  };
+  constexpr auto kIn = msg::PortDirection::PORT_INPUT;
+  constexpr auto kOut = msg::PortDirection::PORT_OUTPUT;
+  // Taps: the writers on iceoryx on the observer's host whose lead fits (8/s: 'near', and 's').
+  EXPECT_TRUE(plan("tally", "near", kIn).iceoryx_tap);
+  EXPECT_TRUE(plan("tally", "s", kIn).iceoryx_tap);
+  EXPECT_FALSE(plan("tally", "far", kIn).iceoryx_tap);   // another host
+  EXPECT_FALSE(plan("tally", "udp", kIn).iceoryx_tap);   // its writer is not on iceoryx
+  EXPECT_FALSE(plan("tally", "fast", kIn).iceoryx_tap);  // 2 kHz: its writer stays on UDP
+  EXPECT_GT(protocol::SamplesAheadBound({2000, 1}, t.sc.lookahead, t.sc.SinkLagSeconds()),
+            protocol::kSharedMemoryQueueSamples);
+  // A federate that is no observer reads through DDS, whatever its transport.
+  EXPECT_FALSE(plan("stats", "near", kIn).iceoryx_tap);
+  // A writer waits for the DDS readers only: a tap never matches it.
+  EXPECT_EQ(plan("near", "near", kOut).peer_count, 1);  // 'stats'; the tap of 'tally' is not one
+  EXPECT_EQ(plan("stats", "s", kOut).peer_count, 0);     // read by the tap of 'tally' only
+  EXPECT_EQ(plan("far", "far", kOut).peer_count, 1);
+  EXPECT_EQ(plan("udp", "udp", kOut).peer_count, 1);
+  // 'tally' reads a decimated copy of 'fast' (its writer on UDP too): the full stream has no reader.
+  EXPECT_EQ(plan("fast", "fast", kOut).peer_count, 0);
+  const std::int64_t copy = plan("tally", "fast", kIn).stream_period;
+  EXPECT_GT(copy, 0);
+  int copy_readers = -1;
+  for (const auto& p : plans["fast"])
+    if (p.stream_period == copy) copy_readers = p.peer_count;
+  EXPECT_EQ(copy_readers, 1);
+  for (const auto& [who, ports] : plans)
+    for (const auto& p : ports) {
+      if (p.direction == kOut) {
+        EXPECT_FALSE(p.iceoryx_tap) << who;
+      }
+    }
+  bus.WaitMaster();  // nobody says ready: the master gives up after its join timeout
 }

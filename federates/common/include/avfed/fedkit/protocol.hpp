@@ -14,7 +14,7 @@
 
 namespace avfed::fedkit::protocol {
 
-inline constexpr int kVersion = 4;
+inline constexpr int kVersion = 5;
 inline constexpr const char* kJoinTopic = "avfed_join";
 inline constexpr const char* kControlTopic = "avfed_control";
 inline constexpr const char* kProgressTopic = "avfed_progress";
@@ -39,6 +39,12 @@ inline EndpointQos LatestDurable() { return {true, false, 1}; }
 inline constexpr int kWindowsInFlight = 2;
 // iceoryx (Cyclone's shared memory) hands each reader its samples through a queue this long.
 inline constexpr int kSharedMemoryQueueSamples = 256;
+// Whether a data writer whose grants bound its lead to `lead_bound` samples (SamplesAheadBound)
+// publishes through iceoryx: its lead must fit the readers' queues. The Cyclone transport decides
+// its writers' QoS by it, the master its observers' iceoryx taps.
+inline bool FitsSharedMemoryQueues(int lead_bound) {
+  return lead_bound > 0 && lead_bound <= kSharedMemoryQueueSamples;
+}
 // Seconds of logical time a sink (a federate nobody reads: the recorder, a printer) may lag the
 // others in a batch run: the longest lag at which the fastest federate's samples ahead
 // (SamplesAheadBound) still fit iceoryx's queues, in whole milliseconds and one below the limit

@@ -58,12 +58,11 @@ struct EndpointQos {
   // any value > 0. A transport whose shared memory is a bounded queue that drops the oldest
   // (Cyclone's iceoryx) uses it for writers whose bound fits the queue, over UDP otherwise.
   int lead_bound = 0;
-  // A reader nobody waits for (an observer's): > 0 asks for its samples in batches. A transport
-  // that can, calls the reader's on_data once per batch, this long after the sample that woke its
-  // delivery thread (Cyclone: iceoryx's listener, which delivers shared memory only). Where it
-  // cannot (Fast DDS, whose delivery threads also carry acknowledgments; any UDP path), on_data is
-  // never called and the reader is polled.
-  double delivery_batch_s = 0;
+  // A reader the master planned as an iceoryx tap (PortPlan::iceoryx_tap: an observer's input from
+  // a writer of this host that publishes through iceoryx): no DDS reader, the transport takes the
+  // writer's samples from its iceoryx publisher directly and is polled (on_data is never called).
+  // Only a transport whose UsesIceoryx() is true can make one; any other throws TransportError.
+  bool iceoryx_tap = false;
 };
 
 class Writer {
@@ -88,8 +87,8 @@ class Transport {
   virtual ~Transport() = default;
   virtual std::unique_ptr<Writer> CreateWriter(const std::string& topic, const TypeOps& type,
                                                const EndpointQos& qos) = 0;
-  // on_data is called from a middleware thread whenever samples may be available (once per
-  // batch, or never, with EndpointQos::delivery_batch_s).
+  // on_data is called from a middleware thread whenever samples may be available; without one
+  // (an observer's inputs, an iceoryx tap) the reader is polled.
   virtual std::unique_ptr<Reader> CreateReader(const std::string& topic, const TypeOps& type, const EndpointQos& qos,
                                                std::function<void()> on_data) = 0;
   virtual std::string vendor() const = 0;
@@ -97,6 +96,9 @@ class Transport {
   // the middleware processes nothing on it that a write could wait for (acknowledgments): a write
   // that waited there would wait for itself. Unknown threads: false.
   virtual bool CallbackThreadMayPublish() const { return false; }
+  // Whether this participant's data endpoints go through Cyclone DDS's iceoryx (shared memory with
+  // a RouDi that answered): its Join says so, and the master plans iceoryx taps by it.
+  virtual bool UsesIceoryx() const { return false; }
   // A writer in another partition of this same participant (the master's run announcement under
   // DDS Security: one secured participant per process, see RunAnnouncer). Transports without it
   // throw TransportError.

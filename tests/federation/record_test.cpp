@@ -107,6 +107,41 @@ std::string ReplayScenario(const std::string& name, const std::string& file) {
                                "kind = \"replay\"\nrate = 8\nconfig = { file = \"" + file + "\" }"}});
 }
 
+// The same messages as the in-process recording, byte for byte (log times, sequences, payloads).
+mcap::ScanReport ExpectSameMessagesAsInProcess(const std::string& file) {
+  const mcap::MappedFile a(file), b(Recording());
+  std::vector<std::string> ma, mb;
+  auto collect = [](std::vector<std::string>& out) {
+    return [&out](const mcap::MessageView& m) {
+      out.push_back(std::to_string(m.log_time) + "/" + std::to_string(m.sequence) + "/" +
+                    std::string(m.data.begin(), m.data.end()));
+    };
+  };
+  auto ra = mcap::ScanFile(a.bytes(), collect(ma));
+  mcap::ScanFile(b.bytes(), collect(mb));
+  std::sort(ma.begin(), ma.end());
+  std::sort(mb.begin(), mb.end());
+  EXPECT_EQ(ma.size(), mb.size());
+  EXPECT_TRUE(ma == mb) << "federated and in-process recordings differ";
+  return ra;
+}
+
+// The recorder's iceoryx taps, from its debug log (--verbose); 0 if it logged none.
+long RecorderTaps(const std::string& output) {
+  std::smatch m;
+  return std::regex_search(output, m, std::regex("participant 'avfed:recorder': (\\d+) iceoryx taps")) ? std::stol(m[1]) : 0;
+}
+bool IsCycloneRecorder(const std::string& output) {
+  return std::regex_search(output, std::regex("federate recorder +publishes nothing \\(not in the run digest\\) +dds cyclone"));
+}
+// Writers of the run summary that are Cyclone federates.
+long CycloneWriters(const std::string& output) {
+  const auto writers = SamplesOf(output);
+  return std::count_if(writers.begin(), writers.end(), [&](const auto& w) {
+    return std::regex_search(output, std::regex("federate " + w.first + " +digest [0-9a-f]+ +samples \\d+ +dds cyclone"));
+  });
+}
+
 }  // namespace
 
 TEST(Record, InProcessRecordingKeepsTheDigestAndCountsEverySample) {
@@ -153,41 +188,19 @@ TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
   // iceoryx (a Cyclone writer: all of them here, 40 Hz at most) straight from the writer's iceoryx
   // publisher, through an iceoryx tap, with no DDS reader; without shared memory, or from a Fast
   // DDS writer, through DDS.
-  std::smatch m;
-  const bool tapped = std::regex_search(r.output, m, std::regex("participant 'avfed:recorder': (\\d+) iceoryx taps"));
-  const long taps = tapped ? std::stol(m[1]) : 0;
+  const long taps = RecorderTaps(r.output);
   std::printf("[ record ] %s: %ld iceoryx taps\n", GetParam().c_str(), taps);
   if (GetParam() == "cyclone") {
     EXPECT_EQ(taps, 7) << r.output;
   } else if (GetParam() == "mixed") {
     // Each Cyclone writer of this host, if the recorder is a Cyclone federate too.
-    const bool cyclone_recorder = std::regex_search(
-        r.output, std::regex("federate recorder +publishes nothing \\(not in the run digest\\) +dds cyclone"));
-    const auto writers = SamplesOf(r.output);
-    const auto cyclone_writers = std::count_if(writers.begin(), writers.end(), [&](const auto& w) {
-      return std::regex_search(r.output, std::regex("federate " + w.first + " +digest [0-9a-f]+ +samples \\d+ +dds cyclone"));
-    });
-    EXPECT_EQ(taps, cyclone_recorder ? cyclone_writers : 0) << r.output;
+    EXPECT_EQ(taps, IsCycloneRecorder(r.output) ? CycloneWriters(r.output) : 0) << r.output;
   } else {
     EXPECT_EQ(taps, 0) << r.output;
   }
   std::printf("[ record ] %s: %ju bytes\n", GetParam().c_str(),
               static_cast<std::uintmax_t>(std::filesystem::file_size(f)));
-  // The same messages as the in-process recording, byte for byte (log times, sequences, payloads).
-  const mcap::MappedFile a(f), b(Recording());
-  std::vector<std::string> ma, mb;
-  auto collect = [](std::vector<std::string>& out) {
-    return [&out](const mcap::MessageView& m) {
-      out.push_back(std::to_string(m.log_time) + "/" + std::to_string(m.sequence) + "/" +
-                    std::string(m.data.begin(), m.data.end()));
-    };
-  };
-  const auto ra = mcap::ScanFile(a.bytes(), collect(ma));
-  mcap::ScanFile(b.bytes(), collect(mb));
-  std::sort(ma.begin(), ma.end());
-  std::sort(mb.begin(), mb.end());
-  EXPECT_EQ(ma.size(), mb.size());
-  EXPECT_TRUE(ma == mb) << "federated and in-process recordings differ";
+  const auto ra = ExpectSameMessagesAsInProcess(f);
   std::map<std::string, std::string> vendors;
   for (const auto& m : ra.metadata)
     for (const auto& [k, v] : m.entries)
@@ -200,6 +213,42 @@ TEST_P(RecordVendor, FederatedRecordingKeepsTheDigestAndCountsEverySample) {
 
 INSTANTIATE_TEST_SUITE_P(Vendors, RecordVendor, ::testing::Values("cyclone", "cyclone-udp", "fastdds", "mixed"),
                          [](const auto& info) { return std::regex_replace(info.param, std::regex("-"), "_"); });
+
+// `--dds mixed` makes the recorder (the last federate) a Fast DDS one. Here it is a Cyclone
+// federate of another `avfed run` on the same host, recording a mixed federation: it taps the
+// Cyclone writers and reads the Fast DDS ones through DDS readers, and loses nothing of either.
+TEST(Record, ACycloneRecorderTapsTheCycloneWritersOfAMixedFederation) {
+  const std::string f = TempPath("cyclone-recorder-of-mixed.mcap");
+  // The scenario `--record` derives (written beside the recording, its recorder writing `f`).
+  const auto derive = Avfed({"run", Source("tests/data/multirate.toml"), "--executive", "inprocess", "--record", f});
+  ASSERT_EQ(derive.exit_code, 0) << derive.output;
+  const std::string scenario = f + ".scenario.toml";
+  ASSERT_TRUE(std::filesystem::exists(scenario));
+  std::string writers;
+  for (const auto& [name, samples] : SamplesOf(derive.output)) writers += (writers.empty() ? "" : ",") + name;
+
+  const std::string run_id = NextRunId();
+  const std::string domain = std::to_string(NextDomain());
+  BackgroundProcess feds({Bin("avfed"), "run", scenario, "--dds", "mixed", "--only", writers, "--no-master",
+                          "--run-id", run_id, "--domain", domain});
+  const auto r = Avfed({"run", scenario, "--dds", "cyclone", "--only", "recorder", "--run-id", run_id, "--domain",
+                        domain, "--verbose"},
+                       120);
+  const auto w = feds.Wait(30);
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ExpectNothingLeft(run_id);
+  EXPECT_EQ(RunDigestOf(r.output), Golden()) << r.output;
+  ASSERT_TRUE(IsCycloneRecorder(r.output)) << r.output;
+  const long cyclone_writers = CycloneWriters(r.output);
+  EXPECT_GT(cyclone_writers, 0) << r.output;
+  EXPECT_LT(cyclone_writers, 7) << r.output;
+  std::printf("[ record ] a Cyclone recorder of a mixed federation: %ld iceoryx taps, %ld Cyclone writers of 7\n",
+              RecorderTaps(r.output), cyclone_writers);
+  EXPECT_EQ(RecorderTaps(r.output), cyclone_writers) << r.output;
+  ExpectCountsMatch(f, r.output);
+  ExpectSameMessagesAsInProcess(f);
+}
 
 TEST(Replay, InProcessReplayOfOscillatorAndNoiseGivesTheOriginalDigest) {
   const auto r = Avfed({"run", ReplayScenario("replay-inproc.toml", Recording()), "--executive", "inprocess"});

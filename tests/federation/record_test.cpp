@@ -243,9 +243,10 @@ TEST(Record, ACycloneRecorderTapsTheCycloneWritersOfAMixedFederation) {
   const long cyclone_writers = CycloneWriters(r.output);
   EXPECT_GT(cyclone_writers, 0) << r.output;
   EXPECT_LT(cyclone_writers, 7) << r.output;
+  const long taps = RecorderTaps(r.output);
   std::printf("[ record ] a Cyclone recorder of a mixed federation: %ld iceoryx taps, %ld Cyclone writers of 7\n",
-              RecorderTaps(r.output), cyclone_writers);
-  EXPECT_EQ(RecorderTaps(r.output), cyclone_writers) << r.output;
+              taps, cyclone_writers);
+  EXPECT_EQ(taps, cyclone_writers) << r.output;
   ExpectCountsMatch(f, r.output);
   ExpectSameMessagesAsInProcess(f);
 }
